@@ -1,0 +1,220 @@
+"""The beam: dimensionless rigidities and mass of a pretwisted nonuniform beam.
+
+In the paper's dimensionless variables (ξ = x/L), the section of the beam is
+described in the fixed frame by the bending rigidities Byy(ξ), Bzz(ξ) and the
+product rigidity Byz(ξ), all divided by E(0)Iyy(0), and by the mass per length
+M(ξ) = ρA(ξ)/ρA(0).  The governing equations (3)–(4) are::
+
+    (Byy W'' + Byz V'')'' + M Ẅ = P
+    (Bzz V'' + Byz W'')'' + M V̈ = Q
+
+W is the displacement in z and goes with Byy; V is the displacement in y and
+goes with Bzz.  A beam can be given either in that fixed frame or by its
+principal rigidities B1(ξ), B2(ξ) and pretwist angle θ(ξ), with::
+
+    Byy = B1 cos²θ + B2 sin²θ
+    Bzz = B2 cos²θ + B1 sin²θ
+    Byz = (B2 − B1) sinθ cosθ
+
+(the convention of the paper's Figs. 2 and 3).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from functools import cached_property
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .errors import InvalidInputError
+from .laws import Law, as_law
+
+__all__ = ["Beam", "Section"]
+
+FloatArray = NDArray[np.float64]
+
+#: Points of the dense grid on which admissibility is checked.
+_CHECK_POINTS = 2001
+
+
+class Section(NamedTuple):
+    """Section properties at an array of stations; every field has the shape of ξ."""
+
+    Byy: FloatArray
+    Bzz: FloatArray
+    Byz: FloatArray
+    M: FloatArray
+
+    @property
+    def determinant(self) -> FloatArray:
+        """D = Byy Bzz − Byz², positive for an admissible section."""
+        return self.Byy * self.Bzz - self.Byz**2
+
+
+@dataclass(frozen=True, kw_only=True)
+class Beam:
+    """A pretwisted, nonuniform Euler–Bernoulli beam in dimensionless form.
+
+    Build it with :meth:`fixed_frame` or :meth:`principal`; both validate the
+    section on a dense grid of [0, 1] (M > 0, Byy > 0, Bzz > 0, Byy Bzz − Byz² > 0,
+    all finite) and raise :class:`~pretwist.errors.InvalidInputError` naming
+    the first station where a check fails.
+
+    Examples
+    --------
+    >>> beam = Beam.principal(B1="1 - 0.1*xi", B2="100*(1 - 0.1*xi)**3",
+    ...                       twist="pi*xi", M="1 - 0.1*xi")
+    >>> s = beam.section(np.array([0.0, 0.5]))
+    >>> np.round(s.Byy, 6)
+    array([ 1.      , 42.358125])
+    """
+
+    Byy: Law | None = None
+    Bzz: Law | None = None
+    Byz: Law | None = None
+    B1: Law | None = None
+    B2: Law | None = None
+    twist: Law | None = None
+    M: Law
+
+    def __post_init__(self) -> None:
+        fixed = (self.Byy, self.Bzz, self.Byz)
+        principal = (self.B1, self.B2, self.twist)
+        if any(v is not None for v in fixed) == any(v is not None for v in principal):
+            raise InvalidInputError(
+                "beam", "mixed rigidities", "give either Byy, Bzz, Byz or B1, B2, twist, not both"
+            )
+        if any(v is None for v in fixed) and any(v is None for v in principal):
+            raise InvalidInputError("beam", "missing rigidities", "give all of Byy, Bzz, Byz or all of B1, B2, twist")
+        self._validate()
+
+    # --- construction ----------------------------------------------------------------------
+
+    @classmethod
+    def fixed_frame(
+        cls, *, Byy: object, Bzz: object, Byz: object = 0.0, M: object = 1.0
+    ) -> Beam:
+        """A beam given by its fixed-frame rigidities (Eqs. 3–4)."""
+        return cls(
+            Byy=as_law(Byy, field_name="beam.Byy"),
+            Bzz=as_law(Bzz, field_name="beam.Bzz"),
+            Byz=as_law(Byz, field_name="beam.Byz"),
+            M=as_law(M, field_name="beam.M"),
+        )
+
+    @classmethod
+    def principal(
+        cls, *, B1: object, B2: object, twist: object = 0.0, M: object = 1.0
+    ) -> Beam:
+        """A beam given by principal rigidities B1, B2 and the pretwist angle θ (radians)."""
+        return cls(
+            B1=as_law(B1, field_name="beam.B1"),
+            B2=as_law(B2, field_name="beam.B2"),
+            twist=as_law(twist, field_name="beam.twist"),
+            M=as_law(M, field_name="beam.M"),
+        )
+
+    @classmethod
+    def uniform(cls, *, rigidity: float = 1.0, mass: float = 1.0) -> Beam:
+        """An untwisted uniform beam with equal rigidity in both planes."""
+        return cls.fixed_frame(Byy=rigidity, Bzz=rigidity, Byz=0.0, M=mass)
+
+    def with_twist(self, twist: object) -> Beam:
+        """The same principal section with another pretwist law (principal beams only)."""
+        if self.twist is None:
+            raise InvalidInputError("beam.twist", None, "with_twist needs a beam given by B1, B2, twist")
+        return replace(self, twist=as_law(twist, field_name="beam.twist"))
+
+    def with_mass(self, M: object) -> Beam:
+        return replace(self, M=as_law(M, field_name="beam.M"))
+
+    # --- evaluation ------------------------------------------------------------------------
+
+    def section(self, xi: ArrayLike) -> Section:
+        """Byy, Bzz, Byz and M at the stations ``xi`` (any shape)."""
+        x = np.asarray(xi, dtype=float)
+        if self.B1 is not None and self.B2 is not None and self.twist is not None:
+            b1, b2, theta = self.B1(x), self.B2(x), self.twist(x)
+            c, s = np.cos(theta), np.sin(theta)
+            byy = b1 * c**2 + b2 * s**2
+            bzz = b2 * c**2 + b1 * s**2
+            byz = (b2 - b1) * s * c
+        else:
+            assert self.Byy is not None and self.Bzz is not None and self.Byz is not None
+            byy, bzz, byz = self.Byy(x), self.Bzz(x), self.Byz(x)
+        return Section(byy, bzz, byz, self.M(x))
+
+    def compliance(self, xi: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """The inverse rigidity matrix [[Czz, Cyz], [Cyz, Cyy]] = B⁻¹ of Eq. (A9).
+
+        Returns ``(Bzz/D, −Byz/D, Byy/D)`` with D = Byy Bzz − Byz², so that
+        W'' = (Bzz Mw − Byz Mv)/D and V'' = (Byy Mv − Byz Mw)/D.
+        """
+        s = self.section(xi)
+        d = s.determinant
+        return s.Bzz / d, -s.Byz / d, s.Byy / d
+
+    @cached_property
+    def breakpoints(self) -> tuple[float, ...]:
+        """Interior points where some law is only piecewise smooth (table stations)."""
+        laws = (self.Byy, self.Bzz, self.Byz, self.B1, self.B2, self.twist, self.M)
+        points = sorted({p for law in laws if law is not None for p in law.breakpoints})
+        return tuple(points)
+
+    @cached_property
+    def rigidity_bounds(self) -> tuple[float, float, float, float]:
+        """(min eigenvalue of B, max eigenvalue of B, min M, max M) over the check grid."""
+        s = self.section(self._check_grid())
+        mean = 0.5 * (s.Byy + s.Bzz)
+        radius = np.sqrt(0.25 * (s.Byy - s.Bzz) ** 2 + s.Byz**2)
+        return (
+            float(np.min(mean - radius)),
+            float(np.max(mean + radius)),
+            float(np.min(s.M)),
+            float(np.max(s.M)),
+        )
+
+    # --- validation ------------------------------------------------------------------------
+
+    def _check_grid(self) -> FloatArray:
+        grid = np.linspace(0.0, 1.0, _CHECK_POINTS)
+        extra = np.array(self.breakpoints, dtype=float)
+        return np.unique(np.concatenate([grid, extra]))
+
+    def _validate(self) -> None:
+        x = self._check_grid()
+        given = {
+            name: law
+            for name, law in (
+                ("Byy", self.Byy), ("Bzz", self.Bzz), ("Byz", self.Byz),
+                ("B1", self.B1), ("B2", self.B2), ("twist", self.twist), ("M", self.M),
+            )
+            if law is not None
+        }
+        values = {name: law(x) for name, law in given.items()}
+        for name, v in values.items():
+            bad = ~np.isfinite(v)
+            if np.any(bad):
+                i = int(np.argmax(bad))
+                raise InvalidInputError(
+                    f"beam.{name}", f"{v[i]} at xi = {x[i]:.6g}", "must be finite everywhere on [0, 1]"
+                )
+        for name in ("M", "Byy", "Bzz", "B1", "B2"):
+            if name in values and np.any(values[name] <= 0):
+                i = int(np.argmax(values[name] <= 0))
+                raise InvalidInputError(
+                    f"beam.{name}", f"{values[name][i]:.6g} at xi = {x[i]:.6g}",
+                    f"{name} must be positive everywhere on [0, 1]",
+                )
+        if "Byz" in values:
+            det = values["Byy"] * values["Bzz"] - values["Byz"] ** 2
+            bad = det <= 1e-14 * values["Byy"] * values["Bzz"]
+            if np.any(bad):
+                i = int(np.argmax(bad))
+                raise InvalidInputError(
+                    "beam.Byz",
+                    f"{values['Byz'][i]:.6g} at xi = {x[i]:.6g} (Byy*Bzz - Byz**2 = {det[i]:.6g})",
+                    "the rigidity matrix must be positive definite: Byy*Bzz - Byz**2 > 0 on [0, 1]",
+                )

@@ -1,0 +1,344 @@
+"""Statics: the integral functions (A9), the shifting functions (A1)–(A8) and
+the exact element stiffness matrix (57)–(58).
+
+The shifting functions gi(ξ), ḡi(ξ) (i = 1..8) are the static deflections in
+z and y of the restrained beam under a unit value of the i-th boundary input:
+they solve Eqs. (16)–(17) with the boundary conditions (18)–(25), whose
+right-hand sides are δij.  Integrating (16)–(17) gives (A1)–(A4)::
+
+    Sw = (Byy g'' + Byz ḡ'')' = c1          Mw = Byy g'' + Byz ḡ'' = c1 ξ + c2
+    Sv = (Bzz ḡ'' + Byz g'')' = c3          Mv = Bzz ḡ'' + Byz g'' = c3 ξ + c4
+
+(Mw = −Mz and Sw = −Qz in the paper's notation), and integrating the
+curvatures (A5)–(A8)::
+
+    g' = Σⱼ cⱼ ωⱼ(ξ) + c5         g = Σⱼ cⱼ wⱼ(ξ) + c5 ξ + c6
+    ḡ' = Σⱼ cⱼ φⱼ(ξ) + c7         ḡ = Σⱼ cⱼ vⱼ(ξ) + c7 ξ + c8
+
+with the integral functions of (A9).  Instead of the closed forms (A10)–(A11),
+which divide by γ11, γ21, γ31, γ41 and fail when the left end is free in any
+sense, the eight constants are found by solving the boundary conditions
+(18)–(25) as one 8×8 linear system for all eight right-hand sides at once.
+That works for any ends without a rigid-body motion; ends that allow one are
+statically singular and raise :class:`~pretwist.errors.StaticallySingularError`.
+
+The integral functions are computed from adaptive piecewise Chebyshev series
+of the compliances B⁻¹ (see :mod:`pretwist._chebyshev`), integrated exactly, so
+they reach near machine precision for smooth laws; table laws are integrated
+piecewise between their stations.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ._chebyshev import PiecewiseChebyshev, fit
+from .beam import Beam
+from .ends import Ends, Plane
+from .errors import StaticallySingularError
+
+__all__ = [
+    "IntegralFunctions",
+    "ShiftingFunctions",
+    "ShiftingValues",
+    "StiffnessMatrix",
+    "integral_functions",
+    "shifting_functions",
+    "stiffness_matrix",
+    "SYMMETRIC_DOFS",
+]
+
+FloatArray = NDArray[np.float64]
+
+#: Degrees of freedom of :attr:`StiffnessMatrix.symmetric`, in order.
+SYMMETRIC_DOFS: tuple[str, ...] = ("W(0)", "W'(0)", "W(1)", "W'(1)", "V(0)", "V'(0)", "V(1)", "V'(1)")
+# paper index i (0-based) of each symmetric dof: W(0) is i=2, W'(0) is i=1, ...
+_SYMMETRIC_FROM_PAPER = np.array([1, 0, 5, 4, 3, 2, 7, 6])
+
+
+@dataclass(frozen=True)
+class IntegralFunctions:
+    """ωⱼ, wⱼ, φⱼ, vⱼ (j = 1..4) of Eq. (A9) for one beam.
+
+    Attributes
+    ----------
+    error_estimate
+        Estimated max-norm error of the integrals, from the discarded tails of
+        the Chebyshev series.
+    """
+
+    first: PiecewiseChebyshev   # the six distinct first integrals ∫ξC, ∫C of (Czz, Cyz, Cyy)
+    second: PiecewiseChebyshev  # their running integrals
+    error_estimate: float
+
+    # columns of the six distinct integrands: ξCzz, Czz, ξCyz, Cyz, ξCyy, Cyy
+    _OMEGA = (0, 1, 2, 3)
+    _PHI = (2, 3, 4, 5)
+
+    def omega(self, xi: ArrayLike) -> FloatArray:
+        """ω1..ω4 at ``xi``; shape (4, n_xi)."""
+        return self.first(xi)[list(self._OMEGA)]
+
+    def phi(self, xi: ArrayLike) -> FloatArray:
+        """φ1..φ4 at ``xi``; shape (4, n_xi).  φ1 = ω3 and φ2 = ω4."""
+        return self.first(xi)[list(self._PHI)]
+
+    def w(self, xi: ArrayLike) -> FloatArray:
+        """w1..w4 = ∫₀^ξ ωⱼ; shape (4, n_xi)."""
+        return self.second(xi)[list(self._OMEGA)]
+
+    def v(self, xi: ArrayLike) -> FloatArray:
+        """v1..v4 = ∫₀^ξ φⱼ; shape (4, n_xi)."""
+        return self.second(xi)[list(self._PHI)]
+
+
+def integral_functions(beam: Beam) -> IntegralFunctions:
+    """Compute the integral functions (A9) of ``beam`` to near machine precision.
+
+    Examples
+    --------
+    >>> f = integral_functions(Beam.uniform(rigidity=2.0))
+    >>> np.round(f.omega(np.array([1.0]))[:, 0], 12)   # ∫ξ/2, ∫1/2, 0, 0
+    array([0.25, 0.5 , 0.  , 0.  ])
+    """
+
+    def compliances(x: FloatArray) -> FloatArray:
+        czz, cyz, cyy = beam.compliance(x)
+        return np.stack([czz, cyz, cyy])
+
+    base = fit(compliances, breakpoints=beam.breakpoints)
+    with_x = base.times_x()
+    integrands = _interleave(with_x, base)  # ξCzz, Czz, ξCyz, Cyz, ξCyy, Cyy
+    first = integrands.integral()
+    second = first.integral()
+    return IntegralFunctions(first, second, float(np.max(second.error + first.error)))
+
+
+def _interleave(a: PiecewiseChebyshev, b: PiecewiseChebyshev) -> PiecewiseChebyshev:
+    stacked = a.stack(b)  # columns a0 a1 a2 b0 b1 b2
+    order = [0, 3, 1, 4, 2, 5]
+    return PiecewiseChebyshev(
+        stacked.edges, tuple(c[:, order] for c in stacked.coefficients), stacked.error[order]
+    )
+
+
+class ShiftingValues(NamedTuple):
+    """gi, ḡi and their derived quantities at stations; every field has shape (8, n_xi).
+
+    ``moment`` is Mw = Byy g'' + Byz ḡ'' (= −Mz,i of A2) and ``shear`` is
+    Sw = Mw' (= −Qz,i of A1); ``moment_bar``/``shear_bar`` are Mv (= −My,i) and
+    Sv (= −Qy,i) of (A3)–(A4).
+    """
+
+    g: FloatArray
+    slope: FloatArray
+    moment: FloatArray
+    shear: FloatArray
+    gbar: FloatArray
+    slope_bar: FloatArray
+    moment_bar: FloatArray
+    shear_bar: FloatArray
+
+
+@dataclass(frozen=True)
+class ShiftingFunctions:
+    """The eight pairs of shifting functions (gi, ḡi) of a restrained beam.
+
+    Attributes
+    ----------
+    ends
+        The end restraints the functions satisfy.
+    integrals
+        The integral functions (A9) they are built from.
+    coefficients
+        c_{j,i} of (A5)–(A8): ``coefficients[j-1, i-1]``, shape (8, 8).
+    condition_number
+        2-norm condition number of the boundary system that gave them.
+    error_estimate
+        Estimated max-norm error of any gi, ḡi on [0, 1].
+    """
+
+    ends: Ends
+    integrals: IntegralFunctions
+    coefficients: FloatArray
+    condition_number: float
+    error_estimate: float
+
+    def evaluate(self, xi: ArrayLike) -> ShiftingValues:
+        """All eight gi, ḡi with slopes, moments and shears at ``xi`` (1-D)."""
+        x = np.atleast_1d(np.asarray(xi, dtype=float))
+        y = _state_basis(self.integrals, x)  # (8 state, 8 c, n)
+        s = np.einsum("sjn,ji->sin", y, self.coefficients)
+        return ShiftingValues(s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7])
+
+    def g(self, xi: ArrayLike) -> FloatArray:
+        """g1..g8 at ``xi``; shape (8, n_xi)."""
+        return self.evaluate(xi).g
+
+    def gbar(self, xi: ArrayLike) -> FloatArray:
+        """ḡ1..ḡ8 at ``xi``; shape (8, n_xi)."""
+        return self.evaluate(xi).gbar
+
+    def boundary_residual(self) -> float:
+        """Max |B0 y(0) + B1 y(1) − I| over the conditions (18)–(25); ~1e-15 when solved."""
+        b0, b1 = self.ends.boundary_matrices()
+        values = self.evaluate(np.array([0.0, 1.0]))
+        y = np.stack(values)  # (8 state, 8 i, 2)
+        lhs = b0 @ y[:, :, 0] + b1 @ y[:, :, 1]
+        return float(np.max(np.abs(lhs - np.eye(8))))
+
+
+def _state_basis(f: IntegralFunctions, x: FloatArray) -> FloatArray:
+    """Y(ξ) with y(ξ) = Y(ξ) c for the static state; shape (8, 8, n)."""
+    n = x.size
+    first, second = f.first(x), f.second(x)
+    omega, phi = first[list(f._OMEGA)], first[list(f._PHI)]
+    w, v = second[list(f._OMEGA)], second[list(f._PHI)]
+    one = np.ones(n)
+    y = np.zeros((8, 8, n))
+    y[0, :4], y[0, 4], y[0, 5] = w, x, one            # W  (A6)
+    y[1, :4], y[1, 4] = omega, one                    # W' (A5)
+    y[2, 0], y[2, 1] = x, one                         # Mw (A2)
+    y[3, 0] = one                                     # Sw (A1)
+    y[4, :4], y[4, 6], y[4, 7] = v, x, one            # V  (A8)
+    y[5, :4], y[5, 6] = phi, one                      # V' (A7)
+    y[6, 2], y[6, 3] = x, one                         # Mv (A4)
+    y[7, 2] = one                                     # Sv (A3)
+    return y
+
+
+def check_statically_determinate(ends: Ends) -> None:
+    """Raise :class:`StaticallySingularError` if ``ends`` allow a rigid-body motion."""
+    problems = []
+    for plane, motions in ends.rigid_body_motions().items():
+        if motions.shape[0] == 0:
+            continue
+        label = "W (z plane, beta1, beta2, beta5, beta6)" if plane is Plane.Z else "V (y plane, beta3, beta4, beta7, beta8)"
+        problems.append(f"{label} can move rigidly: {_describe_motions(motions)}")
+    if problems:
+        raise StaticallySingularError(
+            "ends = " + ends.describe() + ": statically singular, no static solution exists; "
+            + "; ".join(problems)
+        )
+
+
+def _describe_motions(motions: FloatArray) -> str:
+    if motions.shape[0] == 2:
+        return "both translation and rotation are unrestrained; add a translational spring and one more restraint"
+    a, b = motions[0]
+    if abs(b) < 1e-12:
+        return "translation is unrestrained; add a translational spring (beta2/beta6 or beta4/beta8 > 0)"
+    pivot = -a / b
+    if abs(pivot) < 1e-12:
+        where = "xi = 0"
+    elif abs(pivot - 1) < 1e-12:
+        where = "xi = 1"
+    else:
+        where = f"xi = {pivot:g}"
+    return f"rotation about {where} is unrestrained; add a rotational spring or a second translational one"
+
+
+def shifting_functions(beam: Beam, ends: Ends, *, integrals: IntegralFunctions | None = None) -> ShiftingFunctions:
+    """Solve Eqs. (16)–(25) for the eight shifting functions of ``beam`` with ``ends``.
+
+    Raises
+    ------
+    StaticallySingularError
+        If the ends allow a rigid-body motion (free–free, hinged–free, ...).
+
+    Examples
+    --------
+    Uniform untwisted clamped–hinged beam, unit displacement at ξ = 1 (Eq. 56):
+
+    >>> ends = Ends.from_restraints(left="clamped", right="hinged")
+    >>> sf = shifting_functions(Beam.uniform(), ends)
+    >>> xi = np.array([0.5])
+    >>> float(sf.g(xi)[5, 0]), 1.5 * 0.25 - 0.5 * 0.125
+    (0.3125, 0.3125)
+    """
+    check_statically_determinate(ends)
+    f = integrals if integrals is not None else integral_functions(beam)
+    b0, b1 = ends.boundary_matrices()
+    y = _state_basis(f, np.array([0.0, 1.0]))
+    system = b0 @ y[:, :, 0] + b1 @ y[:, :, 1]  # (8 conditions, 8 c)
+    coefficients = np.linalg.solve(system, np.eye(8))
+    cond = float(np.linalg.cond(system))
+    scale = max(1.0, float(np.max(np.abs(coefficients))))
+    error = cond * (f.error_estimate + np.finfo(float).eps) * scale
+    return ShiftingFunctions(ends, f, coefficients, cond, error)
+
+
+@dataclass(frozen=True)
+class StiffnessMatrix:
+    """The exact 8×8 stiffness matrix of a pretwisted nonuniform element (Eqs. 57–58).
+
+    Attributes
+    ----------
+    paper
+        [kij] of Eq. (57): rows are the end forces
+        (−Qz(0), Mz(0), Qz(1), −Mz(1), −Qy(0), My(0), Qy(1), −My(1)) and columns
+        the end displacements in the paper's order i = 1..8
+        (W'(0), W(0), V'(0), V(0), W'(1), W(1), V'(1), V(1)).
+    symmetric
+        The same relation with columns reordered to :data:`SYMMETRIC_DOFS`, the
+        displacements conjugate to the rows; symmetric by Maxwell–Betti,
+        positive semidefinite, with the four rigid motions as null space.
+    dofs
+        Names of the symmetric ordering.
+    error_estimate
+        Estimated max-norm error of the entries.
+
+    Sign conventions: −Qz = Sw = (Byy W'' + Byz V'')' and −Mz = Mw = Byy W'' +
+    Byz V'' (A1–A2), so row 1 is the end force at ξ = 0 conjugate to W(0) in
+    the work done on the element, row 2 the end moment conjugate to W'(0), and
+    so on.
+    """
+
+    paper: FloatArray
+    symmetric: FloatArray
+    dofs: tuple[str, ...]
+    error_estimate: float
+
+    def dimensional(self, *, length: float, reference_rigidity: float) -> FloatArray:
+        """The symmetric matrix in physical units for an element of ``length`` (m) and E(0)Iyy(0) (N m²).
+
+        Displacements are W = w/L and forces F* = f* L²/EI0 (shears) or f* L/EI0
+        (moments), so k_dim = EI0/L³ for force/displacement, EI0/L² for
+        force/rotation and EI0/L for moment/rotation.
+        """
+        is_displacement = np.array([not name.startswith(("W'", "V'")) for name in self.dofs])
+        row = np.where(is_displacement, reference_rigidity / length**2, reference_rigidity / length)
+        col = np.where(is_displacement, 1.0 / length, 1.0)
+        return np.asarray(row[:, None] * self.symmetric * col[None, :], dtype=float)
+
+
+def stiffness_matrix(beam: Beam) -> StiffnessMatrix:
+    """The exact element stiffness matrix of ``beam`` (Eqs. 57–58).
+
+    It is built from the clamped–clamped shifting functions (case 3 of the
+    Appendix): column i holds the end forces for a unit displacement i.
+
+    Examples
+    --------
+    >>> k = stiffness_matrix(Beam.uniform())
+    >>> np.round(k.symmetric[:4, :4], 9)   # Paz's matrix for EI = L = 1
+    array([[ 12.,   6., -12.,   6.],
+           [  6.,   4.,  -6.,   2.],
+           [-12.,  -6.,  12.,  -6.],
+           [  6.,   2.,  -6.,   4.]])
+    """
+    clamped = Ends.from_restraints(left="clamped", right="clamped")
+    sf = shifting_functions(beam, clamped)
+    c = sf.coefficients
+    k = np.empty((8, 8))
+    k[0], k[1], k[2], k[3] = c[0], -c[1], -c[0], c[0] + c[1]      # Eq. (58), z plane
+    k[4], k[5], k[6], k[7] = c[2], -c[3], -c[2], c[2] + c[3]      # Eq. (58), y plane
+    symmetric = k[:, _SYMMETRIC_FROM_PAPER]
+    scale = float(np.max(np.abs(k)))
+    return StiffnessMatrix(k, symmetric, SYMMETRIC_DOFS, sf.error_estimate * max(1.0, scale))
+
+
