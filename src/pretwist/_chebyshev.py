@@ -18,7 +18,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-import numpy.polynomial.chebyshev as C
+import numpy.polynomial.chebyshev as cheb
 import scipy.fft
 from numpy.typing import ArrayLike, NDArray
 
@@ -77,7 +77,7 @@ class PiecewiseChebyshev:
             mask = panel == p
             a, b = self.edges[p], self.edges[p + 1]
             t = (2.0 * xs[mask] - (a + b)) / (b - a)
-            out[:, mask] = C.chebval(t, self.coefficients[p])
+            out[:, mask] = cheb.chebval(t, self.coefficients[p])
         return out
 
     def integral(self) -> PiecewiseChebyshev:
@@ -86,10 +86,10 @@ class PiecewiseChebyshev:
         offset = np.zeros(self.count)
         for p, coef in enumerate(self.coefficients):
             half = 0.5 * (self.edges[p + 1] - self.edges[p])
-            integ = C.chebint(coef, lbnd=-1.0, scl=half, axis=0)
+            integ = cheb.chebint(coef, lbnd=-1.0, scl=half, axis=0)
             integ[0] += offset
             new.append(integ)
-            offset = C.chebval(1.0, integ)
+            offset = np.asarray(cheb.chebval(1.0, integ), dtype=float)
         return PiecewiseChebyshev(self.edges, tuple(new), self.error.copy())
 
     def times_x(self) -> PiecewiseChebyshev:
@@ -98,7 +98,7 @@ class PiecewiseChebyshev:
         for p, coef in enumerate(self.coefficients):
             a, b = self.edges[p], self.edges[p + 1]
             # ξ = (a + b)/2 + (b − a)/2 · t on the panel
-            xt = C.chebmulx(coef) if coef.ndim == 1 else np.apply_along_axis(C.chebmulx, 0, coef)
+            xt = cheb.chebmulx(coef) if coef.ndim == 1 else np.apply_along_axis(cheb.chebmulx, 0, coef)
             grown = np.zeros((coef.shape[0] + 1, coef.shape[1]))
             grown[:-1] = 0.5 * (a + b) * coef
             grown += 0.5 * (b - a) * xt

@@ -87,15 +87,15 @@ class Beam:
                 "beam", "mixed rigidities", "give either Byy, Bzz, Byz or B1, B2, twist, not both"
             )
         if any(v is None for v in fixed) and any(v is None for v in principal):
-            raise InvalidInputError("beam", "missing rigidities", "give all of Byy, Bzz, Byz or all of B1, B2, twist")
+            raise InvalidInputError(
+                "beam", "missing rigidities", "give all of Byy, Bzz, Byz or all of B1, B2, twist"
+            )
         self._validate()
 
     # --- construction ----------------------------------------------------------------------
 
     @classmethod
-    def fixed_frame(
-        cls, *, Byy: object, Bzz: object, Byz: object = 0.0, M: object = 1.0
-    ) -> Beam:
+    def fixed_frame(cls, *, Byy: object, Bzz: object, Byz: object = 0.0, M: object = 1.0) -> Beam:
         """A beam given by its fixed-frame rigidities (Eqs. 3–4)."""
         return cls(
             Byy=as_law(Byy, field_name="beam.Byy"),
@@ -105,9 +105,7 @@ class Beam:
         )
 
     @classmethod
-    def principal(
-        cls, *, B1: object, B2: object, twist: object = 0.0, M: object = 1.0
-    ) -> Beam:
+    def principal(cls, *, B1: object, B2: object, twist: object = 0.0, M: object = 1.0) -> Beam:
         """A beam given by principal rigidities B1, B2 and the pretwist angle θ (radians)."""
         return cls(
             B1=as_law(B1, field_name="beam.B1"),
@@ -188,8 +186,13 @@ class Beam:
         given = {
             name: law
             for name, law in (
-                ("Byy", self.Byy), ("Bzz", self.Bzz), ("Byz", self.Byz),
-                ("B1", self.B1), ("B2", self.B2), ("twist", self.twist), ("M", self.M),
+                ("Byy", self.Byy),
+                ("Bzz", self.Bzz),
+                ("Byz", self.Byz),
+                ("B1", self.B1),
+                ("B2", self.B2),
+                ("twist", self.twist),
+                ("M", self.M),
             )
             if law is not None
         }
@@ -199,13 +202,14 @@ class Beam:
             if np.any(bad):
                 i = int(np.argmax(bad))
                 raise InvalidInputError(
-                    f"beam.{name}", f"{v[i]} at xi = {x[i]:.6g}", "must be finite everywhere on [0, 1]"
+                    f"beam.{name}", f"{v[i]} at {_where(bad, x)}", "must be finite everywhere on [0, 1]"
                 )
         for name in ("M", "Byy", "Bzz", "B1", "B2"):
             if name in values and np.any(values[name] <= 0):
                 i = int(np.argmax(values[name] <= 0))
                 raise InvalidInputError(
-                    f"beam.{name}", f"{values[name][i]:.6g} at xi = {x[i]:.6g}",
+                    f"beam.{name}",
+                    f"{values[name][i]:.6g} at {_where(values[name] <= 0, x)}",
                     f"{name} must be positive everywhere on [0, 1]",
                 )
         if "Byz" in values:
@@ -215,6 +219,17 @@ class Beam:
                 i = int(np.argmax(bad))
                 raise InvalidInputError(
                     "beam.Byz",
-                    f"{values['Byz'][i]:.6g} at xi = {x[i]:.6g} (Byy*Bzz - Byz**2 = {det[i]:.6g})",
+                    f"{values['Byz'][i]:.6g} at {_where(bad, x)} (Byy*Bzz - Byz**2 = {det[i]:.6g})",
                     "the rigidity matrix must be positive definite: Byy*Bzz - Byz**2 > 0 on [0, 1]",
                 )
+
+
+def _where(bad: NDArray[np.bool_], x: FloatArray) -> str:
+    """'xi = a' for one failing station, 'xi in [a, b]' for the first run of them."""
+    first = int(np.argmax(bad))
+    last = first
+    while last + 1 < bad.size and bad[last + 1]:
+        last += 1
+    if last == first:
+        return f"xi = {x[first]:.6g}"
+    return f"xi in [{x[first]:.6g}, {x[last]:.6g}]"

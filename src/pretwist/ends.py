@@ -32,7 +32,14 @@ FloatArray = NDArray[np.float64]
 
 #: Names of the eight boundary quantities, in the paper's order.
 QUANTITY_NAMES: tuple[str, ...] = (
-    "W'(0)", "W(0)", "V'(0)", "V(0)", "W'(1)", "W(1)", "V'(1)", "V(1)",
+    "W'(0)",
+    "W(0)",
+    "V'(0)",
+    "V(0)",
+    "W'(1)",
+    "W(1)",
+    "V'(1)",
+    "V(1)",
 )
 
 
@@ -142,7 +149,9 @@ class Ends:
         values[i - 1] = beta
         return Ends(beta=tuple(values))
 
-    def with_restraint(self, end: str, restraint: Restraint | str, *, plane: Plane | str | None = None) -> Ends:
+    def with_restraint(
+        self, end: str, restraint: Restraint | str, *, plane: Plane | str | None = None
+    ) -> Ends:
         """A copy with a named restraint at ``end`` ("left" or "right"), in one plane or both."""
         if end not in ("left", "right"):
             raise InvalidInputError("end", end, "'left' or 'right'")
@@ -222,9 +231,9 @@ class Ends:
         b1 = np.zeros((8, 8))
         # rows 1-4 at ξ = 0, rows 5-8 at ξ = 1; each plane uses (slope, moment) and (disp, shear)
         for base, (rot, trans) in ((0, (0, 1)), (4, (2, 3))):
-            b0[rot, base + 1], b0[rot, base + 2] = g1[rot], -g2[rot]          # (5), (7)
-            b0[trans, base + 0], b0[trans, base + 3] = g1[trans], g2[trans]   # (6), (8)
-            b1[4 + rot, base + 1], b1[4 + rot, base + 2] = g1[4 + rot], g2[4 + rot]          # (9), (11)
+            b0[rot, base + 1], b0[rot, base + 2] = g1[rot], -g2[rot]  # (5), (7)
+            b0[trans, base + 0], b0[trans, base + 3] = g1[trans], g2[trans]  # (6), (8)
+            b1[4 + rot, base + 1], b1[4 + rot, base + 2] = g1[4 + rot], g2[4 + rot]  # (9), (11)
             b1[4 + trans, base + 0], b1[4 + trans, base + 3] = g1[4 + trans], -g2[4 + trans]  # (10), (12)
         return b0, b1
 

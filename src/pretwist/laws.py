@@ -109,9 +109,7 @@ class Law:
         if np.any(np.diff(x) <= 0):
             raise InvalidInputError(f"{field_name}.xi", x.tolist(), "stations must increase strictly")
         if abs(x[0]) > 1e-12 or abs(x[-1] - 1.0) > 1e-12:
-            raise InvalidInputError(
-                f"{field_name}.xi", x.tolist(), "stations must run from xi = 0 to xi = 1"
-            )
+            raise InvalidInputError(f"{field_name}.xi", x.tolist(), "stations must run from xi = 0 to xi = 1")
         x = x.copy()
         x[0], x[-1] = 0.0, 1.0
         interpolant = PchipInterpolator(x, y, extrapolate=True)
@@ -158,7 +156,11 @@ def as_law(value: object, *, field_name: str = "law") -> Law:
             raise InvalidInputError(
                 field_name, dict(value), "a table is {xi = [...], value = [...]} with exactly those keys"
             )
-        return Law.table(_numbers(value["xi"], f"{field_name}.xi"), _numbers(value["value"], f"{field_name}.value"), field_name=field_name)
+        return Law.table(
+            _numbers(value["xi"], f"{field_name}.xi"),
+            _numbers(value["value"], f"{field_name}.value"),
+            field_name=field_name,
+        )
     if callable(value):
         return Law.from_callable(value)
     if isinstance(value, Sequence):

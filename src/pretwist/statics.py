@@ -71,7 +71,7 @@ class IntegralFunctions:
         the Chebyshev series.
     """
 
-    first: PiecewiseChebyshev   # the six distinct first integrals ∫ξC, ∫C of (Czz, Cyz, Cyy)
+    first: PiecewiseChebyshev  # the six distinct first integrals ∫ξC, ∫C of (Czz, Cyz, Cyy)
     second: PiecewiseChebyshev  # their running integrals
     error_estimate: float
 
@@ -200,14 +200,14 @@ def _state_basis(f: IntegralFunctions, x: FloatArray) -> FloatArray:
     w, v = second[list(f._OMEGA)], second[list(f._PHI)]
     one = np.ones(n)
     y = np.zeros((8, 8, n))
-    y[0, :4], y[0, 4], y[0, 5] = w, x, one            # W  (A6)
-    y[1, :4], y[1, 4] = omega, one                    # W' (A5)
-    y[2, 0], y[2, 1] = x, one                         # Mw (A2)
-    y[3, 0] = one                                     # Sw (A1)
-    y[4, :4], y[4, 6], y[4, 7] = v, x, one            # V  (A8)
-    y[5, :4], y[5, 6] = phi, one                      # V' (A7)
-    y[6, 2], y[6, 3] = x, one                         # Mv (A4)
-    y[7, 2] = one                                     # Sv (A3)
+    y[0, :4], y[0, 4], y[0, 5] = w, x, one  # W  (A6)
+    y[1, :4], y[1, 4] = omega, one  # W' (A5)
+    y[2, 0], y[2, 1] = x, one  # Mw (A2)
+    y[3, 0] = one  # Sw (A1)
+    y[4, :4], y[4, 6], y[4, 7] = v, x, one  # V  (A8)
+    y[5, :4], y[5, 6] = phi, one  # V' (A7)
+    y[6, 2], y[6, 3] = x, one  # Mv (A4)
+    y[7, 2] = one  # Sv (A3)
     return y
 
 
@@ -217,18 +217,27 @@ def check_statically_determinate(ends: Ends) -> None:
     for plane, motions in ends.rigid_body_motions().items():
         if motions.shape[0] == 0:
             continue
-        label = "W (z plane, beta1, beta2, beta5, beta6)" if plane is Plane.Z else "V (y plane, beta3, beta4, beta7, beta8)"
+        label = (
+            "W (z plane, beta1, beta2, beta5, beta6)"
+            if plane is Plane.Z
+            else "V (y plane, beta3, beta4, beta7, beta8)"
+        )
         problems.append(f"{label} can move rigidly: {_describe_motions(motions)}")
     if problems:
         raise StaticallySingularError(
-            "ends = " + ends.describe() + ": statically singular, no static solution exists; "
+            "ends = "
+            + ends.describe()
+            + ": statically singular, no static solution exists; "
             + "; ".join(problems)
         )
 
 
 def _describe_motions(motions: FloatArray) -> str:
     if motions.shape[0] == 2:
-        return "both translation and rotation are unrestrained; add a translational spring and one more restraint"
+        return (
+            "both translation and rotation are unrestrained; "
+            "add a translational spring and one more restraint"
+        )
     a, b = motions[0]
     if abs(b) < 1e-12:
         return "translation is unrestrained; add a translational spring (beta2/beta6 or beta4/beta8 > 0)"
@@ -242,7 +251,9 @@ def _describe_motions(motions: FloatArray) -> str:
     return f"rotation about {where} is unrestrained; add a rotational spring or a second translational one"
 
 
-def shifting_functions(beam: Beam, ends: Ends, *, integrals: IntegralFunctions | None = None) -> ShiftingFunctions:
+def shifting_functions(
+    beam: Beam, ends: Ends, *, integrals: IntegralFunctions | None = None
+) -> ShiftingFunctions:
     """Solve Eqs. (16)–(25) for the eight shifting functions of ``beam`` with ``ends``.
 
     Raises
@@ -265,11 +276,39 @@ def shifting_functions(beam: Beam, ends: Ends, *, integrals: IntegralFunctions |
     b0, b1 = ends.boundary_matrices()
     y = _state_basis(f, np.array([0.0, 1.0]))
     system = b0 @ y[:, :, 0] + b1 @ y[:, :, 1]  # (8 conditions, 8 c)
-    coefficients = np.linalg.solve(system, np.eye(8))
+    coefficients = np.asarray(np.linalg.solve(system, np.eye(8)), dtype=float)
     cond = float(np.linalg.cond(system))
-    scale = max(1.0, float(np.max(np.abs(coefficients))))
-    error = cond * (f.error_estimate + np.finfo(float).eps) * scale
+    entry_error = np.abs(b1) @ _state_error(f)
+    error = _coefficient_error(coefficients, system, entry_error)
+    # g = Y c: the error of c times the size of Y, plus c times the error of Y
+    size = float(np.max(np.abs(y)))
+    error = error * max(size, 1.0) + f.error_estimate * float(np.max(np.abs(coefficients)))
     return ShiftingFunctions(ends, f, coefficients, cond, error)
+
+
+def _state_error(f: IntegralFunctions) -> FloatArray:
+    """Error bounds of the entries of Y(1) in :func:`_state_basis`; shape (8, 8)."""
+    e1, e2 = f.first.error, f.second.error
+    e = np.zeros((8, 8))
+    e[0, :4], e[1, :4] = e2[list(f._OMEGA)], e1[list(f._OMEGA)]
+    e[4, :4], e[5, :4] = e2[list(f._PHI)], e1[list(f._PHI)]
+    return e
+
+
+def _coefficient_error(coefficients: FloatArray, system: FloatArray, entry_error: FloatArray) -> float:
+    """First-order componentwise bound on the error of C = A⁻¹.
+
+    δC = −C δA C with |δA| ≤ ``entry_error`` (the integral functions' error in
+    the entries of A where they appear; the γ's are exact), so
+    |δC| ≤ |C| |δA| |C|, plus the round-off of the solve.
+    """
+    eps = np.finfo(float).eps
+    magnitude = np.abs(coefficients)
+    propagated = magnitude @ entry_error @ magnitude
+    # a posteriori: the solve's residual R = A C − I gives δC ≈ C R (one refinement step)
+    residual = system @ coefficients - np.eye(8)
+    roundoff = float(np.max(magnitude @ np.abs(residual))) + eps * float(np.max(magnitude))
+    return float(np.max(propagated)) + roundoff
 
 
 @dataclass(frozen=True)
@@ -335,10 +374,11 @@ def stiffness_matrix(beam: Beam) -> StiffnessMatrix:
     sf = shifting_functions(beam, clamped)
     c = sf.coefficients
     k = np.empty((8, 8))
-    k[0], k[1], k[2], k[3] = c[0], -c[1], -c[0], c[0] + c[1]      # Eq. (58), z plane
-    k[4], k[5], k[6], k[7] = c[2], -c[3], -c[2], c[2] + c[3]      # Eq. (58), y plane
+    k[0], k[1], k[2], k[3] = c[0], -c[1], -c[0], c[0] + c[1]  # Eq. (58), z plane
+    k[4], k[5], k[6], k[7] = c[2], -c[3], -c[2], c[2] + c[3]  # Eq. (58), y plane
     symmetric = k[:, _SYMMETRIC_FROM_PAPER]
-    scale = float(np.max(np.abs(k)))
-    return StiffnessMatrix(k, symmetric, SYMMETRIC_DOFS, sf.error_estimate * max(1.0, scale))
-
-
+    # the entries are the coefficients c themselves
+    _, b1 = clamped.boundary_matrices()
+    entry_error = np.abs(b1) @ _state_error(sf.integrals)
+    error = _coefficient_error(c, np.asarray(np.linalg.inv(c), dtype=float), entry_error)
+    return StiffnessMatrix(k, symmetric, SYMMETRIC_DOFS, error)

@@ -1,0 +1,109 @@
+"""Helpers of the command line: grids, JSON, atomic files, readable tables."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .errors import InvalidInputError
+
+FloatArray = NDArray[np.float64]
+
+MAX_GRID_POINTS = 1_000_000
+
+
+def parse_grid(
+    text: str, *, field: str, lower: float | None = None, upper: float | None = None
+) -> FloatArray:
+    """A list ``1,3,5`` or an inclusive range ``start:stop:step`` as an array."""
+    if text is None or not text.strip():
+        raise InvalidInputError(field, text, "a list such as 0,0.5,1 or a range start:stop:step")
+    text = text.strip()
+    try:
+        if ":" in text:
+            parts = [float(p) for p in text.split(":")]
+            if len(parts) != 3:
+                raise ValueError
+            start, stop, step = parts
+            if not all(math.isfinite(p) for p in parts) or step <= 0 or stop < start:
+                raise InvalidInputError(
+                    field, text, "a range start:stop:step needs step > 0 and stop >= start"
+                )
+            count = int(math.floor((stop - start) / step * (1 + 1e-12) + 1e-9)) + 1
+            if count > MAX_GRID_POINTS:
+                raise InvalidInputError(field, text, f"at most {MAX_GRID_POINTS} points")
+            values = start + step * np.arange(count)
+            values[-1] = min(values[-1], stop)
+        else:
+            values = np.array([float(p) for p in text.split(",")])
+    except ValueError:
+        raise InvalidInputError(field, text, "a list such as 0,0.5,1 or a range start:stop:step") from None
+    if values.size == 0 or not np.all(np.isfinite(values)):
+        raise InvalidInputError(field, text, "finite numbers")
+    if values.size > MAX_GRID_POINTS:
+        raise InvalidInputError(field, text, f"at most {MAX_GRID_POINTS} points")
+    if lower is not None and np.any(values < lower) or upper is not None and np.any(values > upper):
+        bad = values[
+            (values < (lower if lower is not None else -np.inf))
+            | (values > (upper if upper is not None else np.inf))
+        ][0]
+        raise InvalidInputError(field, float(bad), f"every value must lie in [{lower:g}, {upper:g}]")
+    return np.asarray(values, dtype=float)
+
+
+def to_json(payload: dict[str, Any]) -> str:
+    """Compact JSON with arrays as lists; refuses NaN/inf (a bug, never silently printed)."""
+
+    def convert(value: Any) -> Any:
+        if isinstance(value, np.ndarray):
+            return convert(value.tolist())
+        if isinstance(value, dict):
+            return {str(k): convert(v) for k, v in value.items()}
+        if isinstance(value, list | tuple):
+            return [convert(v) for v in value]
+        if isinstance(value, np.floating | np.integer):
+            return value.item()
+        return value
+
+    return json.dumps(convert(payload), allow_nan=False)
+
+
+def write_atomically(path: str | Path, write: Callable[[Path], None]) -> None:
+    """Write through a temporary file in the same folder, then rename over ``path``.
+
+    If ``write`` fails, the temporary file is removed and ``path`` is untouched.
+    """
+    target = Path(path)
+    folder = target.parent if str(target.parent) else Path(".")
+    if not folder.is_dir():
+        raise InvalidInputError("output", str(path), "the folder of an output file must exist")
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=target.suffix or ".tmp", dir=folder)
+    os.close(fd)
+    tmp_path = Path(tmp)
+    try:
+        write(tmp_path)
+        os.replace(tmp_path, target)
+    except BaseException:
+        tmp_path.unlink(missing_ok=True)
+        raise
+
+
+def format_table(header: Sequence[str], rows: Sequence[Sequence[float | str]], *, width: int = 13) -> str:
+    """Right-aligned columns; floats in %.6e-style short form."""
+
+    def cell(v: float | str) -> str:
+        if isinstance(v, str):
+            return v.rjust(width)
+        return f"{v: .{width - 7}e}".rjust(width)
+
+    lines = ["".join(h.rjust(width) for h in header)]
+    lines += ["".join(cell(v) for v in row) for row in rows]
+    return "\n".join(lines)

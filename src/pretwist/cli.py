@@ -1,0 +1,117 @@
+"""The ``pretwist`` command line.
+
+Every invalid input ends with exit status 2 and a single line on stderr that
+begins ``error:`` and names the field and the value; no traceback is shown and
+no output file is touched (files are written to a temporary name and renamed).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from collections.abc import Sequence
+from typing import NoReturn
+
+import numpy as np
+
+from . import __version__
+from ._cli_support import format_table, parse_grid, to_json
+from .ends import QUANTITY_NAMES
+from .errors import InvalidInputError, PretwistError
+from .problem import load_problem
+from .statics import shifting_functions, stiffness_matrix
+
+__all__ = ["main"]
+
+EXIT_USAGE = 2
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, but a usage mistake is one ``error:`` line and exit status 2."""
+
+    def error(self, message: str) -> NoReturn:
+        sys.stderr.write(f"error: {message} (see 'pretwist --help')\n")
+        raise SystemExit(EXIT_USAGE)
+
+
+def _build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="pretwist", description="Dynamics of pretwisted nonuniform beams (Lin, AIAA J.)")
+    parser.add_argument("--version", action="version", version=f"pretwist {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    p = sub.add_parser("shifting", help="shifting functions g_i and gbar_i (Eqs. 16-25, A1-A8)")
+    p.add_argument("problem")
+    p.add_argument("--xi", default="0:1:0.1", help="stations: a list 0,0.5,1 or a range start:stop:step")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=_run_shifting)
+
+    p = sub.add_parser("stiffness", help="exact 8x8 element stiffness matrix (Eqs. 57-58)")
+    p.add_argument("problem")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=_run_stiffness)
+    return parser
+
+
+def _run_shifting(args: argparse.Namespace) -> str:
+    problem = load_problem(args.problem)
+    xi = parse_grid(args.xi, field="--xi", lower=0.0, upper=1.0)
+    sf = shifting_functions(problem.beam, problem.require_ends())
+    values = sf.evaluate(xi)
+    if args.json:
+        return to_json({"xi": xi, "g": values.g, "gbar": values.gbar})
+    lines = [
+        f"shifting functions (condition number {sf.condition_number:.3g}, "
+        f"error estimate {sf.error_estimate:.2g})"
+    ]
+    header = ["xi"] + [f"g{i}" for i in range(1, 9)]
+    lines += ["", format_table(header, [[x, *values.g[:, k]] for k, x in enumerate(xi)])]
+    header = ["xi"] + [f"gbar{i}" for i in range(1, 9)]
+    lines += ["", format_table(header, [[x, *values.gbar[:, k]] for k, x in enumerate(xi)])]
+    return "\n".join(lines)
+
+
+def _run_stiffness(args: argparse.Namespace) -> str:
+    problem = load_problem(args.problem, with_ends=False)
+    k = stiffness_matrix(problem.beam)
+    if args.json:
+        return to_json({"matrix": k.paper, "symmetric": k.symmetric, "dofs": list(k.dofs)})
+    rows_paper = ["-Qz(0)", "Mz(0)", "Qz(1)", "-Mz(1)", "-Qy(0)", "My(0)", "Qy(1)", "-My(1)"]
+    lines = [f"element stiffness matrix, Eq. (57) order (error estimate {k.error_estimate:.2g})", ""]
+    lines.append(format_table(["", *QUANTITY_NAMES], [[r, *k.paper[i]] for i, r in enumerate(rows_paper)]))
+    lines += ["", "symmetric (energy-consistent) order", ""]
+    lines.append(format_table(["", *k.dofs], [[d, *k.symmetric[i]] for i, d in enumerate(k.dofs)]))
+    return "\n".join(lines)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``pretwist`` command; returns the exit status."""
+    parser = _build_parser()
+    args = parser.parse_args(argv)
+    try:
+        with np.errstate(all="ignore"):
+            output = args.run(args)
+    except InvalidInputError as exc:
+        return _fail(str(exc))
+    except PretwistError as exc:
+        return _fail(str(exc))
+    except KeyboardInterrupt:
+        return _fail("interrupted", status=130)
+    except Exception as exc:  # a bug: still one line, but not status 2, and a way to see it
+        if os.environ.get("PRETWIST_DEBUG"):
+            raise
+        return _fail(
+            f"internal error ({type(exc).__name__}: {exc}); set PRETWIST_DEBUG=1 for details", status=1
+        )
+    if output:
+        sys.stdout.write(output + "\n")
+    return 0
+
+
+def _fail(message: str, *, status: int = EXIT_USAGE) -> int:
+    sys.stderr.write("error: " + " ".join(message.split()) + "\n")
+    return status
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

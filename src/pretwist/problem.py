@@ -1,0 +1,170 @@
+"""Problem files: TOML in, validated immutable values out.
+
+A problem file is data.  Every table and key is checked against the known
+schema; an unknown or misspelt key, a value of the wrong kind, or an
+inadmissible law raises :class:`~pretwist.errors.InvalidInputError` naming the
+field (``beam.B1``, ``ends.beta[3]``, ...).  Expressions are parsed by the
+whitelist of :mod:`pretwist.expressions`, never evaluated as code.
+
+::
+
+    [beam]
+    B1 = "1 - 0.1*xi"          # or Byy, Bzz, Byz
+    B2 = "100*(1 - 0.1*xi)**3"
+    twist = "pi*xi"            # radians
+    M = "1 - 0.1*xi"           # optional, default 1
+    [ends]
+    beta = [inf, inf, inf, inf, 0, 0, 0, 0]   # or: left = "clamped", right = "free"
+
+Each law is a number, an expression string in ``xi``, or a table
+``{ xi = [...], value = [...] }`` (PCHIP-interpolated).  ``left`` and
+``right`` are a restraint name (clamped, free, hinged, sliding) for both
+planes, or a table ``{ z = "...", y = "..." }`` for each plane.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from .beam import Beam
+from .ends import Ends, Restraint
+from .errors import InvalidInputError
+
+__all__ = ["Problem", "load_problem", "parse_problem"]
+
+_SECTIONS = {"beam", "ends", "title"}
+_BEAM_KEYS = {"B1", "B2", "twist", "M", "Byy", "Bzz", "Byz"}
+_ENDS_KEYS = {"beta", "left", "right"}
+
+
+@dataclass(frozen=True, kw_only=True)
+class Problem:
+    """A validated problem: the beam, and the ends when the file gives them."""
+
+    beam: Beam
+    ends: Ends | None
+    title: str = ""
+
+    def require_ends(self) -> Ends:
+        if self.ends is None:
+            raise InvalidInputError(
+                "ends", None, "this command needs an [ends] table (beta = [...] or left/right)"
+            )
+        return self.ends
+
+
+def load_problem(path: str | Path, *, with_ends: bool = True) -> Problem:
+    """Read and validate a problem file; ``with_ends=False`` ignores any [ends] table."""
+    p = Path(path)
+    try:
+        text = p.read_bytes().decode("utf-8")
+    except FileNotFoundError:
+        raise InvalidInputError("problem", str(path), "no such file") from None
+    except IsADirectoryError:
+        raise InvalidInputError("problem", str(path), "a problem file, not a directory") from None
+    except UnicodeDecodeError:
+        raise InvalidInputError("problem", str(path), "a UTF-8 TOML text file") from None
+    except OSError as exc:
+        raise InvalidInputError("problem", str(path), f"a readable file ({exc.strerror})") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InvalidInputError("problem", str(path), f"valid TOML ({exc})") from None
+    return parse_problem(data, with_ends=with_ends)
+
+
+def parse_problem(data: Mapping[str, Any], *, with_ends: bool = True) -> Problem:
+    """Validate a problem given as a mapping (the parsed TOML)."""
+    _check_keys(data, _SECTIONS, "problem", "a top-level table")
+    if "beam" not in data:
+        raise InvalidInputError("beam", None, "a problem needs a [beam] table")
+    beam = _parse_beam(_table(data["beam"], "beam"))
+    ends = None
+    if with_ends and "ends" in data:
+        ends = _parse_ends(_table(data["ends"], "ends"))
+    title = data.get("title", "")
+    if not isinstance(title, str):
+        raise InvalidInputError("title", title, "a string")
+    return Problem(beam=beam, ends=ends, title=title)
+
+
+def _parse_beam(table: Mapping[str, Any]) -> Beam:
+    _check_keys(table, _BEAM_KEYS, "beam", "a beam law")
+    fixed = {"Byy", "Bzz", "Byz"} & set(table)
+    principal = {"B1", "B2", "twist"} & set(table)
+    if fixed and principal:
+        raise InvalidInputError(
+            "beam", sorted(fixed | principal), "give either Byy, Bzz, Byz or B1, B2, twist, not both"
+        )
+    mass = table.get("M", 1.0)
+    if principal:
+        for key in ("B1", "B2"):
+            if key not in table:
+                raise InvalidInputError(f"beam.{key}", None, "B1 and B2 are both required")
+        return Beam.principal(B1=table["B1"], B2=table["B2"], twist=table.get("twist", 0.0), M=mass)
+    for key in ("Byy", "Bzz"):
+        if key not in table:
+            raise InvalidInputError(f"beam.{key}", None, "give Byy and Bzz (Byz defaults to 0), or B1 and B2")
+    return Beam.fixed_frame(Byy=table["Byy"], Bzz=table["Bzz"], Byz=table.get("Byz", 0.0), M=mass)
+
+
+def _parse_ends(table: Mapping[str, Any]) -> Ends:
+    _check_keys(table, _ENDS_KEYS, "ends", "an end restraint")
+    if "beta" in table:
+        if "left" in table or "right" in table:
+            raise InvalidInputError("ends", sorted(table), "give either beta = [...] or left/right, not both")
+        beta = table["beta"]
+        if not isinstance(beta, list) or len(beta) != 8:
+            raise InvalidInputError("ends.beta", beta, "a list of eight spring constants in [0, inf]")
+        values = [_spring(b, f"ends.beta[{i}]") for i, b in enumerate(beta, start=1)]
+        return Ends(beta=tuple(values))
+    if "left" not in table or "right" not in table:
+        raise InvalidInputError("ends", sorted(table), "give beta = [...] or both left and right")
+    lz, ly = _restraint_pair(table["left"], "ends.left")
+    rz, ry = _restraint_pair(table["right"], "ends.right")
+    return Ends.from_restraints(left=lz, right=rz, left_y=ly, right_y=ry)
+
+
+def _restraint_pair(value: Any, field_name: str) -> tuple[Restraint, Restraint]:
+    if isinstance(value, Mapping):
+        _check_keys(value, {"z", "y"}, field_name, "a bending plane")
+        missing = {"z", "y"} - set(value)
+        if missing:
+            raise InvalidInputError(field_name, dict(value), "give the restraint of both planes, z and y")
+        return (
+            Restraint.parse(value["z"], field_name=f"{field_name}.z"),
+            Restraint.parse(value["y"], field_name=f"{field_name}.y"),
+        )
+    r = Restraint.parse(value, field_name=field_name)
+    return r, r
+
+
+def _spring(value: Any, field_name: str) -> float:
+    if isinstance(value, str) and value.strip().lower() in ("inf", "infinity"):
+        return math.inf
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise InvalidInputError(field_name, value, "a spring constant is a number in [0, inf]")
+    v = float(value)
+    if math.isnan(v) or v < 0:
+        raise InvalidInputError(field_name, value, "a spring constant must lie in [0, inf]")
+    return v
+
+
+def _table(value: Any, field_name: str) -> Mapping[str, Any]:
+    if not isinstance(value, Mapping):
+        raise InvalidInputError(field_name, value, "a TOML table")
+    return value
+
+
+def _check_keys(table: Mapping[str, Any], allowed: set[str], where: str, what: str) -> None:
+    for key in table:
+        if key not in allowed:
+            name = key if where == "problem" else f"{where}.{key}"
+            raise InvalidInputError(
+                name, table[key], f"unknown key; {what} is one of {', '.join(sorted(allowed))}"
+            )

@@ -1,0 +1,29 @@
+"""Every example is a script and a test: its main() returns the key numbers asserted here."""
+
+import importlib.util
+from pathlib import Path
+
+import pytest
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+
+
+def load(name: str):
+    spec = importlib.util.spec_from_file_location(name, EXAMPLES / f"{name}.py")
+    assert spec and spec.loader
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_example2_stiffness():
+    numbers = load("example2_stiffness").main()
+    assert numbers["asymmetry"] < 1e-12
+    assert numbers["null_space_dimension"] == 4
+    assert numbers["error_estimate"] < 1e-8
+    # regression value from pretwist 0.1.0, equal to shooting's end shear to 1e-10
+    # (test_statics); rel 1e-11 is ~10x the method's error estimate, relative
+    assert numbers["k_W0_W0"] == pytest.approx(17.295042313555626, rel=1e-11)
+    # a unit tip shear in z deflects the twisted cantilever in both planes
+    assert numbers["tip_W_under_unit_tip_shear_W"] > 0
+    assert abs(numbers["tip_V_under_unit_tip_shear_W"]) > 1e-3
