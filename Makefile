@@ -24,7 +24,7 @@ demo: $(STAMP_RUN)
 	$(BIN)/python examples/demo.py
 
 lint: $(STAMP_TEST)
-	$(BIN)/ruff check src tests benchmarks examples
+	$(BIN)/ruff check $(wildcard src tests benchmarks examples)
 
 typecheck: $(STAMP_TEST)
 	$(BIN)/mypy
