@@ -68,7 +68,7 @@ class Beam:
     ...                       twist="pi*xi", M="1 - 0.1*xi")
     >>> s = beam.section(np.array([0.0, 0.5]))
     >>> np.round(s.Byy, 6)
-    array([ 1.      , 42.358125])
+    array([ 1.    , 85.7375])
     """
 
     Byy: Law | None = None

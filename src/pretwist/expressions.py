@@ -310,7 +310,7 @@ class Expression:
     >>> f = parse_expression("100*(1 - 0.1*xi)**3", variables=("xi",))
     >>> float(f(xi=np.array(1.0)))
     72.9...
-    >>> float(f.derivative("xi")(xi=np.array(0.0)))
+    >>> round(float(f.derivative("xi")(xi=np.array(0.0))), 12)
     -30.0
     """
 
