@@ -2,7 +2,8 @@
 elastic boundary conditions (S. M. Lin, AIAA J.).
 
 The public names, in the order the data flows: the beam and its ends, then
-statics (integral functions, shifting functions, stiffness matrix).
+statics (integral functions, shifting functions, stiffness matrix), then
+modes (natural frequencies and mode shapes).
 """
 
 from .beam import Beam, Section
@@ -17,6 +18,7 @@ from .errors import (
 )
 from .expressions import Expression, parse_expression
 from .laws import Law, LawKind, as_law
+from .modes import MAX_MODES, EigenSolver, Modes, ModeShapes, natural_frequencies
 from .statics import (
     SYMMETRIC_DOFS,
     IntegralFunctions,
@@ -49,6 +51,11 @@ __all__ = [
     "integral_functions",
     "shifting_functions",
     "stiffness_matrix",
+    "Modes",
+    "ModeShapes",
+    "EigenSolver",
+    "MAX_MODES",
+    "natural_frequencies",
     "PretwistError",
     "InvalidInputError",
     "ExpressionError",

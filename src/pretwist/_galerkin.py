@@ -1,0 +1,245 @@
+"""p-version Galerkin discretisation of the free-vibration problem (38)–(40).
+
+Each element [a, b] carries, per bending plane, the four Hermite cubics of its
+end values and slopes, and bubbles bₙ (n = 2..p−2) whose second derivatives
+are Legendre polynomials Pₙ(t): since Pₙ ⟂ {1, t} for n ≥ 2, the bubbles
+vanish with their slopes at both ends, and for a uniform section their
+bending stiffness matrix is diagonal.  The end values and slopes are global
+degrees of freedom, so each spring βi of Eqs. (29)–(36) adds to one diagonal
+entry (a stiff spring stays a componentwise-local perturbation) and each
+rigid restraint removes one degree of freedom.
+
+The weak form of (38) is::
+
+    K = ∫ [W'' V''] [[Byy, Byz], [Byz, Bzz]] [W'' V'']ᵀ dξ + Σᵢ βᵢ qᵢ²
+    M = ∫ M(ξ) (W² + V²) dξ
+
+with qᵢ the boundary quantity i (W'(0), W(0), ...).  Integrals use
+Gauss–Legendre quadrature on each element.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .beam import Beam, Section
+from .ends import Ends
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int_]
+
+
+def legendre_table(t: FloatArray, degree: int) -> FloatArray:
+    """P₀..P_degree at ``t``; shape (degree + 1, n)."""
+    table = np.empty((degree + 1, t.size))
+    table[0] = 1.0
+    if degree >= 1:
+        table[1] = t
+    for n in range(1, degree):
+        table[n + 1] = ((2 * n + 1) * t * table[n] - n * table[n - 1]) / (n + 1)
+    return table
+
+
+def local_basis(t: FloatArray, p: int, h: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Values, ξ-slopes and ξ-curvatures of the p + 1 local functions at ``t`` ∈ [−1, 1].
+
+    Order: H(W(a)), H(W'(a)), H(W(b)), H(W'(b)), then bubbles n = 2..p−2,
+    each scaled so that ∫ (bₙ'')² dξ = 1 on the element.  Shapes (p + 1, n).
+    """
+    j = 2.0 / h  # dt/dξ
+    nb = p + 1
+    val = np.empty((nb, t.size))
+    d1 = np.empty_like(val)
+    d2 = np.empty_like(val)
+    half = 0.5 * h
+    val[0] = (1 - t) ** 2 * (2 + t) / 4
+    val[1] = half * (1 - t) ** 2 * (1 + t) / 4
+    val[2] = (1 + t) ** 2 * (2 - t) / 4
+    val[3] = half * (1 + t) ** 2 * (t - 1) / 4
+    d1[0] = j * (3 * t**2 - 3) / 4
+    d1[1] = (3 * t**2 - 2 * t - 1) / 4
+    d1[2] = -d1[0]
+    d1[3] = (3 * t**2 + 2 * t - 1) / 4
+    d2[0] = j**2 * 1.5 * t
+    d2[1] = j * (3 * t - 1) / 2
+    d2[2] = -d2[0]
+    d2[3] = j * (3 * t + 1) / 2
+    if p >= 4:
+        P = legendre_table(t, p)
+        n = np.arange(2, p - 1)[:, None]
+        scale = np.sqrt((2 * n + 1) / h)  # ∫(scale·Pₙ)² dξ = scale² h/(2n+1) = 1
+        # ∫∫Pₙ = [(P_{n+2} − Pₙ)/(2n+3) − (Pₙ − P_{n−2})/(2n−1)]/(2n+1), ∫Pₙ = (P_{n+1} − P_{n−1})/(2n+1)
+        pn, pp1, pm1, pp2, pm2 = P[2 : p - 1], P[3:p], P[1 : p - 2], P[4 : p + 1], P[0 : p - 3]
+        val[4:] = scale / j**2 * ((pp2 - pn) / (2 * n + 3) - (pn - pm2) / (2 * n - 1)) / (2 * n + 1)
+        d1[4:] = scale / j * (pp1 - pm1) / (2 * n + 1)
+        d2[4:] = scale * pn
+    return val, d1, d2
+
+
+@lru_cache(maxsize=64)
+def _gauss(q: int) -> tuple[FloatArray, FloatArray]:
+    t, w = np.polynomial.legendre.leggauss(q)
+    return t, w
+
+
+@lru_cache(maxsize=256)
+def _quadrature_basis(p: int, q: int, h: float) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Gauss nodes and weights with the local basis there (beam-independent, so cached)."""
+    t, w = _gauss(q)
+    val, d1, d2 = local_basis(t, p, h)
+    for array in (t, w, val, d1, d2):
+        array.flags.writeable = False
+    return t, w, val, d2
+
+
+@dataclass(frozen=True)
+class Discretisation:
+    """Elements, polynomial degree and the global numbering of degrees of freedom.
+
+    Global order: for the z plane the nodal (W, W') pairs of nodes 0..n_el, then
+    the bubbles element by element; then the same for the y plane.
+    """
+
+    edges: FloatArray
+    p: int
+
+    @property
+    def elements(self) -> int:
+        return self.edges.size - 1
+
+    @property
+    def per_plane(self) -> int:
+        return 2 * (self.elements + 1) + self.elements * (self.p - 3)
+
+    @property
+    def size(self) -> int:
+        return 2 * self.per_plane
+
+    def element_dofs(self, plane: int) -> IntArray:
+        """Global indices of each element's p + 1 local functions; shape (n_el, p + 1)."""
+        return _element_dofs(self.elements, self.p, plane)
+
+    def boundary_dofs(self) -> IntArray:
+        """Global index of each boundary quantity i = 1..8 (W'(0), W(0), V'(0), V(0), ...)."""
+        last = 2 * self.elements
+        z, y = 0, self.per_plane
+        return np.array([z + 1, z + 0, y + 1, y + 0, z + last + 1, z + last, y + last + 1, y + last])
+
+
+@lru_cache(maxsize=128)
+def _element_dofs(elements: int, p: int, plane: int) -> IntArray:
+    per_plane = 2 * (elements + 1) + elements * (p - 3)
+    e = np.arange(elements)
+    offset = plane * per_plane
+    nodal = np.stack([2 * e, 2 * e + 1, 2 * e + 2, 2 * e + 3], axis=1)
+    first_bubble = 2 * (elements + 1)
+    bubbles = first_bubble + e[:, None] * (p - 3) + np.arange(p - 3)[None, :]
+    dofs = offset + np.concatenate([nodal, bubbles], axis=1)
+    dofs.flags.writeable = False
+    return dofs
+
+
+@dataclass(frozen=True)
+class SampledBeam:
+    """The section at the Gauss points of every element of a discretisation.
+
+    ``weights[e]`` are the Gauss weights times the Jacobian, ``section[e]``
+    the Section there; one evaluation of the laws serves assembly and every
+    Rayleigh–Ritz step.
+    """
+
+    disc: Discretisation
+    weights: tuple[FloatArray, ...]
+    section: tuple[Section, ...]
+
+    @classmethod
+    def of(cls, beam: Beam, disc: Discretisation) -> SampledBeam:
+        q = disc.p + 12
+        weights, sections = [], []
+        for e in range(disc.elements):
+            a, b = disc.edges[e], disc.edges[e + 1]
+            h = float(b - a)
+            t, w, _, _ = _quadrature_basis(disc.p, q, h)
+            weights.append(0.5 * h * w)
+            sections.append(beam.section(a + 0.5 * h * (t + 1)))
+        return cls(disc, tuple(weights), tuple(sections))
+
+    def basis(self, e: int) -> tuple[FloatArray, FloatArray]:
+        """Values and curvatures of element e's local functions at its Gauss points."""
+        h = float(self.disc.edges[e + 1] - self.disc.edges[e])
+        _, _, val, d2 = _quadrature_basis(self.disc.p, self.disc.p + 12, h)
+        return val, d2
+
+
+def assemble(sampled: SampledBeam, ends: Ends) -> tuple[FloatArray, FloatArray, IntArray]:
+    """Stiffness and mass matrices restricted to the unconstrained degrees of freedom.
+
+    Returns ``(K, M, free)`` with ``free`` the kept global indices.
+    """
+    disc = sampled.disc
+    n = disc.size
+    K = np.zeros((n, n))
+    M = np.zeros((n, n))
+    dz, dy = disc.element_dofs(0), disc.element_dofs(1)
+    for e in range(disc.elements):
+        val, d2 = sampled.basis(e)
+        s = sampled.section[e]
+        jw = sampled.weights[e]
+        kzz = (d2 * (jw * s.Byy)) @ d2.T
+        kyy = (d2 * (jw * s.Bzz)) @ d2.T
+        kzy = (d2 * (jw * s.Byz)) @ d2.T
+        mm = (val * (jw * s.M)) @ val.T
+        iz, iy = dz[e], dy[e]
+        K[np.ix_(iz, iz)] += kzz
+        K[np.ix_(iy, iy)] += kyy
+        K[np.ix_(iz, iy)] += kzy
+        K[np.ix_(iy, iz)] += kzy.T
+        M[np.ix_(iz, iz)] += mm
+        M[np.ix_(iy, iy)] += mm
+    boundary = disc.boundary_dofs()
+    keep = np.ones(n, dtype=bool)
+    for i, beta in enumerate(ends.beta):
+        if np.isinf(beta):
+            keep[boundary[i]] = False
+        else:
+            K[boundary[i], boundary[i]] += beta
+    free = np.nonzero(keep)[0]
+    return K[np.ix_(free, free)], M[np.ix_(free, free)], free
+
+
+def projected_matrices(
+    sampled: SampledBeam, ends: Ends, vectors: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """Xᵀ K X and Xᵀ M X for the rows X of ``vectors`` (n, size), with energies summed by quadrature.
+
+    The projected stiffness (G X)ᵀ B (G X) + Σ β qqᵀ is summed from the
+    curvatures G X at the quadrature points instead of forming Xᵀ K X with the
+    rounded matrix K.  That avoids the ε‖K‖ absolute floor: a near-rigid mode of
+    soft springs keeps full relative accuracy (its exact spring energy
+    dominates an O(β²) bending energy).  Shapes (n, n).
+    """
+    disc = sampled.disc
+    n = vectors.shape[0]
+    stiffness = np.zeros((n, n))
+    mass = np.zeros((n, n))
+    dz, dy = disc.element_dofs(0), disc.element_dofs(1)
+    for e in range(disc.elements):
+        val, d2 = sampled.basis(e)
+        s = sampled.section[e]
+        jw = sampled.weights[e]
+        cz, cy = vectors[:, dz[e]], vectors[:, dy[e]]
+        kz, ky = cz @ d2, cy @ d2
+        coupling = (kz * (jw * s.Byz)) @ ky.T
+        stiffness += (kz * (jw * s.Byy)) @ kz.T + (ky * (jw * s.Bzz)) @ ky.T + coupling + coupling.T
+        vz, vy = cz @ val, cy @ val
+        mass += (vz * (jw * s.M)) @ vz.T + (vy * (jw * s.M)) @ vy.T
+    boundary = disc.boundary_dofs()
+    for i, beta in enumerate(ends.beta):
+        if np.isfinite(beta) and beta > 0:
+            qi = vectors[:, boundary[i]]
+            stiffness += beta * np.outer(qi, qi)
+    return stiffness, mass

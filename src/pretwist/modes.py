@@ -1,0 +1,577 @@
+"""Natural frequencies and mode shapes of the restrained beam (Eqs. 38–44).
+
+The eigenproblem (38) with the homogeneous conditions (29)–(36) is::
+
+    [L̂] (Ŵn, V̂n) = Λn² [M̂] (Ŵn, V̂n),   L̂ of Eq. (39), M̂ = diag(M, M) of Eq. (40)
+
+and its eigenfunctions are orthogonal in the sense of Eq. (44),
+∫ M (Ŵj Ŵn + V̂j V̂n) dξ = εn δjn.  pretwist returns shapes normalised to
+εn = 1.
+
+Two independent methods are available:
+
+* ``"galerkin"`` (default): a hierarchical p-version Galerkin model
+  (:mod:`pretwist._galerkin`) solved in inverse form, M x = μ (K + σM) x with
+  μ = 1/(Λ² + σ), so the low modes keep near machine precision instead of
+  suffering the ε·λmax round-off floor of K x = λ M x.  Convergence is checked
+  by comparing two nested resolutions; the difference is the error estimate.
+* ``"transfer"``: the paper's transfer-matrix method made robust: exact
+  sub-element transfer matrices turned into dynamic stiffness matrices, with
+  the Wittrick–Williams count to bracket every root (see :mod:`pretwist.transfer`).
+
+Conventions: shapes have εn = 1; the sign makes the larger of |Ŵ|, |V̂| at the
+station of largest √(Ŵ² + V̂²) (on a 101-point grid, first such station)
+positive.  Rigid-body modes (Λ = 0) come first, as exact zeros, with shapes
+a + bξ orthonormalised z plane first, translation before rotation.  Within an
+exactly degenerate cluster (e.g. B1 = B2), the basis is rotated to diagonalise
+the z-plane share ∫ M Ŵj Ŵn, largest first.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import NamedTuple, Protocol, runtime_checkable
+
+import numpy as np
+import numpy.polynomial.chebyshev as cheb
+import scipy.fft
+import scipy.linalg
+from numpy.typing import ArrayLike, NDArray
+
+from ._galerkin import Discretisation, SampledBeam, assemble, local_basis, projected_matrices
+from .beam import Beam
+from .ends import Ends, Plane
+from .errors import ConvergenceError, InvalidInputError
+
+__all__ = ["Modes", "ModeShapes", "EigenSolver", "natural_frequencies", "MAX_MODES"]
+
+FloatArray = NDArray[np.float64]
+
+#: The largest number of modes one call may ask for.
+MAX_MODES = 500
+_EPS = np.finfo(float).eps
+_SIGN_GRID = np.linspace(0.0, 1.0, 101)
+
+
+class ModeShapes(NamedTuple):
+    """Mode shapes and their derived quantities; each field has shape (n_modes, n_xi).
+
+    ``moment_W`` is Mw = Byy Ŵ'' + Byz V̂'' (= −Mz), ``shear_W`` is Mw'; the
+    ``_V`` fields are Mv = Bzz V̂'' + Byz Ŵ'' and Mv'.
+    """
+
+    W: FloatArray
+    V: FloatArray
+    slope_W: FloatArray
+    slope_V: FloatArray
+    moment_W: FloatArray
+    moment_V: FloatArray
+    shear_W: FloatArray
+    shear_V: FloatArray
+
+
+class _Shapes(Protocol):
+    def __call__(self, xi: FloatArray) -> ModeShapes: ...
+
+
+@dataclass(frozen=True)
+class Modes:
+    """The first modes of a restrained beam.
+
+    Attributes
+    ----------
+    beam, ends
+        What was solved.
+    frequencies
+        Λn, dimensionless natural frequencies in τ units (Λn² is the eigenvalue
+        of Eq. 38); shape (n,), ascending, rigid-body zeros first.
+    error_estimate
+        Estimated absolute error of each Λn; shape (n,).
+    rigid_body_modes
+        How many of the leading modes are rigid-body motions (Λ = 0).
+    method
+        The solver that produced them.
+    resolution
+        A short description of the discretisation (e.g. "1 element, p = 36").
+    """
+
+    beam: Beam
+    ends: Ends
+    frequencies: FloatArray
+    error_estimate: FloatArray
+    rigid_body_modes: int
+    method: str
+    resolution: str
+    _shapes: _Shapes = field(repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        n = self.frequencies.shape
+        assert self.frequencies.ndim == 1 and self.error_estimate.shape == n
+        assert np.all(np.diff(self.frequencies) >= -1e-12 * max(1.0, float(np.max(self.frequencies))))
+
+    @property
+    def count(self) -> int:
+        return int(self.frequencies.size)
+
+    @property
+    def eigenvalues(self) -> FloatArray:
+        """Λn², shape (n,)."""
+        return np.asarray(self.frequencies**2, dtype=float)
+
+    def shapes(self, xi: ArrayLike) -> ModeShapes:
+        """Ŵn, V̂n with slopes, moments and shears at ``xi`` (1-D in [0, 1])."""
+        x = np.atleast_1d(np.asarray(xi, dtype=float))
+        if x.ndim != 1 or np.any((x < 0) | (x > 1)) or not np.all(np.isfinite(x)):
+            raise InvalidInputError("xi", x.tolist(), "stations must be finite and lie in [0, 1]")
+        return self._shapes(x)
+
+    def norms(self, points: int = 400) -> FloatArray:
+        """εn = ∫ M (Ŵn² + V̂n²) dξ by Gauss–Legendre quadrature (1 after normalisation)."""
+        t, w = np.polynomial.legendre.leggauss(points)
+        x = 0.5 * (t + 1)
+        s = self.shapes(x)
+        m = self.beam.M(x)
+        return np.asarray(0.5 * ((s.W**2 + s.V**2) * m) @ w, dtype=float)
+
+
+@runtime_checkable
+class EigenSolver(Protocol):
+    """What :func:`natural_frequencies` accepts as ``method`` besides a name."""
+
+    def __call__(self, beam: Beam, ends: Ends, count: int, tolerance: float) -> Modes: ...
+
+
+def natural_frequencies(
+    beam: Beam,
+    ends: Ends,
+    count: int = 10,
+    *,
+    method: str | EigenSolver = "galerkin",
+    tolerance: float = 1e-11,
+) -> Modes:
+    """The first ``count`` natural frequencies and modes of ``beam`` with ``ends``.
+
+    Parameters
+    ----------
+    count
+        Number of modes, 1..:data:`MAX_MODES`.
+    method
+        ``"galerkin"`` (default, fast), ``"transfer"`` (the paper's method), or
+        any :class:`EigenSolver`.
+    tolerance
+        Target relative accuracy of each Λn (absolute for Λ = 0).  The Galerkin
+        solver raises its resolution until two nested resolutions agree to it,
+        or raises :class:`~pretwist.errors.ConvergenceError`.
+
+    Examples
+    --------
+    Uniform cantilever: Λ1 = 1.87510407² (the seed README's check).
+
+    >>> modes = natural_frequencies(Beam.uniform(), Ends.from_restraints(left="clamped", right="free"), 2)
+    >>> np.round(modes.frequencies, 8)
+    array([3.51601527, 3.51601527])
+    """
+    if isinstance(count, bool) or not isinstance(count, int | np.integer) or not 1 <= count <= MAX_MODES:
+        raise InvalidInputError("count", count, f"a whole number of modes from 1 to {MAX_MODES}")
+    if not (isinstance(tolerance, float | int) and 0 < tolerance < 1):
+        raise InvalidInputError("tolerance", tolerance, "a relative tolerance in (0, 1)")
+    if isinstance(method, str):
+        solvers: dict[str, Callable[[Beam, Ends, int, float], Modes]] = {"galerkin": _galerkin_modes}
+        if method == "transfer":
+            from .transfer import transfer_modes
+
+            solvers["transfer"] = transfer_modes
+        if method not in solvers:
+            raise InvalidInputError("method", method, "'galerkin', 'transfer' or an EigenSolver")
+        return solvers[method](beam, ends, int(count), float(tolerance))
+    return method(beam, ends, int(count), float(tolerance))
+
+
+# --- the Galerkin solver ------------------------------------------------------------------------
+
+
+def _initial_degree(count: int, elements: int) -> int:
+    return max(12, -(-(2 * count + 8) // elements) + (0 if elements == 1 else 6))
+
+
+def _galerkin_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Modes:
+    edges = np.array([0.0, *beam.breakpoints, 1.0])
+    elements = edges.size - 1
+    rigid = ends.rigid_body_motions()
+    n_rigid = sum(m.shape[0] for m in rigid.values())
+    bmin, bmax, mmin, mmax = beam.rigidity_bounds
+    # shift, about the first free-free elastic eigenvalue (4.730⁴ B/M): it keeps μ = 1/(λ + σ)
+    # bounded when the ends allow rigid or near-rigid (soft-spring) motions
+    sigma = 500.0 * bmin / mmax
+    p0 = _initial_degree(count, elements)
+    step = 8
+    max_size = 4000
+    while True:
+        p1 = p0 + step
+        disc = Discretisation(edges, p1)
+        if disc.size > max_size:
+            raise ConvergenceError(
+                f"natural frequencies did not converge to {tolerance:g} with {disc.size} unknowns "
+                f"({elements} elements, p = {p1}); raise the tolerance"
+            )
+        sampled = SampledBeam.of(beam, disc)
+        K, M, free = assemble(sampled, ends)
+        coarse = _nested_subset(Discretisation(edges, p0), disc, free)
+        if K.shape[0] < count + 4:
+            p0 += step
+            continue
+        lam1, full1 = _refined_modes(sampled, ends, K, M, free, np.arange(free.size), count, sigma, n_rigid)
+        lam0, _ = _refined_modes(sampled, ends, K, M, free, coarse, count, sigma, n_rigid)
+        freq1, freq0 = _frequencies(lam1), _frequencies(lam0)
+        difference = np.abs(freq1 - freq0)
+        floor = _roundoff_floor(freq1)
+        limit = np.maximum(tolerance * freq1, floor)
+        if np.all(difference[n_rigid:] <= limit[n_rigid:]):
+            break
+        p0 = p1 + step
+        step *= 2
+    full = full1
+    full[:n_rigid] = _rigid_coefficients(rigid, disc)
+    freq1[:n_rigid] = 0.0
+    error = np.where(np.arange(count) < n_rigid, 0.0, difference + floor)
+    mass = _full_mass(M, free, disc.size)
+    full = _normalise(full, mass, n_rigid)
+    full = _canonical_degenerate(full, freq1, error, mass, disc, n_rigid)
+    shapes = _GalerkinShapes(beam, disc, full)
+    full = _fix_signs(full, shapes)
+    shapes = _GalerkinShapes(beam, disc, full)
+    resolution = f"{elements} element{'s' if elements > 1 else ''}, p = {p1} ({disc.size} unknowns)"
+    return Modes(
+        beam=beam,
+        ends=ends,
+        frequencies=freq1,
+        error_estimate=error,
+        rigid_body_modes=n_rigid,
+        method="galerkin",
+        resolution=resolution,
+        _shapes=shapes,
+    )
+
+
+def _nested_subset(coarse: Discretisation, fine: Discretisation, free: NDArray[np.int_]) -> NDArray[np.int_]:
+    """Positions, within ``free`` of ``fine``, of the dofs of the nested ``coarse`` model."""
+    keep = np.zeros(fine.size, dtype=bool)
+    for plane in (0, 1):
+        keep[fine.element_dofs(plane)[:, : coarse.p + 1].ravel()] = True
+    return np.nonzero(keep[free])[0]
+
+
+def _eig(K: FloatArray, M: FloatArray, count: int, sigma: float) -> tuple[FloatArray, FloatArray]:
+    """Lowest ``count`` eigenpairs of K x = λ M x via M x = μ (K + σM) x; λ ascending.
+
+    Small models use LAPACK's divide-and-conquer on the whole pencil (faster
+    below a few hundred unknowns, measured); larger ones compute the subset only.
+    """
+    n = K.shape[0]
+    A = K + sigma * M if sigma else K
+    if n <= 300:
+        mu, vec = scipy.linalg.eigh(M, A, driver="gvd")
+    else:
+        mu, vec = scipy.linalg.eigh(M, A, subset_by_index=[n - count, n - 1], driver="gvx")
+    order = np.argsort(-mu)[:count]
+    return np.asarray(1.0 / mu[order] - sigma, dtype=float), np.asarray(vec[:, order], dtype=float)
+
+
+def _refined_modes(
+    sampled: SampledBeam,
+    ends: Ends,
+    K: FloatArray,
+    M: FloatArray,
+    free: NDArray[np.int_],
+    subset: NDArray[np.int_],
+    count: int,
+    sigma: float,
+    n_rigid: int,
+) -> tuple[FloatArray, FloatArray]:
+    """Eigenpairs of the model restricted to ``subset`` (a nested coarser one, or all),
+    refined by a quadrature Rayleigh–Ritz step on the elastic ones.
+
+    Returns λ (count,) and coefficient rows in the numbering of ``disc`` (count, size).
+    """
+    lam, vec = _eig(K[np.ix_(subset, subset)], M[np.ix_(subset, subset)], count, sigma)
+    full = np.zeros((count, sampled.disc.size))
+    full[:, free[subset]] = vec.T
+    elastic = slice(n_rigid, count)
+    # vectors with nearly equal μ may be mixed arbitrarily by the shifted solve, so they are
+    # rotated together; if such a group spans a wide range of λ (near-rigid modes next to
+    # slow elastic ones), a second pass re-splits it by λ so each eigenproblem stays narrow
+    lam[elastic], full[elastic], wide = _rayleigh_ritz(
+        sampled,
+        ends,
+        full[elastic],
+        lam[elastic],
+        lambda a, b: b + sigma <= (1 + 1e-3) * (a + sigma) or b <= 1.01 * a,
+    )
+    if wide:
+        lam[elastic], full[elastic], _ = _rayleigh_ritz(
+            sampled, ends, full[elastic], lam[elastic], lambda a, b: b <= 1.01 * a
+        )
+    return lam, full
+
+
+def _rayleigh_ritz(
+    sampled: SampledBeam,
+    ends: Ends,
+    vectors: FloatArray,
+    lam: FloatArray,
+    close: Callable[[float, float], bool],
+) -> tuple[FloatArray, FloatArray, bool]:
+    """Rayleigh–Ritz within each group of consecutive ``close`` eigenvalues.
+
+    Returns λ, the rotated rows, and whether some group spanned more than a decade of λ.
+
+    A group's eigenproblem is solved alone: couplings between groups are
+    second order in the vectors' small errors, while one dense eigensolve over
+    λ from 1e-8 to 1e3 would carry an absolute error ε·1e3.
+    """
+    stiffness, mass = projected_matrices(sampled, ends, vectors)
+    lam = lam.copy()
+    vectors = vectors.copy()
+    wide = False
+    start = 0
+    while start < lam.size:
+        stop = start + 1
+        while stop < lam.size and close(float(lam[stop - 1]), float(lam[stop])):
+            stop += 1
+        g = slice(start, stop)
+        if stop - start == 1:  # a lone vector: its Rayleigh quotient
+            lam[start] = stiffness[start, start] / mass[start, start]
+            vectors[start] /= np.sqrt(mass[start, start])
+        else:
+            chol_inv = np.linalg.inv(np.linalg.cholesky(mass[g, g]))
+            values, rotation = np.linalg.eigh(chol_inv @ stiffness[g, g] @ chol_inv.T)
+            lam[g] = values
+            vectors[g] = (chol_inv.T @ rotation).T @ vectors[g]
+            wide = wide or bool(values[-1] > 10 * max(values[0], 0.0))
+        start = stop
+    return lam, vectors, wide
+
+
+def _frequencies(lam: FloatArray) -> FloatArray:
+    return np.asarray(np.sqrt(np.maximum(lam, 0.0)), dtype=float)
+
+
+def _roundoff_floor(freq: FloatArray) -> FloatArray:
+    """Round-off left in a quadrature Rayleigh quotient: a few ε relative."""
+    return np.asarray(16 * _EPS * freq, dtype=float)
+
+
+def _full_mass(M: FloatArray, free: NDArray[np.int_], size: int) -> FloatArray:
+    full = np.zeros((size, size))
+    full[np.ix_(free, free)] = M
+    return full
+
+
+def _rigid_coefficients(rigid: dict[Plane, FloatArray], disc: Discretisation) -> FloatArray:
+    """Coefficient vectors of the allowed motions a + bξ; z plane first, translation first.
+
+    A plane free of all restraint gets 1 and ξ (mass Gram–Schmidt in
+    :func:`_normalise` then makes them orthonormal in that order); a plane
+    with one allowed motion gets it as is.  Shape (n_rigid, size).
+    """
+    rows = []
+    nodes = disc.edges
+    for plane_index, plane in enumerate((Plane.Z, Plane.Y)):
+        basis = rigid[plane]
+        motions = basis if basis.shape[0] < 2 else np.eye(2)
+        offset = plane_index * disc.per_plane
+        for a, b in motions:
+            v = np.zeros(disc.size)
+            v[offset + 0 : offset + 2 * nodes.size : 2] = a + b * nodes
+            v[offset + 1 : offset + 2 * nodes.size : 2] = b
+            rows.append(v)
+    return np.array(rows).reshape(len(rows), disc.size)
+
+
+def _normalise(vectors: FloatArray, mass: FloatArray, orthogonalise: int) -> FloatArray:
+    """Scale rows to εn = 1 (Eq. 44); Gram–Schmidt the first ``orthogonalise`` rows in order.
+
+    The eigensolver's vectors are already mass-orthogonal; the exact rigid
+    motions that replace the leading ones are not, among themselves.
+    """
+    out = vectors.copy()
+    for i in range(out.shape[0]):
+        for j in range(min(i, orthogonalise)):
+            out[i] -= (out[j] @ mass @ out[i]) * out[j]
+        out[i] /= np.sqrt(out[i] @ mass @ out[i])
+    return out
+
+
+def _same_frequency(a: float, b: float, error_a: float, error_b: float) -> bool:
+    """Whether two computed frequencies are one degenerate eigenvalue, within what is resolved."""
+    return abs(b - a) <= max(1e-9 * a, 10 * (error_a + error_b))
+
+
+def _canonical_degenerate(
+    vectors: FloatArray,
+    freq: FloatArray,
+    error: FloatArray,
+    mass: FloatArray,
+    disc: Discretisation,
+    n_rigid: int,
+) -> FloatArray:
+    """Rotate each cluster of equal frequencies to diagonalise the z-plane share."""
+    out = vectors.copy()
+    z = np.zeros(disc.size, dtype=bool)
+    z[: disc.per_plane] = True
+    mass_z = mass * np.outer(z, z)
+    i = n_rigid
+    while i < freq.size:
+        j = i + 1
+        while j < freq.size and _same_frequency(freq[i], freq[j], error[i], error[j]):
+            j += 1
+        if j - i > 1:
+            block = out[i:j]
+            share = block @ mass_z @ block.T
+            _, rotation = np.linalg.eigh(share)
+            out[i:j] = (block.T @ rotation[:, ::-1]).T
+        i = j
+    return out
+
+
+def _fix_signs(vectors: FloatArray, shapes: _GalerkinShapes) -> FloatArray:
+    s = shapes.evaluate(_SIGN_GRID, derived=False)
+    amplitude = s.W**2 + s.V**2
+    out = vectors.copy()
+    for n in range(vectors.shape[0]):
+        k = int(np.argmax(amplitude[n] >= (1 - 1e-9) * amplitude[n].max()))
+        dominant = s.W[n, k] if abs(s.W[n, k]) >= abs(s.V[n, k]) else s.V[n, k]
+        if dominant < 0:
+            out[n] = -out[n]
+    return out
+
+
+@dataclass(frozen=True)
+class _GalerkinShapes:
+    """Evaluates Galerkin mode coefficient vectors at arbitrary stations."""
+
+    beam: Beam
+    disc: Discretisation
+    coefficients: FloatArray  # (n_modes, size)
+
+    def __call__(self, xi: FloatArray) -> ModeShapes:
+        return self.evaluate(xi, derived=True)
+
+    def evaluate(self, xi: FloatArray, *, derived: bool) -> ModeShapes:
+        """All fields; with ``derived=False`` the moments and shears are left as zeros."""
+        n_modes = self.coefficients.shape[0]
+        out = {k: np.zeros((n_modes, xi.size)) for k in ModeShapes._fields}
+        edges = self.disc.edges
+        element = np.clip(np.searchsorted(edges, xi, side="right") - 1, 0, self.disc.elements - 1)
+        dz, dy = self.disc.element_dofs(0), self.disc.element_dofs(1)
+        for e in np.unique(element):
+            mask = element == e
+            a, b = edges[e], edges[e + 1]
+            h = b - a
+            t = (2 * xi[mask] - (a + b)) / h
+            val, d1, _ = local_basis(t, self.disc.p, h)
+            cz, cy = self.coefficients[:, dz[e]], self.coefficients[:, dy[e]]
+            out["W"][:, mask] = cz @ val
+            out["V"][:, mask] = cy @ val
+            out["slope_W"][:, mask] = cz @ d1
+            out["slope_V"][:, mask] = cy @ d1
+            if derived:
+                for name, values in zip(
+                    ("moment_W", "moment_V", "shear_W", "shear_V"), self._moments(e, t, cz, cy), strict=True
+                ):
+                    out[name][:, mask] = values
+        return ModeShapes(**out)
+
+    def _moments(
+        self, e: int, t: FloatArray, cz: FloatArray, cy: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """Moments at ``t``, and shears as derivatives of the moments' Chebyshev interpolants.
+
+        The moment Byy Ŵ'' + Byz V̂'' is smooth on an element, so its
+        interpolant at p + 24 first-kind Chebyshev points is spectrally
+        accurate, and so is its derivative, the shear.
+        """
+        a, b = self.disc.edges[e], self.disc.edges[e + 1]
+        h = b - a
+        n = self.disc.p + 24
+        nodes = np.cos(np.pi * (np.arange(n) + 0.5) / n)
+        s = self.beam.section(a + 0.5 * h * (nodes + 1))
+        _, _, d2 = local_basis(nodes, self.disc.p, h)
+        wpp, vpp = cz @ d2, cy @ d2
+        moments = np.concatenate([s.Byy * wpp + s.Byz * vpp, s.Bzz * vpp + s.Byz * wpp])  # (2 n_modes, n)
+        coef = scipy.fft.dct(moments, type=2, axis=1) / n
+        coef[:, 0] /= 2
+        deriv = cheb.chebder(coef.T) * (2.0 / h)
+        m = cheb.chebval(t, coef.T)
+        q = cheb.chebval(t, deriv)
+        k = cz.shape[0]
+        return m[:k], m[k:], q[:k], q[k:]
+
+
+# --- shapes of the transfer-matrix solver ---------------------------------------------------------
+
+
+def transfer_shapes(ends: Ends, lam: FloatArray, error: FloatArray, model: object, rigid: int) -> _Shapes:
+    """Mode shapes of :mod:`pretwist.transfer`, under the same conventions as the Galerkin ones."""
+    from .transfer import TransferModel, null_states, quadrature_weights, rigid_states
+
+    assert isinstance(model, TransferModel)
+    blocks: list[FloatArray] = []
+    clusters: list[tuple[int, int]] = []
+    if rigid:
+        blocks.append(rigid_states(model, ends.rigid_body_motions()))
+    freq = np.sqrt(np.maximum(lam, 0.0))
+    i = rigid
+    while i < lam.size:
+        j = i + 1
+        while j < lam.size and _same_frequency(freq[i], freq[j], error[i], error[j]):
+            j += 1
+        blocks.append(null_states(model, ends, float(np.mean(lam[i:j])), j - i))
+        if j - i > 1:
+            clusters.append((i, j))
+        i = j
+    states = np.concatenate(blocks, axis=0)  # (n, n_sub, points, 8)
+    weight = quadrature_weights(model) * model.beam.M(model.stations())
+    w, v = states[..., 0], states[..., 4]
+
+    def gram(a: FloatArray, b: FloatArray) -> FloatArray:
+        return np.asarray(np.einsum("isp,jsp,sp->ij", a, b, weight), dtype=float)
+
+    # mass-orthonormalise: rigid motions among themselves, each cluster among itself, scale the rest
+    groups = ([(0, rigid)] if rigid else []) + clusters
+    grouped = {k for a, b in groups for k in range(a, b)}
+    groups += [(k, k + 1) for k in range(lam.size) if k not in grouped]
+    for a, b in groups:
+        g = gram(w[a:b], w[a:b]) + gram(v[a:b], v[a:b])
+        chol = np.linalg.cholesky(g)
+        states[a:b] = np.einsum("ij,j...->i...", np.linalg.inv(chol), states[a:b])
+        w, v = states[..., 0], states[..., 4]
+    for a, b in clusters:
+        share = gram(w[a:b], w[a:b])
+        _, rotation = np.linalg.eigh(share)
+        states[a:b] = np.einsum("ji,j...->i...", rotation[:, ::-1], states[a:b])
+    shapes = _TransferShapes(model, states)
+    s = shapes(_SIGN_GRID)
+    amplitude = s.W**2 + s.V**2
+    for n in range(states.shape[0]):
+        k = int(np.argmax(amplitude[n] >= (1 - 1e-9) * amplitude[n].max()))
+        dominant = s.W[n, k] if abs(s.W[n, k]) >= abs(s.V[n, k]) else s.V[n, k]
+        if dominant < 0:
+            states[n] = -states[n]
+    return _TransferShapes(model, states)
+
+
+@dataclass(frozen=True)
+class _TransferShapes:
+    model: object
+    states: FloatArray  # (n_modes, n_sub, points, 8)
+
+    def __call__(self, xi: FloatArray) -> ModeShapes:
+        from .transfer import interpolate
+
+        values = interpolate(self.model, np.moveaxis(self.states, -1, 0), xi)  # type: ignore[arg-type]
+        return ModeShapes(
+            W=values[0], V=values[4], slope_W=values[1], slope_V=values[5],
+            moment_W=values[2], moment_V=values[6], shear_W=values[3], shear_V=values[7],
+        )  # fmt: skip

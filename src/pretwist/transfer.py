@@ -1,0 +1,467 @@
+"""The transfer-matrix method for Eq. (38), made robust at any frequency.
+
+The paper obtains its eigensolutions from Lin's transfer-matrix method: the
+state y = (W, W', Mw, Sw, V, V', Mv, Sv) obeys y' = A(ξ; λ) y with::
+
+    W'' = Czz Mw + Cyz Mv,  Mw' = Sw,  Sw' = λ M W      (and the y twins)
+
+(C = B⁻¹, λ = Λ²), and the frequency determinant comes from the transfer
+matrix across the span.  One transfer matrix over [0, 1] is hopelessly
+ill-conditioned at high frequency (its entries grow like e^{√Λ}), so here:
+
+1. The span is cut into sub-elements short enough that each one's
+   clamped–clamped frequency exceeds the trial one (a rigorous bound from the
+   Rayleigh quotient: Λcc ≥ 4.730²/h² · √(min eig B / max M)).
+2. Each sub-element's transfer matrix is computed by Chebyshev collocation of
+   the state equation (spectrally accurate), and turned into its exact
+   dynamic stiffness matrix, which relates the end displacements
+   (W, W', V, V') to the conjugate end forces (Sw, −Mw, Sv, −Mv at the left,
+   −Sw, Mw, −Sv, Mv at the right).
+3. The sub-elements are assembled with the end springs into the global
+   dynamic stiffness K(λ), symmetric, whose negative eigenvalues count the
+   natural frequencies below Λ (Wittrick–Williams; no sub-element has a
+   clamped–clamped frequency below Λ by step 1).  Bisection on that count
+   brackets every root, of any multiplicity, so none can be missed; each
+   bracket is then closed by Brent's method on the eigenvalue branch of K(λ)
+   that crosses zero there.
+
+This module shares no numerical code with the Galerkin solver.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import TYPE_CHECKING
+
+import numpy as np
+import scipy.linalg
+import scipy.optimize
+from numpy.typing import NDArray
+
+from .beam import Beam
+from .ends import Ends, Plane
+from .errors import ConvergenceError
+
+if TYPE_CHECKING:
+    from .modes import Modes
+
+__all__ = ["transfer_modes", "count_below", "TransferModel"]
+
+FloatArray = NDArray[np.float64]
+
+_EPS = np.finfo(float).eps
+_COLLOCATION = 18
+_CHECK_COLLOCATION = 26
+_BETA1_CC = 4.730040744862704  # first clamped-clamped root, β1 (β1⁴ = 500.56)
+_MARGIN = 1.5
+# displacement and conjugate-force rows of the state, per end (see module docstring)
+_DISPLACEMENT = np.array([0, 1, 4, 5])
+
+
+@lru_cache(maxsize=8)
+def _chebyshev(n: int) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Ascending Chebyshev points on [−1, 1], their differentiation matrix and
+    Clenshaw–Curtis weights."""
+    j = np.arange(n)
+    x = -np.cos(np.pi * j / (n - 1))
+    c = np.where((j == 0) | (j == n - 1), 2.0, 1.0) * (-1.0) ** j
+    dx = x[:, None] - x[None, :] + np.eye(n)
+    D = np.outer(c, 1 / c) / dx
+    D -= np.diag(D.sum(axis=1))
+    # Clenshaw–Curtis weights (Trefethen, Spectral Methods in MATLAB, clencurt)
+    theta = np.pi * j / (n - 1)
+    w = np.zeros(n)
+    v = np.ones(n - 2)
+    m = n - 1
+    if m % 2 == 0:
+        w[0] = w[-1] = 1.0 / (m**2 - 1)
+        for k in range(1, m // 2):
+            v -= 2 * np.cos(2 * k * theta[1:-1]) / (4 * k**2 - 1)
+        v -= np.cos(m * theta[1:-1]) / (m**2 - 1)
+    else:
+        w[0] = w[-1] = 1.0 / m**2
+        for k in range(1, (m - 1) // 2 + 1):
+            v -= 2 * np.cos(2 * k * theta[1:-1]) / (4 * k**2 - 1)
+    w[1:-1] = 2 * v / m
+    for a in (x, D, w):
+        a.flags.writeable = False
+    return x, D, w
+
+
+@dataclass(frozen=True)
+class TransferModel:
+    """The beam cut into sub-elements, with its coefficients at their collocation points."""
+
+    beam: Beam
+    edges: FloatArray  # (n_sub + 1,)
+    points: int
+
+    @property
+    def elements(self) -> int:
+        return self.edges.size - 1
+
+    def stations(self) -> FloatArray:
+        """Collocation stations of every sub-element; shape (n_sub, points)."""
+        x, _, _ = _chebyshev(self.points)
+        a, b = self.edges[:-1, None], self.edges[1:, None]
+        return np.asarray(a + 0.5 * (b - a) * (x[None, :] + 1), dtype=float)
+
+    def fundamental(self, lam: float) -> FloatArray:
+        """Y(ξ) with y(ξ) = Y(ξ) y(a) at the collocation stations; shape (n_sub, points, 8, 8)."""
+        return _fundamental(self, lam)
+
+
+def _collocation_pencil(model: TransferModel) -> tuple[FloatArray, NDArray[np.int_], FloatArray]:
+    """The collocation matrix L(λ) = L0 − λ L1 of the state equation on every sub-element.
+
+    Rows of node j ≥ 1 read (2/h) Σₖ D[j,k] Yₖ − A(ξⱼ; λ) Yⱼ = 0 and node 0 reads
+    Y₀ = I.  A = A0 + λ A1, and A1 has only the two entries M(ξ) of Sw' and Sv',
+    so L1 is returned as flat indices into L and their values.  Shapes: L0
+    (n_sub, 8n, 8n); indices (k,) into the flattened L0; values (k,).
+    """
+    n = model.points
+    _, D, _ = _chebyshev(n)
+    xi = model.stations()
+    czz, cyz, cyy = model.beam.compliance(xi)
+    A0 = np.zeros(xi.shape + (8, 8))
+    A0[..., 0, 1] = 1.0
+    A0[..., 1, 2], A0[..., 1, 6] = czz, cyz
+    A0[..., 2, 3] = 1.0
+    A0[..., 4, 5] = 1.0
+    A0[..., 5, 2], A0[..., 5, 6] = cyz, cyy
+    A0[..., 6, 7] = 1.0
+    h = np.diff(model.edges)
+    n_sub = h.size
+    eye = np.eye(8)
+    L = (2.0 / h)[:, None, None, None, None] * D[None, :, None, :, None] * eye[None, None, :, None, :]
+    idx = np.arange(n)
+    L[:, idx, :, idx, :] -= np.transpose(A0, (1, 0, 2, 3))
+    L[:, 0] = 0.0
+    L[:, 0, :, 0, :] = eye
+    # λ-dependent entries: row (j, 3) col (j, 0) and row (j, 7) col (j, 4), for j ≥ 1
+    m = model.beam.M(xi)[:, 1:]  # (n_sub, n-1)
+    e, j = np.meshgrid(np.arange(n_sub), np.arange(1, n), indexing="ij")
+    size = 8 * n
+    rows = np.concatenate([(j * 8 + 3).ravel(), (j * 8 + 7).ravel()])
+    cols = np.concatenate([(j * 8 + 0).ravel(), (j * 8 + 4).ravel()])
+    elems = np.concatenate([e.ravel(), e.ravel()])
+    flat = (elems * size + rows) * size + cols
+    values = np.concatenate([m.ravel(), m.ravel()])
+    L0 = np.ascontiguousarray(L.reshape(n_sub, size, size))
+    for a in (L0, flat, values):
+        a.flags.writeable = False
+    return L0, flat, values
+
+
+_PENCIL_CACHE: dict[int, tuple[TransferModel, tuple[FloatArray, NDArray[np.int_], FloatArray]]] = {}
+
+
+def _cached_pencil(model: TransferModel) -> tuple[FloatArray, NDArray[np.int_], FloatArray]:
+    hit = _PENCIL_CACHE.get(id(model))
+    if hit is not None and hit[0] is model:
+        return hit[1]
+    pencil = _collocation_pencil(model)
+    if len(_PENCIL_CACHE) > 16:
+        _PENCIL_CACHE.clear()
+    _PENCIL_CACHE[id(model)] = (model, pencil)
+    return pencil
+
+
+def _fundamental(model: TransferModel, lam: float) -> FloatArray:
+    L0, flat, values = _cached_pencil(model)
+    n_sub, size, _ = L0.shape
+    L = L0.copy()
+    L.reshape(-1)[flat] -= lam * values
+    rhs = np.zeros((n_sub, size, 8))
+    rhs[:, :8, :] = np.eye(8)
+    Y = np.linalg.solve(L, rhs)
+    return np.asarray(Y.reshape(n_sub, model.points, 8, 8), dtype=float)
+
+
+def _element_stiffness(T: FloatArray) -> FloatArray:
+    """Dynamic stiffness of each sub-element from its transfer matrix T; (n_sub, 8, 8).
+
+    Order of the end displacements: (W, W', V, V') at the left, then at the right.
+    """
+    n_sub = T.shape[0]
+    eye = np.eye(8)
+    G = np.concatenate([np.broadcast_to(eye[_DISPLACEMENT], (n_sub, 4, 8)), T[:, _DISPLACEMENT, :]], axis=1)
+    left = np.zeros((4, 8))
+    left[0, 3], left[1, 2], left[2, 7], left[3, 6] = 1.0, -1.0, 1.0, -1.0  # Sw, −Mw, Sv, −Mv
+    right = -left  # −Sw, Mw, −Sv, Mv
+    F = np.concatenate([np.broadcast_to(left, (n_sub, 4, 8)), right @ T], axis=1)
+    Dyn = F @ np.linalg.inv(G)
+    return np.asarray(0.5 * (Dyn + np.swapaxes(Dyn, 1, 2)), dtype=float)
+
+
+def _global_stiffness(model: TransferModel, ends: Ends, lam: float) -> FloatArray:
+    """S K(λ) S: the assembled dynamic stiffness (springs added, rigid dofs removed),
+    congruence-scaled by a fixed diagonal S.
+
+    S = diag(K_static)^(-1/2) of the free sub-elements balances the mixed
+    displacement/slope scales (entries ~B/h³ against ~B/h).  A fixed congruence
+    keeps the inertia (Sylvester) and the monotone eigenvalue branches, and makes
+    the branch that crosses zero far less sensitive to round-off.
+    """
+    K, _ = _assembled(model.fundamental(lam), ends, model.elements + 1)
+    scale = _static_scale(model, ends)
+    return np.asarray(K * scale[:, None] * scale[None, :], dtype=float)
+
+
+_SCALE_CACHE: dict[tuple[int, tuple[float, ...]], tuple[TransferModel, FloatArray]] = {}
+
+
+def _static_scale(model: TransferModel, ends: Ends) -> FloatArray:
+    key = (id(model), ends.beta)
+    hit = _SCALE_CACHE.get(key)
+    if hit is not None and hit[0] is model:
+        return hit[1]
+    K, _ = _assembled(model.fundamental(0.0), Ends(beta=(0.0,) * 8), model.elements + 1)
+    keep = _assembled_keep(ends, model.elements + 1)
+    scale = 1.0 / np.sqrt(np.abs(np.diag(K))[keep])
+    if len(_SCALE_CACHE) > 16:
+        _SCALE_CACHE.clear()
+    _SCALE_CACHE[key] = (model, scale)
+    return scale
+
+
+def _assembled_keep(ends: Ends, n_nodes: int) -> NDArray[np.bool_]:
+    keep = np.ones(4 * n_nodes, dtype=bool)
+    keep[_boundary_dofs(n_nodes)[list(ends.rigid)]] = False
+    return keep
+
+
+def _assembled(Y: FloatArray, ends: Ends, n_nodes: int) -> tuple[FloatArray, NDArray[np.bool_]]:
+    k = _element_stiffness(Y[:, -1])
+    K = np.zeros((4 * n_nodes, 4 * n_nodes))
+    for e in range(n_nodes - 1):
+        s = slice(4 * e, 4 * e + 8)
+        K[s, s] += k[e]
+    dofs = _boundary_dofs(n_nodes)
+    keep = np.ones(K.shape[0], dtype=bool)
+    for i, beta in enumerate(ends.beta):
+        if np.isinf(beta):
+            keep[dofs[i]] = False
+        else:
+            K[dofs[i], dofs[i]] += beta
+    return K[np.ix_(keep, keep)], keep
+
+
+def _boundary_dofs(n_nodes: int) -> NDArray[np.int_]:
+    last = 4 * (n_nodes - 1)
+    # i = 1..8: W'(0), W(0), V'(0), V(0), W'(1), W(1), V'(1), V(1)
+    return np.array([1, 0, 3, 2, last + 1, last + 0, last + 3, last + 2])
+
+
+def model_for(beam: Beam, lam_max: float, points: int = _COLLOCATION) -> TransferModel:
+    """Sub-elements short enough that none has a clamped–clamped eigenvalue below ``lam_max``.
+
+    Comparison with the uniform beam (Rayleigh quotient) gives, for a
+    sub-element of length h, Λcc ≥ β1²/h² · √(bmin/mmax); we ask for
+    Λcc ≥ MARGIN · √lam_max.  Sub-elements never straddle a breakpoint.
+    """
+    bmin, _, _, mmax = beam.rigidity_bounds
+    h_max = 0.5
+    if lam_max > 0:
+        h_max = min(h_max, _BETA1_CC * (bmin / mmax) ** 0.25 / np.sqrt(_MARGIN * np.sqrt(lam_max)))
+    panels = [0.0, *beam.breakpoints, 1.0]
+    edges = [0.0]
+    for a, b in zip(panels[:-1], panels[1:], strict=True):
+        pieces = max(1, int(np.ceil((b - a) / h_max)))
+        edges.extend(list(a + (b - a) * np.arange(1, pieces + 1) / pieces))
+    return TransferModel(beam, np.array(edges), points)
+
+
+def count_below(beam: Beam, ends: Ends, frequency: float) -> int:
+    """Number of natural frequencies strictly below ``frequency`` (Wittrick–Williams)."""
+    lam = float(frequency) ** 2
+    if lam == 0:
+        return 0
+    model = model_for(beam, lam)
+    return _negative_count(_global_stiffness(model, ends, lam))
+
+
+def _negative_count(K: FloatArray) -> int:
+    return int(np.sum(np.linalg.eigvalsh(K) < 0))
+
+
+def _upper_bound(beam: Beam, count: int) -> float:
+    """λ_count ≤ (bmax/mmin) λ_⌈count/2⌉ of a uniform clamped–clamped beam (min–max comparison)."""
+    _, bmax, mmin, _ = beam.rigidity_bounds
+    k = -(-count // 2)
+    return float((bmax / mmin) * ((k + 0.6) * np.pi) ** 4)
+
+
+def transfer_roots(beam: Beam, ends: Ends, count: int) -> tuple[FloatArray, FloatArray, TransferModel]:
+    """The first ``count`` eigenvalues λ = Λ², their error estimates, and the model used.
+
+    One sub-element model, valid up to a rigorous upper bound of λ_count,
+    serves every root.  The count is bisected (geometrically towards 0, where
+    soft springs put roots of 1e-8) until each bracket holds one root, or
+    holds a cluster narrower than 1e-13 relative (an exact degeneracy).
+    """
+    rigid = sum(m.shape[0] for m in ends.rigid_body_motions().values())
+    hi = _upper_bound(beam, count)
+    if count_below(beam, ends, np.sqrt(hi)) < count:
+        raise ConvergenceError(f"transfer-matrix count found fewer than {count} modes below the bound {hi:g}")
+    # tighten the bound (each count uses a model valid at its own λ), so fewer sub-elements serve
+    while hi > 0 and count_below(beam, ends, np.sqrt(hi / 2)) >= count:
+        hi /= 2
+    model = model_for(beam, hi)
+
+    def counted(lam: float) -> int:
+        return _negative_count(_global_stiffness(model, ends, lam))
+
+    n_hi = counted(hi)
+    stack = [(0.0, hi, rigid, n_hi)]
+    brackets: list[tuple[float, float, int, int]] = []
+    while stack:
+        lo, up, n_lo, n_up = stack.pop()
+        if n_up <= n_lo or n_lo >= count:
+            continue
+        if n_up - n_lo == 1 or up - lo <= 1e-13 * up:
+            brackets.append((lo, up, n_lo, n_up))
+            continue
+        if lo == 0.0:
+            mid = up / 8
+        elif up / lo > 4:
+            mid = float(np.sqrt(lo * up))
+        else:
+            mid = 0.5 * (lo + up)
+        n_mid = counted(mid)
+        stack.append((mid, up, n_mid, n_up))
+        stack.append((lo, mid, n_lo, n_mid))
+    check = TransferModel(beam, model.edges, _CHECK_COLLOCATION)
+    values, errors = [0.0] * rigid, [0.0] * rigid
+    for lo, up, n_lo, n_up in sorted(brackets):
+        root = _close_bracket(model, ends, lo, up, n_lo)
+        error = _root_error(model, check, ends, root, n_lo) + (up - lo if n_up - n_lo > 1 else 0.0)
+        values += [root] * (n_up - n_lo)
+        errors += [error] * (n_up - n_lo)
+    return np.array(values[:count]), np.array(errors[:count]), model
+
+
+def _branch(model: TransferModel, ends: Ends, lam: float, index: int) -> float:
+    """The index-th smallest eigenvalue of K(λ): continuous and decreasing in λ
+    (dK/dλ is negative definite), so it crosses zero exactly at the index-th root."""
+    return float(np.linalg.eigvalsh(_global_stiffness(model, ends, lam))[index])
+
+
+def _close_bracket(model: TransferModel, ends: Ends, lo: float, up: float, index: int) -> float:
+    if lo == 0.0:
+        lo = up * 1e-14  # K(0) is singular when rigid motions exist; the root is above this
+    return float(
+        scipy.optimize.brentq(
+            lambda lam: _branch(model, ends, lam, index), lo, up, xtol=1e-300, rtol=4 * _EPS, maxiter=200
+        )
+    )
+
+
+def _root_error(model: TransferModel, check: TransferModel, ends: Ends, lam: float, index: int) -> float:
+    """Error estimate of a root: measured round-off noise plus collocation error.
+
+    The branch is sampled at five points within ±2e-9 of the root and fitted by
+    a line; three times the largest residual, divided by the slope, bounds the
+    root's uncertainty from round-off (measured, ~1e-11 relative: the collocation
+    solve and G⁻¹ amplify ε).  The finer-collocation model's branch value at the
+    root, divided by the slope, is the discretisation part.
+    """
+    offsets = lam * 1e-9 * np.array([-2.0, -1.0, 0.0, 1.0, 2.0])
+    values = np.array([_branch(model, ends, lam + d, index) for d in offsets])
+    slope, intercept = np.polyfit(offsets, values, 1)
+    noise = float(np.max(np.abs(values - (slope * offsets + intercept))))
+    f_check = _branch(check, ends, lam, index)
+    return float((abs(f_check - intercept) + 3 * noise + abs(intercept)) / abs(slope) + 4 * _EPS * lam)
+
+
+def transfer_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Modes:
+    """:func:`~pretwist.modes.natural_frequencies` with ``method="transfer"``.
+
+    ``tolerance`` is not a resolution knob here: roots are closed to machine
+    precision and the collocation is fixed; the error estimate says what was reached.
+    """
+    from .modes import Modes, transfer_shapes
+
+    lam, lam_error, model = transfer_roots(beam, ends, count)
+    freq = np.sqrt(np.maximum(lam, 0.0))
+    error = np.zeros_like(freq)
+    positive = freq > 0
+    error[positive] = lam_error[positive] / (2 * freq[positive])
+    rigid = sum(m.shape[0] for m in ends.rigid_body_motions().values())
+    return Modes(
+        beam=beam,
+        ends=ends,
+        frequencies=np.asarray(freq, dtype=float),
+        error_estimate=np.asarray(error, dtype=float),
+        rigid_body_modes=rigid,
+        method="transfer",
+        resolution=f"{model.elements} sub-elements, {model.points} collocation points each",
+        _shapes=transfer_shapes(ends, lam, error, model, rigid),
+    )
+
+
+def null_states(model: TransferModel, ends: Ends, lam: float, multiplicity: int) -> FloatArray:
+    """States y at the collocation stations of the modes at ``lam``; (m, n_sub, points, 8)."""
+    Y = model.fundamental(lam)
+    n_nodes = model.elements + 1
+    reduced, keep = _assembled(Y, ends, n_nodes)
+    # null vectors of the scaled S K S (balanced, so "smallest eigenvalue" means "null"), d = S u
+    scale = _static_scale(model, ends)
+    w, v = np.linalg.eigh(reduced * scale[:, None] * scale[None, :])
+    order = np.argsort(np.abs(w))[:multiplicity]
+    full = np.zeros((multiplicity, 4 * n_nodes))
+    full[:, keep] = (v[:, order] * scale[:, None]).T
+    states = np.empty((multiplicity, model.elements, model.points, 8))
+    eye = np.eye(8)
+    for e in range(model.elements):
+        T = Y[e, -1]
+        G = np.concatenate([eye[_DISPLACEMENT], T[_DISPLACEMENT]], axis=0)
+        d = full[:, 4 * e : 4 * e + 8]  # (m, 8): left (W, W', V, V'), right
+        y0 = np.linalg.solve(G, d.T).T  # (m, 8)
+        states[:, e] = np.einsum("pij,mj->mpi", Y[e], y0)
+    return states
+
+
+def rigid_states(model: TransferModel, motions: dict[Plane, FloatArray]) -> FloatArray:
+    """States of the rigid motions a + bξ; (n_rigid, n_sub, points, 8)."""
+    xi = model.stations()
+    rows = []
+    for plane, offset in ((Plane.Z, 0), (Plane.Y, 4)):
+        basis = motions[plane]
+        for a, b in basis if basis.shape[0] < 2 else np.eye(2):
+            y = np.zeros(xi.shape + (8,))
+            y[..., offset] = a + b * xi
+            y[..., offset + 1] = b
+            rows.append(y)
+    return np.array(rows).reshape((len(rows),) + xi.shape + (8,))
+
+
+def quadrature_weights(model: TransferModel) -> FloatArray:
+    """Clenshaw–Curtis weights of the collocation stations over [0, 1]; (n_sub, points)."""
+    _, _, w = _chebyshev(model.points)
+    h = np.diff(model.edges)
+    return np.asarray(0.5 * h[:, None] * w[None, :], dtype=float)
+
+
+def interpolate(model: TransferModel, values: FloatArray, xi: FloatArray) -> FloatArray:
+    """Barycentric interpolation of collocation values (…, n_sub, points) to ``xi``."""
+    x, _, _ = _chebyshev(model.points)
+    n = model.points
+    weights = (-1.0) ** np.arange(n) * np.where((np.arange(n) == 0) | (np.arange(n) == n - 1), 0.5, 1.0)
+    element = np.clip(np.searchsorted(model.edges, xi, side="right") - 1, 0, model.elements - 1)
+    out = np.empty(values.shape[:-2] + (xi.size,))
+    for e in np.unique(element):
+        mask = element == e
+        a, b = model.edges[e], model.edges[e + 1]
+        t = (2 * xi[mask] - (a + b)) / (b - a)
+        diff = t[:, None] - x[None, :]
+        exact = np.isclose(diff, 0.0, atol=1e-15)
+        diff[exact] = 1.0
+        c = weights[None, :] / diff
+        c = c / c.sum(axis=1, keepdims=True)
+        rows, cols = np.nonzero(exact)
+        c[rows] = 0.0
+        c[rows, cols] = 1.0
+        out[..., mask] = np.einsum("...p,qp->...q", values[..., e, :], c)
+    return out
