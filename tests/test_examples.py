@@ -27,3 +27,12 @@ def test_example2_stiffness():
     # a unit tip shear in z deflects the twisted cantilever in both planes
     assert numbers["tip_W_under_unit_tip_shear_W"] > 0
     assert abs(numbers["tip_V_under_unit_tip_shear_W"]) > 1e-3
+
+
+def test_modes_fig2():
+    numbers = load("modes_fig2").main()
+    assert numbers["max_method_difference"] < 1e-9
+    assert numbers["max_error_estimate"] < 1e-12
+    # untwisted, the first mode is the weak-plane (B1) cantilever mode; B and M both taper
+    # towards the tip, which lifts it above the uniform 1.87510407^2 = 3.516; twist lifts it more
+    assert 3.516 < numbers["Lambda1_untwisted"] < numbers["Lambda1"]

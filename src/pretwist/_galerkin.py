@@ -143,6 +143,15 @@ def _element_dofs(elements: int, p: int, plane: int) -> IntArray:
     return dofs
 
 
+@lru_cache(maxsize=64)
+def grid_basis(p: int, h: float, t: tuple[float, ...]) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """:func:`local_basis` at a fixed set of local points, cached (for fixed output grids)."""
+    arrays = local_basis(np.array(t), p, h)
+    for a in arrays:
+        a.flags.writeable = False
+    return arrays
+
+
 @dataclass(frozen=True)
 class SampledBeam:
     """The section at the Gauss points of every element of a discretisation.

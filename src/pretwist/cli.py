@@ -19,6 +19,7 @@ from . import __version__
 from ._cli_support import format_table, parse_grid, to_json
 from .ends import QUANTITY_NAMES
 from .errors import InvalidInputError, PretwistError
+from .modes import MAX_MODES, natural_frequencies
 from .problem import load_problem
 from .statics import shifting_functions, stiffness_matrix
 
@@ -46,6 +47,15 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=_run_shifting)
 
+    p = sub.add_parser("modes", help="natural frequencies and mode shapes (Eqs. 38-44)")
+    p.add_argument("problem")
+    p.add_argument("--count", default="6", help=f"number of modes, 1..{MAX_MODES} (default 6)")
+    p.add_argument("--xi", default="0:1:0.1", help="stations: a list 0,0.5,1 or a range start:stop:step")
+    p.add_argument("--method", default="galerkin", choices=["galerkin", "transfer"], help="eigen-solver")
+    p.add_argument("--plot", metavar="PNG", help="draw W and V of each mode to this PNG file")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=_run_modes)
+
     p = sub.add_parser("stiffness", help="exact 8x8 element stiffness matrix (Eqs. 57-58)")
     p.add_argument("problem")
     p.add_argument("--json", action="store_true", help="print JSON")
@@ -68,6 +78,56 @@ def _run_shifting(args: argparse.Namespace) -> str:
     lines += ["", format_table(header, [[x, *values.g[:, k]] for k, x in enumerate(xi)])]
     header = ["xi"] + [f"gbar{i}" for i in range(1, 9)]
     lines += ["", format_table(header, [[x, *values.gbar[:, k]] for k, x in enumerate(xi)])]
+    return "\n".join(lines)
+
+
+def _parse_count(text: str) -> int:
+    try:
+        count = int(text)
+    except ValueError:
+        raise InvalidInputError("--count", text, f"a whole number of modes from 1 to {MAX_MODES}") from None
+    if not 1 <= count <= MAX_MODES:
+        raise InvalidInputError("--count", count, f"a whole number of modes from 1 to {MAX_MODES}")
+    return count
+
+
+def _run_modes(args: argparse.Namespace) -> str:
+    count = _parse_count(args.count)
+    xi = parse_grid(args.xi, field="--xi", lower=0.0, upper=1.0)
+    problem = load_problem(args.problem)
+    modes = natural_frequencies(problem.beam, problem.require_ends(), count, method=args.method)
+    shapes = modes.shapes(xi)
+    if args.plot:
+        from .plotting import plot_modes
+
+        plot_modes(modes, args.plot)
+    if args.json:
+        return to_json(
+            {
+                "frequencies": modes.frequencies,
+                "error_estimate": modes.error_estimate,
+                "xi": xi,
+                "W": shapes.W,
+                "V": shapes.V,
+            }
+        )
+    lines = [f"natural frequencies ({modes.method}, {modes.resolution}); shapes have eps_n = 1", ""]
+    lines.append(
+        format_table(
+            ["mode", "Lambda", "error est.", "Lambda^2"],
+            [
+                [str(k + 1), f, e, f * f]
+                for k, (f, e) in enumerate(zip(modes.frequencies, modes.error_estimate, strict=True))
+            ],
+            width=16,
+        )
+    )
+    for k in range(count):
+        lines += [
+            "",
+            f"mode {k + 1}",
+            format_table(["xi", "W", "V"], [[x, shapes.W[k, j], shapes.V[k, j]] for j, x in enumerate(xi)]),
+        ]
     return "\n".join(lines)
 
 

@@ -20,6 +20,7 @@ import enum
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
@@ -190,7 +191,15 @@ class Ends:
         """βi = 0: the moment or shear i is prescribed."""
         return tuple(b == 0.0 for b in self.beta)
 
+    @cached_property
+    def _rigid_body_motions(self) -> dict[Plane, FloatArray]:
+        return self._compute_rigid_body_motions()
+
     def rigid_body_motions(self) -> dict[Plane, FloatArray]:
+        """The rigid motions a + bξ that the ends allow, per plane (cached; see below)."""
+        return {plane: basis.copy() for plane, basis in self._rigid_body_motions.items()}
+
+    def _compute_rigid_body_motions(self) -> dict[Plane, FloatArray]:
         """The rigid motions a + bξ that the ends allow, per plane.
 
         A motion W = a + bξ strains no spring when every βi > 0 sees a zero

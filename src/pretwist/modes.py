@@ -39,7 +39,7 @@ import scipy.fft
 import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
-from ._galerkin import Discretisation, SampledBeam, assemble, local_basis, projected_matrices
+from ._galerkin import Discretisation, SampledBeam, assemble, grid_basis, local_basis, projected_matrices
 from .beam import Beam
 from .ends import Ends, Plane
 from .errors import ConvergenceError, InvalidInputError
@@ -222,7 +222,13 @@ def _galerkin_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mod
             p0 += step
             continue
         lam1, full1 = _refined_modes(sampled, ends, K, M, free, np.arange(free.size), count, sigma, n_rigid)
-        lam0, _ = _refined_modes(sampled, ends, K, M, free, coarse, count, sigma, n_rigid)
+        if count > n_rigid and lam1[n_rigid] < 1e-3 * sigma:
+            # near-rigid modes: the coarse eigenvalues need the quadrature refinement too
+            lam0, _ = _refined_modes(sampled, ends, K, M, free, coarse, count, sigma, n_rigid)
+        else:
+            # otherwise the coarse eigenvalues' round-off, ε(λ + σ)²/(λ1 + σ), is far below
+            # their discretisation error, which is what the comparison measures
+            lam0 = _eigenvalues(K[np.ix_(coarse, coarse)], M[np.ix_(coarse, coarse)], count, sigma)
         freq1, freq0 = _frequencies(lam1), _frequencies(lam0)
         difference = np.abs(freq1 - freq0)
         floor = _roundoff_floor(freq1)
@@ -276,6 +282,17 @@ def _eig(K: FloatArray, M: FloatArray, count: int, sigma: float) -> tuple[FloatA
         mu, vec = scipy.linalg.eigh(M, A, subset_by_index=[n - count, n - 1], driver="gvx")
     order = np.argsort(-mu)[:count]
     return np.asarray(1.0 / mu[order] - sigma, dtype=float), np.asarray(vec[:, order], dtype=float)
+
+
+def _eigenvalues(K: FloatArray, M: FloatArray, count: int, sigma: float) -> FloatArray:
+    """The lowest ``count`` λ only, by the same inverse pencil as :func:`_eig`."""
+    n = K.shape[0]
+    A = K + sigma * M
+    if n <= 300:
+        mu = scipy.linalg.eigh(M, A, driver="gvd", eigvals_only=True)
+    else:
+        mu = scipy.linalg.eigh(M, A, subset_by_index=[n - count, n - 1], driver="gvx", eigvals_only=True)
+    return np.asarray(1.0 / np.sort(mu)[::-1][:count] - sigma, dtype=float)
 
 
 def _refined_modes(
@@ -436,7 +453,7 @@ def _canonical_degenerate(
 
 
 def _fix_signs(vectors: FloatArray, shapes: _GalerkinShapes) -> FloatArray:
-    s = shapes.evaluate(_SIGN_GRID, derived=False)
+    s = shapes.evaluate(_SIGN_GRID, derived=False, cached=True)
     amplitude = s.W**2 + s.V**2
     out = vectors.copy()
     for n in range(vectors.shape[0]):
@@ -458,8 +475,11 @@ class _GalerkinShapes:
     def __call__(self, xi: FloatArray) -> ModeShapes:
         return self.evaluate(xi, derived=True)
 
-    def evaluate(self, xi: FloatArray, *, derived: bool) -> ModeShapes:
-        """All fields; with ``derived=False`` the moments and shears are left as zeros."""
+    def evaluate(self, xi: FloatArray, *, derived: bool, cached: bool = False) -> ModeShapes:
+        """All fields; with ``derived=False`` the moments and shears are left as zeros.
+
+        ``cached=True`` memoises the basis at these stations (for fixed grids only).
+        """
         n_modes = self.coefficients.shape[0]
         out = {k: np.zeros((n_modes, xi.size)) for k in ModeShapes._fields}
         edges = self.disc.edges
@@ -470,7 +490,10 @@ class _GalerkinShapes:
             a, b = edges[e], edges[e + 1]
             h = b - a
             t = (2 * xi[mask] - (a + b)) / h
-            val, d1, _ = local_basis(t, self.disc.p, h)
+            if cached:
+                val, d1, _ = grid_basis(self.disc.p, float(h), tuple(t.tolist()))
+            else:
+                val, d1, _ = local_basis(t, self.disc.p, h)
             cz, cy = self.coefficients[:, dz[e]], self.coefficients[:, dy[e]]
             out["W"][:, mask] = cz @ val
             out["V"][:, mask] = cy @ val

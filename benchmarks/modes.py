@@ -1,0 +1,143 @@
+"""Benchmark: the first 10 frequencies of the Fig. 2 blade (theta = pi xi, clamped-free).
+
+Compares, in one run, pretwist's default solver against a conventional
+Hermite-cubic finite-element model (10-160 elements) and, where it installs,
+pybmodes.  Errors are relative to pretwist's transfer-matrix result; times are
+medians of warm in-process solves.  Prints JSON with ``--json``.
+
+    python benchmarks/modes.py --json
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _fe_hermite import cantilever_frequencies  # noqa: E402
+from pretwist import Beam, Ends, natural_frequencies  # noqa: E402
+
+COUNT = 10
+
+
+def blade() -> Beam:
+    return Beam.principal(B1="1 - 0.1*xi", B2="100*(1 - 0.1*xi)**3", twist="pi*xi", M="1 - 0.1*xi")
+
+
+def median_seconds(run, repeats: int, warmup: int = 3) -> float:
+    for _ in range(warmup):
+        run()
+    samples = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        run()
+        samples.append(time.perf_counter() - start)
+    return statistics.median(samples)
+
+
+def max_rel_error(values: np.ndarray, reference: np.ndarray) -> float:
+    return float(np.max(np.abs(np.asarray(values[: reference.size]) - reference) / reference))
+
+
+def pybmodes_case(elements: int, reference: np.ndarray) -> dict[str, float] | None:
+    """The same blade in pybmodes (SI units: L = 10 m, EI0 = 1e6 N m^2, rho A0 = 100 kg/m)."""
+    try:
+        from pybmodes.io.bmi import BMIFile, ScalingFactors, TipMassProps
+        from pybmodes.io.sec_props import SectionProperties
+        from pybmodes.models._pipeline import run_fem
+    except ImportError:
+        return None
+    length, ei0, ra0 = 10.0, 1.0e6, 100.0
+    x = np.linspace(0.0, 1.0, 4 * elements + 1)
+    b1, b2, m = ei0 * (1 - 0.1 * x), ei0 * 100 * (1 - 0.1 * x) ** 3, ra0 * (1 - 0.1 * x)
+    tiny = 1e-9 * np.ones_like(x)
+    sp = SectionProperties(
+        title="fig2", n_secs=x.size, span_loc=x, str_tw=np.degrees(np.pi * x), tw_iner=np.degrees(np.pi * x),
+        mass_den=m, flp_iner=tiny, edge_iner=tiny, flp_stff=b1, edge_stff=b2, tor_stff=1e4 * b2,
+        axial_stff=1e6 * b2, cg_offst=0 * x, sc_offst=0 * x, tc_offst=0 * x,
+    )  # fmt: skip
+    bmi = BMIFile(
+        title="fig2", echo=False, beam_type=1, rot_rpm=0.0, rpm_mult=1.0, radius=length, hub_rad=0.0,
+        precone=0.0, bl_thp=0.0, hub_conn=1, n_modes_print=COUNT, tab_delim=False, mid_node_tw=False,
+        tip_mass=TipMassProps(0, 0, 0, 0, 0, 0, 0, 0, 0), id_mat=1, sec_props_file="",
+        scaling=ScalingFactors(), n_elements=elements, el_loc=np.linspace(0.0, 1.0, elements + 1),
+    )  # fmt: skip
+
+    def solve() -> np.ndarray:
+        result = run_fem(bmi, n_modes=COUNT + 4, sp=sp)
+        omega = 2 * math.pi * np.asarray(result.frequencies)
+        return omega * length**2 * math.sqrt(ra0 / ei0)
+
+    freq = solve()
+    bending = np.sort(freq)[:COUNT]
+    return {
+        "elements": elements,
+        "seconds": median_seconds(solve, 15),
+        "max_rel_error": max_rel_error(bending, reference),
+    }
+
+
+def main() -> dict[str, object]:
+    beam = blade()
+    ends = Ends.from_restraints(left="clamped", right="free")
+    reference = natural_frequencies(beam, ends, COUNT, method="transfer").frequencies
+    ours = natural_frequencies(beam, ends, COUNT).frequencies
+    pretwist = {
+        "seconds": median_seconds(lambda: natural_frequencies(beam, ends, COUNT), 51),
+        "max_rel_error": max_rel_error(ours, reference),
+    }
+
+    def section(xi: np.ndarray):
+        s = beam.section(xi)
+        return s.Byy, s.Bzz, s.Byz, s.M
+
+    fe = []
+    for elements in (10, 20, 40, 80, 160):
+        values = cantilever_frequencies(section, elements, COUNT)
+        seconds = median_seconds(lambda e=elements: cantilever_frequencies(section, e, COUNT), 15)
+        fe.append(
+            {"elements": elements, "seconds": seconds, "max_rel_error": max_rel_error(values, reference)}
+        )
+    peer = []
+    for elements in (10, 20, 40, 80):
+        case = pybmodes_case(elements, reference)
+        if case is None:
+            break
+        peer.append(case)
+    fe80 = next(c for c in fe if c["elements"] == 80)
+    ratios = {"fe_hermite_80_over_pretwist_seconds": fe80["seconds"] / pretwist["seconds"]}
+    if peer:
+        best = min(peer, key=lambda c: c["max_rel_error"])
+        ratios["pybmodes_best_over_pretwist_seconds"] = best["seconds"] / pretwist["seconds"]
+    return {
+        "problem": "Fig. 2 blade, theta = pi*xi, clamped-free, first 10 frequencies",
+        "reference": "pretwist transfer-matrix method",
+        "pretwist": pretwist,
+        "fe_hermite": fe,
+        "pybmodes": peer,
+        "ratios": ratios,
+    }
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", action="store_true")
+    args = parser.parse_args()
+    result = main()
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        p = result["pretwist"]
+        print(f"pretwist      {p['seconds'] * 1e3:8.3f} ms   max rel error {p['max_rel_error']:.2e}")
+        for name in ("fe_hermite", "pybmodes"):
+            for c in result[name]:
+                print(
+                    f"{name:10s} {c['elements']:4d} {c['seconds'] * 1e3:8.3f} ms   max rel error {c['max_rel_error']:.2e}"
+                )

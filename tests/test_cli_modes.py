@@ -1,0 +1,94 @@
+"""The command-line contract of `pretwist modes`."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from pretwist import Beam, Ends, natural_frequencies
+from pretwist.cli import main
+
+FIG2 = """
+[beam]
+B1 = "1 - 0.1*xi"
+B2 = "100*(1 - 0.1*xi)**3"
+twist = "pi*xi"
+M = "1 - 0.1*xi"
+[ends]
+left = "clamped"
+right = "free"
+"""
+
+
+@pytest.fixture
+def fig2_file(tmp_path: Path) -> Path:
+    path = tmp_path / "fig2.toml"
+    path.write_text(FIG2)
+    return path
+
+
+def test_modes_json_contract(capsys, fig2_file):
+    code = main(["modes", str(fig2_file), "--count", "4", "--xi", "0,0.5,1", "--json"])
+    out, err = capsys.readouterr()
+    assert code == 0 and err == ""
+    data = json.loads(out)
+    assert set(data) == {"frequencies", "error_estimate", "xi", "W", "V"}
+    assert data["xi"] == [0.0, 0.5, 1.0]
+    assert np.shape(data["W"]) == (4, 3) and np.shape(data["V"]) == (4, 3)
+    beam = Beam.principal(B1="1 - 0.1*xi", B2="100*(1 - 0.1*xi)**3", twist="pi*xi", M="1 - 0.1*xi")
+    ref = natural_frequencies(beam, Ends.from_restraints(left="clamped", right="free"), 4, method="transfer")
+    np.testing.assert_allclose(data["frequencies"], ref.frequencies, rtol=1e-10)
+    assert all(0 <= e < 1e-10 * f for e, f in zip(data["error_estimate"], data["frequencies"], strict=True))
+    np.testing.assert_allclose(np.array(data["W"])[:, 0], 0.0, atol=1e-14)  # clamped root
+
+
+def test_modes_transfer_method_and_table(capsys, fig2_file):
+    code = main(["modes", str(fig2_file), "--count", "2", "--method", "transfer"])
+    out, _ = capsys.readouterr()
+    assert code == 0 and "transfer" in out and "Lambda" in out and "mode 2" in out
+
+
+def test_modes_plot_is_written(fig2_file, tmp_path):
+    target = tmp_path / "modes.png"
+    assert main(["modes", str(fig2_file), "--count", "3", "--plot", str(target)]) == 0
+    assert target.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []  # no temporary left
+
+
+@pytest.mark.parametrize(
+    "args, field",
+    [
+        (["--count", "0"], "--count"),
+        (["--count", "100000"], "--count"),
+        (["--count", "two"], "--count"),
+        (["--xi", ""], "--xi"),
+        (["--xi", "0,,1"], "--xi"),
+        (["--xi", "0:1"], "--xi"),
+        (["--xi", "0,1.01"], "--xi"),
+        (["--xi", "-0.5,0.5"], "--xi"),
+        (["--method", "magic"], "--method"),
+    ],
+)
+def test_bad_modes_arguments(tmp_path, fig2_file, args, field):
+    plot = tmp_path / "never.png"
+    proc = subprocess.run(
+        [sys.executable, "-m", "pretwist.cli", "modes", str(fig2_file), *args, "--plot", str(plot), "--json"],
+        capture_output=True,
+        text=True,
+    )
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error:") and field in lines[0], proc.stderr
+    assert proc.stdout == "" and not plot.exists()
+
+
+def test_rigid_body_modes_through_the_cli(capsys, tmp_path):
+    path = tmp_path / "ff.toml"
+    path.write_text('[beam]\nByy = 2\nBzz = 5\n[ends]\nleft = "free"\nright = "free"\n')
+    assert main(["modes", str(path), "--count", "5", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["frequencies"][:4] == [0.0, 0.0, 0.0, 0.0]
+    assert data["frequencies"][4] == pytest.approx(4.730040744862704**2 * 2**0.5, rel=1e-11)
