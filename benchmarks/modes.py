@@ -138,6 +138,5 @@ if __name__ == "__main__":
         print(f"pretwist      {p['seconds'] * 1e3:8.3f} ms   max rel error {p['max_rel_error']:.2e}")
         for name in ("fe_hermite", "pybmodes"):
             for c in result[name]:
-                print(
-                    f"{name:10s} {c['elements']:4d} {c['seconds'] * 1e3:8.3f} ms   max rel error {c['max_rel_error']:.2e}"
-                )
+                ms, err = c["seconds"] * 1e3, c["max_rel_error"]
+                print(f"{name:10s} {c['elements']:4d} {ms:8.3f} ms   max rel error {err:.2e}")
