@@ -5,6 +5,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP_RUN := $(VENV)/.installed-run
 STAMP_TEST := $(VENV)/.installed-test
+STAMP_BENCH := $(VENV)/.installed-bench
 
 .PHONY: demo test lint typecheck unit bench clean
 
@@ -18,6 +19,10 @@ $(STAMP_RUN): pyproject.toml | $(BIN)/python
 
 $(STAMP_TEST): pyproject.toml | $(BIN)/python
 	$(BIN)/python -m pip install --quiet -e '.[test]'
+	touch $@
+
+$(STAMP_BENCH): pyproject.toml | $(BIN)/python
+	$(BIN)/python -m pip install --quiet -e '.[test,bench]'
 	touch $@
 
 demo: $(STAMP_RUN)
@@ -34,7 +39,8 @@ unit: $(STAMP_TEST)
 
 test: lint typecheck unit
 
-bench: $(STAMP_TEST)
+# benchmarks print JSON; pybmodes (the peer) comes with the bench extra
+bench: $(STAMP_BENCH)
 	$(BIN)/python benchmarks/modes.py --json
 
 clean:
