@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 import scipy.integrate
@@ -81,3 +85,16 @@ def shoot_static_states(beam: Beam, ends_beta: np.ndarray, xi: np.ndarray) -> np
     phi1 = sol.y[:, -1].reshape(8, 8)
     initial = np.linalg.solve(L + R @ phi1, np.eye(8))  # columns: y(0) for each unit input
     return np.stack([sol.sol(x).reshape(8, 8) @ initial for x in xi], axis=-1)  # (8, 8, n)
+
+
+def assert_cli_rejects(args: list[str], field: str, *, cwd: Path | None = None) -> None:
+    """Run ``pretwist ARGS`` in a fresh process: status 2, nothing on stdout, and exactly
+    one stderr line that starts with ``error:`` and names ``field``; no traceback."""
+    proc = subprocess.run(
+        [sys.executable, "-m", "pretwist.cli", *args], capture_output=True, text=True, cwd=cwd
+    )
+    assert proc.returncode == 2, proc.stderr
+    assert proc.stdout == ""
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error:") and field in lines[0], proc.stderr
+    assert "Traceback" not in proc.stderr

@@ -1,13 +1,12 @@
 """The command-line contract of `pretwist modes`."""
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from conftest import assert_cli_rejects
 from pretwist import Beam, Ends, natural_frequencies
 from pretwist.cli import main
 
@@ -74,15 +73,8 @@ def test_modes_plot_is_written(fig2_file, tmp_path):
 )
 def test_bad_modes_arguments(tmp_path, fig2_file, args, field):
     plot = tmp_path / "never.png"
-    proc = subprocess.run(
-        [sys.executable, "-m", "pretwist.cli", "modes", str(fig2_file), *args, "--plot", str(plot), "--json"],
-        capture_output=True,
-        text=True,
-    )
-    assert proc.returncode == 2
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("error:") and field in lines[0], proc.stderr
-    assert proc.stdout == "" and not plot.exists()
+    assert_cli_rejects(["modes", str(fig2_file), *args, "--plot", str(plot), "--json"], field)
+    assert not plot.exists()
 
 
 def test_rigid_body_modes_through_the_cli(capsys, tmp_path):

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from conftest import assert_cli_rejects
 from pretwist import Beam, Ends, shifting_functions, stiffness_matrix
 from pretwist.cli import main
 
@@ -117,17 +118,7 @@ BAD = [
 def test_bad_input_is_one_error_line_and_status_2(tmp_path, text, field):
     path = tmp_path / "bad.toml"
     path.write_text(text)
-    proc = subprocess.run(
-        [sys.executable, "-m", "pretwist.cli", "shifting", str(path), "--json"],
-        capture_output=True,
-        text=True,
-        cwd=tmp_path,
-    )
-    assert proc.returncode == 2
-    assert proc.stdout == ""
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("error:") and field in lines[0], proc.stderr
-    assert "Traceback" not in proc.stderr
+    assert_cli_rejects(["shifting", str(path), "--json"], field, cwd=tmp_path)
     assert not (tmp_path / "PWNED").exists()
 
 
