@@ -102,9 +102,7 @@ def main() -> dict[str, object]:
     for elements in (10, 20, 40, 80, 160):
         values = cantilever_frequencies(section, elements, COUNT)
         seconds = median_seconds(lambda e=elements: cantilever_frequencies(section, e, COUNT), 15)
-        fe.append(
-            {"elements": elements, "seconds": seconds, "max_rel_error": max_rel_error(values, reference)}
-        )
+        fe.append({"elements": elements, "seconds": seconds, "max_rel_error": max_rel_error(values, reference)})
     peer = []
     for elements in (10, 20, 40, 80):
         case = pybmodes_case(elements, reference)

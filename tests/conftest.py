@@ -90,9 +90,7 @@ def shoot_static_states(beam: Beam, ends_beta: np.ndarray, xi: np.ndarray) -> np
 def assert_cli_rejects(args: list[str], field: str, *, cwd: Path | None = None) -> None:
     """Run ``pretwist ARGS`` in a fresh process: status 2, nothing on stdout, and exactly
     one stderr line that starts with ``error:`` and names ``field``; no traceback."""
-    proc = subprocess.run(
-        [sys.executable, "-m", "pretwist.cli", *args], capture_output=True, text=True, cwd=cwd
-    )
+    proc = subprocess.run([sys.executable, "-m", "pretwist.cli", *args], capture_output=True, text=True, cwd=cwd)
     assert proc.returncode == 2, proc.stderr
     assert proc.stdout == ""
     lines = proc.stderr.strip().splitlines()

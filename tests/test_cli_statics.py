@@ -51,9 +51,7 @@ def test_shifting_json_contract(capsys, fig2_file):
 
 def test_shifting_accepts_ranges_and_presets(capsys, tmp_path):
     path = tmp_path / "p.toml"
-    path.write_text(
-        '[beam]\nByy = 2\nBzz = 3\n[ends]\nleft = "clamped"\nright = { z = "hinged", y = "free" }\n'
-    )
+    path.write_text('[beam]\nByy = 2\nBzz = 3\n[ends]\nleft = "clamped"\nright = { z = "hinged", y = "free" }\n')
     code, out, _ = run(capsys, "shifting", path, "--xi", "0:1:0.25", "--json")
     assert code == 0
     data = json.loads(out)
@@ -91,8 +89,7 @@ BAD = [
     ('[beam]\nByy = 1\nBzz = 1\nByz = 1\n[ends]\nleft="clamped"\nright="free"\n', "beam.Byz"),
     ('[beam]\nByy = "1/xi"\nBzz = 1\n[ends]\nleft="clamped"\nright="free"\n', "beam.Byy"),
     (
-        "[beam]\nB1 = \"__import__('os').system('touch PWNED')\"\nB2 = 1\n"
-        '[ends]\nleft="clamped"\nright="free"\n',
+        '[beam]\nB1 = "__import__(\'os\').system(\'touch PWNED\')"\nB2 = 1\n[ends]\nleft="clamped"\nright="free"\n',
         "beam.B1",
     ),
     ('[beam]\nB1 = "xi.__class__"\nB2 = 1\n[ends]\nleft="clamped"\nright="free"\n', "beam.B1"),

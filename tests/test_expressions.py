@@ -28,9 +28,7 @@ def test_derivatives_are_exact(text):
     h = 1e-3
     # 4th-order central differences of the closed-form expression: error ~ h^4 f^(5)
     fd1 = (f(tau=t - 2 * h) - 8 * f(tau=t - h) + 8 * f(tau=t + h) - f(tau=t + 2 * h)) / (12 * h)
-    fd2 = (-f(tau=t - 2 * h) + 16 * f(tau=t - h) - 30 * f(tau=t) + 16 * f(tau=t + h) - f(tau=t + 2 * h)) / (
-        12 * h**2
-    )
+    fd2 = (-f(tau=t - 2 * h) + 16 * f(tau=t - h) - 30 * f(tau=t) + 16 * f(tau=t + h) - f(tau=t + 2 * h)) / (12 * h**2)
     np.testing.assert_allclose(d1(tau=t), fd1, rtol=1e-9, atol=1e-10)
     np.testing.assert_allclose(d2(tau=t), fd2, rtol=1e-6, atol=1e-7)
 
@@ -43,10 +41,11 @@ def test_derivative_of_polynomial_is_exact():
 @pytest.mark.parametrize(
     "text, why",
     [
-        ("__import__('os').system('echo hacked')", "unknown function"),
+        ("__import__('os').system('echo hacked')", "only the listed functions"),
         ("().__class__.__bases__[0]", "not allowed"),
         ("xi.real", "not allowed"),
-        ("(lambda: 1)()", "unknown function"),
+        ("(lambda: 1)()", "only the listed functions"),
+        ("np.sin(xi)", "only the listed functions"),
         ("open('/etc/passwd')", "unknown function"),
         ("eval('1')", "unknown function"),
         ("'abc'", "not a real number"),

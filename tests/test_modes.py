@@ -202,9 +202,7 @@ def test_springs_approach_their_limits_smoothly(odd_blade):
     spectra = np.array(spectra)
     assert np.all(np.diff(spectra, axis=0) >= -1e-12 * spectra[1:])  # stiffer spring, higher frequencies
     free = natural_frequencies(odd_blade, clamped_free, 6).frequencies
-    pinned = natural_frequencies(
-        odd_blade, Ends.from_restraints(left="clamped", right="hinged"), 6
-    ).frequencies
+    pinned = natural_frequencies(odd_blade, Ends.from_restraints(left="clamped", right="hinged"), 6).frequencies
     np.testing.assert_allclose(spectra[0], free, rtol=1e-8)
     np.testing.assert_allclose(spectra[-1], pinned, rtol=1e-5)
     # transfer agrees at both extremes

@@ -92,9 +92,7 @@ def test_clamped_free_matches_corrected_a12_a13(odd_blade):
     expected_gb = [zero, zero, XI, one, v[1], v[1] - v[0], v[3], -v[2] + v[3]]
     np.testing.assert_allclose(g, expected_g, rtol=1e-13, atol=1e-15)
     np.testing.assert_allclose(gb, expected_gb, rtol=1e-13, atol=1e-15)
-    tip = shifting_functions(Beam.uniform(), Ends.from_restraints(left="clamped", right="free")).g(
-        np.array([1.0])
-    )
+    tip = shifting_functions(Beam.uniform(), Ends.from_restraints(left="clamped", right="free")).g(np.array([1.0]))
     assert tip[5, 0] == pytest.approx(1 / 3, rel=1e-15)
 
 
@@ -213,8 +211,7 @@ def test_untwisted_nonuniform_matrix_is_friedman_kosmatka_59():
     w2 = quad(lambda t: (1 - t) / byy(t))
     kappa = o1 * w2 - o2 * w1
     expected = (
-        np.array([[o2, o1, -o2, w2], [o1, o1 - w1, -o1, w1], [-o2, -o1, o2, -w2], [w2, w1, -w2, w2 - w1]])
-        / kappa
+        np.array([[o2, o1, -o2, w2], [o1, o1 - w1, -o1, w1], [-o2, -o1, o2, -w2], [w2, w1, -w2, w2 - w1]]) / kappa
     )
     k = stiffness_matrix(beam)
     np.testing.assert_allclose(k.symmetric[:4, :4], expected, rtol=1e-12)

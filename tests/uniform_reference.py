@@ -68,9 +68,7 @@ def plane_frequencies(
         if fa == 0.0:
             roots.append(a)
         elif fa * fb < 0:
-            roots.append(
-                scipy.optimize.brentq(_scaled_det, a, b, args=(rigidity, betas), xtol=1e-15, rtol=1e-15)
-            )
+            roots.append(scipy.optimize.brentq(_scaled_det, a, b, args=(rigidity, betas), xtol=1e-15, rtol=1e-15))
         if len(roots) == count:
             break
     return [k**2 * math.sqrt(rigidity / mass) for k in roots]

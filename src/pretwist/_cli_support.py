@@ -20,9 +20,7 @@ FloatArray = NDArray[np.float64]
 MAX_GRID_POINTS = 1_000_000
 
 
-def parse_grid(
-    text: str, *, field: str, lower: float | None = None, upper: float | None = None
-) -> FloatArray:
+def parse_grid(text: str, *, field: str, lower: float | None = None, upper: float | None = None) -> FloatArray:
     """A list ``1,3,5`` or an inclusive range ``start:stop:step`` as an array."""
     if text is None or not text.strip():
         raise InvalidInputError(field, text, "a list such as 0,0.5,1 or a range start:stop:step")
@@ -34,9 +32,7 @@ def parse_grid(
                 raise ValueError
             start, stop, step = parts
             if not all(math.isfinite(p) for p in parts) or step <= 0 or stop < start:
-                raise InvalidInputError(
-                    field, text, "a range start:stop:step needs step > 0 and stop >= start"
-                )
+                raise InvalidInputError(field, text, "a range start:stop:step needs step > 0 and stop >= start")
             count = int(math.floor((stop - start) / step * (1 + 1e-12) + 1e-9)) + 1
             if count > MAX_GRID_POINTS:
                 raise InvalidInputError(field, text, f"at most {MAX_GRID_POINTS} points")
@@ -52,8 +48,7 @@ def parse_grid(
         raise InvalidInputError(field, text, f"at most {MAX_GRID_POINTS} points")
     if lower is not None and np.any(values < lower) or upper is not None and np.any(values > upper):
         bad = values[
-            (values < (lower if lower is not None else -np.inf))
-            | (values > (upper if upper is not None else np.inf))
+            (values < (lower if lower is not None else -np.inf)) | (values > (upper if upper is not None else np.inf))
         ][0]
         raise InvalidInputError(field, float(bad), f"every value must lie in [{lower:g}, {upper:g}]")
     return np.asarray(values, dtype=float)
@@ -107,3 +102,17 @@ def format_table(header: Sequence[str], rows: Sequence[Sequence[float | str]], *
     lines = ["".join(h.rjust(width) for h in header)]
     lines += ["".join(cell(v) for v in row) for row in rows]
     return "\n".join(lines)
+
+
+def write_csv(path: str | Path, tau: FloatArray, xi: FloatArray, columns: dict[str, FloatArray]) -> None:
+    """A tidy table, one row per (tau, xi), written atomically; each column is (n_tau, n_xi)."""
+    names = list(columns)
+
+    def write(tmp: Path) -> None:
+        with tmp.open("w", encoding="utf-8", newline="") as handle:
+            handle.write(",".join(["tau", "xi", *names]) + "\n")
+            tt, xx = np.meshgrid(tau, xi, indexing="ij")
+            table = np.column_stack([tt.ravel(), xx.ravel(), *(columns[n].ravel() for n in names)])
+            np.savetxt(handle, table, delimiter=",", fmt="%.17g")
+
+    write_atomically(path, write)

@@ -220,9 +220,7 @@ def assemble(sampled: SampledBeam, ends: Ends) -> tuple[FloatArray, FloatArray, 
     return K[np.ix_(free, free)], M[np.ix_(free, free)], free
 
 
-def projected_matrices(
-    sampled: SampledBeam, ends: Ends, vectors: FloatArray
-) -> tuple[FloatArray, FloatArray]:
+def projected_matrices(sampled: SampledBeam, ends: Ends, vectors: FloatArray) -> tuple[FloatArray, FloatArray]:
     """Xᵀ K X and Xᵀ M X for the rows X of ``vectors`` (n, size), with energies summed by quadrature.
 
     The projected stiffness (G X)ᵀ B (G X) + Σ β qqᵀ is summed from the

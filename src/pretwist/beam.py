@@ -83,13 +83,9 @@ class Beam:
         fixed = (self.Byy, self.Bzz, self.Byz)
         principal = (self.B1, self.B2, self.twist)
         if any(v is not None for v in fixed) == any(v is not None for v in principal):
-            raise InvalidInputError(
-                "beam", "mixed rigidities", "give either Byy, Bzz, Byz or B1, B2, twist, not both"
-            )
+            raise InvalidInputError("beam", "mixed rigidities", "give either Byy, Bzz, Byz or B1, B2, twist, not both")
         if any(v is None for v in fixed) and any(v is None for v in principal):
-            raise InvalidInputError(
-                "beam", "missing rigidities", "give all of Byy, Bzz, Byz or all of B1, B2, twist"
-            )
+            raise InvalidInputError("beam", "missing rigidities", "give all of Byy, Bzz, Byz or all of B1, B2, twist")
         self._validate()
 
     # --- construction ----------------------------------------------------------------------

@@ -21,6 +21,7 @@ from .ends import QUANTITY_NAMES
 from .errors import InvalidInputError, PretwistError
 from .modes import MAX_MODES, natural_frequencies
 from .problem import load_problem
+from .response import transient_response
 from .statics import shifting_functions, stiffness_matrix
 
 __all__ = ["main"]
@@ -56,6 +57,17 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=_run_modes)
 
+    p = sub.add_parser("response", help="forced vibration under time-dependent boundary conditions (Eqs. 15-49)")
+    p.add_argument("problem")
+    p.add_argument("--xi", default="0:1:0.1", help="stations: a list or a range start:stop:step")
+    p.add_argument("--tau", default="0:5:0.05", help="instants: a list or a range start:stop:step")
+    p.add_argument("--modes", default=None, help="number of modes (default: chosen to meet --tolerance)")
+    p.add_argument("--tolerance", default="1e-6", help="relative truncation tolerance (default 1e-6)")
+    p.add_argument("--plot", metavar="PNG", help="draw W and V over (xi, tau) to this PNG file")
+    p.add_argument("--csv", metavar="FILE", help="write a tidy table tau, xi, W, V, quasi-static W, V")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=_run_response)
+
     p = sub.add_parser("stiffness", help="exact 8x8 element stiffness matrix (Eqs. 57-58)")
     p.add_argument("problem")
     p.add_argument("--json", action="store_true", help="print JSON")
@@ -70,10 +82,7 @@ def _run_shifting(args: argparse.Namespace) -> str:
     values = sf.evaluate(xi)
     if args.json:
         return to_json({"xi": xi, "g": values.g, "gbar": values.gbar})
-    lines = [
-        f"shifting functions (condition number {sf.condition_number:.3g}, "
-        f"error estimate {sf.error_estimate:.2g})"
-    ]
+    lines = [f"shifting functions (condition number {sf.condition_number:.3g}, error estimate {sf.error_estimate:.2g})"]
     header = ["xi"] + [f"g{i}" for i in range(1, 9)]
     lines += ["", format_table(header, [[x, *values.g[:, k]] for k, x in enumerate(xi)])]
     header = ["xi"] + [f"gbar{i}" for i in range(1, 9)]
@@ -81,13 +90,13 @@ def _run_shifting(args: argparse.Namespace) -> str:
     return "\n".join(lines)
 
 
-def _parse_count(text: str) -> int:
+def _parse_count(text: str, *, field: str = "--count") -> int:
     try:
         count = int(text)
     except ValueError:
-        raise InvalidInputError("--count", text, f"a whole number of modes from 1 to {MAX_MODES}") from None
+        raise InvalidInputError(field, text, f"a whole number of modes from 1 to {MAX_MODES}") from None
     if not 1 <= count <= MAX_MODES:
-        raise InvalidInputError("--count", count, f"a whole number of modes from 1 to {MAX_MODES}")
+        raise InvalidInputError(field, count, f"a whole number of modes from 1 to {MAX_MODES}")
     return count
 
 
@@ -131,6 +140,56 @@ def _run_modes(args: argparse.Namespace) -> str:
     return "\n".join(lines)
 
 
+def _run_response(args: argparse.Namespace) -> str:
+    xi = parse_grid(args.xi, field="--xi", lower=0.0, upper=1.0)
+    tau = parse_grid(args.tau, field="--tau", lower=0.0, upper=None)
+    if tau.size > 1 and np.any(np.diff(tau) <= 0):
+        raise InvalidInputError("--tau", args.tau, "instants must increase strictly")
+    modes = None if args.modes is None else _parse_count(args.modes, field="--modes")
+    tolerance = _parse_tolerance(args.tolerance)
+    problem = load_problem(args.problem)
+    result = transient_response(
+        problem.beam,
+        problem.require_ends(),
+        problem.excitation,
+        tau,
+        initial=problem.initial,
+        modes=modes,
+        tolerance=tolerance,
+        damping=problem.damping,
+    )
+    w, v = result.displacements(xi)
+    if args.csv:
+        from ._cli_support import write_csv
+
+        qw, qv = result.quasi_static(xi)
+        write_csv(args.csv, tau, xi, {"W": w, "V": v, "W_quasi_static": qw, "V_quasi_static": qv})
+    if args.plot:
+        from .plotting import plot_response
+
+        plot_response(result, args.plot)
+    if args.json:
+        return to_json({"xi": xi, "tau": tau, "W": w, "V": v})
+    lines = [
+        f"transient response: {result.modes.count} modes, truncation estimate {result.truncation_estimate:.2g}, "
+        f"time-integration estimate {result.integration_estimate:.2g}",
+        "",
+    ]
+    rows = [[t, x, w[i, j], v[i, j]] for i, t in enumerate(tau) for j, x in enumerate(xi)]
+    lines.append(format_table(["tau", "xi", "W", "V"], rows))
+    return "\n".join(lines)
+
+
+def _parse_tolerance(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not 0 < value < 1:
+        raise InvalidInputError("--tolerance", text, "a relative tolerance in (0, 1)")
+    return value
+
+
 def _run_stiffness(args: argparse.Namespace) -> str:
     problem = load_problem(args.problem, with_ends=False)
     k = stiffness_matrix(problem.beam)
@@ -160,9 +219,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except Exception as exc:  # a bug: still one line, but not status 2, and a way to see it
         if os.environ.get("PRETWIST_DEBUG"):
             raise
-        return _fail(
-            f"internal error ({type(exc).__name__}: {exc}); set PRETWIST_DEBUG=1 for details", status=1
-        )
+        return _fail(f"internal error ({type(exc).__name__}: {exc}); set PRETWIST_DEBUG=1 for details", status=1)
     if output:
         sys.stdout.write(output + "\n")
     return 0

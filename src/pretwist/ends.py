@@ -150,9 +150,7 @@ class Ends:
         values[i - 1] = beta
         return Ends(beta=tuple(values))
 
-    def with_restraint(
-        self, end: str, restraint: Restraint | str, *, plane: Plane | str | None = None
-    ) -> Ends:
+    def with_restraint(self, end: str, restraint: Restraint | str, *, plane: Plane | str | None = None) -> Ends:
         """A copy with a named restraint at ``end`` ("left" or "right"), in one plane or both."""
         if end not in ("left", "right"):
             raise InvalidInputError("end", end, "'left' or 'right'")

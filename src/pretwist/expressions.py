@@ -289,9 +289,10 @@ def _convert(node: ast.AST, allowed: frozenset[str], field_name: str, text: str)
             return operand
         raise reject(f"the operator {type(node.op).__name__} is not allowed")
     if isinstance(node, ast.Call):
-        if not isinstance(node.func, ast.Name) or node.func.id not in FUNCTIONS:
-            name = node.func.id if isinstance(node.func, ast.Name) else ast.dump(node.func)
-            raise reject(f"unknown function {name!r}")
+        if not isinstance(node.func, ast.Name):
+            raise reject(f"only the listed functions may be called, not {ast.unparse(node.func)!r}")
+        if node.func.id not in FUNCTIONS:
+            raise reject(f"unknown function {node.func.id!r}")
         if node.keywords or len(node.args) != 1:
             raise reject(f"{node.func.id} takes exactly one positional argument")
         return _Call(node.func.id, _convert(node.args[0], allowed, field_name, text))
@@ -335,9 +336,7 @@ class Expression:
         return not self._tree.variables()
 
 
-def parse_expression(
-    text: str, *, variables: tuple[str, ...] = ("xi",), field: str = "expression"
-) -> Expression:
+def parse_expression(text: str, *, variables: tuple[str, ...] = ("xi",), field: str = "expression") -> Expression:
     """Parse ``text`` against the whitelist, or raise :class:`ExpressionError` naming ``field``."""
     if not isinstance(text, str):
         raise ExpressionError(field, text, "an expression must be a string")

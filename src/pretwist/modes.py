@@ -72,7 +72,7 @@ class ModeShapes(NamedTuple):
 
 
 class _Shapes(Protocol):
-    def __call__(self, xi: FloatArray) -> ModeShapes: ...
+    def __call__(self, xi: FloatArray, derived: bool = True) -> ModeShapes: ...
 
 
 @dataclass(frozen=True)
@@ -121,10 +121,12 @@ class Modes:
 
     def shapes(self, xi: ArrayLike) -> ModeShapes:
         """Ŵn, V̂n with slopes, moments and shears at ``xi`` (1-D in [0, 1])."""
-        x = np.atleast_1d(np.asarray(xi, dtype=float))
-        if x.ndim != 1 or np.any((x < 0) | (x > 1)) or not np.all(np.isfinite(x)):
-            raise InvalidInputError("xi", x.tolist(), "stations must be finite and lie in [0, 1]")
-        return self._shapes(x)
+        return self._shapes(_stations(xi))
+
+    def displacements(self, xi: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """Ŵn, V̂n only (cheaper than :meth:`shapes`); (n_modes, n_xi) each."""
+        s = self._shapes(_stations(xi), derived=False)
+        return s.W, s.V
 
     def norms(self, points: int = 400) -> FloatArray:
         """εn = ∫ M (Ŵn² + V̂n²) dξ by Gauss–Legendre quadrature (1 after normalisation)."""
@@ -133,6 +135,13 @@ class Modes:
         s = self.shapes(x)
         m = self.beam.M(x)
         return np.asarray(0.5 * ((s.W**2 + s.V**2) * m) @ w, dtype=float)
+
+
+def _stations(xi: ArrayLike) -> FloatArray:
+    x = np.atleast_1d(np.asarray(xi, dtype=float))
+    if x.ndim != 1 or np.any((x < 0) | (x > 1)) or not np.all(np.isfinite(x)):
+        raise InvalidInputError("xi", x.tolist(), "stations must be finite and lie in [0, 1]")
+    return x
 
 
 @runtime_checkable
@@ -222,12 +231,13 @@ def _galerkin_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mod
             p0 += step
             continue
         lam1, full1 = _refined_modes(sampled, ends, K, M, free, np.arange(free.size), count, sigma, n_rigid)
-        if count > n_rigid and lam1[n_rigid] < 1e-3 * sigma:
-            # near-rigid modes: the coarse eigenvalues need the quadrature refinement too
+        # the raw eigenvalues of the inverse pencil carry δλ ≈ ε(λ + σ)²/(λ1 + σ); where that is
+        # below the tolerance (few, low modes) the coarse check can skip the Rayleigh–Ritz step
+        raw_floor = 4 * _EPS * (lam1[-1] + sigma) ** 2 / (max(lam1[n_rigid], 0.0) + sigma) if count > n_rigid else 0.0
+        near_rigid = count > n_rigid and lam1[n_rigid] < 1e-3 * sigma
+        if near_rigid or raw_floor > 0.1 * tolerance * max(lam1[-1], 1.0):
             lam0, _ = _refined_modes(sampled, ends, K, M, free, coarse, count, sigma, n_rigid)
         else:
-            # otherwise the coarse eigenvalues' round-off, ε(λ + σ)²/(λ1 + σ), is far below
-            # their discretisation error, which is what the comparison measures
             lam0 = _eigenvalues(K[np.ix_(coarse, coarse)], M[np.ix_(coarse, coarse)], count, sigma)
         freq1, freq0 = _frequencies(lam1), _frequencies(lam0)
         difference = np.abs(freq1 - freq0)
@@ -472,8 +482,8 @@ class _GalerkinShapes:
     disc: Discretisation
     coefficients: FloatArray  # (n_modes, size)
 
-    def __call__(self, xi: FloatArray) -> ModeShapes:
-        return self.evaluate(xi, derived=True)
+    def __call__(self, xi: FloatArray, derived: bool = True) -> ModeShapes:
+        return self.evaluate(xi, derived=derived)
 
     def evaluate(self, xi: FloatArray, *, derived: bool, cached: bool = False) -> ModeShapes:
         """All fields; with ``derived=False`` the moments and shears are left as zeros.
@@ -590,7 +600,7 @@ class _TransferShapes:
     model: object
     states: FloatArray  # (n_modes, n_sub, points, 8)
 
-    def __call__(self, xi: FloatArray) -> ModeShapes:
+    def __call__(self, xi: FloatArray, derived: bool = True) -> ModeShapes:
         from .transfer import interpolate
 
         values = interpolate(self.model, np.moveaxis(self.states, -1, 0), xi)  # type: ignore[arg-type]

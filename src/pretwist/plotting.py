@@ -14,8 +14,9 @@ import numpy as np
 from ._cli_support import write_atomically
 from .errors import InvalidInputError
 from .modes import Modes
+from .response import Transient
 
-__all__ = ["plot_modes"]
+__all__ = ["plot_modes", "plot_response"]
 
 
 def _pyplot() -> Any:
@@ -62,5 +63,35 @@ def plot_modes(modes: Modes, path: str | Path, *, points: int = 201) -> None:
             ax.set_xlabel("ξ")
     axes.flat[0].legend(fontsize=8)
     figure.suptitle(f"mode shapes ({modes.method}, {modes.resolution})", fontsize=10)
+    figure.tight_layout()
+    _save(figure, path)
+
+
+def plot_response(result: Transient, path: str | Path, *, stations: int = 101) -> None:
+    """W and V over (ξ, τ) as two colour maps, with the tip histories below."""
+    plt = _pyplot()
+    xi = np.linspace(0.0, 1.0, stations)
+    w, v = result.displacements(xi)
+    qw, qv = result.quasi_static(xi)
+    figure, axes = plt.subplots(2, 2, figsize=(10, 6.5), gridspec_kw={"height_ratios": [3, 2]})
+    for ax, field, name in ((axes[0, 0], w, "W (z)"), (axes[0, 1], v, "V (y)")):
+        limit = float(np.max(np.abs(field))) or 1.0
+        image = ax.pcolormesh(xi, result.tau, field, shading="auto", cmap="RdBu_r", vmin=-limit, vmax=limit)
+        figure.colorbar(image, ax=ax)
+        ax.set_xlabel("ξ")
+        ax.set_ylabel("τ")
+        ax.set_title(name)
+    for ax, field, quasi, name in ((axes[1, 0], w, qw, "W"), (axes[1, 1], v, qv, "V")):
+        # the station where the dynamic part (total minus quasi-static) is largest
+        k = int(np.argmax(np.max(np.abs(field - quasi), axis=0)))
+        ax.plot(result.tau, field[:, k], label="total")
+        ax.plot(result.tau, quasi[:, k], "--", label="quasi-static (shifting functions)")
+        ax.set_xlabel("τ")
+        ax.set_title(f"{name}(ξ = {xi[k]:.2f}, τ)", fontsize=9)
+        ax.legend(fontsize=8)
+    figure.suptitle(
+        f"transient response, {result.modes.count} modes (truncation estimate {result.truncation_estimate:.1e})",
+        fontsize=10,
+    )
     figure.tight_layout()
     _save(figure, path)

@@ -27,34 +27,45 @@ from __future__ import annotations
 import math
 import tomllib
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from .beam import Beam
 from .ends import Ends, Restraint
 from .errors import InvalidInputError
+from .excitation import Excitation, InitialConditions, PointLoad
+from .timefunctions import as_time_function
 
 __all__ = ["Problem", "load_problem", "parse_problem"]
 
-_SECTIONS = {"beam", "ends", "title"}
+_SECTIONS = {"beam", "ends", "title", "excitation", "initial", "damping"}
 _BEAM_KEYS = {"B1", "B2", "twist", "M", "Byy", "Bzz", "Byz"}
 _ENDS_KEYS = {"beta", "left", "right"}
+_EXCITATION_KEYS = {"F", "Fstar", "P", "Q", "point"}
+_POINT_KEYS = {"at", "P", "Q"}
+_INITIAL_KEYS = {"W0", "V0", "W0_rate", "V0_rate"}
+_DAMPING_KEYS = {"zeta"}
 
 
 @dataclass(frozen=True, kw_only=True)
 class Problem:
-    """A validated problem: the beam, and the ends when the file gives them."""
+    """A validated problem: the beam, and whatever else the file gives.
+
+    ``excitation``, ``initial`` and ``damping`` come from the [excitation],
+    [initial] and [damping] tables (absent tables give no load, rest, and ζ = 0).
+    """
 
     beam: Beam
     ends: Ends | None
     title: str = ""
+    excitation: Excitation = field(default_factory=Excitation)
+    initial: InitialConditions = field(default_factory=InitialConditions)
+    damping: float | tuple[float, ...] = 0.0
 
     def require_ends(self) -> Ends:
         if self.ends is None:
-            raise InvalidInputError(
-                "ends", None, "this command needs an [ends] table (beta = [...] or left/right)"
-            )
+            raise InvalidInputError("ends", None, "this command needs an [ends] table (beta = [...] or left/right)")
         return self.ends
 
 
@@ -75,10 +86,10 @@ def load_problem(path: str | Path, *, with_ends: bool = True) -> Problem:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InvalidInputError("problem", str(path), f"valid TOML ({exc})") from None
-    return parse_problem(data, with_ends=with_ends)
+    return parse_problem(data, with_ends=with_ends, base=p.parent)
 
 
-def parse_problem(data: Mapping[str, Any], *, with_ends: bool = True) -> Problem:
+def parse_problem(data: Mapping[str, Any], *, with_ends: bool = True, base: Path | None = None) -> Problem:
     """Validate a problem given as a mapping (the parsed TOML)."""
     _check_keys(data, _SECTIONS, "problem", "a top-level table")
     if "beam" not in data:
@@ -90,7 +101,67 @@ def parse_problem(data: Mapping[str, Any], *, with_ends: bool = True) -> Problem
     title = data.get("title", "")
     if not isinstance(title, str):
         raise InvalidInputError("title", title, "a string")
-    return Problem(beam=beam, ends=ends, title=title)
+    excitation = _parse_excitation(_table(data.get("excitation", {}), "excitation"), base)
+    initial = _parse_initial(_table(data.get("initial", {}), "initial"))
+    damping = _parse_damping(_table(data.get("damping", {}), "damping"))
+    return Problem(beam=beam, ends=ends, title=title, excitation=excitation, initial=initial, damping=damping)
+
+
+def _parse_excitation(table: Mapping[str, Any], base: Path | None) -> Excitation:
+    _check_keys(table, _EXCITATION_KEYS, "excitation", "an excitation")
+    boundary = {}
+    for name in ("F", "Fstar"):
+        values = table.get(name, {})
+        if not isinstance(values, Mapping):
+            raise InvalidInputError(f"excitation.{name}", values, 'a table of inputs: { 6 = "0.01*tau**2" }')
+        boundary[name] = {k: _time_function_value(v, f"excitation.{name}.{k}", base) for k, v in values.items()}
+    points = []
+    raw_points = table.get("point", [])
+    if not isinstance(raw_points, list):
+        raise InvalidInputError("excitation.point", raw_points, "an array of tables [[excitation.point]]")
+    for k, point in enumerate(raw_points, start=1):
+        where = f"excitation.point[{k}]"
+        point = _table(point, where)
+        _check_keys(point, _POINT_KEYS, where, "a point load")
+        if "at" not in point:
+            raise InvalidInputError(f"{where}.at", None, "a point load needs its station 'at' in [0, 1]")
+        at = point["at"]
+        if isinstance(at, bool) or not isinstance(at, int | float) or not 0.0 <= float(at) <= 1.0:
+            raise InvalidInputError(f"{where}.at", at, "a station in [0, 1]")
+        points.append(
+            PointLoad(
+                at=float(at),
+                P=as_time_function(point.get("P", 0.0), field_name=f"{where}.P", base=base),
+                Q=as_time_function(point.get("Q", 0.0), field_name=f"{where}.Q", base=base),
+            )
+        )
+    return Excitation.of(
+        F=boundary["F"],
+        Fstar=boundary["Fstar"],
+        P=table.get("P", 0.0),
+        Q=table.get("Q", 0.0),
+        points=tuple(points),
+    )
+
+
+def _time_function_value(value: Any, field_name: str, base: Path | None) -> Any:
+    # resolve series files here, where the problem file's folder is known
+    return as_time_function(value, field_name=field_name, base=base)
+
+
+def _parse_initial(table: Mapping[str, Any]) -> InitialConditions:
+    _check_keys(table, _INITIAL_KEYS, "initial", "an initial condition")
+    return InitialConditions.of(**{k: table[k] for k in _INITIAL_KEYS if k in table})
+
+
+def _parse_damping(table: Mapping[str, Any]) -> float | tuple[float, ...]:
+    _check_keys(table, _DAMPING_KEYS, "damping", "a damping setting")
+    zeta = table.get("zeta", 0.0)
+    values = zeta if isinstance(zeta, list) else [zeta]
+    for v in values:
+        if isinstance(v, bool) or not isinstance(v, int | float) or not (0.0 <= float(v) < 1.0):
+            raise InvalidInputError("damping.zeta", zeta, "modal damping ratios in [0, 1), one value or one per mode")
+    return tuple(float(v) for v in values) if isinstance(zeta, list) else float(zeta)
 
 
 def _parse_beam(table: Mapping[str, Any]) -> Beam:
@@ -165,6 +236,4 @@ def _check_keys(table: Mapping[str, Any], allowed: set[str], where: str, what: s
     for key in table:
         if key not in allowed:
             name = key if where == "problem" else f"{where}.{key}"
-            raise InvalidInputError(
-                name, table[key], f"unknown key; {what} is one of {', '.join(sorted(allowed))}"
-            )
+            raise InvalidInputError(name, table[key], f"unknown key; {what} is one of {', '.join(sorted(allowed))}")

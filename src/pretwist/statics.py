@@ -121,9 +121,7 @@ def integral_functions(beam: Beam) -> IntegralFunctions:
 def _interleave(a: PiecewiseChebyshev, b: PiecewiseChebyshev) -> PiecewiseChebyshev:
     stacked = a.stack(b)  # columns a0 a1 a2 b0 b1 b2
     order = [0, 3, 1, 4, 2, 5]
-    return PiecewiseChebyshev(
-        stacked.edges, tuple(c[:, order] for c in stacked.coefficients), stacked.error[order]
-    )
+    return PiecewiseChebyshev(stacked.edges, tuple(c[:, order] for c in stacked.coefficients), stacked.error[order])
 
 
 class ShiftingValues(NamedTuple):
@@ -218,26 +216,18 @@ def check_statically_determinate(ends: Ends) -> None:
         if motions.shape[0] == 0:
             continue
         label = (
-            "W (z plane, beta1, beta2, beta5, beta6)"
-            if plane is Plane.Z
-            else "V (y plane, beta3, beta4, beta7, beta8)"
+            "W (z plane, beta1, beta2, beta5, beta6)" if plane is Plane.Z else "V (y plane, beta3, beta4, beta7, beta8)"
         )
         problems.append(f"{label} can move rigidly: {_describe_motions(motions)}")
     if problems:
         raise StaticallySingularError(
-            "ends = "
-            + ends.describe()
-            + ": statically singular, no static solution exists; "
-            + "; ".join(problems)
+            "ends = " + ends.describe() + ": statically singular, no static solution exists; " + "; ".join(problems)
         )
 
 
 def _describe_motions(motions: FloatArray) -> str:
     if motions.shape[0] == 2:
-        return (
-            "both translation and rotation are unrestrained; "
-            "add a translational spring and one more restraint"
-        )
+        return "both translation and rotation are unrestrained; add a translational spring and one more restraint"
     a, b = motions[0]
     if abs(b) < 1e-12:
         return "translation is unrestrained; add a translational spring (beta2/beta6 or beta4/beta8 > 0)"
@@ -251,9 +241,7 @@ def _describe_motions(motions: FloatArray) -> str:
     return f"rotation about {where} is unrestrained; add a rotational spring or a second translational one"
 
 
-def shifting_functions(
-    beam: Beam, ends: Ends, *, integrals: IntegralFunctions | None = None
-) -> ShiftingFunctions:
+def shifting_functions(beam: Beam, ends: Ends, *, integrals: IntegralFunctions | None = None) -> ShiftingFunctions:
     """Solve Eqs. (16)–(25) for the eight shifting functions of ``beam`` with ``ends``.
 
     Raises

@@ -1,0 +1,160 @@
+"""What drives the beam: boundary inputs, loads and initial conditions (Eqs. 3–14).
+
+Boundary inputs act through the end springs: Fi(τ) is a prescribed slope or
+displacement seen through spring βi, and F*i(τ) an end moment or shear;
+together they form F̄i = γi1 Fi + γi2 F*i (Eq. 13).  Two combinations are
+contradictory and refused when the excitation meets the ends:
+
+* F*i with βi = ∞: the quantity is prescribed, so an end load there does nothing;
+* Fi with βi = 0: no spring carries the prescribed motion.
+
+Distributed loads P(ξ, τ), Q(ξ, τ) act in z (on W) and y (on V); point loads
+act at any ξ0 with their own time functions.  Initial conditions are laws of ξ.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .ends import QUANTITY_NAMES, Ends
+from .errors import InvalidInputError
+from .laws import Law, as_law
+from .timefunctions import SpaceTimeFunction, TimeFunction, as_space_time_function, as_time_function
+
+__all__ = ["Excitation", "PointLoad", "InitialConditions"]
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True, kw_only=True)
+class PointLoad:
+    """Concentrated loads P(τ) δ(ξ − at) in z and Q(τ) δ(ξ − at) in y."""
+
+    at: float
+    P: TimeFunction = field(default_factory=TimeFunction.zero)
+    Q: TimeFunction = field(default_factory=TimeFunction.zero)
+
+    def __post_init__(self) -> None:
+        if isinstance(self.at, bool) or not isinstance(self.at, int | float) or not 0.0 <= float(self.at) <= 1.0:
+            raise InvalidInputError("excitation.point.at", self.at, "a station in [0, 1]")
+
+
+def _index_map(values: Mapping[object, object] | None, name: str) -> dict[int, TimeFunction]:
+    out: dict[int, TimeFunction] = {}
+    for key, fn in (values or {}).items():
+        try:
+            i = int(key)  # type: ignore[call-overload]
+        except (TypeError, ValueError):
+            i = -1
+        if isinstance(key, bool) or str(key).strip() != str(i) or not 1 <= i <= 8:
+            raise InvalidInputError(f"excitation.{name}", key, "an input index 1..8 (the paper's numbering)")
+        tf = fn if isinstance(fn, TimeFunction) else as_time_function(fn, field_name=f"excitation.{name}.{i}")
+        if not tf.is_zero:
+            out[i] = tf
+    return out
+
+
+@dataclass(frozen=True, kw_only=True)
+class Excitation:
+    """Boundary inputs Fi, F*i (keys 1..8), distributed and point loads.
+
+    Examples
+    --------
+    Example 1 of the paper: F6 = 0.01 τ² at the hinged end.
+
+    >>> ex = Excitation.of(F={6: "0.01*tau**2"})
+    >>> sorted(ex.F), float(ex.F[6](2.0))
+    ([6], 0.04)
+    """
+
+    F: Mapping[int, TimeFunction] = field(default_factory=dict)
+    Fstar: Mapping[int, TimeFunction] = field(default_factory=dict)
+    P: SpaceTimeFunction = field(default_factory=SpaceTimeFunction.zero)
+    Q: SpaceTimeFunction = field(default_factory=SpaceTimeFunction.zero)
+    points: tuple[PointLoad, ...] = ()
+
+    @classmethod
+    def of(
+        cls,
+        *,
+        F: Mapping[object, object] | None = None,
+        Fstar: Mapping[object, object] | None = None,
+        P: object = 0.0,
+        Q: object = 0.0,
+        points: tuple[PointLoad, ...] = (),
+    ) -> Excitation:
+        """Build from plain values (expressions, numbers, series, callables)."""
+        return cls(
+            F=_index_map(F, "F"),
+            Fstar=_index_map(Fstar, "Fstar"),
+            P=as_space_time_function(P, field_name="excitation.P"),
+            Q=as_space_time_function(Q, field_name="excitation.Q"),
+            points=tuple(points),
+        )
+
+    @property
+    def has_boundary_inputs(self) -> bool:
+        return bool(self.F) or bool(self.Fstar)
+
+    def check_against(self, ends: Ends) -> None:
+        """Refuse inputs that the ends make contradictory (see the module docstring)."""
+        for i in self.Fstar:
+            if math.isinf(ends.beta[i - 1]):
+                raise InvalidInputError(
+                    f"excitation.Fstar.{i}",
+                    self.Fstar[i].description,
+                    f"beta{i} = inf prescribes {QUANTITY_NAMES[i - 1]} (through F{i}), so an end load F*{i} "
+                    "there is contradictory; remove it or make the spring finite",
+                )
+        for i in self.F:
+            if ends.beta[i - 1] == 0.0:
+                raise InvalidInputError(
+                    f"excitation.F.{i}",
+                    self.F[i].description,
+                    f"beta{i} = 0: no spring carries a prescribed {QUANTITY_NAMES[i - 1]}; "
+                    f"give the end load as F*{i} or a stiffness beta{i} > 0",
+                )
+
+    def boundary(self, ends: Ends) -> dict[int, tuple[float, TimeFunction | None, float, TimeFunction | None]]:
+        """For each driven i: (γi1, Fi, γi2, F*i), so F̄i = γi1 Fi + γi2 F*i (Eq. 13)."""
+        g1, g2 = ends.gamma1, ends.gamma2
+        return {
+            i: (float(g1[i - 1]), self.F.get(i), float(g2[i - 1]), self.Fstar.get(i))
+            for i in sorted(set(self.F) | set(self.Fstar))
+        }
+
+    def breakpoints(self) -> tuple[float, ...]:
+        fns = [*self.F.values(), *self.Fstar.values()]
+        fns += [f for p in self.points for f in (p.P, p.Q)]
+        return tuple(sorted({b for f in fns for b in f.breakpoints}))
+
+
+@dataclass(frozen=True, kw_only=True)
+class InitialConditions:
+    """W0(ξ), V0(ξ), Ẇ0(ξ), V̇0(ξ) of Eq. (14); all zero by default."""
+
+    W0: Law = field(default_factory=lambda: Law.constant(0.0))
+    V0: Law = field(default_factory=lambda: Law.constant(0.0))
+    W0_rate: Law = field(default_factory=lambda: Law.constant(0.0))
+    V0_rate: Law = field(default_factory=lambda: Law.constant(0.0))
+
+    @classmethod
+    def of(
+        cls, *, W0: object = 0.0, V0: object = 0.0, W0_rate: object = 0.0, V0_rate: object = 0.0
+    ) -> InitialConditions:
+        return cls(
+            W0=as_law(W0, field_name="initial.W0"),
+            V0=as_law(V0, field_name="initial.V0"),
+            W0_rate=as_law(W0_rate, field_name="initial.W0_rate"),
+            V0_rate=as_law(V0_rate, field_name="initial.V0_rate"),
+        )
+
+    @property
+    def is_zero(self) -> bool:
+        laws = (self.W0, self.V0, self.W0_rate, self.V0_rate)
+        return all(law.is_constant and float(law(np.array(0.0))) == 0.0 for law in laws)

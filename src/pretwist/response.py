@@ -1,0 +1,428 @@
+"""Forced vibration under time-dependent elastic boundary conditions (Eqs. 15–49).
+
+The paper's solution (Mindlin–Goodman, generalised): the change of variable (15)
+
+    W = w̄ + Σᵢ F̄ᵢ(τ) gᵢ(ξ),    V = v̄ + Σᵢ F̄ᵢ(τ) ḡᵢ(ξ)
+
+moves the boundary inputs into the loads (28), p̄ = P − M Σ F̄ᵢ'' gᵢ, and leaves
+homogeneous conditions (29)–(36); w̄, v̄ are expanded in the modes (45) and each
+modal coordinate obeys (46)–(48), solved by Duhamel's integral (49).
+
+pretwist evaluates (49) with the F̄'' term integrated by parts (twice; once
+more for the damping term), which is exact and removes every derivative of the
+inputs.  With aₙᵢ = ∫ M (Ŵₙ gᵢ + V̂ₙ ḡᵢ) dξ and Uₙ = Tₙ + Σᵢ aₙᵢ F̄ᵢ (the projection
+of the total displacement on mode n), (46) becomes
+
+    Uₙ'' + 2ζₙΛₙ Uₙ' + Λₙ² Uₙ = fₙ(τ) + Λₙ² Σᵢ aₙᵢ F̄ᵢ + 2ζₙΛₙ Σᵢ aₙᵢ F̄ᵢ'
+
+with fₙ = ∫ (Ŵₙ P + V̂ₙ Q) dξ plus the point loads, and the initial conditions
+(47)–(48) become the plain projections of W₀, Ẇ₀.  The solution is then
+
+    W = Σᵢ F̄ᵢ gᵢ  +  Σₙ (Uₙ − Σᵢ aₙᵢ F̄ᵢ) Ŵₙ          (15) with (45)
+
+whose first sum, the quasi-static part, is kept apart in the result.  Dropping
+the shifting functions leaves W ≈ Σₙ Uₙ Ŵₙ, the plain modal expansion, which
+converges far more slowly; :attr:`Transient.plain_modal` exposes it for
+comparison.  Sampled inputs are never differentiated.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import _duhamel
+from .beam import Beam
+from .ends import Ends
+from .errors import ConvergenceError, InvalidInputError
+from .excitation import Excitation, InitialConditions
+from .modes import MAX_MODES, Modes, natural_frequencies
+from .statics import ShiftingFunctions, check_statically_determinate, shifting_functions
+from .timefunctions import TimeFunction
+
+__all__ = ["Transient", "ResponseFields", "transient_response"]
+
+FloatArray = NDArray[np.float64]
+
+_MAX_INSTANTS = 2_000_000
+
+
+class ResponseFields(NamedTuple):
+    """Response on a (τ, ξ) grid; every field has shape (n_tau, n_xi).
+
+    Moments and shears follow the modes' convention: Mw = Byy W'' + Byz V''
+    and Sw = Mw' (and the y twins).
+    """
+
+    W: FloatArray
+    V: FloatArray
+    slope_W: FloatArray
+    slope_V: FloatArray
+    moment_W: FloatArray
+    moment_V: FloatArray
+    shear_W: FloatArray
+    shear_V: FloatArray
+
+
+@dataclass(frozen=True)
+class Transient:
+    """The transient response at the instants ``tau``.
+
+    Attributes
+    ----------
+    tau
+        Output instants, shape (n_tau,).
+    modes
+        The modes used (their count is the truncation).
+    modal
+        Tₙ(τ) of Eq. (45), shape (n_tau, n_modes).
+    inputs
+        F̄ᵢ(τ) for the driven inputs, shape (n_tau, 8) (zero columns for the others).
+    projection, projection_rate
+        Uₙ(τ) and Uₙ'(τ), the modal projection of the total displacement and
+        its rate, (n_tau, n_modes).
+    participation
+        aₙᵢ = ∫ M (Ŵₙ gᵢ + V̂ₙ ḡᵢ) dξ, shape (n_modes, 8).
+    truncation_estimate
+        Estimated max-norm error of W, V from truncating the modal series: the
+        largest contribution, over a 41-point check grid and all instants, of
+        the last quarter of the modes used.
+    integration_estimate
+        Bound on the max-norm error of W, V from the time integration (the
+        forcing's interpolation error over each interval).
+    convergence
+        (modes, truncation estimate) for each mode count tried.
+    """
+
+    beam: Beam
+    ends: Ends
+    tau: FloatArray
+    modes: Modes
+    shifting: ShiftingFunctions | None
+    modal: FloatArray
+    projection: FloatArray
+    projection_rate: FloatArray
+    inputs: FloatArray
+    input_functions: tuple[tuple[int, float, TimeFunction | None, float, TimeFunction | None], ...]
+    participation: FloatArray
+    truncation_estimate: float
+    integration_estimate: float
+    convergence: tuple[tuple[int, float], ...]
+
+    def fields(self, xi: ArrayLike) -> ResponseFields:
+        """W, V with slopes, moments and shears at the stations ``xi``: (n_tau, n_xi) each."""
+        x = _stations(xi)
+        s = self.modes.shapes(x)
+        total = [self.modal @ getattr(s, name) for name in ModeShapes_FIELDS]
+        if self.shifting is not None:
+            q = self.shifting.evaluate(x)
+            quasi = [q.g, q.gbar, q.slope, q.slope_bar, q.moment, q.moment_bar, q.shear, q.shear_bar]
+            total = [t + self.inputs @ part for t, part in zip(total, quasi, strict=True)]
+        return ResponseFields(*total)
+
+    def displacements(self, xi: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """W, V only (cheaper than :meth:`fields`); (n_tau, n_xi) each."""
+        x = _stations(xi)
+        w, v = self.modes.displacements(x)
+        w, v = self.modal @ w, self.modal @ v
+        if self.shifting is not None:
+            q = self.shifting.evaluate(x)
+            w, v = w + self.inputs @ q.g, v + self.inputs @ q.gbar
+        return w, v
+
+    def velocities(self, xi: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """Ẇ, V̇ at the stations ``xi``: (n_tau, n_xi) each.
+
+        Ẇ = Σ F̄ᵢ' gᵢ + Σ (Uₙ' − Σ aₙᵢ F̄ᵢ') Ŵₙ, so it needs F̄ᵢ': exact for
+        expressions, the interpolant's slope for a series, and the given
+        derivative for a callable.
+        """
+        x = _stations(xi)
+        rate = np.zeros((self.tau.size, 8))
+        for i, g1, f, g2, fstar in self.input_functions:
+            if f is not None:
+                rate[:, i - 1] += g1 * f.derivative(1, self.tau)
+            if fstar is not None:
+                rate[:, i - 1] += g2 * fstar.derivative(1, self.tau)
+        w, v = self.modes.displacements(x)
+        modal_rate = self.projection_rate - rate @ self.participation.T
+        wd, vd = modal_rate @ w, modal_rate @ v
+        if self.shifting is not None:
+            q = self.shifting.evaluate(x)
+            wd, vd = wd + rate @ q.g, vd + rate @ q.gbar
+        return wd, vd
+
+    def quasi_static(self, xi: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """The shifting-function part Σ F̄ᵢ gᵢ, Σ F̄ᵢ ḡᵢ of W, V: (n_tau, n_xi) each."""
+        x = _stations(xi)
+        if self.shifting is None:
+            zero = np.zeros((self.tau.size, x.size))
+            return zero, zero.copy()
+        q = self.shifting.evaluate(x)
+        return self.inputs @ q.g, self.inputs @ q.gbar
+
+    def plain_modal(self, xi: ArrayLike, count: int | None = None) -> tuple[FloatArray, FloatArray]:
+        """W, V of the plain modal expansion Σ Uₙ Ŵₙ (no shifting functions), first ``count`` modes."""
+        w, v = self.modes.displacements(_stations(xi))
+        n = self.modes.count if count is None else count
+        return self.projection[:, :n] @ w[:n], self.projection[:, :n] @ v[:n]
+
+
+ModeShapes_FIELDS = ("W", "V", "slope_W", "slope_V", "moment_W", "moment_V", "shear_W", "shear_V")
+
+
+def _stations(xi: ArrayLike) -> FloatArray:
+    x = np.atleast_1d(np.asarray(xi, dtype=float))
+    if x.ndim != 1 or not np.all(np.isfinite(x)) or np.any((x < 0) | (x > 1)):
+        raise InvalidInputError("xi", np.asarray(xi).tolist(), "stations must be finite and lie in [0, 1]")
+    return x
+
+
+def _instants(tau: ArrayLike) -> FloatArray:
+    t = np.atleast_1d(np.asarray(tau, dtype=float))
+    if t.ndim != 1 or t.size == 0 or not np.all(np.isfinite(t)):
+        raise InvalidInputError("tau", np.asarray(tau).tolist(), "a non-empty list of finite instants")
+    if np.any(t < 0):
+        raise InvalidInputError("tau", float(t[t < 0][0]), "instants must be >= 0 (the motion starts at tau = 0)")
+    if np.any(np.diff(t) <= 0):
+        raise InvalidInputError("tau", t.tolist()[:10], "instants must increase strictly")
+    if t.size > _MAX_INSTANTS:
+        raise InvalidInputError("tau", f"{t.size} instants", f"at most {_MAX_INSTANTS}")
+    return t
+
+
+def _damping(damping: float | ArrayLike, count: int) -> FloatArray:
+    z = np.asarray(damping, dtype=float)
+    if z.ndim == 0:
+        z = np.full(count, float(z))
+    if z.ndim != 1 or z.size < count:
+        raise InvalidInputError("damping", np.asarray(damping).tolist(), f"a ratio or one ratio per mode ({count})")
+    z = z[:count]
+    if not np.all(np.isfinite(z)) or np.any((z < 0) | (z >= 1)):
+        raise InvalidInputError("damping", z.tolist(), "modal damping ratios must lie in [0, 1)")
+    return z
+
+
+def transient_response(
+    beam: Beam,
+    ends: Ends,
+    excitation: Excitation,
+    tau: ArrayLike,
+    *,
+    initial: InitialConditions | None = None,
+    modes: int | None = None,
+    tolerance: float = 1e-6,
+    damping: float | ArrayLike = 0.0,
+) -> Transient:
+    """Solve the forced vibration problem (3)–(14) at the instants ``tau``.
+
+    Parameters
+    ----------
+    excitation
+        Boundary inputs, distributed and point loads.
+    tau
+        Output instants, increasing, ≥ 0.
+    initial
+        Initial displacements and velocities (default: at rest, undeformed).
+    modes
+        Number of modes.  ``None`` (default) chooses it: the count doubles
+        from 12 until the truncation estimate is below ``tolerance`` times the
+        largest |W|, |V|, or raises :class:`~pretwist.errors.ConvergenceError`.
+    tolerance
+        Relative accuracy target of the modal truncation and, a hundred times
+        tighter, of the time integration.
+    damping
+        Modal damping ratio ζₙ, one for all modes or one per mode (the paper: 0).
+
+    Examples
+    --------
+    Example 1 of the paper (Table 1): a clamped–hinged uniform beam whose hinge
+    moves as F6 = 0.01 τ².
+
+    >>> ends = Ends.from_restraints(left="clamped", right="hinged")
+    >>> r = transient_response(Beam.uniform(), ends, Excitation.of(F={6: "0.01*tau**2"}), [1.0, 3.0, 5.0])
+    >>> np.round(r.fields([1.0]).W[:, 0], 4)
+    array([0.01, 0.09, 0.25])
+    """
+    t = _instants(tau)
+    initial = initial or InitialConditions()
+    excitation.check_against(ends)
+    if not (isinstance(tolerance, float | int) and 0 < tolerance < 1):
+        raise InvalidInputError("tolerance", tolerance, "a relative tolerance in (0, 1)")
+    shifting = None
+    if excitation.has_boundary_inputs:
+        check_statically_determinate(ends)  # the shifting functions must exist
+        shifting = shifting_functions(beam, ends)
+    if modes is not None:
+        if isinstance(modes, bool) or not isinstance(modes, int | np.integer) or not 1 <= modes <= MAX_MODES:
+            raise InvalidInputError("modes", modes, f"a whole number of modes from 1 to {MAX_MODES}")
+        return _solve(beam, ends, excitation, initial, t, int(modes), shifting, tolerance, damping, ())
+    history: list[tuple[int, float]] = []
+    count = 12
+    while True:
+        result = _solve(beam, ends, excitation, initial, t, count, shifting, tolerance, damping, tuple(history))
+        history.append((count, result.truncation_estimate))
+        scale = _response_scale(result)
+        if result.truncation_estimate <= tolerance * max(scale, np.finfo(float).tiny):
+            return Transient(**{**result.__dict__, "convergence": tuple(history)})
+        if count >= MAX_MODES:
+            raise ConvergenceError(
+                f"the modal series did not reach {tolerance:g} relative with {count} modes "
+                f"(estimate {result.truncation_estimate:.3g} of {scale:.3g}); pass modes= or a looser tolerance"
+            )
+        count = min(2 * count, MAX_MODES)
+
+
+_CHECK = np.linspace(0.0, 1.0, 41)
+
+
+def _response_scale(result: Transient) -> float:
+    w, v = result.displacements(_CHECK)
+    return float(max(np.max(np.abs(w)), np.max(np.abs(v))))
+
+
+def _solve(
+    beam: Beam,
+    ends: Ends,
+    excitation: Excitation,
+    initial: InitialConditions,
+    t: FloatArray,
+    count: int,
+    shifting: ShiftingFunctions | None,
+    tolerance: float,
+    damping: float | ArrayLike,
+    history: tuple[tuple[int, float], ...],
+) -> Transient:
+    modes = natural_frequencies(beam, ends, count)
+    zeta = _damping(damping, count)
+    freq = modes.frequencies
+    rigid = freq == 0.0
+    xq, wq = _quadrature(beam, count)
+    shape_w, shape_v = modes.displacements(xq)
+    mass = beam.M(xq) * wq
+    # aₙᵢ = ∫ M (Ŵₙ gᵢ + V̂ₙ ḡᵢ) dξ  (Eq. 63 without ϖ²)
+    if shifting is not None:
+        g = shifting.evaluate(xq)
+        a = (shape_w * mass) @ g.g.T + (shape_v * mass) @ g.gbar.T  # (n_modes, 8)
+    else:
+        a = np.zeros((count, 8))
+    boundary = excitation.boundary(ends)
+
+    def inputs(s: FloatArray) -> FloatArray:
+        """F̄ᵢ(s) of Eq. (13); (8, n_s)."""
+        out = np.zeros((8, s.size))
+        for i, (g1, f, g2, fstar) in boundary.items():
+            if f is not None:
+                out[i - 1] += g1 * f(s)
+            if fstar is not None:
+                out[i - 1] += g2 * fstar(s)
+        return out
+
+    lam = -zeta * freq + 1j * freq * np.sqrt(1 - zeta**2)
+    kappa = freq**2 + 2 * zeta * freq * lam  # coefficient of aF̄ in the complex forcing
+    stations = np.array([p.at for p in excitation.points])
+    point_w, point_v = (d.T for d in modes.displacements(stations)) if stations.size else (np.zeros((0, count)),) * 2
+
+    def load_projection(s: FloatArray) -> FloatArray:
+        """fₙ(s): distributed and point loads projected on the modes; (n_modes, n_s)."""
+        out = np.zeros((count, s.size))
+        if not excitation.P.is_zero:
+            out += (shape_w * wq) @ excitation.P(xq[:, None], s[None, :])
+        if not excitation.Q.is_zero:
+            out += (shape_v * wq) @ excitation.Q(xq[:, None], s[None, :])
+        for k, p in enumerate(excitation.points):
+            if not p.P.is_zero:
+                out += point_w[k][:, None] * p.P(s)[None, :]
+            if not p.Q.is_zero:
+                out += point_v[k][:, None] * p.Q(s)[None, :]
+        return out
+
+    def forcing(s: FloatArray) -> NDArray[np.complex128]:
+        return np.asarray(load_projection(s) + (kappa[:, None] * (a @ inputs(s))), dtype=complex)
+
+    # integration grid: the output instants, every sample of a series, and a fine base grid
+    end = float(t[-1])
+    base = np.linspace(0.0, end, max(2, int(np.ceil(end / max(end, 1e-300) * 200)) + 1)) if end > 0 else np.zeros(1)
+    samples = np.array([b for b in excitation.breakpoints() if 0.0 < b < end])
+    grid = np.unique(np.concatenate([[0.0], t, base, samples]))
+    u0 = (shape_w * mass) @ initial.W0(xq) + (shape_v * mass) @ initial.V0(xq)
+    v0 = (shape_w * mass) @ initial.W0_rate(xq) + (shape_v * mass) @ initial.V0_rate(xq)
+    U = np.zeros((count, t.size))
+    Ur = np.zeros((count, t.size))
+    integration = np.zeros(count)
+    if grid.size > 1:
+        grid, values, tail = _duhamel.refine_grid(grid, forcing, 1e-2 * tolerance)
+        c, tail = _duhamel.interval_integrals(lam, grid, values)
+        index = np.searchsorted(grid, t)
+        elastic = ~rigid
+        if np.any(elastic):
+            I = _duhamel.accumulate(lam[elastic], grid, c[elastic])[:, index]
+            U[elastic] = I.imag / lam[elastic].imag[:, None]
+            # dI/dτ = G(τ) + λI, and Im G = 2ζΛΛd Σ a F̄ (the damping term's share)
+            Ur[elastic] = (lam[elastic][:, None] * I).imag / lam[elastic].imag[:, None]
+            integration[elastic] = np.sum(tail[elastic], axis=1) / lam[elastic].imag
+        if np.any(rigid):
+            j0, j1 = _duhamel.polynomial_moments(grid, values[rigid].real)
+            U[rigid] = t[None, :] * j0[:, index] - j1[:, index]
+            Ur[rigid] = j0[:, index]
+            integration[rigid] = np.sum(tail[rigid], axis=1) * max(end, 1.0)
+    # homogeneous part and the damping term's boundary value, −2ζΛ a F̄(0) h(τ)
+    decay = np.exp(np.outer(-zeta * freq, t))
+    wd = freq * np.sqrt(1 - zeta**2)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        h = np.where(rigid[:, None], t[None, :], decay * np.sin(np.outer(wd, t)) / np.where(rigid, 1.0, wd)[:, None])
+    cos = decay * np.cos(np.outer(wd, t))
+    homogeneous = np.where(
+        rigid[:, None],
+        u0[:, None] + v0[:, None] * t[None, :],
+        u0[:, None] * cos + (v0 + zeta * freq * u0)[:, None] * h,
+    )
+    fbar0 = a @ inputs(np.zeros(1))[:, 0]
+    U = U + homogeneous - (2 * zeta * freq * fbar0)[:, None] * h
+    fbar = inputs(t)  # (8, n_tau)
+    # rates: U_h', h' and the damping share of Im G
+    sin = decay * np.sin(np.outer(wd, t))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.where(rigid, 0.0, zeta * freq / np.where(rigid, 1.0, wd))
+        h_rate = np.where(rigid[:, None], 1.0, cos - ratio[:, None] * sin)
+        stiff = np.where(rigid, 0.0, (zeta * freq * v0 + freq**2 * u0) / np.where(rigid, 1.0, wd))
+    homogeneous_rate = np.where(rigid[:, None], v0[:, None], v0[:, None] * cos - stiff[:, None] * sin)
+    Ur = Ur + homogeneous_rate - (2 * zeta * freq * fbar0)[:, None] * h_rate + (2 * zeta * freq)[:, None] * (a @ fbar)
+    T = U - a @ fbar
+    modal = T.T
+    # error estimates on the check grid
+    check_w, check_v = modes.displacements(_CHECK)
+    peak = np.maximum(np.max(np.abs(check_w), axis=1), np.max(np.abs(check_v), axis=1))
+    quarter = max(2, count // 4) if count >= 4 else count
+    tail_w = modal[:, -quarter:] @ check_w[-quarter:]
+    tail_v = modal[:, -quarter:] @ check_v[-quarter:]
+    truncation = float(max(np.max(np.abs(tail_w)), np.max(np.abs(tail_v))))
+    return Transient(
+        beam=beam,
+        ends=ends,
+        tau=t,
+        modes=modes,
+        shifting=shifting,
+        modal=modal,
+        projection=U.T,
+        projection_rate=Ur.T,
+        inputs=fbar.T,
+        input_functions=tuple((i, *spec) for i, spec in boundary.items()),
+        participation=a,
+        truncation_estimate=truncation,
+        integration_estimate=float(np.sum(integration * peak)),
+        convergence=history + ((count, truncation),),
+    )
+
+
+def _quadrature(beam: Beam, count: int) -> tuple[FloatArray, FloatArray]:
+    """Gauss–Legendre nodes and weights on [0, 1], split at the beam's breakpoints."""
+    n = max(64, 3 * count + 32)
+    t, w = np.polynomial.legendre.leggauss(n)
+    edges = np.array([0.0, *beam.breakpoints, 1.0])
+    xs = [a + 0.5 * (b - a) * (t + 1) for a, b in zip(edges[:-1], edges[1:], strict=True)]
+    ws = [0.5 * (b - a) * w for a, b in zip(edges[:-1], edges[1:], strict=True)]
+    return np.concatenate(xs), np.concatenate(ws)
