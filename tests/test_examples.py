@@ -36,3 +36,11 @@ def test_modes_fig2():
     # untwisted, the first mode is the weak-plane (B1) cantilever mode; B and M both taper
     # towards the tip, which lifts it above the uniform 1.87510407^2 = 3.516; twist lifts it more
     assert 3.516 < numbers["Lambda1_untwisted"] < numbers["Lambda1"]
+
+
+def test_table1():
+    numbers = load("table1").main()
+    # 14 of 15 printed entries of row b to four decimals; the 15th is the double-rounding
+    # case documented in VALIDATION.md (0.10794962 against a printed 0.1080)
+    assert numbers["entries_matching_row_b"] == 14
+    assert numbers["W_tau5_xi06"] == pytest.approx(0.1079496152, abs=2e-9)
