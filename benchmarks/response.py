@@ -36,7 +36,6 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _fe_newmark import response as newmark_response  # noqa: E402
-
 from pretwist import Beam, Ends  # noqa: E402
 from pretwist.excitation import Excitation  # noqa: E402
 from pretwist.response import transient_response  # noqa: E402

@@ -5,8 +5,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import assert_cli_rejects
 
+from conftest import assert_cli_rejects
 from pretwist.cli import main
 
 TABLE1 = """
@@ -70,7 +70,8 @@ def test_response_with_point_load_damping_and_initial_table(capsys, tmp_path):
 def test_response_csv_and_plot(tmp_path):
     path = write(tmp_path, TABLE1)
     csv_path, png = tmp_path / "out.csv", tmp_path / "r.png"
-    assert main(["response", str(path), "--xi", "0,1", "--tau", "0,1,2", "--csv", str(csv_path), "--plot", str(png)]) == 0
+    args = ["--xi", "0,1", "--tau", "0,1,2", "--csv", str(csv_path), "--plot", str(png)]
+    assert main(["response", str(path), *args]) == 0
     rows = csv_path.read_text().strip().splitlines()
     assert rows[0] == "tau,xi,W,V,W_quasi_static,V_quasi_static" and len(rows) == 1 + 3 * 2
     last = [float(v) for v in rows[-1].split(",")]
@@ -81,7 +82,8 @@ def test_response_csv_and_plot(tmp_path):
 def test_sampled_csv_series_through_the_cli(capsys, tmp_path):
     samples = np.linspace(0, 3, 31)
     (tmp_path / "motion.csv").write_text("tau,value\n" + "\n".join(f"{t},{0.01 * t}" for t in samples))
-    sampled = write(tmp_path, TABLE1.replace('F = { 6 = "0.01*tau**2" }', 'F = { 6 = { csv = "motion.csv" } }'), "s.toml")
+    text = TABLE1.replace('F = { 6 = "0.01*tau**2" }', 'F = { 6 = { csv = "motion.csv" } }')
+    sampled = write(tmp_path, text, "s.toml")
     exact = write(tmp_path, TABLE1.replace('"0.01*tau**2"', '"0.01*tau"'), "e.toml")
     outputs = []
     for path in (sampled, exact):
@@ -97,7 +99,7 @@ def test_sampled_csv_series_through_the_cli(capsys, tmp_path):
         ('F = { 0 = "tau" }', "excitation.F"),
         ('Fstar = { 6 = "tau" }', "excitation.Fstar.6"),
         ('F = { 6 = "sin(t)" }', "excitation.F.6"),
-        ('F = { 6 = "__import__(\'os\')" }', "excitation.F.6"),
+        ("F = { 6 = \"__import__('os')\" }", "excitation.F.6"),
         ("F = { 6 = { tau = [0, 2, 1], value = [0, 1, 2] } }", "excitation.F.6"),
         ("F = { 6 = { tau = [0, 1, 2], value = [0, nan, 2] } }", "excitation.F.6"),
         ('F = { 6 = { csv = "missing.csv" } }', "excitation.F.6"),
