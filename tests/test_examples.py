@@ -44,3 +44,14 @@ def test_table1():
     # case documented in VALIDATION.md (0.10794962 against a printed 0.1080)
     assert numbers["entries_matching_row_b"] == 14
     assert numbers["W_tau5_xi06"] == pytest.approx(0.1079496152, abs=2e-9)
+
+
+def test_example3_and_fig2():
+    numbers = load("example3_control").main()
+    # Fig. 2's conclusion: xi(2 - xi)Phi changes the tip amplitude most, xi^2 Phi least
+    assert numbers["change_root"] > numbers["change_linear"] > numbers["change_square"] > 0
+    # the direct solution and the modal series (61)-(63) give the same control inputs
+    assert numbers["max_relative_method_difference"] < 1e-8
+    # physical estimate: at omega = 1 << Lambda_1 the root translation that cancels the tip
+    # motion is about minus the tip amplitude (2.5e-4 in z): the printed -0.04757 is ~200x that
+    assert -3e-4 < numbers["F2_tip"] < -2e-4

@@ -2,11 +2,13 @@
 elastic boundary conditions (S. M. Lin, AIAA J.).
 
 The public names, in the order the data flows: the beam and its ends, then
-statics (integral functions, shifting functions, stiffness matrix), then
-modes (natural frequencies and mode shapes).
+statics (integral functions, shifting functions, stiffness matrix), modes
+(natural frequencies and mode shapes), the transient response, the steady
+harmonic response, and boundary vibration control.
 """
 
 from .beam import Beam, Section
+from .control import Control, control, search_controls
 from .ends import QUANTITY_NAMES, STATE_NAMES, Ends, Plane, Restraint
 from .errors import (
     ConvergenceError,
@@ -16,9 +18,12 @@ from .errors import (
     ResonanceError,
     StaticallySingularError,
 )
+from .excitation import Excitation, InitialConditions, PointLoad
 from .expressions import Expression, parse_expression
+from .harmonic import HarmonicLoads, HarmonicPoint, HarmonicResponse, frequency_response, harmonic_response
 from .laws import Law, LawKind, as_law
 from .modes import MAX_MODES, EigenSolver, Modes, ModeShapes, natural_frequencies
+from .response import ResponseFields, Transient, transient_response
 from .statics import (
     SYMMETRIC_DOFS,
     IntegralFunctions,
@@ -29,6 +34,7 @@ from .statics import (
     shifting_functions,
     stiffness_matrix,
 )
+from .timefunctions import SpaceTimeFunction, TimeFunction
 
 __all__ = [
     "Beam",
@@ -56,6 +62,22 @@ __all__ = [
     "EigenSolver",
     "MAX_MODES",
     "natural_frequencies",
+    "Excitation",
+    "PointLoad",
+    "InitialConditions",
+    "TimeFunction",
+    "SpaceTimeFunction",
+    "Transient",
+    "ResponseFields",
+    "transient_response",
+    "HarmonicLoads",
+    "HarmonicPoint",
+    "HarmonicResponse",
+    "harmonic_response",
+    "frequency_response",
+    "Control",
+    "control",
+    "search_controls",
     "PretwistError",
     "InvalidInputError",
     "ExpressionError",

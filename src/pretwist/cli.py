@@ -17,8 +17,10 @@ import numpy as np
 
 from . import __version__
 from ._cli_support import format_table, parse_grid, to_json
+from .control import control, search_controls
 from .ends import QUANTITY_NAMES
 from .errors import InvalidInputError, PretwistError
+from .harmonic import frequency_response, harmonic_response
 from .modes import MAX_MODES, natural_frequencies
 from .problem import load_problem
 from .response import transient_response
@@ -67,6 +69,24 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--csv", metavar="FILE", help="write a tidy table tau, xi, W, V, quasi-static W, V")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=_run_response)
+
+    p = sub.add_parser("harmonic", help="steady harmonic response (Eqs. 60-63)")
+    p.add_argument("problem")
+    p.add_argument("--xi", default="0:1:0.1", help="stations: a list or a range start:stop:step")
+    p.add_argument("--method", default="direct", choices=["direct", "modal"], help="direct BVP (exact) or modal series")
+    p.add_argument("--band", help="sweep omega over a list or range start:stop:step (modal series)")
+    p.add_argument("--plot", metavar="PNG", help="with --band: draw the frequency response at the last station")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=_run_harmonic)
+
+    p = sub.add_parser("control", help="boundary inputs that hold stations still (Eqs. 64-66)")
+    p.add_argument("problem")
+    p.add_argument("--zero-at", required=True, help="one to four stations, e.g. 1.0 or 0.3,1.0")
+    p.add_argument("--inputs", help="input indices 1..8, e.g. 2,4 (omit with --search)")
+    p.add_argument("--search", action="store_true", help="rank every admissible input subset by effort")
+    p.add_argument("--xi", default="0:1:0.1", help="stations of the controlled response")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=_run_control)
 
     p = sub.add_parser("stiffness", help="exact 8x8 element stiffness matrix (Eqs. 57-58)")
     p.add_argument("problem")
@@ -188,6 +208,90 @@ def _parse_tolerance(text: str) -> float:
     if not 0 < value < 1:
         raise InvalidInputError("--tolerance", text, "a relative tolerance in (0, 1)")
     return value
+
+
+def _run_harmonic(args: argparse.Namespace) -> str:
+    xi = parse_grid(args.xi, field="--xi", lower=0.0, upper=1.0)
+    problem = load_problem(args.problem)
+    ends = problem.require_ends()
+    if args.band:
+        band = parse_grid(args.band, field="--band", lower=0.0, upper=None)
+        w, v = frequency_response(problem.beam, ends, band, problem.harmonic, xi, damping=problem.damping)
+        if args.plot:
+            from .plotting import plot_frf
+
+            plot_frf(band, xi, w, v, args.plot)
+        payload: dict[str, object] = {"omega": band, "xi": xi, "W": w.real, "V": v.real}
+        if np.any(w.imag) or np.any(v.imag):
+            payload.update({"W_cos": w.imag, "V_cos": v.imag})
+        if args.json:
+            return to_json(payload)
+        rows = [[o, x, abs(w[i, j]), abs(v[i, j])] for i, o in enumerate(band) for j, x in enumerate(xi)]
+        return format_table(["omega", "xi", "|W|", "|V|"], rows)
+    if args.plot:
+        raise InvalidInputError("--plot", args.plot, "harmonic plots draw a frequency response: give --band too")
+    omega = problem.require_omega()
+    damped = np.any(np.asarray(problem.damping) != 0)
+    method = "modal" if damped else args.method
+    r = harmonic_response(problem.beam, ends, omega, problem.harmonic, method=method, damping=problem.damping)
+    w, v = r.amplitudes(xi)
+    payload = {"omega": omega, "xi": xi, "W": w.real, "V": v.real, "method": r.method}
+    if damped:
+        payload.update({"W_cos": w.imag, "V_cos": v.imag})
+    if args.json:
+        return to_json(payload)
+    head = f"steady harmonic response at omega = {omega:g} ({r.method}); W(tau) = W sin + W_cos cos"
+    rows = [[x, w[j].real, v[j].real] for j, x in enumerate(xi)]
+    return head + "\n\n" + format_table(["xi", "W", "V"], rows)
+
+
+def _run_control(args: argparse.Namespace) -> str:
+    stations = parse_grid(args.zero_at, field="--zero-at", lower=0.0, upper=1.0)
+    xi = parse_grid(args.xi, field="--xi", lower=0.0, upper=1.0)
+    if len(set(stations.tolist())) != stations.size:
+        raise InvalidInputError("--zero-at", args.zero_at, "stations must be distinct")
+    if stations.size > 4:
+        raise InvalidInputError("--zero-at", args.zero_at, "at most four stations (eight inputs)")
+    problem = load_problem(args.problem)
+    ends = problem.require_ends()
+    omega = problem.require_omega()
+    if args.search:
+        ranked = search_controls(problem.beam, ends, omega, problem.harmonic, stations)
+        if args.json:
+            return to_json({"ranking": [
+                {"inputs": {str(i): v for i, v in c.inputs.items()}, "effort": c.effort,
+                 "condition_number": c.condition_number} for c in ranked
+            ]})  # fmt: skip
+        rows: list[list[float | str]] = [[",".join(map(str, c.inputs)), c.effort, c.condition_number] for c in ranked]
+        return format_table(["inputs", "effort", "condition"], rows, width=16)
+    if not args.inputs:
+        raise InvalidInputError("--inputs", None, "give the inputs to use, e.g. --inputs 2,4 (or --search)")
+    try:
+        chosen = [int(t) for t in args.inputs.split(",")]
+    except ValueError:
+        raise InvalidInputError("--inputs", args.inputs, "input indices 1..8 separated by commas") from None
+    c = control(problem.beam, ends, omega, problem.harmonic, stations, chosen)
+    w, v = c.amplitudes(xi)
+    payload = {
+        "inputs": {str(i): value for i, value in c.inputs.items()},
+        "condition_number": c.condition_number,
+        "kind": c.kind,
+        "residual": c.residual,
+        "xi": xi,
+        "W": w,
+        "V": v,
+    }
+    if c.kind == "minimum-norm":
+        payload["note"] = "more inputs than conditions: these are the minimum-norm inputs"
+    if c.kind == "least-squares":
+        payload["note"] = "fewer inputs than conditions: these are the least-squares inputs; see residual"
+    if args.json:
+        return to_json(payload)
+    lines = [f"control at omega = {omega:g}: {c.kind}, condition number {c.condition_number:.4g}, "
+             f"residual {c.residual:.2g}"]  # fmt: skip
+    lines += [f"  F^{i} = {value:.10g}" for i, value in c.inputs.items()]
+    lines += ["", format_table(["xi", "W", "V"], [[x, w[j], v[j]] for j, x in enumerate(xi)])]
+    return "\n".join(lines)
 
 
 def _run_stiffness(args: argparse.Namespace) -> str:

@@ -16,7 +16,7 @@ from .errors import InvalidInputError
 from .modes import Modes
 from .response import Transient
 
-__all__ = ["plot_modes", "plot_response"]
+__all__ = ["plot_modes", "plot_response", "plot_frf", "plot_fig2", "plot_fig3"]
 
 
 def _pyplot() -> Any:
@@ -93,5 +93,54 @@ def plot_response(result: Transient, path: str | Path, *, stations: int = 101) -
         f"transient response, {result.modes.count} modes (truncation estimate {result.truncation_estimate:.1e})",
         fontsize=10,
     )
+    figure.tight_layout()
+    _save(figure, path)
+
+
+def plot_frf(omega: np.ndarray, xi: np.ndarray, w: np.ndarray, v: np.ndarray, path: str | Path) -> None:
+    """|W| and |V| against ϖ at the last station (log scale)."""
+    plt = _pyplot()
+    figure, ax = plt.subplots(figsize=(7, 4))
+    ax.semilogy(omega, np.abs(w[:, -1]) + 1e-300, label=f"|W(ξ = {xi[-1]:g})|")
+    ax.semilogy(omega, np.abs(v[:, -1]) + 1e-300, "--", label=f"|V(ξ = {xi[-1]:g})|")
+    ax.set_xlabel("ϖ")
+    ax.set_ylabel("amplitude")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    figure.tight_layout()
+    _save(figure, path)
+
+
+def plot_fig2(phi: np.ndarray, curves: dict[str, tuple[np.ndarray, np.ndarray]], path: str | Path) -> None:
+    """Fig. 2 of the paper: tip amplitudes |W(1)|, |V(1)| against the tip pretwist Φ, per law."""
+    plt = _pyplot()
+    figure, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for k, (label, (w, v)) in enumerate(curves.items()):
+        axes[0].plot(np.degrees(phi), np.abs(w), f"C{k}-", label=label)
+        axes[1].plot(np.degrees(phi), np.abs(v), f"C{k}--", label=label)
+    for ax, name in zip(axes, ("|W(1)|", "|V(1)|"), strict=True):
+        ax.set_xlabel("tip pretwist Φ (degrees)")
+        ax.set_ylabel(name)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+    figure.suptitle("Fig. 2: P = 0.003 sin τ δ(ξ − 0.5), tapered cantilever", fontsize=10)
+    figure.tight_layout()
+    _save(figure, path)
+
+
+def plot_fig3(xi: np.ndarray, cases: dict[str, tuple[np.ndarray, np.ndarray]], path: str | Path) -> None:
+    """Fig. 3 of the paper: W(ξ) and V(ξ) amplitudes without and with the three controls."""
+    plt = _pyplot()
+    figure, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for k, (label, (w, v)) in enumerate(cases.items()):
+        axes[0].plot(xi, w, f"C{k}-", label=label)
+        axes[1].plot(xi, v, f"C{k}--", label=label)
+    for ax, name in zip(axes, ("Ŵ(ξ)", "V̂(ξ)"), strict=True):
+        ax.axhline(0.0, color="0.7", lw=0.6)
+        ax.set_xlabel("ξ")
+        ax.set_ylabel(name)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+    figure.suptitle("Fig. 3: boundary control of the θ = πξ cantilever", fontsize=10)
     figure.tight_layout()
     _save(figure, path)

@@ -35,17 +35,19 @@ from .beam import Beam
 from .ends import Ends, Restraint
 from .errors import InvalidInputError
 from .excitation import Excitation, InitialConditions, PointLoad
+from .harmonic import HarmonicLoads, HarmonicPoint
 from .timefunctions import as_time_function
 
 __all__ = ["Problem", "load_problem", "parse_problem"]
 
-_SECTIONS = {"beam", "ends", "title", "excitation", "initial", "damping"}
+_SECTIONS = {"beam", "ends", "title", "excitation", "initial", "damping", "harmonic"}
 _BEAM_KEYS = {"B1", "B2", "twist", "M", "Byy", "Bzz", "Byz"}
 _ENDS_KEYS = {"beta", "left", "right"}
 _EXCITATION_KEYS = {"F", "Fstar", "P", "Q", "point"}
 _POINT_KEYS = {"at", "P", "Q"}
 _INITIAL_KEYS = {"W0", "V0", "W0_rate", "V0_rate"}
 _DAMPING_KEYS = {"zeta"}
+_HARMONIC_KEYS = {"omega", "F", "Fstar", "P", "Q", "point"}
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -62,6 +64,13 @@ class Problem:
     excitation: Excitation = field(default_factory=Excitation)
     initial: InitialConditions = field(default_factory=InitialConditions)
     damping: float | tuple[float, ...] = 0.0
+    omega: float | None = None
+    harmonic: HarmonicLoads = field(default_factory=HarmonicLoads)
+
+    def require_omega(self) -> float:
+        if self.omega is None:
+            raise InvalidInputError("harmonic.omega", None, "this command needs [harmonic] omega = ... (>= 0)")
+        return self.omega
 
     def require_ends(self) -> Ends:
         if self.ends is None:
@@ -104,7 +113,37 @@ def parse_problem(data: Mapping[str, Any], *, with_ends: bool = True, base: Path
     excitation = _parse_excitation(_table(data.get("excitation", {}), "excitation"), base)
     initial = _parse_initial(_table(data.get("initial", {}), "initial"))
     damping = _parse_damping(_table(data.get("damping", {}), "damping"))
-    return Problem(beam=beam, ends=ends, title=title, excitation=excitation, initial=initial, damping=damping)
+    omega, harmonic = _parse_harmonic(_table(data.get("harmonic", {}), "harmonic"))
+    return Problem(
+        beam=beam, ends=ends, title=title, excitation=excitation, initial=initial, damping=damping,
+        omega=omega, harmonic=harmonic,
+    )  # fmt: skip
+
+
+def _parse_harmonic(table: Mapping[str, Any]) -> tuple[float | None, HarmonicLoads]:
+    _check_keys(table, _HARMONIC_KEYS, "harmonic", "a harmonic setting")
+    omega = table.get("omega")
+    if omega is not None and (isinstance(omega, bool) or not isinstance(omega, int | float) or not omega >= 0):
+        raise InvalidInputError("harmonic.omega", omega, "the excitation frequency must be a number >= 0")
+    for name in ("F", "Fstar"):
+        if not isinstance(table.get(name, {}), Mapping):
+            raise InvalidInputError(f"harmonic.{name}", table[name], "a table of amplitudes: { 2 = 0.01 }")
+    points = []
+    raw = table.get("point", [])
+    if not isinstance(raw, list):
+        raise InvalidInputError("harmonic.point", raw, "an array of tables [[harmonic.point]]")
+    for k, point in enumerate(raw, start=1):
+        where = f"harmonic.point[{k}]"
+        point = _table(point, where)
+        _check_keys(point, _POINT_KEYS, where, "a point load")
+        if "at" not in point:
+            raise InvalidInputError(f"{where}.at", None, "a point load needs its station 'at' in [0, 1]")
+        points.append(HarmonicPoint(at=point["at"], P=point.get("P", 0.0), Q=point.get("Q", 0.0)))
+    loads = HarmonicLoads.of(
+        F=table.get("F", {}), Fstar=table.get("Fstar", {}), P=table.get("P", 0.0), Q=table.get("Q", 0.0),
+        points=tuple(points),
+    )  # fmt: skip
+    return (None if omega is None else float(omega)), loads
 
 
 def _parse_excitation(table: Mapping[str, Any], base: Path | None) -> Excitation:

@@ -87,8 +87,8 @@ class Transient:
     participation
         aₙᵢ = ∫ M (Ŵₙ gᵢ + V̂ₙ ḡᵢ) dξ, shape (n_modes, 8).
     truncation_estimate
-        Estimated max-norm error of W, V from truncating the modal series: the
-        largest contribution, over a 41-point check grid and all instants, of
+        Estimated max-norm error of W, V from truncating the modal series: twice
+        the largest contribution, over a 41-point check grid and all instants, of
         the last quarter of the modes used.
     integration_estimate
         Bound on the max-norm error of W, V from the time integration (the
@@ -399,7 +399,9 @@ def _solve(
     quarter = max(2, count // 4) if count >= 4 else count
     tail_w = modal[:, -quarter:] @ check_w[-quarter:]
     tail_v = modal[:, -quarter:] @ check_v[-quarter:]
-    truncation = float(max(np.max(np.abs(tail_w)), np.max(np.abs(tail_v))))
+    # twice the last quarter's contribution: the remainder of a series whose terms fall like
+    # n⁻⁴ is about 2.3 times the last quarter's share
+    truncation = 2 * float(max(np.max(np.abs(tail_w)), np.max(np.abs(tail_v))))
     return Transient(
         beam=beam,
         ends=ends,

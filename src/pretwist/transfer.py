@@ -169,14 +169,32 @@ def _cached_pencil(model: TransferModel) -> tuple[FloatArray, NDArray[np.int_], 
 
 
 def _fundamental(model: TransferModel, lam: float) -> FloatArray:
+    return _collocation_solve(model, lam, None)[0]
+
+
+def _collocation_solve(
+    model: TransferModel, lam: float, forcing: FloatArray | None
+) -> tuple[FloatArray, FloatArray | None]:
+    """Fundamental matrices and, for ``forcing`` f (n_sub, points, 8), the particular
+    solutions of y' = A y + f with y(a) = 0 on each sub-element.
+
+    Returns Y (n_sub, points, 8, 8) and y_p (n_sub, points, 8) or None.
+    """
     L0, flat, values = _cached_pencil(model)
     n_sub, size, _ = L0.shape
     L = L0.copy()
     L.reshape(-1)[flat] -= lam * values
-    rhs = np.zeros((n_sub, size, 8))
-    rhs[:, :8, :] = np.eye(8)
-    Y = np.linalg.solve(L, rhs)
-    return np.asarray(Y.reshape(n_sub, model.points, 8, 8), dtype=float)
+    columns = 8 if forcing is None else 9
+    rhs = np.zeros((n_sub, size, columns))
+    rhs[:, :8, :8] = np.eye(8)
+    if forcing is not None:
+        f = forcing.copy()
+        f[:, 0, :] = 0.0  # node 0 carries y(a) = 0
+        rhs[:, :, 8] = f.reshape(n_sub, size)
+    solution = np.linalg.solve(L, rhs)
+    Y = np.asarray(solution[:, :, :8].reshape(n_sub, model.points, 8, 8), dtype=float)
+    particular = None if forcing is None else np.asarray(solution[:, :, 8].reshape(n_sub, model.points, 8), dtype=float)
+    return Y, particular
 
 
 def _element_stiffness(T: FloatArray) -> FloatArray:
@@ -465,3 +483,69 @@ def interpolate(model: TransferModel, values: FloatArray, xi: FloatArray) -> Flo
         c[rows, cols] = 1.0
         out[..., mask] = np.einsum("...p,qp->...q", values[..., e, :], c)
     return out
+
+
+def harmonic_state(beam: Beam, ends: Ends, lam: float, boundary: FloatArray, loads: object) -> object:
+    """The exact steady harmonic solution at λ = ϖ² (no modal truncation).
+
+    Solves y' = A(ξ; λ) y + f, f = (0, 0, 0, P̂, 0, 0, 0, Q̂), with B0 y(0) + B1 y(1) = F̂ (the
+    conditions 5–12 at amplitude level), by multiple shooting: the unknowns are the
+    states at the start of every sub-element and at ξ = 1, linked by the sub-element
+    transfer matrices and particular solutions, and by the shear jumps P̂ₖ, Q̂ₖ at point
+    loads.  Short sub-elements keep the block system well conditioned at any ϖ.
+    Returns a function ξ ↦ (Ŵ, V̂).
+    """
+    from .harmonic import HarmonicLoads
+
+    assert isinstance(loads, HarmonicLoads)
+    rhs_boundary = np.asarray(boundary, dtype=float).copy()
+    g2 = ends.gamma2
+    interior = []
+    for p in loads.points:
+        if p.at == 0.0:  # a load at an end is the end force F*: F̄ gains γ2 times it
+            rhs_boundary[1] += g2[1] * p.P
+            rhs_boundary[3] += g2[3] * p.Q
+        elif p.at == 1.0:
+            rhs_boundary[5] += g2[5] * p.P
+            rhs_boundary[7] += g2[7] * p.Q
+        else:
+            interior.append(p)
+    base = model_for(beam, max(lam, 1.0))
+    edges = np.unique(np.concatenate([base.edges, [p.at for p in interior]]))
+    model = TransferModel(beam, edges, _CHECK_COLLOCATION)
+    xi = model.stations()
+    forcing = np.zeros(xi.shape + (8,))
+    forcing[..., 3] = loads.P(xi)
+    forcing[..., 7] = loads.Q(xi)
+    Y, particular = _collocation_solve(model, lam, forcing)
+    assert particular is not None
+    n = model.elements
+    size = 8 * (n + 1)
+    A = np.zeros((size, size))
+    b = np.zeros(size)
+    eye = np.eye(8)
+    for k in range(n):
+        rows = slice(8 * k, 8 * k + 8)
+        A[rows, 8 * (k + 1) : 8 * (k + 2)] = eye
+        A[rows, 8 * k : 8 * k + 8] = -Y[k, -1]
+        b[rows] = particular[k, -1]
+        if k + 1 < n:
+            for p in interior:
+                if p.at == edges[k + 1]:
+                    b[8 * k + 3] += p.P
+                    b[8 * k + 7] += p.Q
+    b0, b1 = ends.boundary_matrices()
+    rows = slice(8 * n, 8 * n + 8)
+    A[rows, 0:8] = b0
+    A[rows, 8 * n : 8 * n + 8] = b1
+    b[rows] = rhs_boundary
+    # balance the rows before solving (transfer and boundary rows have different scales)
+    scale = 1.0 / np.maximum(np.max(np.abs(A), axis=1), np.finfo(float).tiny)
+    starts = np.linalg.solve(A * scale[:, None], b * scale).reshape(n + 1, 8)
+    states = np.einsum("spij,sj->spi", Y, starts[:n]) + particular  # (n_sub, points, 8)
+
+    def evaluate(x: FloatArray) -> tuple[FloatArray, FloatArray]:
+        values = interpolate(model, np.moveaxis(states[..., [0, 4]], -1, 0), x)
+        return values[0], values[1]
+
+    return evaluate

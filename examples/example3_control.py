@@ -1,0 +1,125 @@
+"""Example 3 and Figs. 2-3 of the paper: harmonic response and boundary vibration control.
+
+The tapered cantilever (B1 = 1 - 0.1 xi, B2 = 100 (1 - 0.1 xi)^3, M = 1 - 0.1 xi) under
+P = 0.003 sin(tau) delta(xi - 0.5).
+
+* Fig. 2: tip amplitudes against the tip pretwist Phi for theta = xi Phi, xi^2 Phi and
+  xi (2 - xi) Phi.
+* Example 3 / Fig. 3 (theta = pi xi): inputs F2, F4 or F1, F3 that hold the tip still, and
+  F1..F4 that hold xi = 0.3 and 1; each computed by the direct solution and by the modal
+  series (61)-(63), beside the printed values.
+
+Run as a script to write fig2.png and fig3.png (to the folder given, default .).
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from pretwist import Beam, Ends
+from pretwist.control import control
+from pretwist.harmonic import HarmonicLoads, HarmonicPoint, harmonic_response
+
+ENDS = Ends.from_restraints(left="clamped", right="free")
+LOADS = HarmonicLoads.of(points=(HarmonicPoint(at=0.5, P=0.003),))
+LAWS = {"θ = ξΦ": "xi*{phi}", "θ = ξ²Φ": "xi**2*{phi}", "θ = ξ(2 − ξ)Φ": "xi*(2 - xi)*{phi}"}
+PRINTED = {
+    "tip, inputs 2 and 4": ([1.0], [2, 4], {2: -0.04757, 4: -0.01920}),
+    "tip, inputs 1 and 3": ([1.0], [1, 3], {1: -0.04850, 3: -0.01898}),
+    "0.3 and tip, inputs 1-4": ([0.3, 1.0], [1, 2, 3, 4], {1: -0.05526, 2: 0.00665, 3: -0.02491, 4: 0.00594}),
+}
+
+
+def blade(twist: str = "pi*xi") -> Beam:
+    return Beam.principal(B1="1 - 0.1*xi", B2="100*(1 - 0.1*xi)**3", twist=twist, M="1 - 0.1*xi")
+
+
+def fig2_curves(phis: np.ndarray) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    curves = {}
+    for label, law in LAWS.items():
+        w, v = [], []
+        for phi in phis:
+            r = harmonic_response(blade(law.format(phi=repr(float(phi)))), ENDS, 1.0, LOADS)
+            a, b = r.amplitudes([1.0])
+            w.append(a[0].real)
+            v.append(b[0].real)
+        curves[label] = (np.array(w), np.array(v))
+    return curves
+
+
+def example3() -> dict[str, dict[str, object]]:
+    """Each strategy by both methods: {name: {"direct": {...}, "modal": {...}, "printed": {...}}}."""
+    beam = blade()
+    # the modal series (61)-(63): the uncontrolled response and the unit responses W*_i, once
+    base = harmonic_response(beam, ENDS, 1.0, LOADS, method="modal")  # point load: 1e-8 (N^-3 tail)
+    units = {
+        i: harmonic_response(beam, ENDS, 1.0, HarmonicLoads.of(F={i: 1.0}), method="modal", tolerance=1e-10)
+        for i in (1, 2, 3, 4)
+    }
+    out: dict[str, dict[str, object]] = {}
+    for name, (stations, inputs, printed) in PRINTED.items():
+        direct = control(beam, ENDS, 1.0, LOADS, stations, inputs)
+        x = np.array(stations)
+        rows = np.concatenate([v.real for v in base.amplitudes(x)])
+        columns = [np.concatenate([v.real for v in units[i].amplitudes(x)]) for i in inputs]
+        modal = np.linalg.solve(np.column_stack(columns), -rows)
+        out[name] = {
+            "direct": direct.inputs,
+            "modal": dict(zip(inputs, modal.tolist(), strict=True)),
+            "printed": printed,
+            "condition_number": direct.condition_number,
+            "residual": direct.residual,
+        }
+    return out
+
+
+def main() -> dict[str, float]:
+    """Key numbers (asserted by tests/test_examples.py)."""
+    phis = np.linspace(0.0, np.pi, 7)
+    curves = fig2_curves(phis)
+    change = {label: float(np.max(np.abs(np.hypot(w, v) - np.hypot(w[0], v[0])))) for label, (w, v) in curves.items()}
+    e3 = example3()
+    tip = e3["tip, inputs 2 and 4"]
+    direct, modal = tip["direct"], tip["modal"]
+    assert isinstance(direct, dict) and isinstance(modal, dict)
+    worst = 0.0
+    for strategy in e3.values():
+        d, m = strategy["direct"], strategy["modal"]
+        assert isinstance(d, dict) and isinstance(m, dict)
+        worst = max(worst, max(abs(d[i] - m[i]) / abs(d[i]) for i in d))
+    return {
+        "change_linear": change["θ = ξΦ"],
+        "change_square": change["θ = ξ²Φ"],
+        "change_root": change["θ = ξ(2 − ξ)Φ"],
+        "F2_tip": float(direct[2]),
+        "F4_tip": float(direct[4]),
+        "max_relative_method_difference": float(worst),
+    }
+
+
+if __name__ == "__main__":
+    from pretwist.plotting import plot_fig2, plot_fig3
+
+    folder = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(".")
+    folder.mkdir(parents=True, exist_ok=True)
+    phis = np.linspace(0.0, np.pi, 37)
+    plot_fig2(phis, fig2_curves(phis), folder / "fig2.png")
+    beam = blade()
+    xi = np.linspace(0, 1, 101)
+    w0, v0 = harmonic_response(beam, ENDS, 1.0, LOADS).amplitudes(xi)
+    cases = {"a: no control": (w0.real, v0.real)}
+    for label, (stations, inputs, _) in zip("bcd", PRINTED.values(), strict=True):
+        c = control(beam, ENDS, 1.0, LOADS, stations, inputs)
+        cases[f"{label}: inputs {','.join(map(str, inputs))} hold {stations}"] = c.amplitudes(xi)
+    plot_fig3(xi, cases, folder / "fig3.png")
+    print(f"Figures written to {folder}/fig2.png and {folder}/fig3.png")
+    print("Example 3 (control inputs F^i: direct solution, modal series, printed):")
+    for name, result in example3().items():
+        print(f"  {name}: condition number {result['condition_number']:.4g}")
+        for i, value in result["direct"].items():  # type: ignore[union-attr]
+            print(f"    F^{i}: {value: .6e}  {result['modal'][i]: .6e}  printed {result['printed'][i]: .5f}")  # type: ignore[index]
+    for k, v in main().items():
+        print(f"{k:34s} {v:.6g}")

@@ -1,0 +1,364 @@
+"""Steady harmonic response (Eqs. 60–63), by the modal series and by a direct solution.
+
+Loads P̂(ξ) sin ϖτ, Q̂(ξ) sin ϖτ, point loads P̂ₖ, Q̂ₖ at ξₖ, and boundary inputs
+F̄ᵢ = F̂ᵢ sin ϖτ (Eq. 60; F̂ᵢ = γᵢ₁ × slope/displacement amplitude + γᵢ₂ × end-load
+amplitude) drive the steady response W = Im(Ŵ e^{iϖτ}).  Undamped, Ŵ is real
+and W = Ŵ sin ϖτ, the paper's amplitude.
+
+* ``method="direct"`` (default): the harmonic boundary-value problem,
+  y' = A(ξ; ϖ²) y + f with the conditions (5)–(12) equal to F̂, solved exactly
+  (no modal truncation) by multiple shooting over short sub-elements whose
+  transfer matrices come from :mod:`pretwist.transfer`; point loads jump the
+  shear.  Undamped only.
+* ``method="modal"``: the series (61)–(63),
+  Ŵ = Σᵢ F̂ᵢ gᵢ + Σₙ [f̂ₙ + ϖ² Σᵢ aₙᵢ F̂ᵢ] Ŵₙ /(Λₙ² − ϖ² + 2iζₙΛₙϖ),
+  with the number of modes raised until the last quarter's contribution is
+  below the tolerance; vectorised over ϖ for frequency responses.  Takes
+  modal damping ζₙ.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .beam import Beam
+from .ends import QUANTITY_NAMES, Ends
+from .errors import ConvergenceError, InvalidInputError, ResonanceError
+from .laws import Law, as_law
+from .modes import MAX_MODES, Modes, natural_frequencies
+from .statics import check_statically_determinate, shifting_functions
+
+__all__ = ["HarmonicLoads", "HarmonicPoint", "HarmonicResponse", "harmonic_response", "frequency_response"]
+
+FloatArray = NDArray[np.float64]
+ComplexArray = NDArray[np.complex128]
+
+
+@dataclass(frozen=True, kw_only=True)
+class HarmonicPoint:
+    """Point load amplitudes P̂ (z) and Q̂ (y) at ``at``."""
+
+    at: float
+    P: float = 0.0
+    Q: float = 0.0
+
+    def __post_init__(self) -> None:
+        if isinstance(self.at, bool) or not isinstance(self.at, int | float) or not 0.0 <= float(self.at) <= 1.0:
+            raise InvalidInputError("harmonic.point.at", self.at, "a station in [0, 1]")
+        for name in ("P", "Q"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(float(v)):
+                raise InvalidInputError(f"harmonic.point.{name}", v, "a finite amplitude")
+
+
+def _amplitudes(values: Mapping[object, object] | None, name: str) -> dict[int, float]:
+    out: dict[int, float] = {}
+    for key, value in (values or {}).items():
+        try:
+            i = int(key)  # type: ignore[call-overload]
+        except (TypeError, ValueError):
+            i = -1
+        if isinstance(key, bool) or str(key).strip() != str(i) or not 1 <= i <= 8:
+            raise InvalidInputError(f"harmonic.{name}", key, "an input index 1..8 (the paper's numbering)")
+        if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(float(value)):
+            raise InvalidInputError(f"harmonic.{name}.{i}", value, "a finite amplitude")
+        if float(value) != 0.0:
+            out[i] = float(value)
+    return out
+
+
+@dataclass(frozen=True, kw_only=True)
+class HarmonicLoads:
+    """Amplitudes of everything that drives the steady response at ϖ.
+
+    ``F``, ``Fstar``: amplitudes of Fᵢ and F*ᵢ (keys 1..8); ``P``, ``Q``: distributed
+    amplitude laws of ξ; ``points``: point loads.
+    """
+
+    F: Mapping[int, float] = field(default_factory=dict)
+    Fstar: Mapping[int, float] = field(default_factory=dict)
+    P: Law = field(default_factory=lambda: Law.constant(0.0))
+    Q: Law = field(default_factory=lambda: Law.constant(0.0))
+    points: tuple[HarmonicPoint, ...] = ()
+
+    @classmethod
+    def of(
+        cls,
+        *,
+        F: Mapping[object, object] | None = None,
+        Fstar: Mapping[object, object] | None = None,
+        P: object = 0.0,
+        Q: object = 0.0,
+        points: tuple[HarmonicPoint, ...] = (),
+    ) -> HarmonicLoads:
+        return cls(
+            F=_amplitudes(F, "F"),
+            Fstar=_amplitudes(Fstar, "Fstar"),
+            P=as_law(P, field_name="harmonic.P"),
+            Q=as_law(Q, field_name="harmonic.Q"),
+            points=tuple(points),
+        )
+
+    def boundary_amplitudes(self, ends: Ends) -> FloatArray:
+        """F̂ᵢ = γᵢ₁ Fᵢ + γᵢ₂ F*ᵢ (Eq. 13), shape (8,); refuses contradictory inputs."""
+        for i in self.Fstar:
+            if math.isinf(ends.beta[i - 1]):
+                raise InvalidInputError(
+                    f"harmonic.Fstar.{i}", self.Fstar[i],
+                    f"beta{i} = inf prescribes {QUANTITY_NAMES[i - 1]}, so an end load there is contradictory",
+                )  # fmt: skip
+        for i in self.F:
+            if ends.beta[i - 1] == 0.0:
+                raise InvalidInputError(
+                    f"harmonic.F.{i}", self.F[i], f"beta{i} = 0: no spring carries a prescribed {QUANTITY_NAMES[i - 1]}"
+                )
+        g1, g2 = ends.gamma1, ends.gamma2
+        out = np.zeros(8)
+        for i, v in self.F.items():
+            out[i - 1] += g1[i - 1] * v
+        for i, v in self.Fstar.items():
+            out[i - 1] += g2[i - 1] * v
+        return out
+
+    @property
+    def has_distributed(self) -> bool:
+        return not (_is_zero(self.P) and _is_zero(self.Q))
+
+
+def _is_zero(law: Law) -> bool:
+    return law.is_constant and float(law(np.array(0.0))) == 0.0
+
+
+@dataclass(frozen=True)
+class HarmonicResponse:
+    """The steady response at one ϖ; W(τ) = Im(Ŵ e^{iϖτ}).
+
+    Attributes
+    ----------
+    omega
+        ϖ.
+    boundary
+        F̂ᵢ, the amplitudes of F̄ᵢ, shape (8,).
+    method
+        "direct" or "modal".
+    modes_used, truncation_estimate
+        For the modal method: the count and the estimated max-norm error.
+    """
+
+    omega: float
+    boundary: FloatArray
+    method: str
+    modes_used: int
+    truncation_estimate: float
+    _evaluate: object = field(repr=False, compare=False)
+
+    def amplitudes(self, xi: ArrayLike) -> tuple[ComplexArray, ComplexArray]:
+        """Complex amplitudes Ŵ, V̂ at ``xi``; real when undamped.  Shapes (n_xi,)."""
+        x = np.atleast_1d(np.asarray(xi, dtype=float))
+        if x.ndim != 1 or not np.all(np.isfinite(x)) or np.any((x < 0) | (x > 1)):
+            raise InvalidInputError("xi", np.asarray(xi).tolist(), "stations must be finite and lie in [0, 1]")
+        w, v = self._evaluate(x)  # type: ignore[operator]
+        return np.asarray(w, dtype=complex), np.asarray(v, dtype=complex)
+
+
+def _check_omega(omega: float) -> float:
+    if isinstance(omega, bool) or not isinstance(omega, int | float | np.floating) or not math.isfinite(float(omega)):
+        raise InvalidInputError("omega", omega, "a finite excitation frequency >= 0")
+    if float(omega) < 0:
+        raise InvalidInputError("omega", omega, "the excitation frequency must be >= 0")
+    return float(omega)
+
+
+def _resonance_check(modes: Modes, omega: float, zeta: FloatArray) -> None:
+    for n, lam in enumerate(modes.frequencies):
+        if zeta[n] == 0.0 and abs(lam - omega) <= 1e-9 * max(omega, 1.0) + modes.error_estimate[n]:
+            raise ResonanceError(
+                f"omega = {omega:.12g} is a natural frequency (mode {n + 1}, Lambda = {lam:.12g}): "
+                "the undamped steady amplitude is unbounded; give modal damping or move omega"
+            )
+
+
+def harmonic_response(
+    beam: Beam,
+    ends: Ends,
+    omega: float,
+    loads: HarmonicLoads,
+    *,
+    method: str = "direct",
+    damping: float | ArrayLike = 0.0,
+    tolerance: float = 1e-8,
+    modes: int | None = None,
+) -> HarmonicResponse:
+    """The steady response to ``loads`` at excitation frequency ``omega`` (Eqs. 60–63).
+
+    Raises :class:`~pretwist.errors.ResonanceError` at an undamped resonance.
+
+    Examples
+    --------
+    A unit tip displacement at ϖ → 0 gives the shifting function g6 (clamped–hinged):
+
+    >>> ends = Ends.from_restraints(left="clamped", right="hinged")
+    >>> r = harmonic_response(Beam.uniform(), ends, 1e-6, HarmonicLoads.of(F={6: 1.0}))
+    >>> round(float(r.amplitudes([0.5])[0][0].real), 8)
+    0.3125
+    """
+    omega = _check_omega(omega)
+    boundary = loads.boundary_amplitudes(ends)
+    if np.any(boundary != 0):
+        check_statically_determinate(ends)
+    zeta_in = np.asarray(damping, dtype=float)
+    if method == "direct":
+        if np.any(zeta_in != 0):
+            raise InvalidInputError("damping", zeta_in.tolist(), "the direct method is undamped; use method='modal'")
+        _resonance_count_check(beam, ends, omega)
+        from .transfer import harmonic_state
+
+        evaluate = harmonic_state(beam, ends, omega**2, boundary, loads)
+        return HarmonicResponse(omega, boundary, "direct", 0, 0.0, evaluate)
+    if method != "modal":
+        raise InvalidInputError("method", method, "'direct' or 'modal'")
+    return _modal(beam, ends, np.array([omega]), loads, boundary, damping, tolerance, modes)[0]
+
+
+def _resonance_count_check(beam: Beam, ends: Ends, omega: float) -> None:
+    """Refuse ϖ within 1e-9 (relative) of a natural frequency, by the Wittrick–Williams count."""
+    from .transfer import count_below
+
+    if omega == 0.0:
+        return
+    width = 1e-9 * max(omega, 1.0)
+    below, above = count_below(beam, ends, omega - width), count_below(beam, ends, omega + width)
+    if above > below:
+        raise ResonanceError(
+            f"omega = {omega:.12g} is a natural frequency (mode {above}, within {width:.1g}): the undamped "
+            "steady amplitude is unbounded; give modal damping (method='modal') or move omega"
+        )
+
+
+def _count_covering(beam: Beam, ends: Ends, omega: float) -> int:
+    """How many modes lie below 1.5 ϖ (Wittrick–Williams count), plus one."""
+    from .transfer import count_below
+
+    return min(MAX_MODES, count_below(beam, ends, 1.5 * omega) + 1) if omega > 0 else 1
+
+
+def frequency_response(
+    beam: Beam,
+    ends: Ends,
+    omegas: ArrayLike,
+    loads: HarmonicLoads,
+    xi: ArrayLike,
+    *,
+    damping: float | ArrayLike = 0.0,
+    tolerance: float = 1e-8,
+    modes: int | None = None,
+) -> tuple[ComplexArray, ComplexArray]:
+    """Complex amplitudes Ŵ, V̂ over a band of ϖ by the modal series: (n_omega, n_xi) each.
+
+    Undamped sweeps stay finite off the resonances; a grid point on a resonance raises.
+    """
+    w = np.atleast_1d(np.asarray(omegas, dtype=float))
+    if w.ndim != 1 or w.size == 0 or not np.all(np.isfinite(w)) or np.any(w < 0):
+        raise InvalidInputError("omega", w.tolist()[:8], "finite excitation frequencies >= 0")
+    boundary = loads.boundary_amplitudes(ends)
+    if np.any(boundary != 0):
+        check_statically_determinate(ends)
+    responses = _modal(beam, ends, w, loads, boundary, damping, tolerance, modes, band=True)
+    x = np.atleast_1d(np.asarray(xi, dtype=float))
+    parts = [r.amplitudes(x) for r in responses]
+    return np.array([p[0] for p in parts]), np.array([p[1] for p in parts])
+
+
+def _modal(
+    beam: Beam,
+    ends: Ends,
+    omegas: FloatArray,
+    loads: HarmonicLoads,
+    boundary: FloatArray,
+    damping: float | ArrayLike,
+    tolerance: float,
+    fixed: int | None,
+    band: bool = False,
+) -> list[HarmonicResponse]:
+    shifting = shifting_functions(beam, ends) if np.any(boundary != 0) else None
+    count = fixed or max(12, _count_covering(beam, ends, float(np.max(omegas))) + 4)
+    check = np.linspace(0.0, 1.0, 41)
+    while True:
+        modes = natural_frequencies(beam, ends, count)
+        zeta = np.asarray(damping, dtype=float)
+        zeta = np.full(count, float(zeta)) if zeta.ndim == 0 else zeta[:count]
+        if zeta.size < count or np.any((zeta < 0) | (zeta >= 1)):
+            raise InvalidInputError("damping", np.asarray(damping).tolist(), "ratios in [0, 1), one or one per mode")
+        for omega in omegas:
+            _resonance_check(modes, float(omega), zeta)
+        t, wq = np.polynomial.legendre.leggauss(max(64, 3 * count + 32))
+        xq = 0.5 * (t + 1)
+        wq = 0.5 * wq
+        shape_w, shape_v = modes.displacements(xq)
+        force = (shape_w * wq) @ loads.P(xq) + (shape_v * wq) @ loads.Q(xq)
+        for p in loads.points:
+            pw, pv = modes.displacements([p.at])
+            force = force + pw[:, 0] * p.P + pv[:, 0] * p.Q
+        if shifting is not None:
+            g = shifting.evaluate(xq)
+            mass = beam.M(xq) * wq
+            a = ((shape_w * mass) @ g.g.T + (shape_v * mass) @ g.gbar.T) @ boundary  # Σᵢ aₙᵢ F̂ᵢ
+        else:
+            a = np.zeros(count)
+        lam = modes.frequencies
+        # (n_omega, n_modes) modal amplitudes of (61)–(63)
+        numerator = force[None, :] + (omegas[:, None] ** 2) * a[None, :]
+        denominator = lam[None, :] ** 2 - omegas[:, None] ** 2 + 2j * zeta[None, :] * lam[None, :] * omegas[:, None]
+        modal = numerator / denominator
+        cw, cv = modes.displacements(check)
+        # twice the last quarter's contribution: for terms decaying like n⁻⁴ (a point load) the
+        # remainder of the series is about 2.3 times the last quarter's share
+        quarter = max(2, count // 4)
+        tail = 2 * np.max(np.abs(modal[:, -quarter:] @ cw[-quarter:]), axis=1)
+        tail = np.maximum(tail, 2 * np.max(np.abs(modal[:, -quarter:] @ cv[-quarter:]), axis=1))
+        total = np.abs(modal @ cw)
+        if shifting is not None:
+            qs = shifting.evaluate(check)
+            total = np.abs(modal @ cw + boundary @ qs.g)
+        scale = float(np.max(total)) if total.size else 0.0
+        if fixed is not None or np.all(tail <= tolerance * max(scale, np.finfo(float).tiny)):
+            break
+        if count >= MAX_MODES:
+            raise ConvergenceError(
+                f"the harmonic modal series did not reach {tolerance:g} with {count} modes; pass modes= or loosen it"
+            )
+        count = min(2 * count, MAX_MODES)
+    responses = []
+    for k, omega in enumerate(omegas):
+        responses.append(
+            HarmonicResponse(
+                float(omega),
+                boundary,
+                "modal",
+                count,
+                float(tail[k]),
+                _ModalEvaluator(modes, modal[k], boundary, shifting),
+            )  # fmt: skip
+        )
+    return responses
+
+
+@dataclass(frozen=True)
+class _ModalEvaluator:
+    modes: Modes
+    modal: ComplexArray
+    boundary: FloatArray
+    shifting: object
+
+    def __call__(self, x: FloatArray) -> tuple[ComplexArray, ComplexArray]:
+        w, v = self.modes.displacements(x)
+        W, V = self.modal @ w, self.modal @ v
+        if self.shifting is not None:
+            q = self.shifting.evaluate(x)  # type: ignore[attr-defined]
+            W, V = W + self.boundary @ q.g, V + self.boundary @ q.gbar
+        return W, V
