@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import enum
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -27,7 +27,7 @@ from numpy.typing import NDArray
 
 from .errors import InvalidInputError
 
-__all__ = ["Ends", "Restraint", "Plane", "QUANTITY_NAMES", "STATE_NAMES"]
+__all__ = ["Ends", "Restraint", "Plane", "QUANTITY_NAMES", "STATE_NAMES", "input_index"]
 
 FloatArray = NDArray[np.float64]
 
@@ -47,6 +47,17 @@ QUANTITY_NAMES: tuple[str, ...] = (
 #: The state vector y(ξ) used for the boundary operator: displacement, slope,
 #: moment Mw = Byy W'' + Byz V'' (= −Mz), shear Sw = Mw' (= −Qz), then the y-plane twins.
 STATE_NAMES: tuple[str, ...] = ("W", "W'", "Mw", "Sw", "V", "V'", "Mv", "Sv")
+
+
+def input_index(key: object, field_name: str) -> int:
+    """A boundary-input index 1..8 (the paper's numbering), from an int or its text."""
+    try:
+        i = int(str(key).strip())
+    except ValueError:
+        i = -1
+    if isinstance(key, bool) or str(key).strip() != str(i) or not 1 <= i <= 8:
+        raise InvalidInputError(field_name, key, "an input index 1..8 (the paper's numbering)")
+    return i
 
 
 class Restraint(enum.Enum):
@@ -243,6 +254,27 @@ class Ends:
             b1[4 + rot, base + 1], b1[4 + rot, base + 2] = g1[4 + rot], g2[4 + rot]  # (9), (11)
             b1[4 + trans, base + 0], b1[4 + trans, base + 3] = g1[4 + trans], -g2[4 + trans]  # (10), (12)
         return b0, b1
+
+    def check_inputs(self, prescribed: Mapping[int, object], loads: Mapping[int, object], where: str) -> None:
+        """Refuse boundary inputs these ends make contradictory (keys are indices 1..8).
+
+        A prescribed slope or displacement Fᵢ needs a spring (βᵢ > 0), and an end load
+        F*ᵢ has no effect where the quantity is prescribed (βᵢ = ∞).
+        """
+        for i, value in loads.items():
+            if math.isinf(self.beta[i - 1]):
+                raise InvalidInputError(
+                    f"{where}.Fstar.{i}", value,
+                    f"beta{i} = inf prescribes {QUANTITY_NAMES[i - 1]} (through F{i}), so an end load F*{i} "
+                    "there is contradictory; remove it or make the spring finite",
+                )  # fmt: skip
+        for i, value in prescribed.items():
+            if self.beta[i - 1] == 0.0:
+                raise InvalidInputError(
+                    f"{where}.F.{i}", value,
+                    f"beta{i} = 0: no spring carries a prescribed {QUANTITY_NAMES[i - 1]}; "
+                    f"give the end load as F*{i} or a stiffness beta{i} > 0",
+                )  # fmt: skip
 
     def describe(self) -> str:
         return ", ".join(f"beta{i}={b:g}" for i, b in enumerate(self.beta, start=1))

@@ -14,14 +14,13 @@ act at any ξ0 with their own time functions.  Initial conditions are laws of ξ
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
 
-from .ends import QUANTITY_NAMES, Ends
+from .ends import Ends, input_index
 from .errors import InvalidInputError
 from .laws import Law, as_law
 from .timefunctions import SpaceTimeFunction, TimeFunction, as_space_time_function, as_time_function
@@ -47,12 +46,7 @@ class PointLoad:
 def _index_map(values: Mapping[object, object] | None, name: str) -> dict[int, TimeFunction]:
     out: dict[int, TimeFunction] = {}
     for key, fn in (values or {}).items():
-        try:
-            i = int(key)  # type: ignore[call-overload]
-        except (TypeError, ValueError):
-            i = -1
-        if isinstance(key, bool) or str(key).strip() != str(i) or not 1 <= i <= 8:
-            raise InvalidInputError(f"excitation.{name}", key, "an input index 1..8 (the paper's numbering)")
+        i = input_index(key, f"excitation.{name}")
         tf = fn if isinstance(fn, TimeFunction) else as_time_function(fn, field_name=f"excitation.{name}.{i}")
         if not tf.is_zero:
             out[i] = tf
@@ -103,22 +97,11 @@ class Excitation:
 
     def check_against(self, ends: Ends) -> None:
         """Refuse inputs that the ends make contradictory (see the module docstring)."""
-        for i in self.Fstar:
-            if math.isinf(ends.beta[i - 1]):
-                raise InvalidInputError(
-                    f"excitation.Fstar.{i}",
-                    self.Fstar[i].description,
-                    f"beta{i} = inf prescribes {QUANTITY_NAMES[i - 1]} (through F{i}), so an end load F*{i} "
-                    "there is contradictory; remove it or make the spring finite",
-                )
-        for i in self.F:
-            if ends.beta[i - 1] == 0.0:
-                raise InvalidInputError(
-                    f"excitation.F.{i}",
-                    self.F[i].description,
-                    f"beta{i} = 0: no spring carries a prescribed {QUANTITY_NAMES[i - 1]}; "
-                    f"give the end load as F*{i} or a stiffness beta{i} > 0",
-                )
+        ends.check_inputs(
+            {i: f.description for i, f in self.F.items()},
+            {i: f.description for i, f in self.Fstar.items()},
+            "excitation",
+        )
 
     def boundary(self, ends: Ends) -> dict[int, tuple[float, TimeFunction | None, float, TimeFunction | None]]:
         """For each driven i: (γi1, Fi, γi2, F*i), so F̄i = γi1 Fi + γi2 F*i (Eq. 13)."""

@@ -27,7 +27,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .beam import Beam
-from .ends import QUANTITY_NAMES, Ends
+from .ends import Ends, input_index
 from .errors import ConvergenceError, InvalidInputError, ResonanceError
 from .laws import Law, as_law
 from .modes import MAX_MODES, Modes, natural_frequencies
@@ -59,12 +59,7 @@ class HarmonicPoint:
 def _amplitudes(values: Mapping[object, object] | None, name: str) -> dict[int, float]:
     out: dict[int, float] = {}
     for key, value in (values or {}).items():
-        try:
-            i = int(key)  # type: ignore[call-overload]
-        except (TypeError, ValueError):
-            i = -1
-        if isinstance(key, bool) or str(key).strip() != str(i) or not 1 <= i <= 8:
-            raise InvalidInputError(f"harmonic.{name}", key, "an input index 1..8 (the paper's numbering)")
+        i = input_index(key, f"harmonic.{name}")
         if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(float(value)):
             raise InvalidInputError(f"harmonic.{name}.{i}", value, "a finite amplitude")
         if float(value) != 0.0:
@@ -106,17 +101,7 @@ class HarmonicLoads:
 
     def boundary_amplitudes(self, ends: Ends) -> FloatArray:
         """F̂ᵢ = γᵢ₁ Fᵢ + γᵢ₂ F*ᵢ (Eq. 13), shape (8,); refuses contradictory inputs."""
-        for i in self.Fstar:
-            if math.isinf(ends.beta[i - 1]):
-                raise InvalidInputError(
-                    f"harmonic.Fstar.{i}", self.Fstar[i],
-                    f"beta{i} = inf prescribes {QUANTITY_NAMES[i - 1]}, so an end load there is contradictory",
-                )  # fmt: skip
-        for i in self.F:
-            if ends.beta[i - 1] == 0.0:
-                raise InvalidInputError(
-                    f"harmonic.F.{i}", self.F[i], f"beta{i} = 0: no spring carries a prescribed {QUANTITY_NAMES[i - 1]}"
-                )
+        ends.check_inputs(dict(self.F), dict(self.Fstar), "harmonic")
         g1, g2 = ends.gamma1, ends.gamma2
         out = np.zeros(8)
         for i, v in self.F.items():
