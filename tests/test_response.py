@@ -271,8 +271,8 @@ def test_modal_damping_matches_the_damped_oscillator():
     np.testing.assert_allclose(r.velocities([1.0])[0][:, 0], expected_rate, atol=1e-9 * tip * lam)
 
 
-def test_damped_boundary_input_agrees_with_undamped_limit_and_decays(odd_blade):
-    """zeta -> 0 recovers the undamped response; with damping, the free tail decays."""
+def test_vanishing_damping_recovers_the_undamped_response(odd_blade):
+    """zeta -> 0 recovers the undamped response of a boundary input (the damping terms vanish)."""
     ends = Ends(beta=(INF, INF, INF, INF, 0.0, INF, 0.0, 0.0))
     ex = Excitation.of(F={6: "0.01*tau**2"})
     tau = np.linspace(0, 3, 13)

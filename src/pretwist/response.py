@@ -345,7 +345,7 @@ def _solve(
 
     # integration grid: the output instants, every sample of a series, and a fine base grid
     end = float(t[-1])
-    base = np.linspace(0.0, end, max(2, int(np.ceil(end / max(end, 1e-300) * 200)) + 1)) if end > 0 else np.zeros(1)
+    base = np.linspace(0.0, end, 201)  # a floor of 200 intervals; refine_grid splits where needed
     samples = np.array([b for b in excitation.breakpoints() if 0.0 < b < end])
     grid = np.unique(np.concatenate([[0.0], t, base, samples]))
     u0 = (shape_w * mass) @ initial.W0(xq) + (shape_v * mass) @ initial.V0(xq)
