@@ -128,17 +128,10 @@ def _parse_harmonic(table: Mapping[str, Any]) -> tuple[float | None, HarmonicLoa
     for name in ("F", "Fstar"):
         if not isinstance(table.get(name, {}), Mapping):
             raise InvalidInputError(f"harmonic.{name}", table[name], "a table of amplitudes: { 2 = 0.01 }")
-    points = []
-    raw = table.get("point", [])
-    if not isinstance(raw, list):
-        raise InvalidInputError("harmonic.point", raw, "an array of tables [[harmonic.point]]")
-    for k, point in enumerate(raw, start=1):
-        where = f"harmonic.point[{k}]"
-        point = _table(point, where)
-        _check_keys(point, _POINT_KEYS, where, "a point load")
-        if "at" not in point:
-            raise InvalidInputError(f"{where}.at", None, "a point load needs its station 'at' in [0, 1]")
-        points.append(HarmonicPoint(at=point["at"], P=point.get("P", 0.0), Q=point.get("Q", 0.0)))
+    points = [
+        HarmonicPoint(at=point["at"], P=point.get("P", 0.0), Q=point.get("Q", 0.0))
+        for _, point in _point_tables(table, "harmonic")
+    ]
     loads = HarmonicLoads.of(
         F=table.get("F", {}), Fstar=table.get("Fstar", {}), P=table.get("P", 0.0), Q=table.get("Q", 0.0),
         points=tuple(points),
@@ -153,17 +146,12 @@ def _parse_excitation(table: Mapping[str, Any], base: Path | None) -> Excitation
         values = table.get(name, {})
         if not isinstance(values, Mapping):
             raise InvalidInputError(f"excitation.{name}", values, 'a table of inputs: { 6 = "0.01*tau**2" }')
-        boundary[name] = {k: _time_function_value(v, f"excitation.{name}.{k}", base) for k, v in values.items()}
+        # series files resolve against the problem file's folder
+        boundary[name] = {
+            k: as_time_function(v, field_name=f"excitation.{name}.{k}", base=base) for k, v in values.items()
+        }
     points = []
-    raw_points = table.get("point", [])
-    if not isinstance(raw_points, list):
-        raise InvalidInputError("excitation.point", raw_points, "an array of tables [[excitation.point]]")
-    for k, point in enumerate(raw_points, start=1):
-        where = f"excitation.point[{k}]"
-        point = _table(point, where)
-        _check_keys(point, _POINT_KEYS, where, "a point load")
-        if "at" not in point:
-            raise InvalidInputError(f"{where}.at", None, "a point load needs its station 'at' in [0, 1]")
+    for where, point in _point_tables(table, "excitation"):
         at = point["at"]
         if isinstance(at, bool) or not isinstance(at, int | float) or not 0.0 <= float(at) <= 1.0:
             raise InvalidInputError(f"{where}.at", at, "a station in [0, 1]")
@@ -183,9 +171,20 @@ def _parse_excitation(table: Mapping[str, Any], base: Path | None) -> Excitation
     )
 
 
-def _time_function_value(value: Any, field_name: str, base: Path | None) -> Any:
-    # resolve series files here, where the problem file's folder is known
-    return as_time_function(value, field_name=field_name, base=base)
+def _point_tables(table: Mapping[str, Any], section: str) -> list[tuple[str, Mapping[str, Any]]]:
+    """The [[section.point]] tables, each checked for known keys and a station 'at'."""
+    raw = table.get("point", [])
+    if not isinstance(raw, list):
+        raise InvalidInputError(f"{section}.point", raw, f"an array of tables [[{section}.point]]")
+    out = []
+    for k, point in enumerate(raw, start=1):
+        where = f"{section}.point[{k}]"
+        point = _table(point, where)
+        _check_keys(point, _POINT_KEYS, where, "a point load")
+        if "at" not in point:
+            raise InvalidInputError(f"{where}.at", None, "a point load needs its station 'at' in [0, 1]")
+        out.append((where, point))
+    return out
 
 
 def _parse_initial(table: Mapping[str, Any]) -> InitialConditions:
