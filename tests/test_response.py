@@ -381,3 +381,19 @@ def test_free_free_beam_with_loads_but_no_boundary_inputs():
 
     with pytest.raises(StaticallySingularError):
         transient_response(Beam.uniform(), ends, Excitation.of(Fstar={6: "tau"}), tau)
+
+
+def test_callable_inputs_with_their_derivatives():
+    """A Python callable (with its derivative for velocities) acts like the same expression."""
+    ends = Ends.from_restraints(left="clamped", right="hinged")
+    tau = np.linspace(0, 3, 7)
+    as_expression = transient_response(Beam.uniform(), ends, Excitation.of(F={6: "0.01*sin(2*tau)**2"}), tau, modes=12)
+    f = TimeFunction.from_callable(
+        lambda t: 0.01 * np.sin(2 * t) ** 2, first=lambda t: 0.02 * np.sin(4 * t), second=lambda t: 0.08 * np.cos(4 * t)
+    )
+    as_callable = transient_response(Beam.uniform(), ends, Excitation(F={6: f}), tau, modes=12)
+    np.testing.assert_allclose(as_callable.displacements([0.5])[0], as_expression.displacements([0.5])[0], atol=1e-15)
+    np.testing.assert_allclose(as_callable.velocities([0.5])[0], as_expression.velocities([0.5])[0], atol=1e-14)
+    bare = transient_response(Beam.uniform(), ends, Excitation(F={6: TimeFunction.from_callable(f)}), tau, modes=12)
+    with pytest.raises(InvalidInputError, match="derivative"):
+        bare.velocities([0.5])
