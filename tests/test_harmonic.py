@@ -208,3 +208,15 @@ def test_bad_control_choices(fig2_blade, stations, inputs, field):
 def test_negative_frequency_is_refused(fig2_blade):
     with pytest.raises(InvalidInputError, match="omega"):
         harmonic_response(fig2_blade, CANTILEVER, -1.0, FIG3_LOADS)
+
+
+def test_static_load_on_a_free_beam_is_a_resonance_not_a_crash():
+    ends = Ends.from_restraints(left="free", right="free")
+    loads = HarmonicLoads.of(points=(HarmonicPoint(at=0.3, P=1.0),))
+    for method in ("direct", "modal"):
+        with pytest.raises(ResonanceError, match="omega = 0"):
+            harmonic_response(Beam.uniform(), ends, 0.0, loads, method=method)
+    # away from zero the free beam responds, and both methods agree
+    direct = harmonic_response(Beam.uniform(), ends, 2.0, loads)
+    modal = harmonic_response(Beam.uniform(), ends, 2.0, loads, method="modal", modes=240)
+    np.testing.assert_allclose(modal.amplitudes(X)[0], direct.amplitudes(X)[0], atol=1e-8)

@@ -215,6 +215,11 @@ def _resonance_count_check(beam: Beam, ends: Ends, omega: float) -> None:
     from .transfer import count_below
 
     if omega == 0.0:
+        if any(m.shape[0] for m in ends.rigid_body_motions().values()):
+            raise ResonanceError(
+                "omega = 0 with ends that allow rigid-body motion (Lambda = 0): a static load has no "
+                "steady solution; restrain the beam or give omega > 0"
+            )
         return
     width = 1e-9 * max(omega, 1.0)
     below, above = count_below(beam, ends, omega - width), count_below(beam, ends, omega + width)
