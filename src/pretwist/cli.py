@@ -257,6 +257,12 @@ def _run_control(args: argparse.Namespace) -> str:
     omega = problem.require_omega()
     if args.search:
         ranked = search_controls(problem.beam, ends, omega, problem.harmonic, stations)
+        if not ranked:
+            raise InvalidInputError(
+                "--zero-at", args.zero_at,
+                f"no subset of {2 * stations.size} inputs can hold these stations (every one is refused as "
+                "unable to act or ill-conditioned); try fewer or other stations",
+            )  # fmt: skip
         if args.json:
             return to_json({"ranking": [
                 {"inputs": {str(i): v for i, v in c.inputs.items()}, "effort": c.effort,
