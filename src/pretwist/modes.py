@@ -201,7 +201,10 @@ def natural_frequencies(
 
 
 def _initial_degree(count: int, elements: int) -> int:
-    return max(12, -(-(2 * count + 8) // elements) + (0 if elements == 1 else 6))
+    """The coarse degree of the first convergence check: about 2·count + 8 degrees of freedom
+    per plane over the span, with a floor (12 for one element; many short elements need less)."""
+    floor = 12 if elements <= 4 else 6
+    return max(floor, -(-(2 * count + 8) // elements) + (0 if elements == 1 else 6))
 
 
 def _galerkin_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Modes:
