@@ -214,8 +214,7 @@ def energy(beam, ends, r, x, w):
     wpp = czz * f.moment_W + cyz * f.moment_V
     vpp = cyz * f.moment_W + cyy * f.moment_V
     strain = 0.5 * (f.moment_W * wpp + f.moment_V * vpp) @ w
-    ends_values = [r.fields([0.0, 1.0])]
-    e = ends_values[0]
+    e = r.fields([0.0, 1.0])
     q = [
         e.slope_W[:, 0],
         e.W[:, 0],

@@ -141,7 +141,7 @@ def test_equal_principal_rigidities_make_twist_irrelevant():
         np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-13)
 
 
-def test_reversed_twist_mirrors_the_coupling(odd_blade):
+def test_reversed_twist_mirrors_the_coupling():
     """theta -> -theta flips Byz; g keeps its sign and gbar of a W input flips."""
     ends = Ends.from_restraints(left="clamped", right="free")
     beam = Beam.principal(B1=3.0, B2=40.0, twist="1.2*xi")

@@ -90,11 +90,7 @@ def interval_integrals(
     phis = phi_functions(z, d + 1)  # (n_modes, n_int, d+1)
     factorials = np.array([float(math.factorial(k)) for k in range(d + 1)])
     c = delta[None, :] * np.sum(beta * factorials * phis, axis=-1)
-    # last Chebyshev coefficient of the interpolant (DCT-I of Lobatto values)
-    cheb = scipy.fft.dct(values.real, type=1, axis=-1) / d
-    cheb_im = scipy.fft.dct(values.imag, type=1, axis=-1) / d
-    tail = np.abs(cheb[..., -1] + 1j * cheb_im[..., -1]) / 2
-    return c, np.asarray(tail * delta[None, :], dtype=float)
+    return c, np.asarray(_interpolation_tail(values, d) * delta[None, :], dtype=float)
 
 
 def accumulate(lam: ComplexArray, grid: FloatArray, c: ComplexArray) -> ComplexArray:
@@ -142,27 +138,31 @@ def refine_grid(
     tolerance: float,
     d: int = DEGREE,
     passes: int = 8,
-) -> tuple[FloatArray, ComplexArray, FloatArray]:
-    """Halve intervals whose interpolation error exceeds ``tolerance``·max|G|.
+) -> tuple[FloatArray, ComplexArray]:
+    """Halve intervals whose interpolation error exceeds ``tolerance``·max|G|, up to ``passes`` times.
 
-    Returns the grid, G at its Lobatto nodes (n_modes, n_int, d+1), and the
-    per-interval error estimates (n_modes, n_int).
+    Returns the grid and G at its Lobatto nodes, (n_modes, n_int, d+1).  The samples
+    always belong to the grid returned; what the last pass leaves unresolved shows in
+    the error estimate of :func:`interval_integrals`.
     """
     theta, _ = lobatto(d)
-    for _ in range(passes + 1):
+    for remaining in range(passes, -1, -1):
         delta = np.diff(grid)
         nodes = grid[:-1, None] + delta[:, None] * theta[None, :]
         flat = forcing(nodes.ravel())
         values = flat.reshape(flat.shape[0], delta.size, d + 1)
-        _, inverse = lobatto(d)
-        cheb = scipy.fft.dct(values.real, type=1, axis=-1) / d
-        cheb_im = scipy.fft.dct(values.imag, type=1, axis=-1) / d
-        tail = np.abs(cheb[..., -1] + 1j * cheb_im[..., -1]) / 2
         scale = np.maximum(np.max(np.abs(values), axis=(1, 2)), np.finfo(float).tiny)
-        bad = np.any(tail > tolerance * scale[:, None], axis=0)
-        if not np.any(bad):
+        bad = np.any(_interpolation_tail(values, d) > tolerance * scale[:, None], axis=0)
+        if remaining == 0 or not np.any(bad):
             break
         mids = 0.5 * (grid[:-1][bad] + grid[1:][bad])
         grid = np.sort(np.concatenate([grid, mids]))
-    del inverse
-    return grid, values, np.asarray(tail * np.diff(grid)[None, :], dtype=float)
+    return grid, values
+
+
+def _interpolation_tail(values: ComplexArray, d: int) -> FloatArray:
+    """Half the last Chebyshev coefficient of each interval's interpolant (DCT-I of the Lobatto
+    values): the size of the interpolation error; shape values.shape[:-1]."""
+    real = scipy.fft.dct(values.real, type=1, axis=-1) / d
+    imag = scipy.fft.dct(values.imag, type=1, axis=-1) / d
+    return np.asarray(np.abs(real[..., -1] + 1j * imag[..., -1]) / 2, dtype=float)

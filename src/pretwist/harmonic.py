@@ -20,7 +20,7 @@ and W = Ŵ sin ϖτ, the paper's amplitude.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -31,7 +31,7 @@ from .ends import Ends, input_index
 from .errors import ConvergenceError, InvalidInputError, ResonanceError
 from .laws import Law, as_law
 from .modes import MAX_MODES, Modes, natural_frequencies
-from .statics import check_statically_determinate, shifting_functions
+from .statics import ShiftingFunctions, check_statically_determinate, shifting_functions
 
 __all__ = ["HarmonicLoads", "HarmonicPoint", "HarmonicResponse", "harmonic_response", "frequency_response"]
 
@@ -140,14 +140,14 @@ class HarmonicResponse:
     method: str
     modes_used: int
     truncation_estimate: float
-    _evaluate: object = field(repr=False, compare=False)
+    _evaluate: Callable[[FloatArray], tuple[ArrayLike, ArrayLike]] = field(repr=False, compare=False)
 
     def amplitudes(self, xi: ArrayLike) -> tuple[ComplexArray, ComplexArray]:
         """Complex amplitudes Ŵ, V̂ at ``xi``; real when undamped.  Shapes (n_xi,)."""
         x = np.atleast_1d(np.asarray(xi, dtype=float))
         if x.ndim != 1 or not np.all(np.isfinite(x)) or np.any((x < 0) | (x > 1)):
             raise InvalidInputError("xi", np.asarray(xi).tolist(), "stations must be finite and lie in [0, 1]")
-        w, v = self._evaluate(x)  # type: ignore[operator]
+        w, v = self._evaluate(x)
         return np.asarray(w, dtype=complex), np.asarray(v, dtype=complex)
 
 
@@ -343,12 +343,12 @@ class _ModalEvaluator:
     modes: Modes
     modal: ComplexArray
     boundary: FloatArray
-    shifting: object
+    shifting: ShiftingFunctions | None
 
     def __call__(self, x: FloatArray) -> tuple[ComplexArray, ComplexArray]:
         w, v = self.modes.displacements(x)
         W, V = self.modal @ w, self.modal @ v
         if self.shifting is not None:
-            q = self.shifting.evaluate(x)  # type: ignore[attr-defined]
+            q = self.shifting.evaluate(x)
             W, V = W + self.boundary @ q.g, V + self.boundary @ q.gbar
         return W, V

@@ -31,7 +31,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import NamedTuple, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
 import numpy.polynomial.chebyshev as cheb
@@ -43,6 +43,9 @@ from ._galerkin import Discretisation, SampledBeam, assemble, grid_basis, local_
 from .beam import Beam
 from .ends import Ends, Plane
 from .errors import ConvergenceError, InvalidInputError
+
+if TYPE_CHECKING:
+    from .transfer import TransferModel
 
 __all__ = ["Modes", "ModeShapes", "EigenSolver", "natural_frequencies", "MAX_MODES"]
 
@@ -282,30 +285,35 @@ def _nested_subset(coarse: Discretisation, fine: Discretisation, free: NDArray[n
 
 
 def _eig(K: FloatArray, M: FloatArray, count: int, sigma: float) -> tuple[FloatArray, FloatArray]:
-    """Lowest ``count`` eigenpairs of K x = λ M x via M x = μ (K + σM) x; λ ascending.
-
-    Small models use LAPACK's divide-and-conquer on the whole pencil (faster
-    below a few hundred unknowns, measured); larger ones compute the subset only.
-    """
-    n = K.shape[0]
-    A = K + sigma * M if sigma else K
-    if n <= 300:
-        mu, vec = scipy.linalg.eigh(M, A, driver="gvd")
-    else:
-        mu, vec = scipy.linalg.eigh(M, A, subset_by_index=[n - count, n - 1], driver="gvx")
+    """Lowest ``count`` eigenpairs of K x = λ M x via M x = μ (K + σM) x; λ ascending."""
+    mu, vec = _inverse_pencil(K, M, count, sigma, vectors=True)
     order = np.argsort(-mu)[:count]
     return np.asarray(1.0 / mu[order] - sigma, dtype=float), np.asarray(vec[:, order], dtype=float)
 
 
 def _eigenvalues(K: FloatArray, M: FloatArray, count: int, sigma: float) -> FloatArray:
     """The lowest ``count`` λ only, by the same inverse pencil as :func:`_eig`."""
+    mu, _ = _inverse_pencil(K, M, count, sigma, vectors=False)
+    return np.asarray(1.0 / np.sort(mu)[::-1][:count] - sigma, dtype=float)
+
+
+def _inverse_pencil(
+    K: FloatArray, M: FloatArray, count: int, sigma: float, *, vectors: bool
+) -> tuple[FloatArray, FloatArray]:
+    """μ (and vectors) of M x = μ (K + σM) x.
+
+    Small models use LAPACK's divide-and-conquer on the whole pencil (faster below a
+    few hundred unknowns, measured); larger ones compute the largest ``count`` only.
+    """
     n = K.shape[0]
     A = K + sigma * M
-    if n <= 300:
-        mu = scipy.linalg.eigh(M, A, driver="gvd", eigvals_only=True)
-    else:
-        mu = scipy.linalg.eigh(M, A, subset_by_index=[n - count, n - 1], driver="gvx", eigvals_only=True)
-    return np.asarray(1.0 / np.sort(mu)[::-1][:count] - sigma, dtype=float)
+    subset = {} if n <= 300 else {"subset_by_index": [n - count, n - 1]}
+    driver = "gvd" if n <= 300 else "gvx"
+    if vectors:
+        mu, vec = scipy.linalg.eigh(M, A, driver=driver, **subset)
+        return np.asarray(mu, dtype=float), np.asarray(vec, dtype=float)
+    mu = scipy.linalg.eigh(M, A, driver=driver, eigvals_only=True, **subset)
+    return np.asarray(mu, dtype=float), np.empty((0, 0))
 
 
 def _refined_modes(
@@ -548,11 +556,10 @@ class _GalerkinShapes:
 # --- shapes of the transfer-matrix solver ---------------------------------------------------------
 
 
-def transfer_shapes(ends: Ends, lam: FloatArray, error: FloatArray, model: object, rigid: int) -> _Shapes:
+def transfer_shapes(ends: Ends, lam: FloatArray, error: FloatArray, model: TransferModel, rigid: int) -> _Shapes:
     """Mode shapes of :mod:`pretwist.transfer`, under the same conventions as the Galerkin ones."""
-    from .transfer import TransferModel, null_states, quadrature_weights, rigid_states
+    from .transfer import null_states, quadrature_weights, rigid_states
 
-    assert isinstance(model, TransferModel)
     blocks: list[FloatArray] = []
     clusters: list[tuple[int, int]] = []
     if rigid:
@@ -600,13 +607,13 @@ def transfer_shapes(ends: Ends, lam: FloatArray, error: FloatArray, model: objec
 
 @dataclass(frozen=True)
 class _TransferShapes:
-    model: object
+    model: TransferModel
     states: FloatArray  # (n_modes, n_sub, points, 8)
 
     def __call__(self, xi: FloatArray, derived: bool = True) -> ModeShapes:
         from .transfer import interpolate
 
-        values = interpolate(self.model, np.moveaxis(self.states, -1, 0), xi)  # type: ignore[arg-type]
+        values = interpolate(self.model, np.moveaxis(self.states, -1, 0), xi)
         return ModeShapes(
             W=values[0], V=values[4], slope_W=values[1], slope_V=values[5],
             moment_W=values[2], moment_V=values[6], shear_W=values[3], shear_V=values[7],

@@ -39,7 +39,7 @@ from .beam import Beam
 from .ends import Ends
 from .errors import ConvergenceError, InvalidInputError
 from .excitation import Excitation, InitialConditions
-from .modes import MAX_MODES, Modes, natural_frequencies
+from .modes import MAX_MODES, Modes, ModeShapes, natural_frequencies
 from .statics import ShiftingFunctions, check_statically_determinate, shifting_functions
 from .timefunctions import TimeFunction
 
@@ -116,7 +116,7 @@ class Transient:
         """W, V with slopes, moments and shears at the stations ``xi``: (n_tau, n_xi) each."""
         x = _stations(xi)
         s = self.modes.shapes(x)
-        total = [self.modal @ getattr(s, name) for name in ModeShapes_FIELDS]
+        total = [self.modal @ getattr(s, name) for name in ModeShapes._fields]
         if self.shifting is not None:
             q = self.shifting.evaluate(x)
             quasi = [q.g, q.gbar, q.slope, q.slope_bar, q.moment, q.moment_bar, q.shear, q.shear_bar]
@@ -169,9 +169,6 @@ class Transient:
         w, v = self.modes.displacements(_stations(xi))
         n = self.modes.count if count is None else count
         return self.projection[:, :n] @ w[:n], self.projection[:, :n] @ v[:n]
-
-
-ModeShapes_FIELDS = ("W", "V", "slope_W", "slope_V", "moment_W", "moment_V", "shear_W", "shear_V")
 
 
 def _stations(xi: ArrayLike) -> FloatArray:
@@ -354,7 +351,7 @@ def _solve(
     Ur = np.zeros((count, t.size))
     integration = np.zeros(count)
     if grid.size > 1:
-        grid, values, tail = _duhamel.refine_grid(grid, forcing, 1e-2 * tolerance)
+        grid, values = _duhamel.refine_grid(grid, forcing, 1e-2 * tolerance)
         c, tail = _duhamel.interval_integrals(lam, grid, values)
         index = np.searchsorted(grid, t)
         elastic = ~rigid

@@ -30,6 +30,7 @@ This module shares no numerical code with the Galerkin solver.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import TYPE_CHECKING
@@ -44,6 +45,7 @@ from .ends import Ends, Plane
 from .errors import ConvergenceError
 
 if TYPE_CHECKING:
+    from .harmonic import HarmonicLoads
     from .modes import Modes
 
 __all__ = ["transfer_modes", "count_below", "TransferModel"]
@@ -485,7 +487,9 @@ def interpolate(model: TransferModel, values: FloatArray, xi: FloatArray) -> Flo
     return out
 
 
-def harmonic_state(beam: Beam, ends: Ends, lam: float, boundary: FloatArray, loads: object) -> object:
+def harmonic_state(
+    beam: Beam, ends: Ends, lam: float, boundary: FloatArray, loads: HarmonicLoads
+) -> Callable[[FloatArray], tuple[FloatArray, FloatArray]]:
     """The exact steady harmonic solution at λ = ϖ² (no modal truncation).
 
     Solves y' = A(ξ; λ) y + f, f = (0, 0, 0, P̂, 0, 0, 0, Q̂), with B0 y(0) + B1 y(1) = F̂ (the
@@ -495,9 +499,6 @@ def harmonic_state(beam: Beam, ends: Ends, lam: float, boundary: FloatArray, loa
     loads.  Short sub-elements keep the block system well conditioned at any ϖ.
     Returns a function ξ ↦ (Ŵ, V̂).
     """
-    from .harmonic import HarmonicLoads
-
-    assert isinstance(loads, HarmonicLoads)
     rhs_boundary = np.asarray(boundary, dtype=float).copy()
     g2 = ends.gamma2
     interior = []
