@@ -98,7 +98,7 @@ class PiecewiseChebyshev:
         for p, coef in enumerate(self.coefficients):
             a, b = self.edges[p], self.edges[p + 1]
             # ξ = (a + b)/2 + (b − a)/2 · t on the panel
-            xt = cheb.chebmulx(coef) if coef.ndim == 1 else np.apply_along_axis(cheb.chebmulx, 0, coef)
+            xt = _times_t(coef)
             grown = np.zeros((coef.shape[0] + 1, coef.shape[1]))
             grown[:-1] = 0.5 * (a + b) * coef
             grown += 0.5 * (b - a) * xt
@@ -130,10 +130,12 @@ def fit(
 ) -> PiecewiseChebyshev:
     """Fit the k functions ``function(x) -> (k, n)`` on [0, 1] adaptively.
 
-    The series of each panel is chopped where its coefficients have decayed to
-    ``tolerance`` times the function's scale on [0, 1]; a panel whose series has
-    not decayed at :data:`_MAX_POINTS` points is split.  The returned ``error``
-    is the size of the discarded tail (a few times the last kept coefficients).
+    Each panel's series is chopped by :func:`standard_chop` at ``tolerance``
+    (relative to each function's size on the panel); a panel whose series is
+    not resolved at :data:`_MAX_POINTS` points is split.  The returned ``error``
+    is the size of the discarded tail plus the sampling round-off; for a panel
+    left unresolved (too many panels, or one shorter than 1e-6) it is the whole
+    upper half of its series, so callers can refuse it.
     """
     edges_in = [0.0, *sorted(float(p) for p in breakpoints if 0.0 < p < 1.0), 1.0]
     pending = [(edges_in[i], edges_in[i + 1]) for i in range(len(edges_in) - 1)]
@@ -150,15 +152,16 @@ def fit(
             else:
                 scale = np.maximum(scale, np.max(np.abs(values), axis=0))
             coef = _coefficients(values)
-            tail = np.max(np.abs(coef[-3:]), axis=0)
-            if np.all(tail <= tolerance * scale):
-                keep = _chop(coef, tolerance * scale)
+            keep = _chop_columns(coef, tolerance)
+            if keep < n:
                 error = np.sum(np.abs(coef[keep:]), axis=0) + n * _EPS * scale
                 done.append((a, b, coef[:keep], error))
                 break
             if n >= _MAX_POINTS:
                 if len(done) + len(pending) + 2 > _MAX_PANELS or (b - a) < 1e-6:
-                    done.append((a, b, coef, np.sum(np.abs(coef[-8:]), axis=0)))
+                    # unresolved: the whole upper half of the series is the (pessimistic) error,
+                    # which the callers compare with their tolerance
+                    done.append((a, b, coef, np.sum(np.abs(coef[n // 2 :]), axis=0)))
                     break
                 mid = 0.5 * (a + b)
                 pending[:0] = [(a, mid), (mid, b)]
@@ -170,8 +173,64 @@ def fit(
     return PiecewiseChebyshev(edges, tuple(d[2] for d in done), error)
 
 
-def _chop(coef: FloatArray, threshold: FloatArray) -> int:
-    """Number of leading coefficients to keep: all up to the last one above threshold."""
-    above = np.any(np.abs(coef) > threshold, axis=1)
-    idx = np.nonzero(above)[0]
-    return int(idx[-1] + 1) if idx.size else 1
+def _times_t(coef: FloatArray) -> FloatArray:
+    """Coefficients of t·f(t) for the columns f of ``coef`` (n, k); shape (n + 1, k).
+
+    t T₀ = T₁ and t Tⱼ = (Tⱼ₊₁ + Tⱼ₋₁)/2.  Written out rather than by
+    :func:`numpy.polynomial.chebyshev.chebmulx`, which trims trailing zeros and so
+    returns columns of different lengths when a coefficient is exactly zero.
+    """
+    n = coef.shape[0]
+    out = np.zeros((n + 1,) + coef.shape[1:])
+    out[1] = coef[0]
+    if n > 1:
+        out[2:] += 0.5 * coef[1:]
+        out[:-2] += 0.5 * coef[1:]
+    return out
+
+
+def _chop_columns(coef: FloatArray, tolerance: float) -> int:
+    """How many leading rows of ``coef`` (n, k) every column needs; n when some column is unresolved."""
+    return max(standard_chop(coef[:, j], tolerance) for j in range(coef.shape[1]))
+
+
+def standard_chop(coefficients: FloatArray, tolerance: float) -> int:
+    """Aurentz and Trefethen's chopping rule ("Chopping a Chebyshev series", ACM TOMS 43, 2017).
+
+    Returns how many leading coefficients to keep; ``len(coefficients)`` means
+    the series is not resolved.  The rule looks for a plateau in the
+    normalised, monotone envelope of |cₖ| (where round-off takes over), so a
+    function sampled with noise above ε, such as a compliance whose
+    determinant lost digits to cancellation, is accepted at its noise level
+    instead of being refined for ever; then it keeps the coefficients up to
+    the minimum of log₁₀ envelope plus a ramp of slope ⅓·|log₁₀ tol|.
+    """
+    n = coefficients.size
+    if n < 17:
+        return n
+    envelope = np.maximum.accumulate(np.abs(coefficients)[::-1])[::-1]
+    if envelope[0] == 0.0:
+        return 1
+    envelope = envelope / envelope[0]
+    log_tol = np.log(tolerance)
+    plateau = -1
+    j2 = 0
+    for j in range(1, n):  # 0-based j; the paper's j is j + 1
+        j2 = int(np.floor(1.25 * (j + 1) + 5.5)) - 1  # MATLAB's round, half away from zero
+        if j2 > n - 1:
+            return n
+        e1, e2 = envelope[j], envelope[j2]
+        if e1 == 0.0 or e2 / e1 > 3.0 * (1.0 - np.log(e1) / log_tol):
+            plateau = j - 1
+            break
+    if envelope[plateau] == 0.0:
+        return plateau + 1
+    floor = tolerance ** (7.0 / 6.0)
+    j3 = int(np.sum(envelope >= floor))
+    ramp_end = j2 + 1
+    env = envelope.copy()
+    if j3 < ramp_end:
+        ramp_end = j3 + 1
+        env[ramp_end - 1] = floor
+    cc = np.log10(env[:ramp_end]) + np.linspace(0.0, -np.log10(tolerance) / 3.0, ramp_end)
+    return max(int(np.argmin(cc)), 1)

@@ -144,11 +144,19 @@ class Beam:
         """The inverse rigidity matrix [[Czz, Cyz], [Cyz, Cyy]] = B⁻¹ of Eq. (A9).
 
         Returns ``(Bzz/D, −Byz/D, Byy/D)`` with D = Byy Bzz − Byz², so that
-        W'' = (Bzz Mw − Byz Mv)/D and V'' = (Byy Mv − Byz Mw)/D.
+        W'' = (Bzz Mw − Byz Mv)/D and V'' = (Byy Mv − Byz Mw)/D.  A principal
+        beam's compliance is formed as R diag(1/B1, 1/B2) Rᵀ instead, which is
+        exact to rounding however large B2/B1 is (D loses log₁₀(B2/B1) digits).
         """
-        s = self.section(xi)
-        d = s.determinant
-        return s.Bzz / d, -s.Byz / d, s.Byy / d
+        x = np.asarray(xi, dtype=float)
+        if self.B1 is not None and self.B2 is not None and self.twist is not None:
+            # B⁻¹ = R diag(1/B1, 1/B2) Rᵀ: no determinant, so no cancellation when B2 ≫ B1
+            f1, f2, theta = 1.0 / self.B1(x), 1.0 / self.B2(x), self.twist(x)
+            c, s = np.cos(theta), np.sin(theta)
+            return f1 * c**2 + f2 * s**2, (f2 - f1) * s * c, f1 * s**2 + f2 * c**2
+        sec = self.section(x)
+        d = sec.determinant
+        return sec.Bzz / d, -sec.Byz / d, sec.Byy / d
 
     @cached_property
     def breakpoints(self) -> tuple[float, ...]:
