@@ -127,12 +127,14 @@ def fit(
     *,
     breakpoints: Sequence[float] = (),
     tolerance: float = 4 * _EPS,
+    max_points: int = _MAX_POINTS,
+    max_panels: int = _MAX_PANELS,
 ) -> PiecewiseChebyshev:
     """Fit the k functions ``function(x) -> (k, n)`` on [0, 1] adaptively.
 
     Each panel's series is chopped by :func:`standard_chop` at ``tolerance``
     (relative to each function's size on the panel); a panel whose series is
-    not resolved at :data:`_MAX_POINTS` points is split.  The returned ``error``
+    not resolved at ``max_points`` points (513 by default) is split.  The returned ``error``
     is the size of the discarded tail plus the sampling round-off; for a panel
     left unresolved (too many panels, or one shorter than 1e-6) it is the whole
     upper half of its series, so callers can refuse it.
@@ -157,8 +159,8 @@ def fit(
                 error = np.sum(np.abs(coef[keep:]), axis=0) + n * _EPS * scale
                 done.append((a, b, coef[:keep], error))
                 break
-            if n >= _MAX_POINTS:
-                if len(done) + len(pending) + 2 > _MAX_PANELS or (b - a) < 1e-6:
+            if n >= max_points:
+                if len(done) + len(pending) + 2 > max_panels or (b - a) < 1e-6:
                     # unresolved: the whole upper half of the series is the (pessimistic) error,
                     # which the callers compare with their tolerance
                     done.append((a, b, coef, np.sum(np.abs(coef[n // 2 :]), axis=0)))

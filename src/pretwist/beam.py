@@ -166,6 +166,22 @@ class Beam:
         return tuple(points)
 
     @cached_property
+    def coefficient_panels(self) -> tuple[float, ...]:
+        """Edges of panels of [0, 1] on which the compliances B⁻¹ and M are resolved by
+        Chebyshev series at 33 points to about 1e-13 (adaptive fit), breakpoints included.
+
+        Solvers that discretise the state equation by collocation (the transfer
+        and direct harmonic methods) cut their sub-elements at least this fine.
+        """
+        from ._chebyshev import fit
+
+        def coefficients(x: FloatArray) -> FloatArray:
+            return np.stack([*self.compliance(x), self.M(x)])
+
+        series = fit(coefficients, breakpoints=self.breakpoints, tolerance=1e-13, max_points=33, max_panels=4096)
+        return tuple(float(e) for e in series.edges)
+
+    @cached_property
     def rigidity_bounds(self) -> tuple[float, float, float, float]:
         """(min eigenvalue of B, max eigenvalue of B, min M, max M) over the check grid."""
         s = self.section(self._check_grid())

@@ -6,10 +6,12 @@ amplitude) drive the steady response W = Im(Ŵ e^{iϖτ}).  Undamped, Ŵ is real
 and W = Ŵ sin ϖτ, the paper's amplitude.
 
 * ``method="direct"`` (default): the harmonic boundary-value problem,
-  y' = A(ξ; ϖ²) y + f with the conditions (5)–(12) equal to F̂, solved exactly
-  (no modal truncation) by multiple shooting over short sub-elements whose
-  transfer matrices come from :mod:`pretwist.transfer`; point loads jump the
-  shear.  Undamped only.
+  y' = A(ξ; ϖ²) y + f with the conditions (5)–(12) equal to F̂, solved
+  without modal truncation by multiple shooting over sub-elements whose
+  transfer matrices come from collocation (:mod:`pretwist.transfer`); point
+  loads jump the shear.  The sub-elements follow the variation of the laws
+  and ϖ, and are halved until two collocation degrees agree to the
+  tolerance; their difference is the error estimate.  Undamped only.
 * ``method="modal"``: the series (61)–(63),
   Ŵ = Σᵢ F̂ᵢ gᵢ + Σₙ [f̂ₙ + ϖ² Σᵢ aₙᵢ F̂ᵢ] Ŵₙ /(Λₙ² − ϖ² + 2iζₙΛₙϖ),
   with the number of modes raised until the last quarter's contribution is
@@ -160,8 +162,10 @@ def _check_omega(omega: float) -> float:
 
 
 def _resonance_check(modes: Modes, omega: float, zeta: FloatArray) -> None:
+    """Refuse an undamped ϖ within RESONANCE_WINDOW·Λn (plus Λn's error) of a mode."""
     for n, lam in enumerate(modes.frequencies):
-        if zeta[n] == 0.0 and abs(lam - omega) <= 1e-9 * max(omega, 1.0) + modes.error_estimate[n]:
+        near = abs(lam - omega) <= RESONANCE_WINDOW * lam + modes.error_estimate[n] if lam > 0 else omega == 0.0
+        if zeta[n] == 0.0 and near:
             raise ResonanceError(
                 f"omega = {omega:.12g} is a natural frequency (mode {n + 1}, Lambda = {lam:.12g}): "
                 "the undamped steady amplitude is unbounded; give modal damping or move omega"
@@ -200,20 +204,28 @@ def harmonic_response(
     if method == "direct":
         if np.any(zeta_in != 0):
             raise InvalidInputError("damping", zeta_in.tolist(), "the direct method is undamped; use method='modal'")
-        _resonance_count_check(beam, ends, omega)
+        _resonance_refusal(beam, ends, omega)
         from .transfer import harmonic_state
 
-        evaluate = harmonic_state(beam, ends, omega**2, boundary, loads)
-        return HarmonicResponse(omega, boundary, "direct", 0, 0.0, evaluate)
+        evaluate, estimate = harmonic_state(beam, ends, omega**2, boundary, loads, tolerance)
+        return HarmonicResponse(omega, boundary, "direct", 0, estimate, evaluate)
     if method != "modal":
         raise InvalidInputError("method", method, "'direct' or 'modal'")
     return _modal(beam, ends, np.array([omega]), loads, boundary, damping, tolerance, modes)[0]
 
 
-def _resonance_count_check(beam: Beam, ends: Ends, omega: float) -> None:
-    """Refuse ϖ within 1e-9 (relative) of a natural frequency, by the Wittrick–Williams count."""
-    from .transfer import count_below
+#: Relative half-width of the undamped resonance refusal: ϖ is refused when
+#: |ϖ − Λn| ≤ RESONANCE_WINDOW·Λn + (the error estimate of Λn).
+RESONANCE_WINDOW = 1e-9
 
+
+def _resonance_refusal(beam: Beam, ends: Ends, omega: float) -> None:
+    """Refuse ϖ within :data:`RESONANCE_WINDOW` (relative) of a natural frequency.
+
+    The frequencies come from the default eigen-solver (accurate to ~1e-13, with an
+    honest estimate), computed until one lies above ϖ, so the window is exact on
+    both sides: ϖ = Λn(1 ∓ 1e-10) is refused and Λn(1 ∓ 1e-6) is not.
+    """
     if omega == 0.0:
         if any(m.shape[0] for m in ends.rigid_body_motions().values()):
             raise ResonanceError(
@@ -221,13 +233,13 @@ def _resonance_count_check(beam: Beam, ends: Ends, omega: float) -> None:
                 "steady solution; restrain the beam or give omega > 0"
             )
         return
-    width = 1e-9 * max(omega, 1.0)
-    below, above = count_below(beam, ends, omega - width), count_below(beam, ends, omega + width)
-    if above > below:
-        raise ResonanceError(
-            f"omega = {omega:.12g} is a natural frequency (mode {above}, within {width:.1g}): the undamped "
-            "steady amplitude is unbounded; give modal damping (method='modal') or move omega"
-        )
+    count = 8
+    while True:
+        modes = natural_frequencies(beam, ends, count)
+        if modes.frequencies[-1] > omega * (1 + 1e-3) or count >= MAX_MODES:
+            break
+        count = min(2 * count, MAX_MODES)
+    _resonance_check(modes, omega, np.zeros(count))
 
 
 def _count_covering(beam: Beam, ends: Ends, omega: float) -> int:

@@ -48,6 +48,7 @@ __all__ = ["Transient", "ResponseFields", "transient_response"]
 FloatArray = NDArray[np.float64]
 
 _MAX_INSTANTS = 2_000_000
+_REFINEMENT_PASSES = 16  # halvings of the integration grid before the solver gives up
 
 
 class ResponseFields(NamedTuple):
@@ -230,7 +231,8 @@ def transient_response(
         largest |W|, |V|, or raises :class:`~pretwist.errors.ConvergenceError`.
     tolerance
         Relative accuracy target of the modal truncation and, a hundred times
-        tighter, of the time integration.
+        tighter, of the time integration; the integration grid is refined until
+        its estimate meets that, or :class:`~pretwist.errors.ConvergenceError` is raised.
     damping
         Modal damping ratio ζₙ, one for all modes or one per mode (the paper: 0).
 
@@ -292,7 +294,11 @@ def _solve(
     tolerance: float,
     damping: float | ArrayLike,
     history: tuple[tuple[int, float], ...],
+    grid_tolerance: float | None = None,
 ) -> Transient:
+    """One solve with ``count`` modes.  ``grid_tolerance`` is the relative interpolation
+    target of the integration grid (1e-2·tolerance at first); it is tightened, and the
+    solve repeated, until the integration estimate meets 1e-2·tolerance of the response."""
     modes = natural_frequencies(beam, ends, count)
     zeta = _damping(damping, count)
     freq = modes.frequencies
@@ -351,7 +357,8 @@ def _solve(
     Ur = np.zeros((count, t.size))
     integration = np.zeros(count)
     if grid.size > 1:
-        grid, values = _duhamel.refine_grid(grid, forcing, 1e-2 * tolerance)
+        target = 1e-2 * tolerance if grid_tolerance is None else grid_tolerance
+        grid, values = _duhamel.refine_grid(grid, forcing, target, passes=_REFINEMENT_PASSES)
         c, tail = _duhamel.interval_integrals(lam, grid, values)
         index = np.searchsorted(grid, t)
         elastic = ~rigid
@@ -399,6 +406,23 @@ def _solve(
     # twice the last quarter's contribution: the remainder of a series whose terms fall like
     # n⁻⁴ is about 2.3 times the last quarter's share
     truncation = 2 * float(max(np.max(np.abs(tail_w)), np.max(np.abs(tail_v))))
+    integration_estimate = float(np.sum(integration * peak))
+    total_w, total_v = modal @ check_w, modal @ check_v
+    if shifting is not None:
+        q = shifting.evaluate(_CHECK)
+        total_w, total_v = total_w + fbar.T @ q.g, total_v + fbar.T @ q.gbar
+    scale = max(float(np.max(np.abs(total_w))), float(np.max(np.abs(total_v))))
+    wanted = 1e-2 * tolerance * max(scale, np.finfo(float).tiny)
+    if integration_estimate > wanted:
+        current = 1e-2 * tolerance if grid_tolerance is None else grid_tolerance
+        if current > 1e-15:  # the grid's target was relative to the forcing: tighten it in proportion
+            tighter = max(current * wanted / (4 * integration_estimate), 1e-15)
+            return _solve(beam, ends, excitation, initial, t, count, shifting, tolerance, damping, history, tighter)
+        raise ConvergenceError(
+            f"the time integration reached {integration_estimate:.3g} (of a response of {scale:.3g}), "
+            f"above the target {1e-2 * tolerance:g} relative, after {_REFINEMENT_PASSES} halvings of "
+            f"{grid.size - 1} intervals; pass a looser tolerance, or instants of a shorter span"
+        )
     return Transient(
         beam=beam,
         ends=ends,
@@ -412,7 +436,7 @@ def _solve(
         input_functions=tuple((i, *spec) for i, spec in boundary.items()),
         participation=a,
         truncation_estimate=truncation,
-        integration_estimate=float(np.sum(integration * peak)),
+        integration_estimate=integration_estimate,
         convergence=history + ((count, truncation),),
     )
 

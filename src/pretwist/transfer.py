@@ -24,8 +24,17 @@ ill-conditioned at high frequency (its entries grow like e^{√Λ}), so here:
    brackets every root, of any multiplicity, so none can be missed; each
    bracket is then closed by Brent's method on the eigenvalue branch of K(λ)
    that crosses zero there.
+4. Each root is refined by the Rayleigh quotient of the method's own mode
+   states, with the energies summed by quadrature (relative accuracy where
+   the branch root has only ε‖K‖ absolute: near-rigid modes of soft springs,
+   stiff springs).  The spread of two refinement passes, the difference from
+   a finer collocation and a round-off floor of 2e-11 make the error
+   estimate; a root whose estimate exceeds 1e-10 relative (on Λ) raises
+   :class:`~pretwist.errors.ConvergenceError` rather than return it.
 
-This module shares no numerical code with the Galerkin solver.
+Sub-elements are cut at least as fine as :attr:`Beam.coefficient_panels`, so
+that fast-varying laws are resolved.  This module shares no numerical code
+with the Galerkin solver.
 """
 
 from __future__ import annotations
@@ -33,7 +42,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import scipy.linalg
@@ -57,6 +66,8 @@ _COLLOCATION = 18
 _CHECK_COLLOCATION = 26
 _BETA1_CC = 4.730040744862704  # first clamped-clamped root, β1 (β1⁴ = 500.56)
 _MARGIN = 1.5
+_HARMONIC_PASSES = 6  # halvings of the direct harmonic solver's sub-elements before it gives up
+_ROUNDOFF = 2e-11  # relative floor of a transfer root's error estimate (see _rayleigh_refined)
 # displacement and conjugate-force rows of the state, per end (see module docstring)
 _DISPLACEMENT = np.array([0, 1, 4, 5])
 
@@ -177,26 +188,31 @@ def _fundamental(model: TransferModel, lam: float) -> FloatArray:
 def _collocation_solve(
     model: TransferModel, lam: float, forcing: FloatArray | None
 ) -> tuple[FloatArray, FloatArray | None]:
-    """Fundamental matrices and, for ``forcing`` f (n_sub, points, 8), the particular
-    solutions of y' = A y + f with y(a) = 0 on each sub-element.
+    """Fundamental matrices and, for ``forcing`` f (n_sub, points, 8) or (n_sub, points, 8, k),
+    the particular solutions of y' = A y + f with y(a) = 0 on each sub-element.
 
-    Returns Y (n_sub, points, 8, 8) and y_p (n_sub, points, 8) or None.
+    Returns Y (n_sub, points, 8, 8) and y_p of the forcing's shape, or None.
     """
     L0, flat, values = _cached_pencil(model)
     n_sub, size, _ = L0.shape
     L = L0.copy()
     L.reshape(-1)[flat] -= lam * values
-    columns = 8 if forcing is None else 9
-    rhs = np.zeros((n_sub, size, columns))
+    f = None if forcing is None else (forcing[..., None] if forcing.ndim == 3 else forcing)
+    loads = 0 if f is None else f.shape[-1]
+    rhs = np.zeros((n_sub, size, 8 + loads))
     rhs[:, :8, :8] = np.eye(8)
-    if forcing is not None:
-        f = forcing.copy()
-        f[:, 0, :] = 0.0  # node 0 carries y(a) = 0
-        rhs[:, :, 8] = f.reshape(n_sub, size)
+    if f is not None:
+        f = f.copy()
+        f[:, 0] = 0.0  # node 0 carries y(a) = 0
+        rhs[:, :, 8:] = f.reshape(n_sub, size, loads)
     solution = np.linalg.solve(L, rhs)
     Y = np.asarray(solution[:, :, :8].reshape(n_sub, model.points, 8, 8), dtype=float)
-    particular = None if forcing is None else np.asarray(solution[:, :, 8].reshape(n_sub, model.points, 8), dtype=float)
-    return Y, particular
+    if forcing is None:
+        return Y, None
+    particular = solution[:, :, 8:].reshape(n_sub, model.points, 8, loads)
+    if forcing.ndim == 3:
+        particular = particular[..., 0]
+    return Y, np.asarray(particular, dtype=float)
 
 
 def _element_stiffness(T: FloatArray) -> FloatArray:
@@ -285,12 +301,19 @@ def model_for(beam: Beam, lam_max: float, points: int = _COLLOCATION) -> Transfe
     h_max = 0.5
     if lam_max > 0:
         h_max = min(h_max, _BETA1_CC * (bmin / mmax) ** 0.25 / np.sqrt(_MARGIN * np.sqrt(lam_max)))
-    panels = [0.0, *beam.breakpoints, 1.0]
+    panels = sorted({0.0, 1.0, *beam.breakpoints, *_coefficient_panels(beam)})
     edges = [0.0]
     for a, b in zip(panels[:-1], panels[1:], strict=True):
         pieces = max(1, int(np.ceil((b - a) / h_max)))
         edges.extend(list(a + (b - a) * np.arange(1, pieces + 1) / pieces))
     return TransferModel(beam, np.array(edges), points)
+
+
+def _coefficient_panels(beam: Beam) -> tuple[float, ...]:
+    """Panel edges on which the compliances and the mass are resolved by Chebyshev series at
+    33 points (:attr:`Beam.coefficient_panels`): a fast pretwist (say 3π sin 2πξ) or a steep
+    taper shortens the sub-elements where it varies, before any frequency-based cut."""
+    return beam.coefficient_panels
 
 
 def count_below(beam: Beam, ends: Ends, frequency: float) -> int:
@@ -404,11 +427,20 @@ def transfer_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mode
     from .modes import Modes, transfer_shapes
 
     lam, lam_error, model = transfer_roots(beam, ends, count)
+    rigid = sum(m.shape[0] for m in ends.rigid_body_motions().values())
+    lam, lam_error = _rayleigh_refined(model, ends, lam, lam_error, rigid)
+    relative = lam_error / (2 * np.maximum(lam, np.finfo(float).tiny))  # on Λ, not Λ²
+    if np.any(relative[rigid:] > max(tolerance, 1e-10)):
+        worst = int(np.argmax(relative))
+        raise ConvergenceError(
+            f"the transfer-matrix method reached only {relative[worst]:.2g} relative on "
+            f"Lambda^2 = {lam[worst]:.6g} (mode {worst + 1}), above the tolerance {tolerance:g}; "
+            "use method='galerkin'"
+        )
     freq = np.sqrt(np.maximum(lam, 0.0))
     error = np.zeros_like(freq)
     positive = freq > 0
     error[positive] = lam_error[positive] / (2 * freq[positive])
-    rigid = sum(m.shape[0] for m in ends.rigid_body_motions().values())
     return Modes(
         beam=beam,
         ends=ends,
@@ -419,6 +451,94 @@ def transfer_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mode
         resolution=f"{model.elements} sub-elements, {model.points} collocation points each",
         _shapes=transfer_shapes(ends, lam, error, model, rigid),
     )
+
+
+def _rayleigh_refined(
+    model: TransferModel, ends: Ends, lam: FloatArray, error: FloatArray, rigid: int
+) -> tuple[FloatArray, FloatArray]:
+    """Roots refined by the Rayleigh quotient of the method's own mode shapes, with honest errors.
+
+    A root closed on an eigenvalue branch of K(λ) carries the absolute round-off
+    of K (ε‖K‖, amplified by the collocation solve), which is large relative to
+    a near-rigid root of soft springs (λ ~ 1e-8) or to the O(1/β) share of a
+    stiff spring.  The Rayleigh quotient of the null state at the root, with
+    the energies summed by quadrature of positive terms (∫ mᵀ C m + Σ βᵢ qᵢ²
+    over ∫ M (W² + V²)), has relative accuracy, and its error is second order
+    in the state's.  Groups of close roots are refined together (Rayleigh–Ritz).
+    One pass from the branch roots, then two from the refined roots: the changes
+    of those two, plus the difference from the finer-collocation model and a
+    round-off floor, make the error estimate.
+    """
+    lam = lam.copy()
+    check = TransferModel(model.beam, model.edges, _CHECK_COLLOCATION)
+    lam[rigid:] = _rayleigh_ritz(model, ends, lam[rigid:])  # from the branch roots
+    change = np.zeros_like(lam)
+    for _ in range(2):  # from the states at the refined roots: their spread is part of the error
+        previous = lam.copy()
+        lam[rigid:] = _rayleigh_ritz(model, ends, lam[rigid:])
+        change += np.abs(lam - previous)
+    fine = lam.copy()
+    fine[rigid:] = _rayleigh_ritz(check, ends, lam[rigid:])
+    change += np.abs(fine - lam)
+    # the floor: the round-off of the collocation states (G⁻¹ and the solve amplify ε), which
+    # shows up as a scatter of ~2e-12 relative between models in the randomised set
+    estimate = change + _ROUNDOFF * np.abs(lam)
+    estimate[:rigid] = 0.0
+    return lam, estimate
+
+
+def _rayleigh_ritz(model: TransferModel, ends: Ends, lam: FloatArray) -> FloatArray:
+    """Rayleigh–Ritz values of the null states at ``lam`` (ascending, > 0), group by group."""
+    out = lam.copy()
+    xi = model.stations()
+    cww, cwv, cvv = model.beam.compliance(xi)
+    weight = quadrature_weights(model)
+    mass = weight * model.beam.M(xi)
+    finite = [i for i, b in enumerate(ends.beta) if 0.0 < b < np.inf]
+    motions = ends.rigid_body_motions()
+    rigid = rigid_states(model, motions) if any(m.shape[0] for m in motions.values()) else np.zeros((0,))
+    if rigid.shape[0]:
+        gram = np.einsum("isp,jsp,sp->ij", rigid[..., 0], rigid[..., 0], mass) + np.einsum(
+            "isp,jsp,sp->ij", rigid[..., 4], rigid[..., 4], mass
+        )
+        rigid_inverse_gram = np.linalg.inv(gram)
+    start = 0
+    while start < lam.size:
+        stop = start + 1
+        while stop < lam.size and lam[stop] <= 1.01 * lam[stop - 1]:
+            stop += 1
+        at = float(np.mean(lam[start:stop]))
+        states = null_states(model, ends, at, stop - start)
+        if rigid.shape[0]:  # the exact rigid modes are eigenvectors: project them out (mass product)
+            overlap = np.einsum("isp,jsp,sp->ij", states[..., 0], rigid[..., 0], mass) + np.einsum(
+                "isp,jsp,sp->ij", states[..., 4], rigid[..., 4], mass
+            )
+            states = states - np.einsum("ij,jspk->ispk", overlap @ rigid_inverse_gram, rigid)
+        Mw, Mv = states[..., 2], states[..., 6]
+        W, V = states[..., 0], states[..., 4]
+        strain = (
+            np.einsum("isp,jsp,sp->ij", Mw, Mw, weight * cww)
+            + np.einsum("isp,jsp,sp->ij", Mw, Mv, weight * cwv)
+            + np.einsum("isp,jsp,sp->ij", Mv, Mw, weight * cwv)
+            + np.einsum("isp,jsp,sp->ij", Mv, Mv, weight * cvv)
+        )
+        ends_q = _end_quantities(states)  # (m, 8)
+        for i in finite:
+            strain += ends.beta[i] * np.outer(ends_q[:, i], ends_q[:, i])
+        kinetic = np.einsum("isp,jsp,sp->ij", W, W, mass) + np.einsum("isp,jsp,sp->ij", V, V, mass)
+        if stop - start == 1:
+            out[start] = strain[0, 0] / kinetic[0, 0]
+        else:
+            out[start:stop] = np.sort(scipy.linalg.eigh(strain, kinetic, eigvals_only=True))
+        start = stop
+    return out
+
+
+def _end_quantities(states: FloatArray) -> FloatArray:
+    """W'(0), W(0), V'(0), V(0), W'(1), W(1), V'(1), V(1) of states (m, n_sub, points, 8); (m, 8)."""
+    left, right = states[:, 0, 0], states[:, -1, -1]
+    columns = [left[:, 1], left[:, 0], left[:, 5], left[:, 4], right[:, 1], right[:, 0], right[:, 5], right[:, 4]]
+    return np.stack(columns, axis=1)
 
 
 def null_states(model: TransferModel, ends: Ends, lam: float, multiplicity: int) -> FloatArray:
@@ -488,16 +608,20 @@ def interpolate(model: TransferModel, values: FloatArray, xi: FloatArray) -> Flo
 
 
 def harmonic_state(
-    beam: Beam, ends: Ends, lam: float, boundary: FloatArray, loads: HarmonicLoads
-) -> Callable[[FloatArray], tuple[FloatArray, FloatArray]]:
-    """The exact steady harmonic solution at λ = ϖ² (no modal truncation).
+    beam: Beam, ends: Ends, lam: float, boundary: FloatArray, loads: HarmonicLoads, tolerance: float
+) -> tuple[Callable[[FloatArray], tuple[FloatArray, FloatArray]], float]:
+    """The steady harmonic solution at λ = ϖ², without modal truncation, and its error estimate.
 
     Solves y' = A(ξ; λ) y + f, f = (0, 0, 0, P̂, 0, 0, 0, Q̂), with B0 y(0) + B1 y(1) = F̂ (the
     conditions 5–12 at amplitude level), by multiple shooting: the unknowns are the
     states at the start of every sub-element and at ξ = 1, linked by the sub-element
     transfer matrices and particular solutions, and by the shear jumps P̂ₖ, Q̂ₖ at point
-    loads.  Short sub-elements keep the block system well conditioned at any ϖ.
-    Returns a function ξ ↦ (Ŵ, V̂).
+    loads.  The sub-elements are those of :func:`model_for` (short against ϖ and
+    against the variation of the laws), cut at point loads.  Each pass solves at
+    two collocation degrees; if they differ by more than ``tolerance`` times the
+    peak |Ŵ|, |V̂| on a check grid, every sub-element is halved.  The finer
+    solution is returned with that difference (plus a round-off floor) as its estimate.
+    Returns a function ξ ↦ (Ŵ, V̂) and the estimate of its max-norm error.
     """
     rhs_boundary = np.asarray(boundary, dtype=float).copy()
     g2 = ends.gamma2
@@ -511,9 +635,30 @@ def harmonic_state(
             rhs_boundary[7] += g2[7] * p.Q
         else:
             interior.append(p)
-    base = model_for(beam, max(lam, 1.0))
-    edges = np.unique(np.concatenate([base.edges, [p.at for p in interior]]))
-    model = TransferModel(beam, edges, _CHECK_COLLOCATION)
+    edges = np.unique(np.concatenate([model_for(beam, max(lam, 1.0)).edges, [p.at for p in interior]]))
+    check = np.linspace(0.0, 1.0, 201)
+    for _ in range(_HARMONIC_PASSES):
+        coarse = _harmonic_solve(TransferModel(beam, edges, _COLLOCATION), ends, lam, rhs_boundary, loads, interior)
+        fine = _harmonic_solve(TransferModel(beam, edges, _CHECK_COLLOCATION), ends, lam, rhs_boundary, loads, interior)
+        wc, vc = coarse(check)
+        wf, vf = fine(check)
+        peak = max(float(np.max(np.abs(wf))), float(np.max(np.abs(vf))), np.finfo(float).tiny)
+        difference = max(float(np.max(np.abs(wc - wf))), float(np.max(np.abs(vc - vf))))
+        estimate = difference + 64 * _EPS * peak
+        if estimate <= tolerance * peak:
+            return fine, estimate
+        edges = np.unique(np.concatenate([edges, 0.5 * (edges[:-1] + edges[1:])]))
+    raise ConvergenceError(
+        f"the direct harmonic solution did not reach {tolerance:g} relative with {edges.size - 1} "
+        f"sub-elements (estimate {estimate / peak:.3g}); use method='modal' or a looser tolerance"
+    )
+
+
+def _harmonic_solve(
+    model: TransferModel, ends: Ends, lam: float, rhs_boundary: FloatArray, loads: HarmonicLoads, interior: list[Any]
+) -> Callable[[FloatArray], tuple[FloatArray, FloatArray]]:
+    """One multiple-shooting solve of :func:`harmonic_state` on ``model``."""
+    edges = model.edges
     xi = model.stations()
     forcing = np.zeros(xi.shape + (8,))
     forcing[..., 3] = loads.P(xi)

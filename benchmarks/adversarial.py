@@ -1,0 +1,114 @@
+"""The larger adversarial sweep: every solver against the independent shooting reference.
+
+Usage: python benchmarks/adversarial.py [--cases N] [--first SEED] --json
+
+For each random case (tests/adversarial.py) it compares the Galerkin and transfer
+frequencies, the shifting functions, and the direct and modal harmonic responses
+with tests/shooting_reference.py, and prints, per method, the worst relative
+error, the worst ratio of true error to error estimate (true error less the
+reference's own floor of 5e-13; a ratio above 1 would be a dishonest estimate),
+and how many cases the method refused with a ConvergenceError.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+
+from adversarial import case  # noqa: E402
+from pretwist import (  # noqa: E402
+    ConvergenceError,
+    HarmonicLoads,
+    HarmonicPoint,
+    StaticallySingularError,
+    harmonic_response,
+    natural_frequencies,
+    shifting_functions,
+)
+from shooting_reference import refine_roots, solve_states, static_states  # noqa: E402
+
+FLOOR = 5e-13
+
+
+class Tally:
+    def __init__(self) -> None:
+        self.worst_error = 0.0
+        self.worst_ratio = 0.0
+        self.refused = 0
+        self.cases = 0
+
+    def add(self, error: object, estimate: object) -> None:
+        """Relative errors and estimates of one case (scalars or arrays of the same shape)."""
+        e, est = np.atleast_1d(np.asarray(error, dtype=float)), np.atleast_1d(np.asarray(estimate, dtype=float))
+        self.cases += 1
+        self.worst_error = max(self.worst_error, float(np.max(e)))
+        self.worst_ratio = max(self.worst_ratio, float(np.max(np.maximum(e - FLOOR, 0.0) / np.maximum(est, 1e-300))))
+
+    def as_dict(self) -> dict[str, float | int]:
+        return {
+            "cases": self.cases,
+            "refused": self.refused,
+            "worst_relative_error": self.worst_error,
+            "worst_error_over_estimate": self.worst_ratio,
+        }
+
+
+def main(first: int, count: int) -> dict[str, dict[str, float | int]]:
+    tallies = {name: Tally() for name in ("galerkin", "transfer", "statics", "direct", "modal")}
+    loads = HarmonicLoads.of(P="1 - 0.5*xi", Q="0.3", points=(HarmonicPoint(at=0.625, P=0.2, Q=0.1),))
+    for seed in range(first, first + count):
+        c = case(seed)
+        modes = natural_frequencies(c.beam, c.ends, 8)
+        k = modes.rigid_body_modes
+        roots, _ = refine_roots(c.beam, c.ends.beta, modes.frequencies[k:] ** 2)
+        reference = np.sqrt(roots)
+        rel = np.abs(modes.frequencies[k:] - reference) / reference
+        tallies["galerkin"].add(rel, modes.error_estimate[k:] / reference)
+        try:
+            transfer = natural_frequencies(c.beam, c.ends, 8, method="transfer")
+            rel_t = np.abs(transfer.frequencies[k:] - reference) / reference
+            tallies["transfer"].add(rel_t, transfer.error_estimate[k:] / reference)
+        except ConvergenceError:
+            tallies["transfer"].refused += 1
+        try:
+            sf = shifting_functions(c.beam, c.ends)
+            edges, states = static_states(c.beam, c.ends.beta)
+            g = sf.evaluate(edges).g
+            size = np.max(np.abs(states[:, 0, :]), axis=0)
+            err = np.max(np.abs(g - states[:, 0, :].T), axis=1) / np.maximum(size, 1e-300)
+            tallies["statics"].add(err, sf.error_estimate / np.maximum(size, 1e-300))
+        except StaticallySingularError:
+            pass
+        omega = 0.5 * modes.frequencies[k] + 0.01
+        edges, st = solve_states(
+            c.beam, c.ends.beta, omega**2, loads.boundary_amplitudes(c.ends), P=loads.P, Q=loads.Q,
+            points=[(p.at, p.P, p.Q) for p in loads.points],
+        )  # fmt: skip
+        W, V = st[:, 0, 0], st[:, 4, 0]
+        peak = max(float(np.max(np.abs(W))), float(np.max(np.abs(V))))
+        for method in ("direct", "modal"):
+            try:
+                r = harmonic_response(c.beam, c.ends, omega, loads, method=method)
+            except ConvergenceError:
+                tallies[method].refused += 1
+                continue
+            w, v = r.amplitudes(edges)
+            error = max(float(np.max(np.abs(w.real - W))), float(np.max(np.abs(v.real - V)))) / peak
+            tallies[method].add(error, r.truncation_estimate / peak)
+    return {name: t.as_dict() for name, t in tallies.items()}
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cases", type=int, default=30)
+    parser.add_argument("--first", type=int, default=5000, help="first seed (the unit tests use 2000-2007)")
+    parser.add_argument("--json", action="store_true")
+    args = parser.parse_args()
+    result = main(args.first, args.cases)
+    print(json.dumps(result, indent=2) if args.json else result)
