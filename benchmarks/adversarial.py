@@ -42,6 +42,7 @@ class Tally:
         self.worst_ratio = 0.0
         self.refused = 0
         self.cases = 0
+        self.crashed: list[str] = []
 
     def add(self, error: object, estimate: object) -> None:
         """Relative errors and estimates of one case (scalars or arrays of the same shape)."""
@@ -50,16 +51,17 @@ class Tally:
         self.worst_error = max(self.worst_error, float(np.max(e)))
         self.worst_ratio = max(self.worst_ratio, float(np.max(np.maximum(e - FLOOR, 0.0) / np.maximum(est, 1e-300))))
 
-    def as_dict(self) -> dict[str, float | int]:
+    def as_dict(self) -> dict[str, object]:
         return {
             "cases": self.cases,
             "refused": self.refused,
+            "crashed": self.crashed,
             "worst_relative_error": self.worst_error,
             "worst_error_over_estimate": self.worst_ratio,
         }
 
 
-def main(first: int, count: int) -> dict[str, dict[str, float | int]]:
+def main(first: int, count: int) -> dict[str, dict[str, object]]:
     tallies = {name: Tally() for name in ("galerkin", "transfer", "statics", "direct", "modal")}
     loads = HarmonicLoads.of(P="1 - 0.5*xi", Q="0.3", points=(HarmonicPoint(at=0.625, P=0.2, Q=0.1),))
     for seed in range(first, first + count):
@@ -76,6 +78,8 @@ def main(first: int, count: int) -> dict[str, dict[str, float | int]]:
             tallies["transfer"].add(rel_t, transfer.error_estimate[k:] / reference)
         except ConvergenceError:
             tallies["transfer"].refused += 1
+        except Exception as exc:  # a crash is a finding: count it and name the case
+            tallies["transfer"].crashed.append(f"{seed}: {type(exc).__name__}: {exc}")
         try:
             sf = shifting_functions(c.beam, c.ends)
             edges, states = static_states(c.beam, c.ends.beta)

@@ -12,6 +12,7 @@ The larger sweep is benchmarks/adversarial.py.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -228,3 +229,25 @@ def test_transient_integration_meets_its_tolerance_or_raises(forcing: str) -> No
     w, v = r.displacements(np.linspace(0, 1, 41))
     scale = max(np.max(np.abs(w)), np.max(np.abs(v)))
     assert r.integration_estimate <= 1e-2 * tolerance * scale
+
+
+def test_transfer_result_does_not_depend_on_the_blas_thread_count_beyond_its_estimate() -> None:
+    """It did (1.7e-6 against 4.6e-6 on one case).  Two fresh processes, 1 and 2 BLAS threads."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    script = (
+        f"import json, sys; sys.path.insert(0, {str(Path(__file__).parent)!r}); from adversarial import case; "
+        "from pretwist import natural_frequencies; c = case(1017); "
+        "m = natural_frequencies(c.beam, c.ends, 6, method='transfer'); "
+        "print(json.dumps([m.frequencies.tolist(), m.error_estimate.tolist()]))"
+    )
+    results = []
+    for threads in ("1", "2"):
+        env = {**os.environ, "OPENBLAS_NUM_THREADS": threads, "OMP_NUM_THREADS": threads, "MKL_NUM_THREADS": threads}
+        proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, env=env, check=True)
+        results.append([np.array(v) for v in json.loads(proc.stdout)])
+    (f1, e1), (f2, e2) = results
+    assert np.all(np.abs(f1 - f2) <= np.minimum(e1, e2))

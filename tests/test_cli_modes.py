@@ -84,3 +84,21 @@ def test_rigid_body_modes_through_the_cli(capsys, tmp_path):
     data = json.loads(capsys.readouterr().out)
     assert data["frequencies"][:4] == [0.0, 0.0, 0.0, 0.0]
     assert data["frequencies"][4] == pytest.approx(4.730040744862704**2 * 2**0.5, rel=1e-11)
+
+
+def test_a_solver_that_gives_up_exits_3_with_one_error_line(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Status 3 ("not converged") is kept apart from status 2 ("your input is wrong")."""
+    import pretwist.cli
+    from pretwist import ConvergenceError
+
+    def gives_up(*args: object, **kwargs: object) -> None:
+        raise ConvergenceError("natural frequencies did not converge to 1e-11")
+
+    problem = tmp_path / "p.toml"
+    problem.write_text('[beam]\nByy = 1\nBzz = 1\n[ends]\nleft = "clamped"\nright = "free"\n')
+    monkeypatch.setattr(pretwist.cli, "natural_frequencies", gives_up)
+    assert pretwist.cli.main(["modes", str(problem)]) == 3
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error:") and "did not converge" in err[0]

@@ -1,8 +1,10 @@
 """The ``pretwist`` command line.
 
 Every invalid input ends with exit status 2 and a single line on stderr that
-begins ``error:`` and names the field and the value; no traceback is shown and
-no output file is touched (files are written to a temporary name and renamed).
+begins ``error:`` and names the field and the value; a solver that cannot meet
+its tolerance (:class:`~pretwist.errors.ConvergenceError`) ends with status 3
+and one such line.  No traceback is shown and no output file is touched (files
+are written to a temporary name and renamed).
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ from . import __version__
 from ._cli_support import format_table, parse_grid, to_json
 from .control import control, search_controls
 from .ends import QUANTITY_NAMES
-from .errors import InvalidInputError, PretwistError
+from .errors import ConvergenceError, InvalidInputError, PretwistError
 from .harmonic import frequency_response, harmonic_response
 from .modes import MAX_MODES, natural_frequencies
 from .problem import load_problem
@@ -29,6 +31,7 @@ from .statics import shifting_functions, stiffness_matrix
 __all__ = ["main"]
 
 EXIT_USAGE = 2
+EXIT_NOT_CONVERGED = 3
 
 
 class _Parser(argparse.ArgumentParser):
@@ -322,6 +325,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             output = args.run(args)
     except InvalidInputError as exc:
         return _fail(str(exc))
+    except ConvergenceError as exc:  # "not converged" is not "your input is wrong"
+        return _fail(str(exc), status=EXIT_NOT_CONVERGED)
     except PretwistError as exc:
         return _fail(str(exc))
     except KeyboardInterrupt:

@@ -29,8 +29,10 @@ ill-conditioned at high frequency (its entries grow like e^{√Λ}), so here:
    the branch root has only ε‖K‖ absolute: near-rigid modes of soft springs,
    stiff springs).  The spread of two refinement passes, the difference from
    a finer collocation and a round-off floor of 2e-11 make the error
-   estimate; a root whose estimate exceeds 1e-10 relative (on Λ) raises
-   :class:`~pretwist.errors.ConvergenceError` rather than return it.
+   estimate (typically 1e-11 to 1e-10 relative on Λ: the collocation states
+   carry that much round-off); a root whose estimate exceeds both the
+   tolerance and 1e-9 raises :class:`~pretwist.errors.ConvergenceError`
+   rather than return it.
 
 Sub-elements are cut at least as fine as :attr:`Beam.coefficient_panels`, so
 that fast-varying laws are resolved.  This module shares no numerical code
@@ -39,7 +41,7 @@ with the Galerkin solver.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import TYPE_CHECKING, Any
@@ -67,6 +69,7 @@ _CHECK_COLLOCATION = 26
 _BETA1_CC = 4.730040744862704  # first clamped-clamped root, β1 (β1⁴ = 500.56)
 _MARGIN = 1.5
 _HARMONIC_PASSES = 6  # halvings of the direct harmonic solver's sub-elements before it gives up
+_REFUSAL = 1e-9  # a transfer root whose relative estimate (on Λ) exceeds this raises ConvergenceError
 _ROUNDOFF = 2e-11  # relative floor of a transfer root's error estimate (see _rayleigh_refined)
 # displacement and conjugate-force rows of the state, per end (see module docstring)
 _DISPLACEMENT = np.array([0, 1, 4, 5])
@@ -392,13 +395,23 @@ def _branch(model: TransferModel, ends: Ends, lam: float, index: int) -> float:
 
 
 def _close_bracket(model: TransferModel, ends: Ends, lo: float, up: float, index: int) -> float:
+    """The root of the index-th branch in (lo, up), which the count says holds it.
+
+    Where round-off makes the count and the branch disagree (the branch does not
+    change sign: a root within the noise of K, e.g. near-rigid modes of soft
+    springs), the bracket's geometric middle is returned; the Rayleigh refinement
+    of :func:`_rayleigh_refined` then finds the root from the states there.
+    """
     if lo == 0.0:
         lo = up * 1e-14  # K(0) is singular when rigid motions exist; the root is above this
-    return float(
-        scipy.optimize.brentq(
-            lambda lam: _branch(model, ends, lam, index), lo, up, xtol=1e-300, rtol=4 * _EPS, maxiter=200
-        )
-    )
+
+    def branch(lam: float) -> float:
+        return _branch(model, ends, lam, index)
+
+    f_lo, f_up = branch(lo), branch(up)
+    if f_lo * f_up > 0:
+        return float(np.sqrt(lo * up))
+    return float(scipy.optimize.brentq(branch, lo, up, xtol=1e-300, rtol=4 * _EPS, maxiter=200))
 
 
 def _root_error(model: TransferModel, check: TransferModel, ends: Ends, lam: float, index: int) -> float:
@@ -430,7 +443,7 @@ def transfer_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mode
     rigid = sum(m.shape[0] for m in ends.rigid_body_motions().values())
     lam, lam_error = _rayleigh_refined(model, ends, lam, lam_error, rigid)
     relative = lam_error / (2 * np.maximum(lam, np.finfo(float).tiny))  # on Λ, not Λ²
-    if np.any(relative[rigid:] > max(tolerance, 1e-10)):
+    if np.any(relative[rigid:] > max(tolerance, _REFUSAL)):
         worst = int(np.argmax(relative))
         raise ConvergenceError(
             f"the transfer-matrix method reached only {relative[worst]:.2g} relative on "
@@ -493,8 +506,11 @@ def _rayleigh_ritz(model: TransferModel, ends: Ends, lam: FloatArray) -> FloatAr
     xi = model.stations()
     cww, cwv, cvv = model.beam.compliance(xi)
     weight = quadrature_weights(model)
-    mass = weight * model.beam.M(xi)
+    m_xi = model.beam.M(xi)
+    mass = weight * m_xi
     finite = [i for i, b in enumerate(ends.beta) if 0.0 < b < np.inf]
+    bmin, _, _, mmax = model.beam.rigidity_bounds
+    near_rigid = 5.0 * bmin / mmax  # 1% of the free-free beam's first elastic λ (≥ 500 bmin/mmax)
     motions = ends.rigid_body_motions()
     rigid = rigid_states(model, motions) if any(m.shape[0] for m in motions.values()) else np.zeros((0,))
     if rigid.shape[0]:
@@ -505,15 +521,31 @@ def _rayleigh_ritz(model: TransferModel, ends: Ends, lam: FloatArray) -> FloatAr
     start = 0
     while start < lam.size:
         stop = start + 1
-        while stop < lam.size and lam[stop] <= 1.01 * lam[stop - 1]:
+        # group close roots, and all near-rigid ones (λ ≪ the first free-free elastic one) together
+        while stop < lam.size and lam[stop] + near_rigid <= 1.01 * (lam[stop - 1] + near_rigid):
             stop += 1
         at = float(np.mean(lam[start:stop]))
         states = null_states(model, ends, at, stop - start)
-        if rigid.shape[0]:  # the exact rigid modes are eigenvectors: project them out (mass product)
-            overlap = np.einsum("isp,jsp,sp->ij", states[..., 0], rigid[..., 0], mass) + np.einsum(
-                "isp,jsp,sp->ij", states[..., 4], rigid[..., 4], mass
+        # a lone root: shift at it; a group: just below it, so no member dominates the block
+        shift = at if stop - start == 1 else 0.99 * float(lam[start])
+        for step in range(3):
+            if rigid.shape[0]:  # the exact rigid modes are eigenvectors: project them out (mass product)
+                overlap = np.einsum("isp,jsp,sp->ij", states[..., 0], rigid[..., 0], mass) + np.einsum(
+                    "isp,jsp,sp->ij", states[..., 4], rigid[..., 4], mass
+                )
+                states = states - np.einsum("ij,jspk->ispk", overlap @ rigid_inverse_gram, rigid)
+            if step == 2:
+                break
+            # one step of shifted inverse iteration on the continuous problem, (L − σM) y₁ = M y₀:
+            # it damps the round-off that the null vector of K(λ) leaves in near-null directions
+            forcing = np.zeros(xi.shape + (8, stop - start))
+            forcing[..., 3, :] = np.moveaxis(states[..., 0] * m_xi, 0, -1)
+            forcing[..., 7, :] = np.moveaxis(states[..., 4] * m_xi, 0, -1)
+            states = _shooting_solve(model, ends, shift, forcing, np.zeros((8, stop - start)))
+            gram = np.einsum("isp,jsp,sp->ij", states[..., 0], states[..., 0], mass) + np.einsum(
+                "isp,jsp,sp->ij", states[..., 4], states[..., 4], mass
             )
-            states = states - np.einsum("ij,jspk->ispk", overlap @ rigid_inverse_gram, rigid)
+            states = np.einsum("ij,jspk->ispk", np.linalg.inv(np.linalg.cholesky(gram)), states)
         Mw, Mv = states[..., 2], states[..., 6]
         W, V = states[..., 0], states[..., 4]
         strain = (
@@ -658,17 +690,43 @@ def _harmonic_solve(
     model: TransferModel, ends: Ends, lam: float, rhs_boundary: FloatArray, loads: HarmonicLoads, interior: list[Any]
 ) -> Callable[[FloatArray], tuple[FloatArray, FloatArray]]:
     """One multiple-shooting solve of :func:`harmonic_state` on ``model``."""
-    edges = model.edges
     xi = model.stations()
-    forcing = np.zeros(xi.shape + (8,))
-    forcing[..., 3] = loads.P(xi)
-    forcing[..., 7] = loads.Q(xi)
+    forcing = np.zeros(xi.shape + (8, 1))
+    forcing[..., 3, 0] = loads.P(xi)
+    forcing[..., 7, 0] = loads.Q(xi)
+    jumps = [(p.at, p.P, p.Q) for p in interior]
+    states = _shooting_solve(model, ends, lam, forcing, rhs_boundary[:, None], jumps)[0]  # (n_sub, points, 8)
+
+    def evaluate(x: FloatArray) -> tuple[FloatArray, FloatArray]:
+        values = interpolate(model, np.moveaxis(states[..., [0, 4]], -1, 0), x)
+        return values[0], values[1]
+
+    return evaluate
+
+
+def _shooting_solve(
+    model: TransferModel,
+    ends: Ends,
+    lam: float,
+    forcing: FloatArray,
+    rhs_boundary: FloatArray,
+    jumps: Sequence[tuple[float, float, float]] = (),
+) -> FloatArray:
+    """Solve y' = A(ξ; λ) y + f with B0 y(0) + B1 y(1) = F̂ by multiple shooting, for k columns.
+
+    ``forcing`` (n_sub, points, 8, k), ``rhs_boundary`` (8, k); ``jumps`` are shear jumps
+    (at, P, Q) at interior edges, added to every column.  The unknowns are the states at
+    every edge, linked by the sub-element transfer matrices and particular solutions.
+    Returns the states (k, n_sub, points, 8).
+    """
+    edges = model.edges
     Y, particular = _collocation_solve(model, lam, forcing)
-    assert particular is not None
+    assert particular is not None  # (n_sub, points, 8, k)
     n = model.elements
+    k_cols = forcing.shape[-1]
     size = 8 * (n + 1)
     A = np.zeros((size, size))
-    b = np.zeros(size)
+    b = np.zeros((size, k_cols))
     eye = np.eye(8)
     for k in range(n):
         rows = slice(8 * k, 8 * k + 8)
@@ -676,10 +734,10 @@ def _harmonic_solve(
         A[rows, 8 * k : 8 * k + 8] = -Y[k, -1]
         b[rows] = particular[k, -1]
         if k + 1 < n:
-            for p in interior:
-                if p.at == edges[k + 1]:
-                    b[8 * k + 3] += p.P
-                    b[8 * k + 7] += p.Q
+            for at, p_w, q_v in jumps:
+                if at == edges[k + 1]:
+                    b[8 * k + 3] += p_w
+                    b[8 * k + 7] += q_v
     b0, b1 = ends.boundary_matrices()
     rows = slice(8 * n, 8 * n + 8)
     A[rows, 0:8] = b0
@@ -687,11 +745,6 @@ def _harmonic_solve(
     b[rows] = rhs_boundary
     # balance the rows before solving (transfer and boundary rows have different scales)
     scale = 1.0 / np.maximum(np.max(np.abs(A), axis=1), np.finfo(float).tiny)
-    starts = np.linalg.solve(A * scale[:, None], b * scale).reshape(n + 1, 8)
-    states = np.einsum("spij,sj->spi", Y, starts[:n]) + particular  # (n_sub, points, 8)
-
-    def evaluate(x: FloatArray) -> tuple[FloatArray, FloatArray]:
-        values = interpolate(model, np.moveaxis(states[..., [0, 4]], -1, 0), x)
-        return values[0], values[1]
-
-    return evaluate
+    starts = np.linalg.solve(A * scale[:, None], b * scale[:, None]).reshape(n + 1, 8, k_cols)
+    states = np.einsum("spij,sjk->kspi", Y, starts[:n]) + np.moveaxis(particular, -1, 0)
+    return np.asarray(states, dtype=float)
