@@ -43,13 +43,18 @@ class Tally:
         self.refused = 0
         self.cases = 0
         self.crashed: list[str] = []
+        self.worst_error_seed = -1
+        self.worst_ratio_seed = -1
 
-    def add(self, error: object, estimate: object) -> None:
+    def add(self, seed: int, error: object, estimate: object) -> None:
         """Relative errors and estimates of one case (scalars or arrays of the same shape)."""
         e, est = np.atleast_1d(np.asarray(error, dtype=float)), np.atleast_1d(np.asarray(estimate, dtype=float))
         self.cases += 1
-        self.worst_error = max(self.worst_error, float(np.max(e)))
-        self.worst_ratio = max(self.worst_ratio, float(np.max(np.maximum(e - FLOOR, 0.0) / np.maximum(est, 1e-300))))
+        if float(np.max(e)) > self.worst_error:
+            self.worst_error, self.worst_error_seed = float(np.max(e)), seed
+        ratio = float(np.max(np.maximum(e - FLOOR, 0.0) / np.maximum(est, 1e-300)))
+        if ratio > self.worst_ratio:
+            self.worst_ratio, self.worst_ratio_seed = ratio, seed
 
     def as_dict(self) -> dict[str, object]:
         return {
@@ -57,7 +62,9 @@ class Tally:
             "refused": self.refused,
             "crashed": self.crashed,
             "worst_relative_error": self.worst_error,
+            "worst_error_seed": self.worst_error_seed,
             "worst_error_over_estimate": self.worst_ratio,
+            "worst_ratio_seed": self.worst_ratio_seed,
         }
 
 
@@ -71,11 +78,11 @@ def main(first: int, count: int) -> dict[str, dict[str, object]]:
         roots, _ = refine_roots(c.beam, c.ends.beta, modes.frequencies[k:] ** 2)
         reference = np.sqrt(roots)
         rel = np.abs(modes.frequencies[k:] - reference) / reference
-        tallies["galerkin"].add(rel, modes.error_estimate[k:] / reference)
+        tallies["galerkin"].add(seed, rel, modes.error_estimate[k:] / reference)
         try:
             transfer = natural_frequencies(c.beam, c.ends, 8, method="transfer")
             rel_t = np.abs(transfer.frequencies[k:] - reference) / reference
-            tallies["transfer"].add(rel_t, transfer.error_estimate[k:] / reference)
+            tallies["transfer"].add(seed, rel_t, transfer.error_estimate[k:] / reference)
         except ConvergenceError:
             tallies["transfer"].refused += 1
         except Exception as exc:  # a crash is a finding: count it and name the case
@@ -83,10 +90,14 @@ def main(first: int, count: int) -> dict[str, dict[str, object]]:
         try:
             sf = shifting_functions(c.beam, c.ends)
             edges, states = static_states(c.beam, c.ends.beta)
-            g = sf.evaluate(edges).g
-            size = np.max(np.abs(states[:, 0, :]), axis=0)
-            err = np.max(np.abs(g - states[:, 0, :].T), axis=1) / np.maximum(size, 1e-300)
-            tallies["statics"].add(err, sf.error_estimate / np.maximum(size, 1e-300))
+            values = sf.evaluate(edges)
+            # each shifting function's size is that of the pair (g_i, gbar_i)
+            size = np.maximum(np.max(np.abs(states[:, 0, :]), axis=0), np.max(np.abs(states[:, 4, :]), axis=0))
+            diff = np.maximum(
+                np.max(np.abs(values.g - states[:, 0, :].T), axis=1),
+                np.max(np.abs(values.gbar - states[:, 4, :].T), axis=1),
+            )
+            tallies["statics"].add(seed, diff / size, sf.error_estimate / size)
         except StaticallySingularError:
             pass
         omega = 0.5 * modes.frequencies[k] + 0.01
@@ -104,7 +115,7 @@ def main(first: int, count: int) -> dict[str, dict[str, object]]:
                 continue
             w, v = r.amplitudes(edges)
             error = max(float(np.max(np.abs(w.real - W))), float(np.max(np.abs(v.real - V)))) / peak
-            tallies[method].add(error, r.truncation_estimate / peak)
+            tallies[method].add(seed, error, r.truncation_estimate / peak)
     return {name: t.as_dict() for name, t in tallies.items()}
 
 

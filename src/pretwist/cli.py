@@ -238,12 +238,18 @@ def _run_harmonic(args: argparse.Namespace) -> str:
     method = "modal" if damped else args.method
     r = harmonic_response(problem.beam, ends, omega, problem.harmonic, method=method, damping=problem.damping)
     w, v = r.amplitudes(xi)
-    payload = {"omega": omega, "xi": xi, "W": w.real, "V": v.real, "method": r.method}
+    payload = {
+        "omega": omega, "xi": xi, "W": w.real, "V": v.real, "method": r.method,
+        "error_estimate": r.truncation_estimate,
+    }  # fmt: skip
     if damped:
         payload.update({"W_cos": w.imag, "V_cos": v.imag})
     if args.json:
         return to_json(payload)
-    head = f"steady harmonic response at omega = {omega:g} ({r.method}); W(tau) = W sin + W_cos cos"
+    head = (
+        f"steady harmonic response at omega = {omega:g} ({r.method}, error estimate {r.truncation_estimate:.2g}); "
+        "W(tau) = W sin + W_cos cos"
+    )
     rows = [[x, w[j].real, v[j].real] for j, x in enumerate(xi)]
     return head + "\n\n" + format_table(["xi", "W", "V"], rows)
 

@@ -133,8 +133,12 @@ class HarmonicResponse:
         F̂ᵢ, the amplitudes of F̄ᵢ, shape (8,).
     method
         "direct" or "modal".
-    modes_used, truncation_estimate
-        For the modal method: the count and the estimated max-norm error.
+    modes_used
+        For the modal method, the number of modes (0 for the direct method).
+    truncation_estimate
+        The estimated max-norm error of Ŵ, V̂: the modal series' truncation
+        estimate, or the direct method's discretisation estimate (the difference
+        between two collocation degrees on its final sub-elements).
     """
 
     omega: float

@@ -25,14 +25,15 @@ ill-conditioned at high frequency (its entries grow like e^{√Λ}), so here:
    bracket is then closed by Brent's method on the eigenvalue branch of K(λ)
    that crosses zero there.
 4. Each root is refined by the Rayleigh quotient of the method's own mode
-   states, with the energies summed by quadrature (relative accuracy where
-   the branch root has only ε‖K‖ absolute: near-rigid modes of soft springs,
-   stiff springs).  The spread of two refinement passes, the difference from
-   a finer collocation and a round-off floor of 2e-11 make the error
-   estimate (typically 1e-11 to 1e-10 relative on Λ: the collocation states
-   carry that much round-off); a root whose estimate exceeds both the
-   tolerance and 1e-9 raises :class:`~pretwist.errors.ConvergenceError`
-   rather than return it.
+   states, after two steps of inverse iteration, with the energies summed by
+   quadrature (relative accuracy where the branch root has only ε‖K‖
+   absolute: near-rigid modes of soft springs, stiff springs).  Three times
+   the spread of two refinement passes and of the difference from a finer
+   collocation, plus a round-off floor of 2e-11, make the error estimate
+   (typically 1e-11 to 1e-10 relative on Λ: the collocation states carry
+   that much round-off); a root whose estimate exceeds both the tolerance
+   and 1e-9 raises :class:`~pretwist.errors.ConvergenceError` rather than
+   return it.
 
 Sub-elements are cut at least as fine as :attr:`Beam.coefficient_panels`, so
 that fast-varying laws are resolved.  This module shares no numerical code
@@ -478,9 +479,9 @@ def _rayleigh_refined(
     the energies summed by quadrature of positive terms (∫ mᵀ C m + Σ βᵢ qᵢ²
     over ∫ M (W² + V²)), has relative accuracy, and its error is second order
     in the state's.  Groups of close roots are refined together (Rayleigh–Ritz).
-    One pass from the branch roots, then two from the refined roots: the changes
-    of those two, plus the difference from the finer-collocation model and a
-    round-off floor, make the error estimate.
+    One pass from the branch roots, then two from the refined roots: three times
+    the changes of those two plus the difference from the finer-collocation model,
+    plus a round-off floor, make the error estimate.
     """
     lam = lam.copy()
     check = TransferModel(model.beam, model.edges, _CHECK_COLLOCATION)
@@ -495,7 +496,9 @@ def _rayleigh_refined(
     change += np.abs(fine - lam)
     # the floor: the round-off of the collocation states (G⁻¹ and the solve amplify ε), which
     # shows up as a scatter of ~2e-12 relative between models in the randomised set
-    estimate = change + _ROUNDOFF * np.abs(lam)
+    # three times the measured scatter: the true error is one more draw of the same noise, and the
+    # randomised sweep (benchmarks/adversarial.py) found it up to 1.1 times a single measure
+    estimate = 3.0 * change + _ROUNDOFF * np.abs(lam)
     estimate[:rigid] = 0.0
     return lam, estimate
 
