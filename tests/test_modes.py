@@ -297,8 +297,9 @@ def test_bad_method_and_stations():
         natural_frequencies(Beam.uniform(), ends, 2).shapes([0.5, 1.2])
 
 
-def test_table_laws_use_several_elements_and_both_methods_agree():
-    """PCHIP tables (C1 at their stations) put element boundaries at the stations; the
+@pytest.mark.parametrize("interpolation", ["linear", "pchip"])
+def test_table_laws_use_several_elements_and_both_methods_agree(interpolation):
+    """Tables (C0 or C1 at their stations) put element boundaries at the stations; the
     multi-element Galerkin path and the transfer method agree."""
     stations = [0.0, 0.15, 0.4, 0.7, 1.0]
     beam = Beam.principal(
@@ -306,13 +307,16 @@ def test_table_laws_use_several_elements_and_both_methods_agree():
         B2={"xi": stations, "value": [40.0, 31.0, 18.0, 9.0, 4.0]},
         twist={"xi": stations, "value": [0.3, 0.25, 0.1, -0.1, -0.2]},
         M={"xi": stations, "value": [2.0, 1.7, 1.2, 0.8, 0.6]},
+        interpolation=interpolation,
     )
     ends = Ends(beta=(INF, INF, INF, INF, 0.0, 5.0, 0.0, 0.0))
     g = natural_frequencies(beam, ends, 8)
     assert g.resolution.startswith("4 elements")
     t = natural_frequencies(beam, ends, 8, method="transfer")
     np.testing.assert_allclose(g.frequencies, t.frequencies, rtol=1e-9)
-    x, w = quadrature()
+    t, wt = np.polynomial.legendre.leggauss(40)  # Gauss on each panel between stations
+    x = np.concatenate([a + 0.5 * (b - a) * (t + 1) for a, b in zip(stations[:-1], stations[1:], strict=True)])
+    w = np.concatenate([0.5 * (b - a) * wt for a, b in zip(stations[:-1], stations[1:], strict=True)])
     s = g.shapes(x)
     gram = (s.W * beam.M(x) * w) @ s.W.T + (s.V * beam.M(x) * w) @ s.V.T
-    np.testing.assert_allclose(gram, np.eye(8), atol=1e-8)  # quadrature across the C1 kinks: 1e-8
+    np.testing.assert_allclose(gram, np.eye(8), atol=1e-11)

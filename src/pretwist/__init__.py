@@ -21,7 +21,7 @@ from .errors import (
 from .excitation import Excitation, InitialConditions, PointLoad
 from .expressions import Expression, parse_expression
 from .harmonic import HarmonicLoads, HarmonicPoint, HarmonicResponse, frequency_response, harmonic_response
-from .laws import Law, LawKind, as_law
+from .laws import Interpolation, Law, LawKind, as_law
 from .modes import MAX_MODES, EigenSolver, Modes, ModeShapes, natural_frequencies
 from .response import ResponseFields, Transient, transient_response
 from .statics import (
@@ -44,6 +44,7 @@ __all__ = [
     "Restraint",
     "QUANTITY_NAMES",
     "STATE_NAMES",
+    "Interpolation",
     "Law",
     "LawKind",
     "as_law",

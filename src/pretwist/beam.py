@@ -29,7 +29,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .errors import InvalidInputError
-from .laws import Law, as_law
+from .laws import Interpolation, Law, as_law
 
 __all__ = ["Beam", "Section"]
 
@@ -91,23 +91,48 @@ class Beam:
     # --- construction ----------------------------------------------------------------------
 
     @classmethod
-    def fixed_frame(cls, *, Byy: object, Bzz: object, Byz: object = 0.0, M: object = 1.0) -> Beam:
-        """A beam given by its fixed-frame rigidities (Eqs. 3–4)."""
+    def fixed_frame(
+        cls,
+        *,
+        Byy: object,
+        Bzz: object,
+        Byz: object = 0.0,
+        M: object = 1.0,
+        interpolation: Interpolation | str = Interpolation.LINEAR,
+    ) -> Beam:
+        """A beam given by its fixed-frame rigidities (Eqs. 3–4).
+
+        ``interpolation`` reads every table law that does not name its own
+        (``"linear"``, the default, as the blade codes do, or ``"pchip"``).
+        """
+        rule = Interpolation.parse(interpolation, field_name="beam.interpolation")
         return cls(
-            Byy=as_law(Byy, field_name="beam.Byy"),
-            Bzz=as_law(Bzz, field_name="beam.Bzz"),
-            Byz=as_law(Byz, field_name="beam.Byz"),
-            M=as_law(M, field_name="beam.M"),
+            Byy=as_law(Byy, field_name="beam.Byy", interpolation=rule),
+            Bzz=as_law(Bzz, field_name="beam.Bzz", interpolation=rule),
+            Byz=as_law(Byz, field_name="beam.Byz", interpolation=rule),
+            M=as_law(M, field_name="beam.M", interpolation=rule),
         )
 
     @classmethod
-    def principal(cls, *, B1: object, B2: object, twist: object = 0.0, M: object = 1.0) -> Beam:
-        """A beam given by principal rigidities B1, B2 and the pretwist angle θ (radians)."""
+    def principal(
+        cls,
+        *,
+        B1: object,
+        B2: object,
+        twist: object = 0.0,
+        M: object = 1.0,
+        interpolation: Interpolation | str = Interpolation.LINEAR,
+    ) -> Beam:
+        """A beam given by principal rigidities B1, B2 and the pretwist angle θ (radians).
+
+        ``interpolation`` reads every table law that does not name its own.
+        """
+        rule = Interpolation.parse(interpolation, field_name="beam.interpolation")
         return cls(
-            B1=as_law(B1, field_name="beam.B1"),
-            B2=as_law(B2, field_name="beam.B2"),
-            twist=as_law(twist, field_name="beam.twist"),
-            M=as_law(M, field_name="beam.M"),
+            B1=as_law(B1, field_name="beam.B1", interpolation=rule),
+            B2=as_law(B2, field_name="beam.B2", interpolation=rule),
+            twist=as_law(twist, field_name="beam.twist", interpolation=rule),
+            M=as_law(M, field_name="beam.M", interpolation=rule),
         )
 
     @classmethod

@@ -7,12 +7,19 @@ A :class:`Law` is a real function on ξ ∈ [0, 1], given in one of four forms:
 * a Python callable ``f(xi: ndarray) -> ndarray``;
 * a table of stations ``(xi_k, value_k)``.
 
-Tables are interpolated by the shape-preserving piecewise-cubic Hermite
-interpolant (PCHIP, Fritsch–Carlson, :class:`scipy.interpolate.PchipInterpolator`).
-It is C¹, reproduces the data exactly, and never overshoots between stations,
-so a positive table of rigidities stays positive.  Its stations are
-*breakpoints*: every integrator in pretwist integrates piecewise between
-them, because the law is only C¹ there.
+A table is read by one of two :class:`Interpolation` rules, which the table
+carries as data:
+
+* ``"linear"`` (the default): piecewise linear between stations, as the blade
+  codes (ElastoDyn, BModes) read their station data;
+* ``"pchip"``: the shape-preserving piecewise-cubic Hermite interpolant
+  (Fritsch–Carlson, :class:`scipy.interpolate.PchipInterpolator`), C¹, which
+  never overshoots, so a positive table stays positive.
+
+Either way the stations are *breakpoints*: every solver in pretwist breaks its
+panels and elements there, because the law is only C⁰ (linear) or C¹ (PCHIP)
+across them, so a kink costs no accuracy.  A table law compares and hashes by
+its stations, values and interpolation.
 """
 
 from __future__ import annotations
@@ -29,9 +36,26 @@ from numpy.typing import ArrayLike, NDArray
 from .errors import InvalidInputError
 from .expressions import Expression, parse_expression
 
-__all__ = ["Law", "LawKind", "as_law"]
+__all__ = ["Interpolation", "Law", "LawKind", "as_law"]
 
 FloatArray = NDArray[np.float64]
+
+
+class Interpolation(enum.Enum):
+    """How a table law is read between its stations."""
+
+    LINEAR = "linear"
+    PCHIP = "pchip"
+
+    @classmethod
+    def parse(cls, value: object, *, field_name: str) -> Interpolation:
+        if isinstance(value, Interpolation):
+            return value
+        if isinstance(value, str):
+            for member in cls:
+                if member.value == value.strip().lower():
+                    return member
+        raise InvalidInputError(field_name, value, "'linear' (as the blade codes read stations) or 'pchip'")
 
 
 class LawKind(enum.Enum):
@@ -68,6 +92,9 @@ class Law:
     kind: LawKind
     description: str
     breakpoints: tuple[float, ...] = ()
+    stations: tuple[float, ...] = ()
+    values: tuple[float, ...] = ()
+    interpolation: Interpolation | None = None
     _function: Callable[[FloatArray], FloatArray] = field(repr=False, compare=False)
 
     def __call__(self, xi: ArrayLike) -> FloatArray:
@@ -94,36 +121,90 @@ class Law:
         return cls(kind=LawKind.EXPRESSION, description=text, _function=_expression_function(expr))
 
     @classmethod
-    def table(cls, xi: ArrayLike, values: ArrayLike, *, field_name: str = "law") -> Law:
-        """A PCHIP-interpolated table; ``xi`` must rise strictly from 0 to 1."""
-        from scipy.interpolate import PchipInterpolator
+    def table(
+        cls,
+        xi: ArrayLike,
+        values: ArrayLike,
+        *,
+        interpolation: Interpolation | str = Interpolation.LINEAR,
+        field_name: str = "law",
+    ) -> Law:
+        """A table of stations ``xi`` (rising strictly from 0 to 1) and values, read by ``interpolation``.
 
+        Examples
+        --------
+        >>> law = Law.table([0, 0.5, 1], [1, 2, 4])
+        >>> law(np.array([0.25, 0.75]))
+        array([1.5, 3. ])
+        >>> Law.table([0, 0.5, 1], [1, 2, 4], interpolation="pchip") == law
+        False
+        """
+        rule = Interpolation.parse(interpolation, field_name=f"{field_name}.interpolation")
         x = np.asarray(xi, dtype=float)
         y = np.asarray(values, dtype=float)
-        if x.ndim != 1 or y.shape != x.shape or x.size < 2:
+        if x.ndim != 1 or x.size < 2:
+            raise InvalidInputError(f"{field_name}.xi", x.tolist(), "a table needs at least two stations")
+        if y.shape != x.shape:
             raise InvalidInputError(
-                f"{field_name}.xi", x.tolist(), "a table needs at least two stations and one value for each"
+                f"{field_name}.value", f"{y.size} values for {x.size} stations", "one value for each station"
             )
-        if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y))):
-            raise InvalidInputError(field_name, y.tolist(), "table stations and values must be finite")
-        if np.any(np.diff(x) <= 0):
-            raise InvalidInputError(f"{field_name}.xi", x.tolist(), "stations must increase strictly")
+        for name, array in (("xi", x), ("value", y)):
+            bad = ~np.isfinite(array)
+            if np.any(bad):
+                k = int(np.argmax(bad))
+                raise InvalidInputError(f"{field_name}.{name}", f"{array[k]} at station {k + 1}", "finite numbers")
+        steps = np.diff(x)
+        if np.any(steps <= 0):
+            k = int(np.argmax(steps <= 0)) + 1
+            what = "a duplicated station" if steps[k - 1] == 0 else "a station below the one before"
+            raise InvalidInputError(
+                f"{field_name}.xi", f"{x[k]:.6g} at station {k + 1} ({what})", "stations must increase strictly"
+            )
         if abs(x[0]) > 1e-12 or abs(x[-1] - 1.0) > 1e-12:
-            raise InvalidInputError(f"{field_name}.xi", x.tolist(), "stations must run from xi = 0 to xi = 1")
+            raise InvalidInputError(
+                f"{field_name}.xi", f"[{x[0]:.6g} ... {x[-1]:.6g}]", "stations must run from xi = 0 to xi = 1"
+            )
         x = x.copy()
         x[0], x[-1] = 0.0, 1.0
-        interpolant = PchipInterpolator(x, y, extrapolate=True)
+        for a in (x, y):
+            a.flags.writeable = False
         return cls(
             kind=LawKind.TABLE,
-            description=f"table of {x.size} stations",
+            description=f"table of {x.size} stations ({rule.value})",
             breakpoints=tuple(float(v) for v in x[1:-1]),
-            _function=lambda q: np.asarray(interpolant(q), dtype=float),
+            stations=tuple(float(v) for v in x),
+            values=tuple(float(v) for v in y),
+            interpolation=rule,
+            _function=_table_function(x, y.copy(), rule),
         )
+
+    def with_interpolation(self, interpolation: Interpolation | str) -> Law:
+        """The same table read by another rule; other laws are returned unchanged."""
+        if self.kind is not LawKind.TABLE:
+            return self
+        return Law.table(self.stations, self.values, interpolation=interpolation)
 
     @classmethod
     def from_callable(cls, function: Callable[[FloatArray], Any], *, name: str = "") -> Law:
         label = name or getattr(function, "__name__", "callable")
         return cls(kind=LawKind.CALLABLE, description=f"<{label}>", _function=function)
+
+
+def _table_function(x: FloatArray, y: FloatArray, rule: Interpolation) -> Callable[[FloatArray], FloatArray]:
+    if rule is Interpolation.LINEAR:
+
+        def linear(q: FloatArray) -> FloatArray:
+            return np.asarray(np.interp(q, x, y), dtype=float)
+
+        return linear
+    from scipy.interpolate import PchipInterpolator
+
+    interpolant = PchipInterpolator(x, y, extrapolate=True)
+
+    def pchip(q: FloatArray) -> FloatArray:
+        return np.asarray(interpolant(q), dtype=float)
+
+    return pchip
 
 
 def _expression_function(expr: Expression) -> Callable[[FloatArray], FloatArray]:
@@ -133,11 +214,14 @@ def _expression_function(expr: Expression) -> Callable[[FloatArray], FloatArray]
     return evaluate
 
 
-def as_law(value: object, *, field_name: str = "law") -> Law:
+def as_law(
+    value: object, *, field_name: str = "law", interpolation: Interpolation | str = Interpolation.LINEAR
+) -> Law:
     """Turn any accepted form into a :class:`Law`, or raise naming ``field_name``.
 
     Accepted: a :class:`Law`; a real number; an expression string in ``xi``;
-    a callable; a mapping ``{"xi": [...], "value": [...]}``; or a sequence of
+    a callable; a mapping ``{"xi": [...], "value": [...]}`` with an optional
+    ``"interpolation"`` (else ``interpolation``); or a sequence of
     ``(xi, value)`` pairs.
     """
     if isinstance(value, Law):
@@ -152,13 +236,16 @@ def as_law(value: object, *, field_name: str = "law") -> Law:
         return Law.expression(value, field_name=field_name)
     if isinstance(value, Mapping):
         keys = set(value)
-        if keys != {"xi", "value"}:
+        if not {"xi", "value"} <= keys <= {"xi", "value", "interpolation"}:
             raise InvalidInputError(
-                field_name, dict(value), "a table is {xi = [...], value = [...]} with exactly those keys"
+                field_name,
+                sorted(keys),
+                "a table is {xi = [...], value = [...]} with an optional interpolation = 'linear' or 'pchip'",
             )
         return Law.table(
             _numbers(value["xi"], f"{field_name}.xi"),
             _numbers(value["value"], f"{field_name}.value"),
+            interpolation=value.get("interpolation", interpolation),
             field_name=field_name,
         )
     if callable(value):
@@ -169,7 +256,7 @@ def as_law(value: object, *, field_name: str = "law") -> Law:
         except (TypeError, ValueError):
             pairs = np.empty((0,))
         if pairs.ndim == 2 and pairs.shape[1] == 2:
-            return Law.table(pairs[:, 0], pairs[:, 1], field_name=field_name)
+            return Law.table(pairs[:, 0], pairs[:, 1], interpolation=interpolation, field_name=field_name)
     raise InvalidInputError(
         field_name,
         value,

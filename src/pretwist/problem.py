@@ -17,7 +17,9 @@ whitelist of :mod:`pretwist.expressions`, never evaluated as code.
     beta = [inf, inf, inf, inf, 0, 0, 0, 0]   # or: left = "clamped", right = "free"
 
 Each law is a number, an expression string in ``xi``, or a table
-``{ xi = [...], value = [...] }`` (PCHIP-interpolated).  ``left`` and
+``{ xi = [...], value = [...] }``, read piecewise linear (as the blade codes
+read stations) unless it says ``interpolation = "pchip"``, or the [beam]
+table sets ``interpolation`` for all its tables.  ``left`` and
 ``right`` are a restraint name (clamped, free, hinged, sliding) for both
 planes, or a table ``{ z = "...", y = "..." }`` for each plane.
 """
@@ -41,7 +43,7 @@ from .timefunctions import as_time_function
 __all__ = ["Problem", "load_problem", "parse_problem"]
 
 _SECTIONS = {"beam", "ends", "title", "excitation", "initial", "damping", "harmonic"}
-_BEAM_KEYS = {"B1", "B2", "twist", "M", "Byy", "Bzz", "Byz"}
+_BEAM_KEYS = {"B1", "B2", "twist", "M", "Byy", "Bzz", "Byz", "interpolation"}
 _ENDS_KEYS = {"beta", "left", "right"}
 _EXCITATION_KEYS = {"F", "Fstar", "P", "Q", "point"}
 _POINT_KEYS = {"at", "P", "Q"}
@@ -211,15 +213,18 @@ def _parse_beam(table: Mapping[str, Any]) -> Beam:
             "beam", sorted(fixed | principal), "give either Byy, Bzz, Byz or B1, B2, twist, not both"
         )
     mass = table.get("M", 1.0)
+    rule = table.get("interpolation", "linear")
     if principal:
         for key in ("B1", "B2"):
             if key not in table:
                 raise InvalidInputError(f"beam.{key}", None, "B1 and B2 are both required")
-        return Beam.principal(B1=table["B1"], B2=table["B2"], twist=table.get("twist", 0.0), M=mass)
+        return Beam.principal(
+            B1=table["B1"], B2=table["B2"], twist=table.get("twist", 0.0), M=mass, interpolation=rule
+        )
     for key in ("Byy", "Bzz"):
         if key not in table:
             raise InvalidInputError(f"beam.{key}", None, "give Byy and Bzz (Byz defaults to 0), or B1 and B2")
-    return Beam.fixed_frame(Byy=table["Byy"], Bzz=table["Bzz"], Byz=table.get("Byz", 0.0), M=mass)
+    return Beam.fixed_frame(Byy=table["Byy"], Bzz=table["Bzz"], Byz=table.get("Byz", 0.0), M=mass, interpolation=rule)
 
 
 def _parse_ends(table: Mapping[str, Any]) -> Ends:
