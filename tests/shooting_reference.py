@@ -151,7 +151,7 @@ def solve_states(
     """States at the edges for boundary inputs ``boundary`` (8,) or (8, k), loads, and
     point loads (at, P, Q) at interior edges.  Returns (edges, states (n_edges, 8, k))."""
     if edges is None:
-        edges = stations([p[0] for p in points])
+        edges = stations([*(p[0] for p in points), *beam.breakpoints])
     seg = integrate(beam, edges, np.array([lam]), P, Q)
     L, R = boundary_rows(beta)
     A = _block_matrix(seg, 0, L, R)
@@ -196,7 +196,8 @@ def eigenvalue_edges(beam: Beam, lam_max: float) -> np.ndarray:
     bounds = beam.rigidity_bounds
     rate = (lam_max * bounds[3] / bounds[0]) ** 0.25  # the largest local wavenumber
     n = int(max(16, np.ceil(rate / 1.5)))
-    return np.linspace(0.0, 1.0, n + 1)
+    # table stations are segment ends: DOP853 must not step across a kink of the laws
+    return np.unique(np.concatenate([np.linspace(0.0, 1.0, n + 1), np.asarray(beam.breakpoints, dtype=float)]))
 
 
 def refine_roots(

@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 import scipy.linalg
+import scipy.sparse
 
 from pretwist import Beam, Ends, InvalidInputError, natural_frequencies
 from pretwist._galerkin import Discretisation, SampledBeam, assemble
@@ -235,6 +236,8 @@ def galerkin_eigenvalues(beam, ends, edges, p, count):
     """Plain Galerkin eigenvalues at a fixed discretisation, by the inverse pencil M x = mu K x
     (the direct K x = lambda M x has an eps*lambda_max floor of ~2e-6 here at p = 18)."""
     K, M, _ = assemble(SampledBeam.of(beam, Discretisation(np.asarray(edges, float), p)), ends)
+    if scipy.sparse.issparse(K):  # many elements are assembled sparse
+        K, M = K.toarray(), M.toarray()
     return 1.0 / scipy.linalg.eigh(M, K, eigvals_only=True)[::-1][:count]
 
 

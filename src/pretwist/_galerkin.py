@@ -22,6 +22,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -31,6 +32,7 @@ from .ends import Ends
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int_]
+Matrix = Any  # a dense FloatArray or a scipy.sparse matrix (scipy ships no type stubs)
 
 
 def legendre_table(t: FloatArray, degree: int) -> FloatArray:
@@ -184,16 +186,24 @@ class SampledBeam:
         return val, d2
 
 
-def assemble(sampled: SampledBeam, ends: Ends) -> tuple[FloatArray, FloatArray, IntArray]:
+#: Above this many elements the matrices are assembled sparse (CSC) and solved by
+#: shift-invert Lanczos; below it dense LAPACK is faster (measured).
+SPARSE_ELEMENTS = 8
+
+
+def assemble(sampled: SampledBeam, ends: Ends) -> tuple[Matrix, Matrix, IntArray]:
     """Stiffness and mass matrices restricted to the unconstrained degrees of freedom.
 
-    Returns ``(K, M, free)`` with ``free`` the kept global indices.
+    Returns ``(K, M, free)`` with ``free`` the kept global indices.  The
+    matrices are dense arrays for up to :data:`SPARSE_ELEMENTS` elements and
+    :class:`scipy.sparse.csc_matrix` beyond: each element couples only its own
+    p + 1 functions per plane, so K and M are block-banded, and their storage
+    and assembly grow linearly with the number of elements.
     """
     disc = sampled.disc
     n = disc.size
-    K = np.zeros((n, n))
-    M = np.zeros((n, n))
     dz, dy = disc.element_dofs(0), disc.element_dofs(1)
+    rows, cols, k_values, m_values = [], [], [], []
     for e in range(disc.elements):
         val, d2 = sampled.basis(e)
         s = sampled.section[e]
@@ -203,21 +213,37 @@ def assemble(sampled: SampledBeam, ends: Ends) -> tuple[FloatArray, FloatArray, 
         kzy = (d2 * (jw * s.Byz)) @ d2.T
         mm = (val * (jw * s.M)) @ val.T
         iz, iy = dz[e], dy[e]
-        K[np.ix_(iz, iz)] += kzz
-        K[np.ix_(iy, iy)] += kyy
-        K[np.ix_(iz, iy)] += kzy
-        K[np.ix_(iy, iz)] += kzy.T
-        M[np.ix_(iz, iz)] += mm
-        M[np.ix_(iy, iy)] += mm
+        index = np.concatenate([iz, iy])
+        block_k = np.block([[kzz, kzy], [kzy.T, kyy]])
+        block_m = np.block([[mm, np.zeros_like(mm)], [np.zeros_like(mm), mm]])
+        r, c = np.meshgrid(index, index, indexing="ij")
+        rows.append(r.ravel())
+        cols.append(c.ravel())
+        k_values.append(block_k.ravel())
+        m_values.append(block_m.ravel())
     boundary = disc.boundary_dofs()
     keep = np.ones(n, dtype=bool)
     for i, beta in enumerate(ends.beta):
         if np.isinf(beta):
             keep[boundary[i]] = False
         else:
-            K[boundary[i], boundary[i]] += beta
+            rows.append(np.array([boundary[i]]))
+            cols.append(np.array([boundary[i]]))
+            k_values.append(np.array([beta]))
+            m_values.append(np.array([0.0]))
     free = np.nonzero(keep)[0]
-    return K[np.ix_(free, free)], M[np.ix_(free, free)], free
+    r_all, c_all = np.concatenate(rows), np.concatenate(cols)
+    if disc.elements <= SPARSE_ELEMENTS:
+        K = np.zeros((n, n))
+        M = np.zeros((n, n))
+        np.add.at(K, (r_all, c_all), np.concatenate(k_values))
+        np.add.at(M, (r_all, c_all), np.concatenate(m_values))
+        return K[np.ix_(free, free)], M[np.ix_(free, free)], free
+    import scipy.sparse
+
+    Ks = scipy.sparse.coo_matrix((np.concatenate(k_values), (r_all, c_all)), shape=(n, n)).tocsc()
+    Ms = scipy.sparse.coo_matrix((np.concatenate(m_values), (r_all, c_all)), shape=(n, n)).tocsc()
+    return Ks[free][:, free].tocsc(), Ms[free][:, free].tocsc(), free
 
 
 def projected_matrices(sampled: SampledBeam, ends: Ends, vectors: FloatArray) -> tuple[FloatArray, FloatArray]:

@@ -39,7 +39,16 @@ import scipy.fft
 import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
-from ._galerkin import Discretisation, SampledBeam, assemble, grid_basis, local_basis, projected_matrices
+from ._galerkin import (
+    SPARSE_ELEMENTS,
+    Discretisation,
+    Matrix,
+    SampledBeam,
+    assemble,
+    grid_basis,
+    local_basis,
+    projected_matrices,
+)
 from .beam import Beam
 from .ends import Ends, Plane
 from .errors import ConvergenceError, InvalidInputError
@@ -219,44 +228,44 @@ def _galerkin_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mod
     # shift, about the first free-free elastic eigenvalue (4.730⁴ B/M): it keeps μ = 1/(λ + σ)
     # bounded when the ends allow rigid or near-rigid (soft-spring) motions
     sigma = 500.0 * bmin / mmax
-    p0 = _initial_degree(count, elements)
-    step = 8
-    max_size = 4000
+    p_low = _initial_degree(count, elements)
+    step = 8 if elements <= SPARSE_ELEMENTS else 4
+    # dense models are held whole (size² floats); sparse ones grow linearly, so only memory caps them
+    max_size = 6000 if elements <= SPARSE_ELEMENTS else 2_000_000
     while True:
-        p1 = p0 + step
+        # three nested degrees p_low < p_mid < p1 on one model: the two differences give the
+        # convergence rate of each mode, and so an estimate of the finest one's own error
+        p_mid, p1 = p_low + step, p_low + 2 * step
         disc = Discretisation(edges, p1)
         if disc.size > max_size:
             raise ConvergenceError(
                 f"natural frequencies did not converge to {tolerance:g} with {disc.size} unknowns "
-                f"({elements} elements, p = {p1}); raise the tolerance"
+                f"({elements} elements, p = {p1}); pass a looser tolerance (e.g. tolerance=1e-8, "
+                "--tolerance 1e-8)"
             )
         sampled = SampledBeam.of(beam, disc)
         K, M, free = assemble(sampled, ends)
-        coarse = _nested_subset(Discretisation(edges, p0), disc, free)
         if K.shape[0] < count + 4:
-            p0 += step
+            p_low += step
             continue
         lam1, full1 = _refined_modes(sampled, ends, K, M, free, np.arange(free.size), count, sigma, n_rigid)
-        # the raw eigenvalues of the inverse pencil carry δλ ≈ ε(λ + σ)²/(λ1 + σ); where that is
-        # below the tolerance (few, low modes) the coarse check can skip the Rayleigh–Ritz step
-        raw_floor = 4 * _EPS * (lam1[-1] + sigma) ** 2 / (max(lam1[n_rigid], 0.0) + sigma) if count > n_rigid else 0.0
-        near_rigid = count > n_rigid and lam1[n_rigid] < 1e-3 * sigma
-        if near_rigid or raw_floor > 0.1 * tolerance * max(lam1[-1], 1.0):
-            lam0, _ = _refined_modes(sampled, ends, K, M, free, coarse, count, sigma, n_rigid)
-        else:
-            lam0 = _eigenvalues(K[np.ix_(coarse, coarse)], M[np.ix_(coarse, coarse)], count, sigma)
-        freq1, freq0 = _frequencies(lam1), _frequencies(lam0)
-        difference = np.abs(freq1 - freq0)
+        mid = _nested_subset(Discretisation(edges, p_mid), disc, free)
+        low = _nested_subset(Discretisation(edges, p_low), disc, free)
+        lam_mid, _ = _refined_modes(sampled, ends, K, M, free, mid, count, sigma, n_rigid)
+        lam_low, _ = _refined_modes(sampled, ends, K, M, free, low, count, sigma, n_rigid)
+        freq1 = _frequencies(lam1)
+        last = np.abs(freq1 - _frequencies(lam_mid))
+        before = np.abs(_frequencies(lam_mid) - _frequencies(lam_low))
         floor = _roundoff_floor(freq1)
-        limit = np.maximum(tolerance * freq1, floor)
-        if np.all(difference[n_rigid:] <= limit[n_rigid:]):
+        difference = last * _rate_factor(last, before, floor) + floor
+        if np.all(difference[n_rigid:] <= np.maximum(tolerance * freq1, 2 * floor)[n_rigid:]):
             break
-        p0 = p1 + step
-        step *= 2
+        p_low = p_mid
+        step = step if elements > SPARSE_ELEMENTS else 2 * step
     full = full1
     full[:n_rigid] = _rigid_coefficients(rigid, disc)
     freq1[:n_rigid] = 0.0
-    error = np.where(np.arange(count) < n_rigid, 0.0, difference + floor)
+    error = np.where(np.arange(count) < n_rigid, 0.0, difference)
     mass = _full_mass(M, free, disc.size)
     full = _normalise(full, mass, n_rigid)
     full = _canonical_degenerate(full, freq1, error, mass, disc, n_rigid)
@@ -276,6 +285,20 @@ def _galerkin_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mod
     )
 
 
+def _rate_factor(last: FloatArray, before: FloatArray, floor: FloatArray) -> FloatArray:
+    """How much of the last difference the finest model still carries, per mode.
+
+    With geometric p-convergence at rate r = last/before, the finest model's
+    error is last·r/(1 − r).  The factor is 10 r (a tenfold margin on the rate,
+    so the estimate stays above the error when the rate varies), kept within
+    [0.01, 1]: never more than a hundredfold below the last difference, and
+    the whole difference when the rate is unknown (differences at round-off).
+    """
+    resolved = before > 10 * floor
+    rate = np.where(resolved, last / np.maximum(before, np.finfo(float).tiny), 1.0)
+    return np.asarray(np.clip(10.0 * rate, 0.01, 1.0), dtype=float)
+
+
 def _nested_subset(coarse: Discretisation, fine: Discretisation, free: NDArray[np.int_]) -> NDArray[np.int_]:
     """Positions, within ``free`` of ``fine``, of the dofs of the nested ``coarse`` model."""
     keep = np.zeros(fine.size, dtype=bool)
@@ -284,28 +307,48 @@ def _nested_subset(coarse: Discretisation, fine: Discretisation, free: NDArray[n
     return np.nonzero(keep[free])[0]
 
 
-def _eig(K: FloatArray, M: FloatArray, count: int, sigma: float) -> tuple[FloatArray, FloatArray]:
+def _restricted(A: Matrix, index: NDArray[np.int_]) -> Matrix:
+    """The rows and columns ``index`` of a dense or sparse matrix."""
+    import scipy.sparse
+
+    if scipy.sparse.issparse(A):
+        return A[index][:, index].tocsc()
+    return A[np.ix_(index, index)]
+
+
+def _eig(K: Matrix, M: Matrix, count: int, sigma: float) -> tuple[FloatArray, FloatArray]:
     """Lowest ``count`` eigenpairs of K x = λ M x via M x = μ (K + σM) x; λ ascending."""
     mu, vec = _inverse_pencil(K, M, count, sigma, vectors=True)
     order = np.argsort(-mu)[:count]
     return np.asarray(1.0 / mu[order] - sigma, dtype=float), np.asarray(vec[:, order], dtype=float)
 
 
-def _eigenvalues(K: FloatArray, M: FloatArray, count: int, sigma: float) -> FloatArray:
+def _eigenvalues(K: Matrix, M: Matrix, count: int, sigma: float) -> FloatArray:
     """The lowest ``count`` λ only, by the same inverse pencil as :func:`_eig`."""
     mu, _ = _inverse_pencil(K, M, count, sigma, vectors=False)
     return np.asarray(1.0 / np.sort(mu)[::-1][:count] - sigma, dtype=float)
 
 
-def _inverse_pencil(
-    K: FloatArray, M: FloatArray, count: int, sigma: float, *, vectors: bool
-) -> tuple[FloatArray, FloatArray]:
+def _inverse_pencil(K: Matrix, M: Matrix, count: int, sigma: float, *, vectors: bool) -> tuple[FloatArray, FloatArray]:
     """μ (and vectors) of M x = μ (K + σM) x.
 
     Small models use LAPACK's divide-and-conquer on the whole pencil (faster below a
-    few hundred unknowns, measured); larger ones compute the largest ``count`` only.
+    few hundred unknowns, measured); larger dense ones compute the largest ``count``
+    only.  Sparse ones (many elements) use shift-invert Lanczos (ARPACK through
+    :func:`scipy.sparse.linalg.eigsh`) about −σ, with one sparse LU of K + σM: its
+    cost and memory grow linearly with the number of elements.
     """
     n = K.shape[0]
+    import scipy.sparse
+
+    if scipy.sparse.issparse(K):
+        import scipy.sparse.linalg
+
+        k = min(count, n - 2)
+        start = np.ones(n)  # a fixed starting vector: the same answer on every run
+        values, vec = scipy.sparse.linalg.eigsh(K, k=k, M=M, sigma=-sigma, which="LM", v0=start, tol=0.0)
+        mu = 1.0 / (np.asarray(values, dtype=float) + sigma)
+        return mu, (np.asarray(vec, dtype=float) if vectors else np.empty((0, 0)))
     A = K + sigma * M
     subset = {} if n <= 300 else {"subset_by_index": [n - count, n - 1]}
     driver = "gvd" if n <= 300 else "gvx"
@@ -319,8 +362,8 @@ def _inverse_pencil(
 def _refined_modes(
     sampled: SampledBeam,
     ends: Ends,
-    K: FloatArray,
-    M: FloatArray,
+    K: Matrix,
+    M: Matrix,
     free: NDArray[np.int_],
     subset: NDArray[np.int_],
     count: int,
@@ -332,7 +375,7 @@ def _refined_modes(
 
     Returns λ (count,) and coefficient rows in the numbering of ``disc`` (count, size).
     """
-    lam, vec = _eig(K[np.ix_(subset, subset)], M[np.ix_(subset, subset)], count, sigma)
+    lam, vec = _eig(_restricted(K, subset), _restricted(M, subset), count, sigma)
     full = np.zeros((count, sampled.disc.size))
     full[:, free[subset]] = vec.T
     elastic = slice(n_rigid, count)
@@ -400,7 +443,13 @@ def _roundoff_floor(freq: FloatArray) -> FloatArray:
     return np.asarray(16 * _EPS * freq, dtype=float)
 
 
-def _full_mass(M: FloatArray, free: NDArray[np.int_], size: int) -> FloatArray:
+def _full_mass(M: Matrix, free: NDArray[np.int_], size: int) -> Matrix:
+    """M embedded in all ``size`` dofs (zero rows and columns for the constrained ones)."""
+    import scipy.sparse
+
+    if scipy.sparse.issparse(M):
+        embed = scipy.sparse.csc_matrix((np.ones(free.size), (free, np.arange(free.size))), shape=(size, free.size))
+        return (embed @ M @ embed.T).tocsc()
     full = np.zeros((size, size))
     full[np.ix_(free, free)] = M
     return full
@@ -458,7 +507,10 @@ def _canonical_degenerate(
     out = vectors.copy()
     z = np.zeros(disc.size, dtype=bool)
     z[: disc.per_plane] = True
-    mass_z = mass * np.outer(z, z)
+    import scipy.sparse
+
+    select = scipy.sparse.diags(z.astype(float))
+    mass_z = select @ mass @ select
     i = n_rigid
     while i < freq.size:
         j = i + 1
