@@ -156,34 +156,66 @@ def grid_basis(p: int, h: float, t: tuple[float, ...]) -> tuple[FloatArray, Floa
 
 @dataclass(frozen=True)
 class SampledBeam:
-    """The section at the Gauss points of every element of a discretisation.
+    """The section at the quadrature points of every element of a discretisation.
 
-    ``weights[e]`` are the Gauss weights times the Jacobian, ``section[e]``
+    ``weights[e]`` are the quadrature weights times the Jacobian, ``section[e]``
     the Section there; one evaluation of the laws serves assembly and every
-    Rayleigh–Ritz step.
+    Rayleigh–Ritz step.  An element that contains breakpoints of the laws (table
+    stations merged into it, see :func:`element_edges`) is integrated by Gauss
+    rules on each piece between them, so a kink inside it costs no accuracy;
+    its basis at those points is kept in ``composite``.
     """
 
     disc: Discretisation
     weights: tuple[FloatArray, ...]
     section: tuple[Section, ...]
+    composite: tuple[tuple[int, FloatArray, FloatArray], ...] = ()
 
     @classmethod
     def of(cls, beam: Beam, disc: Discretisation) -> SampledBeam:
         q = disc.p + 12
-        weights, sections = [], []
+        weights, sections, composite = [], [], []
+        breaks = np.array(beam.breakpoints, dtype=float)
         for e in range(disc.elements):
             a, b = disc.edges[e], disc.edges[e + 1]
             h = float(b - a)
             t, w, _, _ = _quadrature_basis(disc.p, q, h)
+            inner = breaks[(breaks > a + 1e-14) & (breaks < b - 1e-14)]
+            if inner.size:
+                cuts = np.concatenate([[-1.0], 2.0 * (inner - a) / h - 1.0, [1.0]])
+                t = np.concatenate([c0 + 0.5 * (c1 - c0) * (t + 1) for c0, c1 in zip(cuts[:-1], cuts[1:], strict=True)])
+                w = np.concatenate([0.5 * (c1 - c0) * w for c0, c1 in zip(cuts[:-1], cuts[1:], strict=True)])
+                val, _, d2 = local_basis(t, disc.p, h)
+                composite.append((e, val, d2))
             weights.append(0.5 * h * w)
             sections.append(beam.section(a + 0.5 * h * (t + 1)))
-        return cls(disc, tuple(weights), tuple(sections))
+        return cls(disc, tuple(weights), tuple(sections), tuple(composite))
 
     def basis(self, e: int) -> tuple[FloatArray, FloatArray]:
-        """Values and curvatures of element e's local functions at its Gauss points."""
+        """Values and curvatures of element e's local functions at its quadrature points."""
+        for index, val, d2 in self.composite:
+            if index == e:
+                return val, d2
         h = float(self.disc.edges[e + 1] - self.disc.edges[e])
         _, _, val, d2 = _quadrature_basis(self.disc.p, self.disc.p + 12, h)
         return val, d2
+
+
+#: Table stations closer than this (a fraction of the span) to the previous element edge are
+#: merged into the element instead of ending one: an element of 1e-5 has a stiffness ~1e15 times
+#: the others', which spoils the eigensolution (measured: 7e-4 relative error, undetected).
+MIN_ELEMENT = 1e-3
+
+
+def element_edges(breakpoints: tuple[float, ...]) -> FloatArray:
+    """Element edges at the breakpoints, skipping any closer than :data:`MIN_ELEMENT` to the
+    last edge kept (and to ξ = 1); :class:`SampledBeam` integrates across the skipped ones."""
+    kept = [0.0]
+    for x in breakpoints:
+        if x - kept[-1] >= MIN_ELEMENT and 1.0 - x >= MIN_ELEMENT:
+            kept.append(float(x))
+    kept.append(1.0)
+    return np.array(kept)
 
 
 #: Above this many elements the matrices are assembled sparse (CSC) and solved by

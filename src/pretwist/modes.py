@@ -45,6 +45,7 @@ from ._galerkin import (
     Matrix,
     SampledBeam,
     assemble,
+    element_edges,
     grid_basis,
     local_basis,
     projected_matrices,
@@ -220,7 +221,7 @@ def _initial_degree(count: int, elements: int) -> int:
 
 
 def _galerkin_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Modes:
-    edges = np.array([0.0, *beam.breakpoints, 1.0])
+    edges = element_edges(beam.breakpoints)
     elements = edges.size - 1
     rigid = ends.rigid_body_motions()
     n_rigid = sum(m.shape[0] for m in rigid.values())
@@ -232,6 +233,7 @@ def _galerkin_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mod
     step = 8 if elements <= SPARSE_ELEMENTS else 4
     # dense models are held whole (size² floats); sparse ones grow linearly, so only memory caps them
     max_size = 6000 if elements <= SPARSE_ELEMENTS else 2_000_000
+    history: list[float] = []
     while True:
         # three nested degrees p_low < p_mid < p1 on one model: the two differences give the
         # convergence rate of each mode, and so an estimate of the finest one's own error
@@ -260,8 +262,21 @@ def _galerkin_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mod
         difference = last * _rate_factor(last, before, floor) + floor
         if np.all(difference[n_rigid:] <= np.maximum(tolerance * freq1, 2 * floor)[n_rigid:]):
             break
+        worst = float(np.max((difference / np.maximum(freq1, np.finfo(float).tiny))[n_rigid:], initial=0.0))
+        history.append(worst)
+        if len(history) >= 4 and min(history[-3:]) > 0.5 * history[-4]:
+            raise ConvergenceError(
+                f"natural frequencies stopped converging at {worst:.2g} relative (tolerance {tolerance:g}) "
+                f"with {elements} elements, p = {p1}; the shortest element is "
+                f"{float(np.min(np.diff(edges))):.2g} of the span: merge table stations that close, "
+                "or pass a looser tolerance"
+            )
         p_low = p_mid
         step = step if elements > SPARSE_ELEMENTS else 2 * step
+    missed = _sturm_missed(K, M, free, disc, freq1, difference)
+    if missed:  # Lanczos skipped a mode (a cluster); the count is exact, so ask for enough
+        more = _galerkin_modes(beam, ends, min(count + missed + 2, MAX_MODES), tolerance)
+        return _first_modes(more, count)
     full = full1
     full[:n_rigid] = _rigid_coefficients(rigid, disc)
     freq1[:n_rigid] = 0.0
@@ -283,6 +298,72 @@ def _galerkin_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mod
         resolution=resolution,
         _shapes=shapes,
     )
+
+
+def _sturm_missed(
+    K: Matrix, M: Matrix, free: NDArray[np.int_], disc: Discretisation, freq: FloatArray, error: FloatArray
+) -> int:
+    """How many eigenvalues of the sparse model lie below the last computed one but were not
+    found (0 for dense models, whose LAPACK solve finds them all).
+
+    Sylvester's law of inertia: the number of negative pivots of an LDLᵀ of
+    K − λM is the number of eigenvalues below λ.  The dofs are ordered along
+    the span, which makes K − λM banded, so the LU (without pivoting, which for
+    a symmetric matrix is LDLᵀ) costs O(n) and takes milliseconds.
+    """
+    import scipy.sparse
+
+    if not scipy.sparse.issparse(K):
+        return 0
+    import scipy.sparse.linalg
+
+    top = float(freq[-1]) + 10 * float(error[-1]) + 1e-9 * float(freq[-1])
+    bound = top**2
+    order = np.argsort(_span_key(disc)[free], kind="stable")
+    A = (K - bound * M).tocsc()[order][:, order].tocsc()
+    try:
+        lu = scipy.sparse.linalg.splu(A, permc_spec="NATURAL", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+    except RuntimeError:  # an exactly zero pivot: λ on an eigenvalue of a leading block; move off it
+        A = (K - bound * (1 + 1e-9) * M).tocsc()[order][:, order].tocsc()
+        lu = scipy.sparse.linalg.splu(A, permc_spec="NATURAL", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+    below = int(np.sum(lu.U.diagonal() < 0))
+    return max(0, below - int(np.sum(freq <= top)))
+
+
+def _span_key(disc: Discretisation) -> FloatArray:
+    """A position along the span for every dof (nodes at even keys, bubbles between)."""
+    key = np.zeros(disc.size)
+    for plane in (0, 1):
+        dofs = disc.element_dofs(plane)
+        e = np.arange(disc.elements)[:, None]
+        key[dofs[:, :2]] = 2 * e
+        key[dofs[:, 2:4]] = 2 * e + 2
+        key[dofs[:, 4:]] = 2 * e + 1
+    return key
+
+
+def _first_modes(modes: Modes, count: int) -> Modes:
+    """The first ``count`` of ``modes``."""
+    return Modes(
+        beam=modes.beam,
+        ends=modes.ends,
+        frequencies=modes.frequencies[:count].copy(),
+        error_estimate=modes.error_estimate[:count].copy(),
+        rigid_body_modes=min(modes.rigid_body_modes, count),
+        method=modes.method,
+        resolution=modes.resolution,
+        _shapes=_TruncatedShapes(modes._shapes, count),
+    )
+
+
+@dataclass(frozen=True)
+class _TruncatedShapes:
+    shapes: _Shapes
+    count: int
+
+    def __call__(self, xi: FloatArray, derived: bool = True) -> ModeShapes:
+        full = self.shapes(xi, derived)
+        return ModeShapes(*(field[: self.count] for field in full))
 
 
 def _rate_factor(last: FloatArray, before: FloatArray, floor: FloatArray) -> FloatArray:
@@ -345,10 +426,15 @@ def _inverse_pencil(K: Matrix, M: Matrix, count: int, sigma: float, *, vectors: 
         import scipy.sparse.linalg
 
         k = min(count, n - 2)
+        # Jacobi scaling D K D, D M D (D = diag(K)^-1/2): the same eigenvalues, but elements of
+        # very different lengths (table stations 1e-5 apart) no longer spoil the conditioning
+        d = 1.0 / np.sqrt(np.abs(K.diagonal()) + sigma * np.abs(M.diagonal()))
+        D = scipy.sparse.diags(d)
+        Ks, Ms = (D @ K @ D).tocsc(), (D @ M @ D).tocsc()
         start = np.ones(n)  # a fixed starting vector: the same answer on every run
-        values, vec = scipy.sparse.linalg.eigsh(K, k=k, M=M, sigma=-sigma, which="LM", v0=start, tol=0.0)
+        values, vec = scipy.sparse.linalg.eigsh(Ks, k=k, M=Ms, sigma=-sigma, which="LM", v0=start, tol=0.0)
         mu = 1.0 / (np.asarray(values, dtype=float) + sigma)
-        return mu, (np.asarray(vec, dtype=float) if vectors else np.empty((0, 0)))
+        return mu, (np.asarray(vec * d[:, None], dtype=float) if vectors else np.empty((0, 0)))
     A = K + sigma * M
     subset = {} if n <= 300 else {"subset_by_index": [n - count, n - 1]}
     driver = "gvd" if n <= 300 else "gvx"

@@ -1,0 +1,153 @@
+"""Real blade tables: the NREL 5-MW blade and random tables, against the shooting reference.
+
+The NREL 5-MW blade file is read from ../shared/data (beside the repository, as in CI) and
+made dimensionless by hand here (EI and rho A divided by their root values; AdjBlMs applied),
+so these tests do not depend on a file reader of the package.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import scipy.sparse
+
+from pretwist import Beam, Ends, InvalidInputError, natural_frequencies, shifting_functions
+from pretwist._galerkin import Discretisation, SampledBeam, assemble
+from pretwist.modes import _sturm_missed
+from shooting_reference import refine_roots, static_states
+
+DATA = Path(__file__).resolve().parents[2] / "shared" / "data" / "NRELOffshrBsline5MW_Blade.dat"
+FLOOR = 5e-13  # the shooting reference's own relative accuracy
+CANTILEVER = Ends.from_restraints(left="clamped", right="free")
+
+
+def nrel_table() -> np.ndarray:
+    """BlFract, StrcTwst [deg], BMassDen, FlpStff, EdgStff: (49, 5)."""
+    assert DATA.exists(), f"the NREL 5-MW blade file is expected at {DATA} (shared/data beside the repository)"
+    rows = []
+    for line in DATA.read_text().splitlines():
+        parts = line.split()
+        if len(parts) == 5:
+            try:
+                rows.append([float(p) for p in parts])
+            except ValueError:
+                continue
+    table = np.array(rows)
+    assert table.shape == (49, 5)
+    return table
+
+
+def nrel_beam(interpolation: str) -> Beam:
+    x, twist, mass, flap, edge = nrel_table().T
+    mass = mass * 1.04536  # AdjBlMs of the file
+    return Beam.principal(
+        B1={"xi": x, "value": flap / flap[0]},
+        B2={"xi": x, "value": edge / flap[0]},
+        twist={"xi": x, "value": np.deg2rad(twist)},
+        M={"xi": x, "value": mass / mass[0]},
+        interpolation=interpolation,
+    )
+
+
+def _check_against_shooting(beam: Beam, ends: Ends, count: int) -> None:
+    modes = natural_frequencies(beam, ends, count)  # the default settings
+    roots, bracketed = refine_roots(beam, ends.beta, modes.frequencies**2)
+    assert bracketed.all()
+    reference = np.sqrt(roots)
+    error = np.abs(modes.frequencies - reference)
+    assert np.all(error <= 1e-10 * reference)
+    floor = FLOOR * reference
+    assert np.all(error <= modes.error_estimate + floor)  # honest
+    assert np.all(modes.error_estimate <= 100 * np.maximum(error, floor))  # and sharp (within 100x)
+
+
+@pytest.mark.parametrize("interpolation", ["linear", "pchip"])
+def test_nrel_blade_frequencies_against_shooting(interpolation: str) -> None:
+    """The default solve failed here (ConvergenceError after 10 s at the unknown cap)."""
+    _check_against_shooting(nrel_beam(interpolation), CANTILEVER, 10)
+
+
+def test_linear_and_pchip_readings_differ_by_more_than_any_mesh_error() -> None:
+    linear = natural_frequencies(nrel_beam("linear"), CANTILEVER, 6)
+    pchip = natural_frequencies(nrel_beam("pchip"), CANTILEVER, 6)
+    gap = np.max(np.abs(linear.frequencies / pchip.frequencies - 1))
+    assert gap > 1e-4 and gap > 1e4 * np.max(linear.error_estimate / linear.frequencies)
+
+
+@pytest.mark.parametrize("stations", [5, 20, 120])
+def test_random_tables_against_shooting(stations: int) -> None:
+    rng = np.random.default_rng(stations)
+    # jittered stations, at least 0.3/stations apart (the solvers' own test cases)
+    x = np.linspace(0.0, 1.0, stations)
+    x[1:-1] += rng.uniform(-0.35, 0.35, stations - 2) / (stations - 1)
+    base = np.exp(-1.5 * x) * (1 + 0.2 * rng.uniform(-1, 1, stations))
+    beam = Beam.principal(
+        B1={"xi": x, "value": base},
+        B2={"xi": x, "value": 30 * base * (1 + 0.1 * rng.uniform(-1, 1, stations))},
+        twist={"xi": x, "value": 1.2 * (1 - x) ** 2 + 0.05 * rng.uniform(-1, 1, stations)},
+        M={"xi": x, "value": np.exp(-x) * (1 + 0.1 * rng.uniform(-1, 1, stations))},
+    )
+    ends = Ends.from_betas([math.inf, 2e3, math.inf, 40.0, 0.0, 0.0, 1e-3, 0.0])
+    _check_against_shooting(beam, ends, 6)
+
+
+def test_nrel_shifting_functions_against_shooting() -> None:
+    """Shifting functions of table beams failed with an internal error."""
+    beam = nrel_beam("linear")
+    sf = shifting_functions(beam, CANTILEVER)
+    edges, states = static_states(beam, CANTILEVER.beta)
+    values = sf.evaluate(edges)
+    for mine, j in ((values.g, 0), (values.slope, 1), (values.gbar, 4), (values.slope_bar, 5)):
+        theirs = states[:, j, :].T
+        size = np.maximum(np.max(np.abs(states[:, 0, :]), axis=0), np.max(np.abs(states[:, 4, :]), axis=0))
+        assert np.all(np.max(np.abs(mine - theirs), axis=1) <= 1e-9 * size)
+
+
+def test_sturm_count_finds_a_mode_that_is_missing() -> None:
+    beam = nrel_beam("linear")
+    edges = np.array([0.0, *beam.breakpoints, 1.0])
+    disc = Discretisation(edges, 11)
+    K, M, free = assemble(SampledBeam.of(beam, disc), CANTILEVER)
+    assert scipy.sparse.issparse(K)  # 48 elements: the sparse path
+    modes = natural_frequencies(beam, CANTILEVER, 6)
+    freq, error = modes.frequencies, modes.error_estimate
+    assert _sturm_missed(K, M, free, disc, freq, error) == 0
+    assert _sturm_missed(K, M, free, disc, np.delete(freq, 2), np.delete(error, 2)) == 1
+
+
+@pytest.mark.parametrize(
+    ("xi", "value", "field"),
+    [
+        ([0, 0.5, 0.5, 1], [1, 2, 3, 4], "duplicated station"),
+        ([0, 0.6, 0.4, 1], [1, 2, 3, 4], "below the one before"),
+        ([0], [1], "at least two stations"),
+        ([0, 0.5, 1], [1, 2], "one value for each station"),
+    ],
+)
+def test_bad_tables_name_the_station(xi: list[float], value: list[float], field: str) -> None:
+    with pytest.raises(InvalidInputError, match=field):
+        Beam.principal(B1={"xi": xi, "value": value}, B2=2.0)
+
+
+def test_a_non_positive_rigidity_in_a_table_names_the_station() -> None:
+    with pytest.raises(InvalidInputError, match=r"beam\.B1.*xi = 0\.5"):
+        Beam.principal(B1={"xi": [0, 0.5, 1], "value": [1, 0, 1]}, B2=2.0)
+
+
+def test_stations_far_closer_than_the_rest_are_merged_into_one_element() -> None:
+    """Stations 8.5e-6 apart made an element whose stiffness (~1e15) swamped double precision:
+    the frequencies were 7e-4 wrong with estimates of 1e-11.  Such stations now fall inside an
+    element, integrated piecewise, so their kinks still count."""
+    x = np.array([0.0, 0.3, 0.3 + 8.5e-6, 0.6, 0.8, 0.9, 0.95, 0.97, 0.98, 0.99, 1.0])
+    values = 1.0 - 0.5 * x
+    values[2] *= 1 + 2e-3  # a real kink pair at the close stations
+    beam = Beam.principal(B1={"xi": x, "value": values}, B2={"xi": x, "value": 20 * values}, twist=0.3)
+    modes = natural_frequencies(beam, CANTILEVER, 4)
+    assert modes.resolution.startswith("9 elements")
+    roots, bracketed = refine_roots(beam, CANTILEVER.beta, modes.frequencies**2)
+    assert bracketed.all()
+    error = np.abs(modes.frequencies - np.sqrt(roots))
+    assert np.all(error <= 1e-10 * np.sqrt(roots))
