@@ -49,6 +49,15 @@ def test_harmonic_json_contract(capsys, example3):
     np.testing.assert_allclose(modal["W"], data["W"], rtol=1e-7)
 
 
+def test_harmonic_modes_and_tolerance_options(capsys, example3):
+    fixed = run_json(capsys, "harmonic", example3, "--xi", "1", "--method", "modal", "--modes", "30", "--json")
+    auto = run_json(capsys, "harmonic", example3, "--xi", "1", "--method", "modal", "--tolerance", "1e-6", "--json")
+    np.testing.assert_allclose(fixed["W"], auto["W"], rtol=1e-4)
+    assert fixed["error_estimate"] > 0 and auto["error_estimate"] > 0
+    assert_cli_rejects(["harmonic", str(example3), "--modes", "0"], "--modes")
+    assert_cli_rejects(["harmonic", str(example3), "--tolerance", "2"], "--tolerance")
+
+
 def test_band_sweep_and_plot(capsys, example3, tmp_path):
     png = tmp_path / "frf.png"
     data = run_json(capsys, "harmonic", example3, "--xi", "1", "--band", "0.1:2:0.1", "--plot", png, "--json")

@@ -69,6 +69,8 @@ def test_modes_plot_is_written(fig2_file, tmp_path):
         (["--xi", "0,1.01"], "--xi"),
         (["--xi", "-0.5,0.5"], "--xi"),
         (["--method", "magic"], "--method"),
+        (["--tolerance", "0"], "--tolerance"),
+        (["--tolerance", "big"], "--tolerance"),
     ],
 )
 def test_bad_modes_arguments(tmp_path, fig2_file, args, field):
@@ -102,3 +104,18 @@ def test_a_solver_that_gives_up_exits_3_with_one_error_line(
     assert pretwist.cli.main(["modes", str(problem)]) == 3
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("error:") and "did not converge" in err[0]
+
+
+def test_modes_tolerance_is_passed_to_the_solver(fig2_file, monkeypatch, capsys):
+    import pretwist.cli
+
+    seen = {}
+
+    def spy(*args, **kwargs):
+        seen.update(kwargs)
+        return natural_frequencies(*args, **kwargs)
+
+    monkeypatch.setattr(pretwist.cli, "natural_frequencies", spy)
+    assert main(["modes", str(fig2_file), "--count", "3", "--tolerance", "1e-6", "--json"]) == 0
+    assert seen["tolerance"] == 1e-6 and seen["method"] == "galerkin"
+    assert len(json.loads(capsys.readouterr().out)["frequencies"]) == 3

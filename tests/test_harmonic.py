@@ -133,16 +133,21 @@ def test_undamped_resonance_is_refused_and_damping_gives_finite_amplitudes(odd_b
         harmonic_response(odd_blade, ends, 1.0, loads, damping=0.01)  # direct is undamped
 
 
-def test_frequency_response_is_the_modal_series_vectorised(odd_blade):
+def test_frequency_response_band_equals_the_direct_solution_at_each_frequency(odd_blade):
+    """The vectorised band (shapes evaluated once for all frequencies) against the direct
+    boundary-value solution, an independent method, at every frequency of the band."""
     ends = Ends.from_restraints(left="clamped", right="free")
-    loads = HarmonicLoads.of(points=(HarmonicPoint(at=0.5, P=0.003),))
+    loads = HarmonicLoads.of(F={2: 0.01}, P="0.1*(1 + xi)", Q="0.02")
     band = np.array([0.5, 1.0, 2.5, 6.0])
-    w, v = frequency_response(odd_blade, ends, band, loads, [0.5, 1.0], modes=40)
+    xi = [0.3, 0.5, 1.0]
+    w, v = frequency_response(odd_blade, ends, band, loads, xi)
+    assert w.shape == v.shape == (4, 3)
     for k, omega in enumerate(band):
-        single = harmonic_response(odd_blade, ends, omega, loads, method="modal", modes=40)
-        sw, sv = single.amplitudes([0.5, 1.0])
-        np.testing.assert_allclose(w[k], sw, rtol=1e-13, atol=1e-18)
-        np.testing.assert_allclose(v[k], sv, rtol=1e-13, atol=1e-18)
+        direct = harmonic_response(odd_blade, ends, omega, loads)
+        dw, dv = direct.amplitudes(xi)
+        peak = max(np.max(np.abs(dw)), np.max(np.abs(dv)))
+        np.testing.assert_allclose(w[k], dw, rtol=0, atol=1e-7 * peak)
+        np.testing.assert_allclose(v[k], dv, rtol=0, atol=1e-7 * peak)
 
 
 # --- control -----------------------------------------------------------------------------------

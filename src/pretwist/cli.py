@@ -58,6 +58,7 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--count", default="6", help=f"number of modes, 1..{MAX_MODES} (default 6)")
     p.add_argument("--xi", default="0:1:0.1", help="stations: a list 0,0.5,1 or a range start:stop:step")
     p.add_argument("--method", default="galerkin", choices=["galerkin", "transfer"], help="eigen-solver")
+    p.add_argument("--tolerance", default="1e-11", help="relative accuracy of each frequency (default 1e-11)")
     p.add_argument("--plot", metavar="PNG", help="draw W and V of each mode to this PNG file")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=_run_modes)
@@ -77,6 +78,8 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("problem")
     p.add_argument("--xi", default="0:1:0.1", help="stations: a list or a range start:stop:step")
     p.add_argument("--method", default="direct", choices=["direct", "modal"], help="direct BVP (exact) or modal series")
+    p.add_argument("--modes", default=None, help="modal series: number of modes (default: chosen to meet --tolerance)")
+    p.add_argument("--tolerance", default="1e-8", help="relative accuracy of the amplitudes (default 1e-8)")
     p.add_argument("--band", help="sweep omega over a list or range start:stop:step (modal series)")
     p.add_argument("--plot", metavar="PNG", help="with --band: draw the frequency response at the last station")
     p.add_argument("--json", action="store_true", help="print JSON")
@@ -127,7 +130,8 @@ def _run_modes(args: argparse.Namespace) -> str:
     count = _parse_count(args.count)
     xi = parse_grid(args.xi, field="--xi", lower=0.0, upper=1.0)
     problem = load_problem(args.problem)
-    modes = natural_frequencies(problem.beam, problem.require_ends(), count, method=args.method)
+    tolerance = _parse_tolerance(args.tolerance)
+    modes = natural_frequencies(problem.beam, problem.require_ends(), count, method=args.method, tolerance=tolerance)
     shapes = modes.shapes(xi)
     if args.plot:
         from .plotting import plot_modes
@@ -215,11 +219,15 @@ def _parse_tolerance(text: str) -> float:
 
 def _run_harmonic(args: argparse.Namespace) -> str:
     xi = parse_grid(args.xi, field="--xi", lower=0.0, upper=1.0)
+    modes = None if args.modes is None else _parse_count(args.modes, field="--modes")
+    tolerance = _parse_tolerance(args.tolerance)
     problem = load_problem(args.problem)
     ends = problem.require_ends()
     if args.band:
         band = parse_grid(args.band, field="--band", lower=0.0, upper=None)
-        w, v = frequency_response(problem.beam, ends, band, problem.harmonic, xi, damping=problem.damping)
+        w, v = frequency_response(
+            problem.beam, ends, band, problem.harmonic, xi, damping=problem.damping, tolerance=tolerance, modes=modes
+        )
         if args.plot:
             from .plotting import plot_frf
 
@@ -236,7 +244,10 @@ def _run_harmonic(args: argparse.Namespace) -> str:
     omega = problem.require_omega()
     damped = np.any(np.asarray(problem.damping) != 0)
     method = "modal" if damped else args.method
-    r = harmonic_response(problem.beam, ends, omega, problem.harmonic, method=method, damping=problem.damping)
+    r = harmonic_response(
+        problem.beam, ends, omega, problem.harmonic, method=method, damping=problem.damping,
+        tolerance=tolerance, modes=modes,
+    )  # fmt: skip
     w, v = r.amplitudes(xi)
     payload = {
         "omega": omega, "xi": xi, "W": w.real, "V": v.real, "method": r.method,

@@ -276,8 +276,18 @@ def frequency_response(
         check_statically_determinate(ends)
     responses = _modal(beam, ends, w, loads, boundary, damping, tolerance, modes, band=True)
     x = np.atleast_1d(np.asarray(xi, dtype=float))
-    parts = [r.amplitudes(x) for r in responses]
-    return np.array([p[0] for p in parts]), np.array([p[1] for p in parts])
+    if x.ndim != 1 or not np.all(np.isfinite(x)) or np.any((x < 0) | (x > 1)):
+        raise InvalidInputError("xi", np.asarray(xi).tolist(), "stations must be finite and lie in [0, 1]")
+    # the shapes once, for every frequency: (n_omega, n_modes) @ (n_modes, n_xi)
+    first = responses[0]._evaluate
+    assert isinstance(first, _ModalEvaluator)
+    shape_w, shape_v = first.modes.displacements(x)
+    modal = np.array([r._evaluate.modal for r in responses if isinstance(r._evaluate, _ModalEvaluator)])
+    W, V = modal @ shape_w, modal @ shape_v
+    if first.shifting is not None:
+        q = first.shifting.evaluate(x)
+        W, V = W + (boundary @ q.g)[None, :], V + (boundary @ q.gbar)[None, :]
+    return np.asarray(W, dtype=complex), np.asarray(V, dtype=complex)
 
 
 def _modal(
