@@ -223,6 +223,18 @@ def element_edges(breakpoints: tuple[float, ...]) -> FloatArray:
 SPARSE_ELEMENTS = 8
 
 
+def span_key(disc: Discretisation) -> FloatArray:
+    """A position along the span for every dof (nodes at even keys, bubbles between)."""
+    key = np.zeros(disc.size)
+    for plane in (0, 1):
+        dofs = disc.element_dofs(plane)
+        e = np.arange(disc.elements)[:, None]
+        key[dofs[:, :2]] = 2 * e
+        key[dofs[:, 2:4]] = 2 * e + 2
+        key[dofs[:, 4:]] = 2 * e + 1
+    return key
+
+
 def assemble(sampled: SampledBeam, ends: Ends) -> tuple[Matrix, Matrix, IntArray]:
     """Stiffness and mass matrices restricted to the unconstrained degrees of freedom.
 
@@ -273,6 +285,9 @@ def assemble(sampled: SampledBeam, ends: Ends) -> tuple[Matrix, Matrix, IntArray
         return K[np.ix_(free, free)], M[np.ix_(free, free)], free
     import scipy.sparse
 
+    # the kept dofs in order along the span: K and M are then banded, so every sparse LU
+    # (Lanczos' shift-invert, the Sturm count) has no fill beyond the band
+    free = free[np.argsort(span_key(disc)[free], kind="stable")]
     Ks = scipy.sparse.coo_matrix((np.concatenate(k_values), (r_all, c_all)), shape=(n, n)).tocsc()
     Ms = scipy.sparse.coo_matrix((np.concatenate(m_values), (r_all, c_all)), shape=(n, n)).tocsc()
     return Ks[free][:, free].tocsc(), Ms[free][:, free].tocsc(), free

@@ -49,6 +49,7 @@ from ._galerkin import (
     grid_basis,
     local_basis,
     projected_matrices,
+    span_key,
 )
 from .beam import Beam
 from .ends import Ends, Plane
@@ -215,7 +216,10 @@ def natural_frequencies(
 
 def _initial_degree(count: int, elements: int) -> int:
     """The coarse degree of the first convergence check: about 2·count + 8 degrees of freedom
-    per plane over the span, with a floor (12 for one element; many short elements need less)."""
+    per plane over the span, with a floor (12 for one element; many short elements need less:
+    from 50 elements on, degree 4 with steps of 2)."""
+    if elements > 50:  # short elements: a few bubbles each already reach round-off
+        return max(4, -(-(2 * count + 8) // elements) + 3)
     floor = 12 if elements <= 4 else 6
     return max(floor, -(-(2 * count + 8) // elements) + (0 if elements == 1 else 6))
 
@@ -230,7 +234,7 @@ def _galerkin_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mod
     # bounded when the ends allow rigid or near-rigid (soft-spring) motions
     sigma = 500.0 * bmin / mmax
     p_low = _initial_degree(count, elements)
-    step = 8 if elements <= SPARSE_ELEMENTS else 4
+    step = 8 if elements <= SPARSE_ELEMENTS else (4 if elements <= 50 else 2)
     # dense models are held whole (size² floats); sparse ones grow linearly, so only memory caps them
     max_size = 6000 if elements <= SPARSE_ELEMENTS else 2_000_000
     history: list[float] = []
@@ -319,7 +323,7 @@ def _sturm_missed(
 
     top = float(freq[-1]) + 10 * float(error[-1]) + 1e-9 * float(freq[-1])
     bound = top**2
-    order = np.argsort(_span_key(disc)[free], kind="stable")
+    order = np.argsort(span_key(disc)[free], kind="stable")  # the identity when assemble sorted them
     A = (K - bound * M).tocsc()[order][:, order].tocsc()
     try:
         lu = scipy.sparse.linalg.splu(A, permc_spec="NATURAL", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
@@ -328,18 +332,6 @@ def _sturm_missed(
         lu = scipy.sparse.linalg.splu(A, permc_spec="NATURAL", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
     below = int(np.sum(lu.U.diagonal() < 0))
     return max(0, below - int(np.sum(freq <= top)))
-
-
-def _span_key(disc: Discretisation) -> FloatArray:
-    """A position along the span for every dof (nodes at even keys, bubbles between)."""
-    key = np.zeros(disc.size)
-    for plane in (0, 1):
-        dofs = disc.element_dofs(plane)
-        e = np.arange(disc.elements)[:, None]
-        key[dofs[:, :2]] = 2 * e
-        key[dofs[:, 2:4]] = 2 * e + 2
-        key[dofs[:, 4:]] = 2 * e + 1
-    return key
 
 
 def _first_modes(modes: Modes, count: int) -> Modes:
