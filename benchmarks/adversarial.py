@@ -33,7 +33,7 @@ from pretwist import (  # noqa: E402
 )
 from shooting_reference import refine_roots, solve_states, static_states  # noqa: E402
 
-FLOOR = 5e-13
+FLOOR = 2e-14  # the reference moves by < 1e-15 between rtol 1e-12 and 3e-14 (measured)
 
 
 class Tally:

@@ -33,7 +33,7 @@ from pretwist import (
 from pretwist._chebyshev import PiecewiseChebyshev, standard_chop
 from shooting_reference import refine_roots, sign_pattern, solve_states, static_states
 
-REFERENCE_FLOOR = 5e-13  # relative accuracy of the shooting reference (rtol 1e-13, measured scatter)
+REFERENCE_FLOOR = 2e-14  # the reference moves by < 1e-15 between rtol 1e-12 and 3e-14 (measured); 20x that
 SEEDS = list(range(2000, 2008))
 inf = math.inf
 

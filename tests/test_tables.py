@@ -20,7 +20,7 @@ from pretwist.modes import _sturm_missed
 from shooting_reference import refine_roots, static_states
 
 DATA = Path(__file__).resolve().parents[2] / "shared" / "data" / "NRELOffshrBsline5MW_Blade.dat"
-FLOOR = 5e-13  # the shooting reference's own relative accuracy
+FLOOR = 2e-14  # the shooting reference moves by < 1e-15 between rtol 1e-12 and 3e-14 (measured); 20x that
 CANTILEVER = Ends.from_restraints(left="clamped", right="free")
 
 

@@ -173,7 +173,7 @@ class SampledBeam:
 
     @classmethod
     def of(cls, beam: Beam, disc: Discretisation) -> SampledBeam:
-        q = disc.p + 12
+        q = disc.p + _EXTRA_POINTS
         weights, sections, composite = [], [], []
         breaks = np.array(beam.breakpoints, dtype=float)
         for e in range(disc.elements):
@@ -197,9 +197,11 @@ class SampledBeam:
             if index == e:
                 return val, d2
         h = float(self.disc.edges[e + 1] - self.disc.edges[e])
-        _, _, val, d2 = _quadrature_basis(self.disc.p, self.disc.p + 12, h)
+        _, _, val, d2 = _quadrature_basis(self.disc.p, self.disc.p + _EXTRA_POINTS, h)
         return val, d2
 
+
+_EXTRA_POINTS = 12  # Gauss points per element beyond the degree p (more only adds round-off: measured)
 
 #: Table stations closer than this (a fraction of the span) to the previous element edge are
 #: merged into the element instead of ending one: an element of 1e-5 has a stiffness ~1e15 times

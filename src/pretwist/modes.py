@@ -262,7 +262,7 @@ def _galerkin_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mod
         freq1 = _frequencies(lam1)
         last = np.abs(freq1 - _frequencies(lam_mid))
         before = np.abs(_frequencies(lam_mid) - _frequencies(lam_low))
-        floor = _roundoff_floor(freq1)
+        floor = _roundoff_floor(freq1, p1)
         difference = last * _rate_factor(last, before, floor) + floor
         if np.all(difference[n_rigid:] <= np.maximum(tolerance * freq1, 2 * floor)[n_rigid:]):
             break
@@ -364,12 +364,13 @@ def _rate_factor(last: FloatArray, before: FloatArray, floor: FloatArray) -> Flo
     With geometric p-convergence at rate r = last/before, the finest model's
     error is last·r/(1 − r).  The factor is 10 r (a tenfold margin on the rate,
     so the estimate stays above the error when the rate varies), kept within
-    [0.01, 1]: never more than a hundredfold below the last difference, and
-    the whole difference when the rate is unknown (differences at round-off).
+    [0.1, 1]: never more than tenfold below the last difference (at 0.01 the
+    PCHIP-read NREL blade's tenth mode was under-estimated twofold), and the
+    whole difference when the rate is unknown (differences at round-off).
     """
     resolved = before > 10 * floor
     rate = np.where(resolved, last / np.maximum(before, np.finfo(float).tiny), 1.0)
-    return np.asarray(np.clip(10.0 * rate, 0.01, 1.0), dtype=float)
+    return np.asarray(np.clip(10.0 * rate, 0.1, 1.0), dtype=float)
 
 
 def _nested_subset(coarse: Discretisation, fine: Discretisation, free: NDArray[np.int_]) -> NDArray[np.int_]:
@@ -516,9 +517,15 @@ def _frequencies(lam: FloatArray) -> FloatArray:
     return np.asarray(np.sqrt(np.maximum(lam, 0.0)), dtype=float)
 
 
-def _roundoff_floor(freq: FloatArray) -> FloatArray:
-    """Round-off left in a quadrature Rayleigh quotient: a few ε relative."""
-    return np.asarray(16 * _EPS * freq, dtype=float)
+def _roundoff_floor(freq: FloatArray, p: int) -> FloatArray:
+    """Round-off left in a quadrature Rayleigh quotient of degree-p shapes: max(16, p²)·ε relative.
+
+    The nested levels share their low-degree functions, so they share that
+    round-off and their differences cannot show it.  Its size grows like p²
+    (the curvatures of degree-p polynomials): measured 1.6e-13 at p = 112 on an
+    adversarial beam (the floor there is 2.8e-12), ~1e-15 at p = 20.
+    """
+    return np.asarray(max(16.0, float(p) ** 2) * _EPS * freq, dtype=float)
 
 
 def _full_mass(M: Matrix, free: NDArray[np.int_], size: int) -> Matrix:

@@ -340,8 +340,11 @@ def _upper_bound(beam: Beam, count: int) -> float:
     return float((bmax / mmin) * ((k + 0.6) * np.pi) ** 4)
 
 
-def transfer_roots(beam: Beam, ends: Ends, count: int) -> tuple[FloatArray, FloatArray, TransferModel]:
-    """The first ``count`` eigenvalues λ = Λ², their error estimates, and the model used.
+def transfer_roots(beam: Beam, ends: Ends, count: int) -> tuple[FloatArray, TransferModel]:
+    """The first ``count`` eigenvalues λ = Λ² on their branches of K(λ), and the model used.
+
+    Their accuracy is that of the branch (ε‖K‖ absolute); :func:`_rayleigh_refined`
+    turns them into the returned roots and gives their error estimates.
 
     One sub-element model, valid up to a rigorous upper bound of λ_count,
     serves every root.  The count is bisected (geometrically towards 0, where
@@ -379,14 +382,10 @@ def transfer_roots(beam: Beam, ends: Ends, count: int) -> tuple[FloatArray, Floa
         n_mid = counted(mid)
         stack.append((mid, up, n_mid, n_up))
         stack.append((lo, mid, n_lo, n_mid))
-    check = TransferModel(beam, model.edges, _CHECK_COLLOCATION)
-    values, errors = [0.0] * rigid, [0.0] * rigid
+    values = [0.0] * rigid
     for lo, up, n_lo, n_up in sorted(brackets):
-        root = _close_bracket(model, ends, lo, up, n_lo)
-        error = _root_error(model, check, ends, root, n_lo) + (up - lo if n_up - n_lo > 1 else 0.0)
-        values += [root] * (n_up - n_lo)
-        errors += [error] * (n_up - n_lo)
-    return np.array(values[:count]), np.array(errors[:count]), model
+        values += [_close_bracket(model, ends, lo, up, n_lo)] * (n_up - n_lo)
+    return np.array(values[:count]), model
 
 
 def _branch(model: TransferModel, ends: Ends, lam: float, index: int) -> float:
@@ -415,23 +414,6 @@ def _close_bracket(model: TransferModel, ends: Ends, lo: float, up: float, index
     return float(scipy.optimize.brentq(branch, lo, up, xtol=1e-300, rtol=4 * _EPS, maxiter=200))
 
 
-def _root_error(model: TransferModel, check: TransferModel, ends: Ends, lam: float, index: int) -> float:
-    """Error estimate of a root: measured round-off noise plus collocation error.
-
-    The branch is sampled at five points within ±2e-9 of the root and fitted by
-    a line; three times the largest residual, divided by the slope, bounds the
-    root's uncertainty from round-off (measured, ~1e-11 relative: the collocation
-    solve and G⁻¹ amplify ε).  The finer-collocation model's branch value at the
-    root, divided by the slope, is the discretisation part.
-    """
-    offsets = lam * 1e-9 * np.array([-2.0, -1.0, 0.0, 1.0, 2.0])
-    values = np.array([_branch(model, ends, lam + d, index) for d in offsets])
-    slope, intercept = np.polyfit(offsets, values, 1)
-    noise = float(np.max(np.abs(values - (slope * offsets + intercept))))
-    f_check = _branch(check, ends, lam, index)
-    return float((abs(f_check - intercept) + 3 * noise + abs(intercept)) / abs(slope) + 4 * _EPS * lam)
-
-
 def transfer_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Modes:
     """:func:`~pretwist.modes.natural_frequencies` with ``method="transfer"``.
 
@@ -440,9 +422,9 @@ def transfer_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mode
     """
     from .modes import Modes, transfer_shapes
 
-    lam, lam_error, model = transfer_roots(beam, ends, count)
+    lam, model = transfer_roots(beam, ends, count)
     rigid = sum(m.shape[0] for m in ends.rigid_body_motions().values())
-    lam, lam_error = _rayleigh_refined(model, ends, lam, lam_error, rigid)
+    lam, lam_error = _rayleigh_refined(model, ends, lam, rigid)
     relative = lam_error / (2 * np.maximum(lam, np.finfo(float).tiny))  # on Λ, not Λ²
     if np.any(relative[rigid:] > max(tolerance, _REFUSAL)):
         worst = int(np.argmax(relative))
@@ -467,9 +449,7 @@ def transfer_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mode
     )
 
 
-def _rayleigh_refined(
-    model: TransferModel, ends: Ends, lam: FloatArray, error: FloatArray, rigid: int
-) -> tuple[FloatArray, FloatArray]:
+def _rayleigh_refined(model: TransferModel, ends: Ends, lam: FloatArray, rigid: int) -> tuple[FloatArray, FloatArray]:
     """Roots refined by the Rayleigh quotient of the method's own mode shapes, with honest errors.
 
     A root closed on an eigenvalue branch of K(λ) carries the absolute round-off
