@@ -7,7 +7,7 @@ import pytest
 import scipy.integrate
 
 from fe_reference import solve as fe_solve
-from pretwist import Beam, Ends, InvalidInputError
+from pretwist import Beam, Ends, InvalidInputError, natural_frequencies
 from pretwist.excitation import Excitation, InitialConditions, PointLoad
 from pretwist.response import transient_response
 from pretwist.timefunctions import TimeFunction, as_time_function
@@ -396,3 +396,25 @@ def test_callable_inputs_with_their_derivatives():
     bare = transient_response(Beam.uniform(), ends, Excitation(F={6: TimeFunction.from_callable(f)}), tau, modes=12)
     with pytest.raises(InvalidInputError, match="derivative"):
         bare.velocities([0.5])
+
+
+def test_computed_modes_are_reused_and_must_belong_to_the_beam(odd_blade):
+    """modes= takes a computed Modes (no second eigen-solve), with the same answer as a count."""
+    from pretwist import HarmonicLoads, harmonic_response
+
+    ends = Ends.from_restraints(left="clamped", right="free")
+    computed = natural_frequencies(odd_blade, ends, 16)
+    excitation = Excitation.of(F={2: "0.01*sin(2*tau)"})
+    by_count = transient_response(odd_blade, ends, excitation, [0.5, 1.5], modes=16)
+    reused = transient_response(odd_blade, ends, excitation, [0.5, 1.5], modes=computed)
+    assert reused.modes is computed
+    np.testing.assert_array_equal(reused.fields([0.5, 1.0]).W, by_count.fields([0.5, 1.0]).W)
+    loads = HarmonicLoads.of(F={2: 0.01}, P="0.1")
+    a = harmonic_response(odd_blade, ends, 1.3, loads, method="modal", modes=16)
+    b = harmonic_response(odd_blade, ends, 1.3, loads, method="modal", modes=computed)
+    np.testing.assert_array_equal(a.amplitudes([1.0])[0], b.amplitudes([1.0])[0])
+    other = natural_frequencies(Beam.uniform(), ends, 16)
+    with pytest.raises(InvalidInputError, match="modes"):
+        transient_response(odd_blade, ends, excitation, [0.5], modes=other)
+    with pytest.raises(InvalidInputError, match="modes"):
+        harmonic_response(odd_blade, ends, 1.3, loads, method="modal", modes=other)

@@ -185,7 +185,7 @@ def harmonic_response(
     method: str = "direct",
     damping: float | ArrayLike = 0.0,
     tolerance: float = 1e-8,
-    modes: int | None = None,
+    modes: int | Modes | None = None,
 ) -> HarmonicResponse:
     """The steady response to ``loads`` at excitation frequency ``omega`` (Eqs. 60–63).
 
@@ -262,7 +262,7 @@ def frequency_response(
     *,
     damping: float | ArrayLike = 0.0,
     tolerance: float = 1e-8,
-    modes: int | None = None,
+    modes: int | Modes | None = None,
 ) -> tuple[ComplexArray, ComplexArray]:
     """Complex amplitudes Ŵ, V̂ over a band of ϖ by the modal series: (n_omega, n_xi) each.
 
@@ -298,14 +298,22 @@ def _modal(
     boundary: FloatArray,
     damping: float | ArrayLike,
     tolerance: float,
-    fixed: int | None,
+    fixed: int | Modes | None,
     band: bool = False,
 ) -> list[HarmonicResponse]:
     shifting = shifting_functions(beam, ends) if np.any(boundary != 0) else None
-    count = fixed or max(12, _count_covering(beam, ends, float(np.max(omegas))) + 4)
+    if isinstance(fixed, Modes):
+        if fixed.beam != beam or fixed.ends != ends:
+            raise InvalidInputError(
+                "modes", f"{fixed.count} modes of another beam or other ends",
+                "modes computed by natural_frequencies for this beam and these ends, or a count",
+            )  # fmt: skip
+        count = fixed.count
+    else:
+        count = fixed or max(12, _count_covering(beam, ends, float(np.max(omegas))) + 4)
     check = np.linspace(0.0, 1.0, 41)
     while True:
-        modes = natural_frequencies(beam, ends, count)
+        modes = fixed if isinstance(fixed, Modes) else natural_frequencies(beam, ends, count)
         zeta = np.asarray(damping, dtype=float)
         zeta = np.full(count, float(zeta)) if zeta.ndim == 0 else zeta[:count]
         if zeta.size < count or np.any((zeta < 0) | (zeta >= 1)):

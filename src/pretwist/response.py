@@ -192,6 +192,15 @@ def _instants(tau: ArrayLike) -> FloatArray:
     return t
 
 
+def _check_modes_match(modes: Modes, beam: Beam, ends: Ends) -> None:
+    """Refuse modes computed for another beam or other ends."""
+    if modes.beam != beam or modes.ends != ends:
+        raise InvalidInputError(
+            "modes", f"{modes.count} modes of another beam or other ends",
+            "modes computed by natural_frequencies for this beam and these ends, or a count",
+        )  # fmt: skip
+
+
 def _damping(damping: float | ArrayLike, count: int) -> FloatArray:
     z = np.asarray(damping, dtype=float)
     if z.ndim == 0:
@@ -211,7 +220,7 @@ def transient_response(
     tau: ArrayLike,
     *,
     initial: InitialConditions | None = None,
-    modes: int | None = None,
+    modes: int | Modes | None = None,
     tolerance: float = 1e-6,
     damping: float | ArrayLike = 0.0,
 ) -> Transient:
@@ -226,7 +235,9 @@ def transient_response(
     initial
         Initial displacements and velocities (default: at rest, undeformed).
     modes
-        Number of modes.  ``None`` (default) chooses it: the count doubles
+        Modes already computed by :func:`~pretwist.modes.natural_frequencies` for this
+        beam and these ends (reused as they are), or a number of modes.  ``None``
+        (default) chooses it: the count doubles
         from 12 until the truncation estimate is below ``tolerance`` times the
         largest |W|, |V|, or raises :class:`~pretwist.errors.ConvergenceError`.
     tolerance
@@ -255,6 +266,9 @@ def transient_response(
     if excitation.has_boundary_inputs:
         check_statically_determinate(ends)  # the shifting functions must exist
         shifting = shifting_functions(beam, ends)
+    if isinstance(modes, Modes):
+        _check_modes_match(modes, beam, ends)
+        return _solve(beam, ends, excitation, initial, t, modes, shifting, tolerance, damping, ())
     if modes is not None:
         if isinstance(modes, bool) or not isinstance(modes, int | np.integer) or not 1 <= modes <= MAX_MODES:
             raise InvalidInputError("modes", modes, f"a whole number of modes from 1 to {MAX_MODES}")
@@ -289,7 +303,7 @@ def _solve(
     excitation: Excitation,
     initial: InitialConditions,
     t: FloatArray,
-    count: int,
+    count: int | Modes,
     shifting: ShiftingFunctions | None,
     tolerance: float,
     damping: float | ArrayLike,
@@ -299,7 +313,8 @@ def _solve(
     """One solve with ``count`` modes.  ``grid_tolerance`` is the relative interpolation
     target of the integration grid (1e-2·tolerance at first); it is tightened, and the
     solve repeated, until the integration estimate meets 1e-2·tolerance of the response."""
-    modes = natural_frequencies(beam, ends, count)
+    modes = count if isinstance(count, Modes) else natural_frequencies(beam, ends, count)
+    count = modes.count
     zeta = _damping(damping, count)
     freq = modes.frequencies
     rigid = freq == 0.0
@@ -417,7 +432,7 @@ def _solve(
         current = 1e-2 * tolerance if grid_tolerance is None else grid_tolerance
         if current > 1e-15:  # the grid's target was relative to the forcing: tighten it in proportion
             tighter = max(current * wanted / (4 * integration_estimate), 1e-15)
-            return _solve(beam, ends, excitation, initial, t, count, shifting, tolerance, damping, history, tighter)
+            return _solve(beam, ends, excitation, initial, t, modes, shifting, tolerance, damping, history, tighter)
         raise ConvergenceError(
             f"the time integration reached {integration_estimate:.3g} (of a response of {scale:.3g}), "
             f"above the target {1e-2 * tolerance:g} relative, after {_REFINEMENT_PASSES} halvings of "
