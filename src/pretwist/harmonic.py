@@ -11,7 +11,7 @@ and W = Ŵ sin ϖτ, the paper's amplitude.
   transfer matrices come from collocation (:mod:`pretwist.transfer`); point
   loads jump the shear.  The sub-elements follow the variation of the laws
   and ϖ, and are halved until two collocation degrees agree to the
-  tolerance; their difference is the error estimate.  Undamped only.
+  tolerance; their difference plus a round-off floor is the error estimate.  Undamped only.
 * ``method="modal"``: the series (61)–(63),
   Ŵ = Σᵢ F̂ᵢ gᵢ + Σₙ [f̂ₙ + ϖ² Σᵢ aₙᵢ F̂ᵢ] Ŵₙ /(Λₙ² − ϖ² + 2iζₙΛₙϖ),
   with the number of modes raised until the last quarter's contribution is

@@ -635,7 +635,8 @@ def harmonic_state(
     against the variation of the laws), cut at point loads.  Each pass solves at
     two collocation degrees; if they differ by more than ``tolerance`` times the
     peak |Ŵ|, |V̂| on a check grid, every sub-element is halved.  The finer
-    solution is returned with that difference (plus a round-off floor) as its estimate.
+    solution is returned with that difference plus a round-off floor of 1024 ε
+    times the peak as its estimate.
     Returns a function ξ ↦ (Ŵ, V̂) and the estimate of its max-norm error.
     """
     rhs_boundary = np.asarray(boundary, dtype=float).copy()
@@ -659,7 +660,9 @@ def harmonic_state(
         wf, vf = fine(check)
         peak = max(float(np.max(np.abs(wf))), float(np.max(np.abs(vf))), np.finfo(float).tiny)
         difference = max(float(np.max(np.abs(wc - wf))), float(np.max(np.abs(vc - vf))))
-        estimate = difference + 64 * _EPS * peak
+        # the floor: at round-off level the two solutions are two draws of the same noise, and the
+        # sweep (benchmarks/adversarial.py) found errors up to 1.0 times their difference there
+        estimate = difference + 1024 * _EPS * peak
         if estimate <= tolerance * peak:
             return fine, estimate
         edges = np.unique(np.concatenate([edges, 0.5 * (edges[:-1] + edges[1:])]))
