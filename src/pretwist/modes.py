@@ -216,12 +216,14 @@ def natural_frequencies(
 
 def _initial_degree(count: int, elements: int) -> int:
     """The coarse degree of the first convergence check: about 2·count + 8 degrees of freedom
-    per plane over the span, with a floor (12 for one element; many short elements need less:
-    from 50 elements on, degree 4 with steps of 2)."""
+    per plane over the span, with a floor (12 up to four elements, 9 for tables of 5 to 50
+    stations, which then converge in one pass at 1e-11: measured 0.055 s instead of 0.15 s on
+    the NREL blade; from 50 elements on, degree 4 with steps of 2)."""
     if elements > 50:  # short elements: a few bubbles each already reach round-off
         return max(4, -(-(2 * count + 8) // elements) + 3)
-    floor = 12 if elements <= 4 else 6
-    return max(floor, -(-(2 * count + 8) // elements) + (0 if elements == 1 else 6))
+    if elements > 4:  # a table (say the NREL blade, 48): degree 9, so levels 9-13-17 converge at once
+        return max(6, -(-(2 * count + 8) // elements) + 8)
+    return max(12, -(-(2 * count + 8) // elements) + (0 if elements == 1 else 6))
 
 
 def _galerkin_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Modes:
