@@ -251,3 +251,29 @@ def test_transfer_result_does_not_depend_on_the_blas_thread_count_beyond_its_est
         results.append([np.array(v) for v in json.loads(proc.stdout)])
     (f1, e1), (f2, e2) = results
     assert np.all(np.abs(f1 - f2) <= np.minimum(e1, e2))
+
+
+def test_stiff_ratio_three_turns_free_tip_through_every_solver() -> None:
+    """B2/B1 = 1e4, θ = 3πξ, springs 1e-8 to 1e8 and a free tip: every solver against shooting.
+
+    The modal harmonic series measured 1.2e-12 of the peak here against a truncation estimate of
+    1.7e-14 (the projections' quadrature); its estimate now has a floor of 1e-10 of the peak."""
+    beam = Beam.principal(B1="1 - 0.3*xi", B2="1e4*(1 - 0.3*xi)", twist="3*pi*xi", M="exp(-2*xi)")
+    ends = Ends.from_betas([1e8, 1e-8, 1e3, inf, 0, 0, 0, 0])
+    galerkin = natural_frequencies(beam, ends, 8)
+    roots, bracketed = refine_roots(beam, ends.beta, galerkin.frequencies**2)
+    assert bracketed.all()
+    reference = np.sqrt(roots)
+    for modes in (galerkin, natural_frequencies(beam, ends, 8, method="transfer")):
+        error = np.abs(modes.frequencies - reference)
+        assert np.all(error <= 1e-10 * reference)
+        assert np.all(error <= modes.error_estimate + REFERENCE_FLOOR * reference)
+    loads = HarmonicLoads.of(F={2: 0.01}, P="0.1", points=(HarmonicPoint(at=0.4, P=0.01, Q=0.02),))
+    omega = 0.5 * galerkin.frequencies[0]
+    edges, W, V = _reference_harmonic(beam, ends, omega, loads)
+    peak = max(np.max(np.abs(W)), np.max(np.abs(V)))
+    for method in ("direct", "modal"):
+        r = harmonic_response(beam, ends, omega, loads, method=method)
+        w, v = r.amplitudes(edges)
+        error = max(np.max(np.abs(w.real - W)), np.max(np.abs(v.real - V)))
+        assert error <= 1e-8 * peak and error <= r.truncation_estimate, method

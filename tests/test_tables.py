@@ -42,7 +42,8 @@ def nrel_table() -> np.ndarray:
 
 def nrel_beam(interpolation: str) -> Beam:
     x, twist, mass, flap, edge = nrel_table().T
-    mass = mass * 1.04536  # AdjBlMs of the file
+    (factor,) = [float(line.split()[0]) for line in DATA.read_text().splitlines() if "AdjBlMs" in line]
+    mass = mass * factor  # the file's AdjBlMs (1.04536)
     return Beam.principal(
         B1={"xi": x, "value": flap / flap[0]},
         B2={"xi": x, "value": edge / flap[0]},
@@ -114,8 +115,8 @@ def test_sturm_count_finds_a_mode_that_is_missing() -> None:
     assert scipy.sparse.issparse(K)  # 48 elements: the sparse path
     modes = natural_frequencies(beam, CANTILEVER, 6)
     freq, error = modes.frequencies, modes.error_estimate
-    assert _sturm_missed(K, M, free, disc, freq, error) == 0
-    assert _sturm_missed(K, M, free, disc, np.delete(freq, 2), np.delete(error, 2)) == 1
+    assert _sturm_missed(K, M, freq, error) == 0
+    assert _sturm_missed(K, M, np.delete(freq, 2), np.delete(error, 2)) == 1
 
 
 @pytest.mark.parametrize(

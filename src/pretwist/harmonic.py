@@ -218,6 +218,8 @@ def harmonic_response(
     return _modal(beam, ends, np.array([omega]), loads, boundary, damping, tolerance, modes)[0]
 
 
+_PROJECTION_FLOOR = 1e-10  # relative floor of the modal series' estimate (see _modal)
+
 #: Relative half-width of the undamped resonance refusal: ϖ is refused when
 #: |ϖ − Λn| ≤ RESONANCE_WINDOW·Λn + (the error estimate of Λn).
 RESONANCE_WINDOW = 1e-9
@@ -357,6 +359,10 @@ def _modal(
                 f"the harmonic modal series did not reach {tolerance:g} with {count} modes; pass modes= or loosen it"
             )
         count = min(2 * count, MAX_MODES)
+    # the projections f̂ₙ, aₙᵢ are Gauss sums over the span (not split at breakpoints) of shapes
+    # accurate to ~1e-13: measured 1.2e-12 of the peak on a B2/B1 = 1e4, 3π-twist beam whose
+    # truncation estimate was 1.7e-14, so the reported estimate has a floor of 1e-10 of the peak
+    floor = _PROJECTION_FLOOR * np.max(np.abs(modal @ cw + (0.0 if shifting is None else boundary @ qs.g)), axis=1)
     responses = []
     for k, omega in enumerate(omegas):
         responses.append(
@@ -365,7 +371,7 @@ def _modal(
                 boundary,
                 "modal",
                 count,
-                float(tail[k]),
+                float(tail[k] + floor[k]),
                 _ModalEvaluator(modes, modal[k], boundary, shifting),
             )  # fmt: skip
         )

@@ -31,7 +31,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, NamedTuple, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Any, NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
 import numpy.polynomial.chebyshev as cheb
@@ -49,7 +49,6 @@ from ._galerkin import (
     grid_basis,
     local_basis,
     projected_matrices,
-    span_key,
 )
 from .beam import Beam
 from .ends import Ends, Plane
@@ -279,7 +278,7 @@ def _galerkin_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mod
             )
         p_low = p_mid
         step = step if elements > SPARSE_ELEMENTS else 2 * step
-    missed = _sturm_missed(K, M, free, disc, freq1, difference)
+    missed = _sturm_missed(K, M, freq1, difference)
     if missed:  # Lanczos skipped a mode (a cluster); the count is exact, so ask for enough
         more = _galerkin_modes(beam, ends, min(count + missed + 2, MAX_MODES), tolerance)
         return _first_modes(more, count)
@@ -306,9 +305,7 @@ def _galerkin_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mod
     )
 
 
-def _sturm_missed(
-    K: Matrix, M: Matrix, free: NDArray[np.int_], disc: Discretisation, freq: FloatArray, error: FloatArray
-) -> int:
+def _sturm_missed(K: Matrix, M: Matrix, freq: FloatArray, error: FloatArray) -> int:
     """How many eigenvalues of the sparse model lie below the last computed one but were not
     found (0 for dense models, whose LAPACK solve finds them all).
 
@@ -324,14 +321,17 @@ def _sturm_missed(
     import scipy.sparse.linalg
 
     top = float(freq[-1]) + 10 * float(error[-1]) + 1e-9 * float(freq[-1])
-    bound = top**2
-    order = np.argsort(span_key(disc)[free], kind="stable")  # the identity when assemble sorted them
-    A = (K - bound * M).tocsc()[order][:, order].tocsc()
+
+    def factor(shift: float) -> Any:
+        # assemble ordered the dofs along the span: natural order, no pivoting, is a banded LDLᵀ
+        return scipy.sparse.linalg.splu(
+            (K - shift * M).tocsc(), permc_spec="NATURAL", diag_pivot_thresh=0.0, options={"SymmetricMode": True}
+        )
+
     try:
-        lu = scipy.sparse.linalg.splu(A, permc_spec="NATURAL", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+        lu = factor(top**2)
     except RuntimeError:  # an exactly zero pivot: λ on an eigenvalue of a leading block; move off it
-        A = (K - bound * (1 + 1e-9) * M).tocsc()[order][:, order].tocsc()
-        lu = scipy.sparse.linalg.splu(A, permc_spec="NATURAL", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+        lu = factor(top**2 * (1 + 1e-9))
     below = int(np.sum(lu.U.diagonal() < 0))
     return max(0, below - int(np.sum(freq <= top)))
 
@@ -394,19 +394,13 @@ def _restricted(A: Matrix, index: NDArray[np.int_]) -> Matrix:
 
 def _eig(K: Matrix, M: Matrix, count: int, sigma: float) -> tuple[FloatArray, FloatArray]:
     """Lowest ``count`` eigenpairs of K x = λ M x via M x = μ (K + σM) x; λ ascending."""
-    mu, vec = _inverse_pencil(K, M, count, sigma, vectors=True)
+    mu, vec = _inverse_pencil(K, M, count, sigma)
     order = np.argsort(-mu)[:count]
     return np.asarray(1.0 / mu[order] - sigma, dtype=float), np.asarray(vec[:, order], dtype=float)
 
 
-def _eigenvalues(K: Matrix, M: Matrix, count: int, sigma: float) -> FloatArray:
-    """The lowest ``count`` λ only, by the same inverse pencil as :func:`_eig`."""
-    mu, _ = _inverse_pencil(K, M, count, sigma, vectors=False)
-    return np.asarray(1.0 / np.sort(mu)[::-1][:count] - sigma, dtype=float)
-
-
-def _inverse_pencil(K: Matrix, M: Matrix, count: int, sigma: float, *, vectors: bool) -> tuple[FloatArray, FloatArray]:
-    """μ (and vectors) of M x = μ (K + σM) x.
+def _inverse_pencil(K: Matrix, M: Matrix, count: int, sigma: float) -> tuple[FloatArray, FloatArray]:
+    """μ and vectors of M x = μ (K + σM) x.
 
     Small models use LAPACK's divide-and-conquer on the whole pencil (faster below a
     few hundred unknowns, measured); larger dense ones compute the largest ``count``
@@ -429,15 +423,12 @@ def _inverse_pencil(K: Matrix, M: Matrix, count: int, sigma: float, *, vectors: 
         start = np.ones(n)  # a fixed starting vector: the same answer on every run
         values, vec = scipy.sparse.linalg.eigsh(Ks, k=k, M=Ms, sigma=-sigma, which="LM", v0=start, tol=0.0)
         mu = 1.0 / (np.asarray(values, dtype=float) + sigma)
-        return mu, (np.asarray(vec * d[:, None], dtype=float) if vectors else np.empty((0, 0)))
+        return mu, np.asarray(vec * d[:, None], dtype=float)
     A = K + sigma * M
     subset = {} if n <= 300 else {"subset_by_index": [n - count, n - 1]}
     driver = "gvd" if n <= 300 else "gvx"
-    if vectors:
-        mu, vec = scipy.linalg.eigh(M, A, driver=driver, **subset)
-        return np.asarray(mu, dtype=float), np.asarray(vec, dtype=float)
-    mu = scipy.linalg.eigh(M, A, driver=driver, eigvals_only=True, **subset)
-    return np.asarray(mu, dtype=float), np.empty((0, 0))
+    mu, vec = scipy.linalg.eigh(M, A, driver=driver, **subset)
+    return np.asarray(mu, dtype=float), np.asarray(vec, dtype=float)
 
 
 def _refined_modes(

@@ -45,7 +45,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.linalg
@@ -192,31 +192,27 @@ def _fundamental(model: TransferModel, lam: float) -> FloatArray:
 def _collocation_solve(
     model: TransferModel, lam: float, forcing: FloatArray | None
 ) -> tuple[FloatArray, FloatArray | None]:
-    """Fundamental matrices and, for ``forcing`` f (n_sub, points, 8) or (n_sub, points, 8, k),
-    the particular solutions of y' = A y + f with y(a) = 0 on each sub-element.
+    """Fundamental matrices and, for k ``forcing`` columns f (n_sub, points, 8, k), the
+    particular solutions of y' = A y + f with y(a) = 0 on each sub-element.
 
-    Returns Y (n_sub, points, 8, 8) and y_p of the forcing's shape, or None.
+    Returns Y (n_sub, points, 8, 8) and y_p (n_sub, points, 8, k), or None.
     """
     L0, flat, values = _cached_pencil(model)
     n_sub, size, _ = L0.shape
     L = L0.copy()
     L.reshape(-1)[flat] -= lam * values
-    f = None if forcing is None else (forcing[..., None] if forcing.ndim == 3 else forcing)
-    loads = 0 if f is None else f.shape[-1]
+    loads = 0 if forcing is None else forcing.shape[-1]
     rhs = np.zeros((n_sub, size, 8 + loads))
     rhs[:, :8, :8] = np.eye(8)
-    if f is not None:
-        f = f.copy()
+    if forcing is not None:
+        f = forcing.copy()
         f[:, 0] = 0.0  # node 0 carries y(a) = 0
         rhs[:, :, 8:] = f.reshape(n_sub, size, loads)
     solution = np.linalg.solve(L, rhs)
     Y = np.asarray(solution[:, :, :8].reshape(n_sub, model.points, 8, 8), dtype=float)
     if forcing is None:
         return Y, None
-    particular = solution[:, :, 8:].reshape(n_sub, model.points, 8, loads)
-    if forcing.ndim == 3:
-        particular = particular[..., 0]
-    return Y, np.asarray(particular, dtype=float)
+    return Y, np.asarray(solution[:, :, 8:].reshape(n_sub, model.points, 8, loads), dtype=float)
 
 
 def _element_stiffness(T: FloatArray) -> FloatArray:
@@ -305,19 +301,12 @@ def model_for(beam: Beam, lam_max: float, points: int = _COLLOCATION) -> Transfe
     h_max = 0.5
     if lam_max > 0:
         h_max = min(h_max, _BETA1_CC * (bmin / mmax) ** 0.25 / np.sqrt(_MARGIN * np.sqrt(lam_max)))
-    panels = sorted({0.0, 1.0, *beam.breakpoints, *_coefficient_panels(beam)})
+    panels = sorted({0.0, 1.0, *beam.breakpoints, *beam.coefficient_panels})
     edges = [0.0]
     for a, b in zip(panels[:-1], panels[1:], strict=True):
         pieces = max(1, int(np.ceil((b - a) / h_max)))
         edges.extend(list(a + (b - a) * np.arange(1, pieces + 1) / pieces))
     return TransferModel(beam, np.array(edges), points)
-
-
-def _coefficient_panels(beam: Beam) -> tuple[float, ...]:
-    """Panel edges on which the compliances and the mass are resolved by Chebyshev series at
-    33 points (:attr:`Beam.coefficient_panels`): a fast pretwist (say 3π sin 2πξ) or a steep
-    taper shortens the sub-elements where it varies, before any frequency-based cut."""
-    return beam.coefficient_panels
 
 
 def count_below(beam: Beam, ends: Ends, frequency: float) -> int:
@@ -474,10 +463,9 @@ def _rayleigh_refined(model: TransferModel, ends: Ends, lam: FloatArray, rigid: 
     fine = lam.copy()
     fine[rigid:] = _rayleigh_ritz(check, ends, lam[rigid:])
     change += np.abs(fine - lam)
-    # the floor: the round-off of the collocation states (G⁻¹ and the solve amplify ε), which
-    # shows up as a scatter of ~2e-12 relative between models in the randomised set
-    # three times the measured scatter: the true error is one more draw of the same noise, and the
-    # randomised sweep (benchmarks/adversarial.py) found it up to 1.1 times a single measure
+    # three times the measured scatter (the true error is one more draw of the same noise: the
+    # sweep, benchmarks/adversarial.py, found it up to 1.1 times one measure), plus the floor of
+    # the collocation states' round-off (G⁻¹ and the solve amplify ε)
     estimate = 3.0 * change + _ROUNDOFF * np.abs(lam)
     estimate[:rigid] = 0.0
     return lam, estimate
@@ -496,11 +484,17 @@ def _rayleigh_ritz(model: TransferModel, ends: Ends, lam: FloatArray) -> FloatAr
     near_rigid = 5.0 * bmin / mmax  # 1% of the free-free beam's first elastic λ (≥ 500 bmin/mmax)
     motions = ends.rigid_body_motions()
     rigid = rigid_states(model, motions) if any(m.shape[0] for m in motions.values()) else np.zeros((0,))
-    if rigid.shape[0]:
-        gram = np.einsum("isp,jsp,sp->ij", rigid[..., 0], rigid[..., 0], mass) + np.einsum(
-            "isp,jsp,sp->ij", rigid[..., 4], rigid[..., 4], mass
+
+    def mass_product(a: FloatArray, b: FloatArray) -> FloatArray:
+        """∫ M (Wₐ W_b + Vₐ V_b) dξ of states (m, n_sub, points, 8); (m_a, m_b) (Eq. 44)."""
+        return np.asarray(
+            np.einsum("isp,jsp,sp->ij", a[..., 0], b[..., 0], mass)
+            + np.einsum("isp,jsp,sp->ij", a[..., 4], b[..., 4], mass),
+            dtype=float,
         )
-        rigid_inverse_gram = np.linalg.inv(gram)
+
+    if rigid.shape[0]:
+        rigid_inverse_gram = np.linalg.inv(mass_product(rigid, rigid))
     start = 0
     while start < lam.size:
         stop = start + 1
@@ -513,10 +507,8 @@ def _rayleigh_ritz(model: TransferModel, ends: Ends, lam: FloatArray) -> FloatAr
         shift = at if stop - start == 1 else 0.99 * float(lam[start])
         for step in range(3):
             if rigid.shape[0]:  # the exact rigid modes are eigenvectors: project them out (mass product)
-                overlap = np.einsum("isp,jsp,sp->ij", states[..., 0], rigid[..., 0], mass) + np.einsum(
-                    "isp,jsp,sp->ij", states[..., 4], rigid[..., 4], mass
-                )
-                states = states - np.einsum("ij,jspk->ispk", overlap @ rigid_inverse_gram, rigid)
+                overlap = mass_product(states, rigid) @ rigid_inverse_gram
+                states = states - np.einsum("ij,jspk->ispk", overlap, rigid)
             if step == 2:
                 break
             # one step of shifted inverse iteration on the continuous problem, (L − σM) y₁ = M y₀:
@@ -525,12 +517,9 @@ def _rayleigh_ritz(model: TransferModel, ends: Ends, lam: FloatArray) -> FloatAr
             forcing[..., 3, :] = np.moveaxis(states[..., 0] * m_xi, 0, -1)
             forcing[..., 7, :] = np.moveaxis(states[..., 4] * m_xi, 0, -1)
             states = _shooting_solve(model, ends, shift, forcing, np.zeros((8, stop - start)))
-            gram = np.einsum("isp,jsp,sp->ij", states[..., 0], states[..., 0], mass) + np.einsum(
-                "isp,jsp,sp->ij", states[..., 4], states[..., 4], mass
-            )
-            states = np.einsum("ij,jspk->ispk", np.linalg.inv(np.linalg.cholesky(gram)), states)
+            orthonormal = np.linalg.inv(np.linalg.cholesky(mass_product(states, states)))
+            states = np.einsum("ij,jspk->ispk", orthonormal, states)
         Mw, Mv = states[..., 2], states[..., 6]
-        W, V = states[..., 0], states[..., 4]
         strain = (
             np.einsum("isp,jsp,sp->ij", Mw, Mw, weight * cww)
             + np.einsum("isp,jsp,sp->ij", Mw, Mv, weight * cwv)
@@ -540,7 +529,7 @@ def _rayleigh_ritz(model: TransferModel, ends: Ends, lam: FloatArray) -> FloatAr
         ends_q = _end_quantities(states)  # (m, 8)
         for i in finite:
             strain += ends.beta[i] * np.outer(ends_q[:, i], ends_q[:, i])
-        kinetic = np.einsum("isp,jsp,sp->ij", W, W, mass) + np.einsum("isp,jsp,sp->ij", V, V, mass)
+        kinetic = mass_product(states, states)
         if stop - start == 1:
             out[start] = strain[0, 0] / kinetic[0, 0]
         else:
@@ -653,9 +642,10 @@ def harmonic_state(
             interior.append(p)
     edges = np.unique(np.concatenate([model_for(beam, max(lam, 1.0)).edges, [p.at for p in interior]]))
     check = np.linspace(0.0, 1.0, 201)
+    jumps = [(p.at, p.P, p.Q) for p in interior]
     for _ in range(_HARMONIC_PASSES):
-        coarse = _harmonic_solve(TransferModel(beam, edges, _COLLOCATION), ends, lam, rhs_boundary, loads, interior)
-        fine = _harmonic_solve(TransferModel(beam, edges, _CHECK_COLLOCATION), ends, lam, rhs_boundary, loads, interior)
+        coarse = _harmonic_solve(TransferModel(beam, edges, _COLLOCATION), ends, lam, rhs_boundary, loads, jumps)
+        fine = _harmonic_solve(TransferModel(beam, edges, _CHECK_COLLOCATION), ends, lam, rhs_boundary, loads, jumps)
         wc, vc = coarse(check)
         wf, vf = fine(check)
         peak = max(float(np.max(np.abs(wf))), float(np.max(np.abs(vf))), np.finfo(float).tiny)
@@ -673,14 +663,18 @@ def harmonic_state(
 
 
 def _harmonic_solve(
-    model: TransferModel, ends: Ends, lam: float, rhs_boundary: FloatArray, loads: HarmonicLoads, interior: list[Any]
+    model: TransferModel,
+    ends: Ends,
+    lam: float,
+    rhs_boundary: FloatArray,
+    loads: HarmonicLoads,
+    jumps: Sequence[tuple[float, float, float]],
 ) -> Callable[[FloatArray], tuple[FloatArray, FloatArray]]:
     """One multiple-shooting solve of :func:`harmonic_state` on ``model``."""
     xi = model.stations()
     forcing = np.zeros(xi.shape + (8, 1))
     forcing[..., 3, 0] = loads.P(xi)
     forcing[..., 7, 0] = loads.Q(xi)
-    jumps = [(p.at, p.P, p.Q) for p in interior]
     states = _shooting_solve(model, ends, lam, forcing, rhs_boundary[:, None], jumps)[0]  # (n_sub, points, 8)
 
     def evaluate(x: FloatArray) -> tuple[FloatArray, FloatArray]:
