@@ -88,16 +88,6 @@ def _gauss(q: int) -> tuple[FloatArray, FloatArray]:
     return t, w
 
 
-@lru_cache(maxsize=256)
-def _quadrature_basis(p: int, q: int, h: float) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-    """Gauss nodes and weights with the local basis there (beam-independent, so cached)."""
-    t, w = _gauss(q)
-    val, d1, d2 = local_basis(t, p, h)
-    for array in (t, w, val, d1, d2):
-        array.flags.writeable = False
-    return t, w, val, d2
-
-
 @dataclass(frozen=True)
 class Discretisation:
     """Elements, polynomial degree and the global numbering of degrees of freedom.
@@ -154,51 +144,91 @@ def grid_basis(p: int, h: float, t: tuple[float, ...]) -> tuple[FloatArray, Floa
     return arrays
 
 
+def _scaling_powers(p: int) -> tuple[FloatArray, FloatArray]:
+    """Powers of the element length h that scale :func:`local_basis` at h = 1 to any h.
+
+    Values: H(W) ∝ 1, H(W') ∝ h, bubbles ∝ h^1.5; curvatures: h⁻², h⁻¹, h^-0.5.
+    """
+    val = np.array([0.0, 1.0, 0.0, 1.0] + [1.5] * (p - 3))
+    d2 = np.array([-2.0, -1.0, -2.0, -1.0] + [-0.5] * (p - 3))
+    return val, d2
+
+
+@dataclass(frozen=True)
+class ElementGroup:
+    """Elements that share one quadrature rule in the local coordinate t.
+
+    ``elements`` (n_e,), ``weights`` (n_e, q) (Gauss weights times the Jacobian),
+    ``section`` fields (n_e, q), and the local functions there: ``val`` and
+    ``d2`` (n_e, p + 1, q), values and ξ-curvatures.
+    """
+
+    elements: IntArray
+    weights: FloatArray
+    section: Section
+    val: FloatArray
+    d2: FloatArray
+
+
 @dataclass(frozen=True)
 class SampledBeam:
-    """The section at the quadrature points of every element of a discretisation.
+    """The section and the local basis at the quadrature points of every element.
 
-    ``weights[e]`` are the quadrature weights times the Jacobian, ``section[e]``
-    the Section there; one evaluation of the laws serves assembly and every
-    Rayleigh–Ritz step.  An element that contains breakpoints of the laws (table
-    stations merged into it, see :func:`element_edges`) is integrated by Gauss
-    rules on each piece between them, so a kink inside it costs no accuracy;
-    its basis at those points is kept in ``composite``.
+    One evaluation of the laws (vectorised over all elements) serves assembly and
+    every Rayleigh–Ritz step.  An element that contains breakpoints of the laws
+    (table stations merged into it, see :func:`element_edges`) is integrated by
+    Gauss rules on each piece between them, so a kink inside it costs no
+    accuracy; such elements form groups of their own.
     """
 
     disc: Discretisation
-    weights: tuple[FloatArray, ...]
-    section: tuple[Section, ...]
-    composite: tuple[tuple[int, FloatArray, FloatArray], ...] = ()
+    groups: tuple[ElementGroup, ...]
 
     @classmethod
     def of(cls, beam: Beam, disc: Discretisation) -> SampledBeam:
         q = disc.p + _EXTRA_POINTS
-        weights, sections, composite = [], [], []
+        t, w = _gauss(q)
+        edges = disc.edges
+        a, h = edges[:-1], np.diff(edges)
         breaks = np.array(beam.breakpoints, dtype=float)
-        for e in range(disc.elements):
-            a, b = disc.edges[e], disc.edges[e + 1]
-            h = float(b - a)
-            t, w, _, _ = _quadrature_basis(disc.p, q, h)
-            inner = breaks[(breaks > a + 1e-14) & (breaks < b - 1e-14)]
-            if inner.size:
-                cuts = np.concatenate([[-1.0], 2.0 * (inner - a) / h - 1.0, [1.0]])
-                t = np.concatenate([c0 + 0.5 * (c1 - c0) * (t + 1) for c0, c1 in zip(cuts[:-1], cuts[1:], strict=True)])
-                w = np.concatenate([0.5 * (c1 - c0) * w for c0, c1 in zip(cuts[:-1], cuts[1:], strict=True)])
-                val, _, d2 = local_basis(t, disc.p, h)
-                composite.append((e, val, d2))
-            weights.append(0.5 * h * w)
-            sections.append(beam.section(a + 0.5 * h * (t + 1)))
-        return cls(disc, tuple(weights), tuple(sections), tuple(composite))
-
-    def basis(self, e: int) -> tuple[FloatArray, FloatArray]:
-        """Values and curvatures of element e's local functions at its quadrature points."""
-        for index, val, d2 in self.composite:
-            if index == e:
-                return val, d2
-        h = float(self.disc.edges[e + 1] - self.disc.edges[e])
-        _, _, val, d2 = _quadrature_basis(self.disc.p, self.disc.p + _EXTRA_POINTS, h)
-        return val, d2
+        # the breakpoints strictly inside each element (merged stations)
+        first = np.searchsorted(breaks, a + 1e-14, side="right")
+        last = np.searchsorted(breaks, edges[1:] - 1e-14, side="left")
+        pieces = np.maximum(last - first, 0) + 1
+        val_pow, d2_pow = _scaling_powers(disc.p)
+        groups = []
+        for count in np.unique(pieces):
+            elements = np.nonzero(pieces == count)[0]
+            if count == 1:
+                local_t = np.broadcast_to(t, (elements.size, q))
+                local_w = np.broadcast_to(w, (elements.size, q))
+            else:  # Gauss rules on the pieces between the inner breakpoints
+                cuts = np.stack(
+                    [
+                        np.concatenate([[-1.0], 2.0 * (breaks[first[e] : last[e]] - a[e]) / h[e] - 1.0, [1.0]])
+                        for e in elements
+                    ]
+                )
+                left, width = cuts[:, :-1, None], np.diff(cuts, axis=1)[:, :, None]
+                local_t = (left + 0.5 * width * (t + 1)).reshape(elements.size, -1)
+                local_w = (0.5 * width * w).reshape(elements.size, -1)
+            he = h[elements][:, None]
+            x = a[elements][:, None] + 0.5 * he * (local_t + 1)
+            ref_val, _, ref_d2 = local_basis(local_t.ravel(), disc.p, 1.0)
+            shape = (disc.p + 1, elements.size, local_t.shape[1])
+            val = ref_val.reshape(shape).transpose(1, 0, 2) * (he**val_pow)[:, :, None]
+            d2 = ref_d2.reshape(shape).transpose(1, 0, 2) * (he**d2_pow)[:, :, None]
+            section = beam.section(x.ravel())
+            groups.append(
+                ElementGroup(
+                    elements=elements,
+                    weights=0.5 * he * local_w,
+                    section=Section(*(f.reshape(x.shape) for f in section)),
+                    val=val,
+                    d2=d2,
+                )
+            )
+        return cls(disc, tuple(groups))
 
 
 _EXTRA_POINTS = 12  # Gauss points per element beyond the degree p (more only adds round-off: measured)
@@ -237,6 +267,17 @@ def span_key(disc: Discretisation) -> FloatArray:
     return key
 
 
+def _element_blocks(group: ElementGroup) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """kzz, kyy, kzy and the plane mass matrix of every element of ``group``; (n_e, p + 1, p + 1)."""
+    s, w, d2, val = group.section, group.weights, group.d2, group.val
+    d2t, valt = d2.transpose(0, 2, 1), val.transpose(0, 2, 1)
+    kzz = (d2 * (w * s.Byy)[:, None, :]) @ d2t
+    kyy = (d2 * (w * s.Bzz)[:, None, :]) @ d2t
+    kzy = (d2 * (w * s.Byz)[:, None, :]) @ d2t
+    mm = (val * (w * s.M)[:, None, :]) @ valt
+    return kzz, kyy, kzy, mm
+
+
 def assemble(sampled: SampledBeam, ends: Ends) -> tuple[Matrix, Matrix, IntArray]:
     """Stiffness and mass matrices restricted to the unconstrained degrees of freedom.
 
@@ -244,55 +285,69 @@ def assemble(sampled: SampledBeam, ends: Ends) -> tuple[Matrix, Matrix, IntArray
     matrices are dense arrays for up to :data:`SPARSE_ELEMENTS` elements and
     :class:`scipy.sparse.csc_matrix` beyond: each element couples only its own
     p + 1 functions per plane, so K and M are block-banded, and their storage
-    and assembly grow linearly with the number of elements.
+    and assembly grow linearly with the number of elements.  The element
+    matrices are formed for all elements at once.
     """
     disc = sampled.disc
     n = disc.size
-    dz, dy = disc.element_dofs(0), disc.element_dofs(1)
-    rows, cols, k_values, m_values = [], [], [], []
-    for e in range(disc.elements):
-        val, d2 = sampled.basis(e)
-        s = sampled.section[e]
-        jw = sampled.weights[e]
-        kzz = (d2 * (jw * s.Byy)) @ d2.T
-        kyy = (d2 * (jw * s.Bzz)) @ d2.T
-        kzy = (d2 * (jw * s.Byz)) @ d2.T
-        mm = (val * (jw * s.M)) @ val.T
-        iz, iy = dz[e], dy[e]
-        index = np.concatenate([iz, iy])
-        block_k = np.block([[kzz, kzy], [kzy.T, kyy]])
-        block_m = np.block([[mm, np.zeros_like(mm)], [np.zeros_like(mm), mm]])
-        r, c = np.meshgrid(index, index, indexing="ij")
-        rows.append(r.ravel())
-        cols.append(c.ravel())
-        k_values.append(block_k.ravel())
-        m_values.append(block_m.ravel())
     boundary = disc.boundary_dofs()
     keep = np.ones(n, dtype=bool)
     for i, beta in enumerate(ends.beta):
         if np.isinf(beta):
             keep[boundary[i]] = False
-        else:
-            rows.append(np.array([boundary[i]]))
-            cols.append(np.array([boundary[i]]))
+    free = np.nonzero(keep)[0]
+    sparse = disc.elements > SPARSE_ELEMENTS
+    if sparse:
+        # the kept dofs in order along the span: K and M are then banded, so every sparse LU
+        # (Lanczos' shift-invert, the Sturm count) has no fill beyond the band
+        free = free[np.argsort(span_key(disc)[free], kind="stable")]
+    position = np.full(n, -1)
+    position[free] = np.arange(free.size)
+    rows, cols, k_values, m_values = [], [], [], []
+    for group in sampled.groups:
+        kzz, kyy, kzy, mm = _element_blocks(group)
+        index = np.concatenate([disc.element_dofs(0)[group.elements], disc.element_dofs(1)[group.elements]], axis=1)
+        block_k = np.block([[kzz, kzy], [kzy.transpose(0, 2, 1), kyy]])
+        zero = np.zeros_like(mm)
+        block_m = np.block([[mm, zero], [zero, mm]])
+        r = np.broadcast_to(index[:, :, None], block_k.shape)
+        c = np.broadcast_to(index[:, None, :], block_k.shape)
+        rows.append(r.ravel())
+        cols.append(c.ravel())
+        k_values.append(block_k.ravel())
+        m_values.append(block_m.ravel())
+    for i, beta in enumerate(ends.beta):
+        if np.isfinite(beta):
+            rows.append(boundary[i : i + 1])
+            cols.append(boundary[i : i + 1])
             k_values.append(np.array([beta]))
             m_values.append(np.array([0.0]))
-    free = np.nonzero(keep)[0]
-    r_all, c_all = np.concatenate(rows), np.concatenate(cols)
-    if disc.elements <= SPARSE_ELEMENTS:
-        K = np.zeros((n, n))
-        M = np.zeros((n, n))
-        np.add.at(K, (r_all, c_all), np.concatenate(k_values))
-        np.add.at(M, (r_all, c_all), np.concatenate(m_values))
-        return K[np.ix_(free, free)], M[np.ix_(free, free)], free
+    r_all, c_all = position[np.concatenate(rows)], position[np.concatenate(cols)]
+    kept = (r_all >= 0) & (c_all >= 0)
+    r_all, c_all = r_all[kept], c_all[kept]
+    k_all, m_all = np.concatenate(k_values)[kept], np.concatenate(m_values)[kept]
+    size = free.size
+    if not sparse:
+        K = np.zeros((size, size))
+        M = np.zeros((size, size))
+        np.add.at(K, (r_all, c_all), k_all)
+        np.add.at(M, (r_all, c_all), m_all)
+        return K, M, free
     import scipy.sparse
 
-    # the kept dofs in order along the span: K and M are then banded, so every sparse LU
-    # (Lanczos' shift-invert, the Sturm count) has no fill beyond the band
-    free = free[np.argsort(span_key(disc)[free], kind="stable")]
-    Ks = scipy.sparse.coo_matrix((np.concatenate(k_values), (r_all, c_all)), shape=(n, n)).tocsc()
-    Ms = scipy.sparse.coo_matrix((np.concatenate(m_values), (r_all, c_all)), shape=(n, n)).tocsc()
-    return Ks[free][:, free].tocsc(), Ms[free][:, free].tocsc(), free
+    Ks = scipy.sparse.csc_matrix((k_all, (r_all, c_all)), shape=(size, size))
+    Ms = scipy.sparse.csc_matrix((m_all, (r_all, c_all)), shape=(size, size))
+    Ks.sum_duplicates()
+    Ms.sum_duplicates()
+    Ms.eliminate_zeros()  # the planes do not couple through M: half the entries, half each M x
+    return Ks, Ms, free
+
+
+def _weighted_gram(a: FloatArray, weight: FloatArray, b: FloatArray) -> FloatArray:
+    """Σₑ Σ_q a[e, i, q] weight[e, q] b[e, j, q], for fields a, b (n_e, n, q) at the points."""
+    n = a.shape[1]
+    left = (a * weight[:, None, :]).transpose(1, 0, 2).reshape(n, -1)
+    return np.asarray(left @ b.transpose(1, 0, 2).reshape(n, -1).T)
 
 
 def projected_matrices(sampled: SampledBeam, ends: Ends, vectors: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -309,16 +364,17 @@ def projected_matrices(sampled: SampledBeam, ends: Ends, vectors: FloatArray) ->
     stiffness = np.zeros((n, n))
     mass = np.zeros((n, n))
     dz, dy = disc.element_dofs(0), disc.element_dofs(1)
-    for e in range(disc.elements):
-        val, d2 = sampled.basis(e)
-        s = sampled.section[e]
-        jw = sampled.weights[e]
-        cz, cy = vectors[:, dz[e]], vectors[:, dy[e]]
-        kz, ky = cz @ d2, cy @ d2
-        coupling = (kz * (jw * s.Byz)) @ ky.T
-        stiffness += (kz * (jw * s.Byy)) @ kz.T + (ky * (jw * s.Bzz)) @ ky.T + coupling + coupling.T
-        vz, vy = cz @ val, cy @ val
-        mass += (vz * (jw * s.M)) @ vz.T + (vy * (jw * s.M)) @ vy.T
+    for group in sampled.groups:
+        s, w = group.section, group.weights
+        # element coefficients (n_e, n, p + 1) times the basis (n_e, p + 1, q): fields at the points
+        cz = vectors[:, dz[group.elements]].transpose(1, 0, 2)
+        cy = vectors[:, dy[group.elements]].transpose(1, 0, 2)
+        kz, ky = cz @ group.d2, cy @ group.d2
+        vz, vy = cz @ group.val, cy @ group.val
+        coupling = _weighted_gram(kz, w * s.Byz, ky)
+        stiffness += _weighted_gram(kz, w * s.Byy, kz) + _weighted_gram(ky, w * s.Bzz, ky) + coupling + coupling.T
+        wm = w * s.M
+        mass += _weighted_gram(vz, wm, vz) + _weighted_gram(vy, wm, vy)
     boundary = disc.boundary_dofs()
     for i, beta in enumerate(ends.beta):
         if np.isfinite(beta) and beta > 0:

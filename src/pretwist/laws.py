@@ -214,9 +214,7 @@ def _expression_function(expr: Expression) -> Callable[[FloatArray], FloatArray]
     return evaluate
 
 
-def as_law(
-    value: object, *, field_name: str = "law", interpolation: Interpolation | str = Interpolation.LINEAR
-) -> Law:
+def as_law(value: object, *, field_name: str = "law", interpolation: Interpolation | str = Interpolation.LINEAR) -> Law:
     """Turn any accepted form into a :class:`Law`, or raise naming ``field_name``.
 
     Accepted: a :class:`Law`; a real number; an expression string in ``xi``;

@@ -255,11 +255,9 @@ def _galerkin_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mod
         if K.shape[0] < count + 4:
             p_low += step
             continue
-        lam1, full1 = _refined_modes(sampled, ends, K, M, free, np.arange(free.size), count, sigma, n_rigid)
-        mid = _nested_subset(Discretisation(edges, p_mid), disc, free)
-        low = _nested_subset(Discretisation(edges, p_low), disc, free)
-        lam_mid, _ = _refined_modes(sampled, ends, K, M, free, mid, count, sigma, n_rigid)
-        lam_low, _ = _refined_modes(sampled, ends, K, M, free, low, count, sigma, n_rigid)
+        lam1, full1 = _refined_modes(sampled, ends, K, M, free, count, sigma, n_rigid)
+        lam_mid = _truncated_ritz(sampled, ends, full1, lam1, p_mid, sigma, n_rigid)
+        lam_low = _truncated_ritz(sampled, ends, full1, lam1, p_low, sigma, n_rigid)
         freq1 = _frequencies(lam1)
         last = np.abs(freq1 - _frequencies(lam_mid))
         before = np.abs(_frequencies(lam_mid) - _frequencies(lam_low))
@@ -375,21 +373,12 @@ def _rate_factor(last: FloatArray, before: FloatArray, floor: FloatArray) -> Flo
     return np.asarray(np.clip(10.0 * rate, 0.1, 1.0), dtype=float)
 
 
-def _nested_subset(coarse: Discretisation, fine: Discretisation, free: NDArray[np.int_]) -> NDArray[np.int_]:
-    """Positions, within ``free`` of ``fine``, of the dofs of the nested ``coarse`` model."""
-    keep = np.zeros(fine.size, dtype=bool)
-    for plane in (0, 1):
-        keep[fine.element_dofs(plane)[:, : coarse.p + 1].ravel()] = True
-    return np.nonzero(keep[free])[0]
-
-
-def _restricted(A: Matrix, index: NDArray[np.int_]) -> Matrix:
-    """The rows and columns ``index`` of a dense or sparse matrix."""
-    import scipy.sparse
-
-    if scipy.sparse.issparse(A):
-        return A[index][:, index].tocsc()
-    return A[np.ix_(index, index)]
+def _scaled(A: Matrix, d: FloatArray) -> Matrix:
+    """D A D for D = diag(d), scaling the entries of a CSC matrix in place of two products."""
+    A = A.tocsc(copy=True)
+    columns = np.repeat(np.arange(A.shape[1]), np.diff(A.indptr))
+    A.data *= d[A.indices] * d[columns]
+    return A
 
 
 def _eig(K: Matrix, M: Matrix, count: int, sigma: float) -> tuple[FloatArray, FloatArray]:
@@ -418,10 +407,17 @@ def _inverse_pencil(K: Matrix, M: Matrix, count: int, sigma: float) -> tuple[Flo
         # Jacobi scaling D K D, D M D (D = diag(K)^-1/2): the same eigenvalues, but elements of
         # very different lengths (table stations 1e-5 apart) no longer spoil the conditioning
         d = 1.0 / np.sqrt(np.abs(K.diagonal()) + sigma * np.abs(M.diagonal()))
-        D = scipy.sparse.diags(d)
-        Ks, Ms = (D @ K @ D).tocsc(), (D @ M @ D).tocsc()
+        Ks, Ms = _scaled(K, d), _scaled(M, d)
+        # K + σM in span order is banded: SuperLU in natural order, without pivoting (it is
+        # positive definite), factors it with no fill beyond the band (faster than COLAMD)
+        lu = scipy.sparse.linalg.splu(
+            Ks + sigma * Ms, permc_spec="NATURAL", diag_pivot_thresh=0.0, options={"SymmetricMode": True}
+        )
+        shift_invert = scipy.sparse.linalg.LinearOperator((n, n), matvec=lu.solve, dtype=float)
         start = np.ones(n)  # a fixed starting vector: the same answer on every run
-        values, vec = scipy.sparse.linalg.eigsh(Ks, k=k, M=Ms, sigma=-sigma, which="LM", v0=start, tol=0.0)
+        values, vec = scipy.sparse.linalg.eigsh(
+            Ks, k=k, M=Ms, sigma=-sigma, which="LM", v0=start, tol=0.0, OPinv=shift_invert
+        )
         mu = 1.0 / (np.asarray(values, dtype=float) + sigma)
         return mu, np.asarray(vec * d[:, None], dtype=float)
     A = K + sigma * M
@@ -437,19 +433,49 @@ def _refined_modes(
     K: Matrix,
     M: Matrix,
     free: NDArray[np.int_],
-    subset: NDArray[np.int_],
     count: int,
     sigma: float,
     n_rigid: int,
 ) -> tuple[FloatArray, FloatArray]:
-    """Eigenpairs of the model restricted to ``subset`` (a nested coarser one, or all),
-    refined by a quadrature Rayleigh–Ritz step on the elastic ones.
+    """The lowest ``count`` eigenpairs of the model, refined by a quadrature Rayleigh–Ritz
+    step on the elastic ones.
 
     Returns λ (count,) and coefficient rows in the numbering of ``disc`` (count, size).
     """
-    lam, vec = _eig(_restricted(K, subset), _restricted(M, subset), count, sigma)
+    lam, vec = _eig(K, M, count, sigma)
     full = np.zeros((count, sampled.disc.size))
-    full[:, free[subset]] = vec.T
+    full[:, free] = vec.T
+    return _quadrature_refined(sampled, ends, full, lam, sigma, n_rigid)
+
+
+def _truncated_ritz(
+    sampled: SampledBeam, ends: Ends, full: FloatArray, lam: FloatArray, p: int, sigma: float, n_rigid: int
+) -> FloatArray:
+    """Ritz values, in the nested degree-``p`` model, of the finer model's vectors truncated to it.
+
+    The bubbles are hierarchical, so dropping those above degree p puts a fine
+    eigenvector into the nested model; by Courant–Fischer the Ritz values of
+    such vectors bound that model's eigenvalues from above, and they exceed them
+    by a steady factor (measured 1.3–1.7 on the NREL blade at 49 to 1000
+    stations).  Their distance from the finer λ therefore bounds the nested
+    difference from above without solving the nested model, at the cost of one
+    quadrature Rayleigh–Ritz step.
+    """
+    disc = sampled.disc
+    keep = np.zeros(disc.size, dtype=bool)
+    for plane in (0, 1):
+        keep[disc.element_dofs(plane)[:, : p + 1].ravel()] = True
+    truncated = np.where(keep[None, :], full, 0.0)
+    values, _ = _quadrature_refined(sampled, ends, truncated, lam.copy(), sigma, n_rigid)
+    return values
+
+
+def _quadrature_refined(
+    sampled: SampledBeam, ends: Ends, full: FloatArray, lam: FloatArray, sigma: float, n_rigid: int
+) -> tuple[FloatArray, FloatArray]:
+    """The elastic pairs (rows ``full``, in the numbering of the discretisation) refined by
+    a quadrature Rayleigh–Ritz step within groups of close eigenvalues."""
+    count = lam.size
     elastic = slice(n_rigid, count)
     # vectors with nearly equal μ may be mixed arbitrarily by the shifted solve, so they are
     # rotated together; if such a group spans a wide range of λ (near-rigid modes next to

@@ -218,9 +218,7 @@ def _parse_beam(table: Mapping[str, Any]) -> Beam:
         for key in ("B1", "B2"):
             if key not in table:
                 raise InvalidInputError(f"beam.{key}", None, "B1 and B2 are both required")
-        return Beam.principal(
-            B1=table["B1"], B2=table["B2"], twist=table.get("twist", 0.0), M=mass, interpolation=rule
-        )
+        return Beam.principal(B1=table["B1"], B2=table["B2"], twist=table.get("twist", 0.0), M=mass, interpolation=rule)
     for key in ("Byy", "Bzz"):
         if key not in table:
             raise InvalidInputError(f"beam.{key}", None, "give Byy and Bzz (Byz defaults to 0), or B1 and B2")
