@@ -128,7 +128,7 @@ def test_statics_of_strongly_coupled_beams(ratio: float, turns: float) -> None:
 
 def test_times_x_keeps_every_column_when_a_coefficient_is_zero() -> None:
     coef = np.array([[1.0, 2.0], [0.5, 0.0], [0.25, 0.0]])  # column 2 ends in exact zeros
-    series = PiecewiseChebyshev(np.array([0.0, 1.0]), (coef,), np.zeros(2))
+    series = PiecewiseChebyshev(np.array([0.0, 1.0]), coef[None], np.zeros(2))
     x = np.linspace(0, 1, 7)
     np.testing.assert_allclose(series.times_x()(x), series(x) * x, atol=1e-15)
 

@@ -55,71 +55,67 @@ class PiecewiseChebyshev:
     edges
         Panel edges, shape (n_panels + 1,), from 0 to 1.
     coefficients
-        One array per panel, shape (degree + 1, k).
+        Shape (n_panels, n, k): the series of every panel, padded with zeros to
+        the longest one (exact), so that every operation is one array operation
+        over all panels.
     error
         Estimated max-norm error of each function, shape (k,).
     """
 
     edges: FloatArray
-    coefficients: tuple[FloatArray, ...]
+    coefficients: FloatArray
     error: FloatArray
 
     @property
     def count(self) -> int:
-        return int(self.coefficients[0].shape[1])
+        return int(self.coefficients.shape[2])
 
     def __call__(self, x: ArrayLike) -> FloatArray:
-        """Values at ``x`` (1-D), shape (k, n_x)."""
+        """Values at ``x`` (1-D), shape (k, n_x): Clenshaw's recurrence, vectorised over points."""
         xs = np.atleast_1d(np.asarray(x, dtype=float))
-        out = np.empty((self.count, xs.size))
-        panel = np.clip(np.searchsorted(self.edges, xs, side="right") - 1, 0, len(self.coefficients) - 1)
-        for p in np.unique(panel):
-            mask = panel == p
-            a, b = self.edges[p], self.edges[p + 1]
-            t = (2.0 * xs[mask] - (a + b)) / (b - a)
-            out[:, mask] = cheb.chebval(t, self.coefficients[p])
-        return out
+        panel = np.clip(np.searchsorted(self.edges, xs, side="right") - 1, 0, self.coefficients.shape[0] - 1)
+        a, b = self.edges[panel], self.edges[panel + 1]
+        t = ((2.0 * xs - (a + b)) / (b - a))[:, None]
+        c = self.coefficients
+        b1 = np.zeros((xs.size, self.count))
+        b2 = np.zeros_like(b1)
+        for j in range(c.shape[1] - 1, 0, -1):
+            b1, b2 = 2.0 * t * b1 - b2 + c[panel, j], b1
+        return np.asarray((t * b1 - b2 + c[panel, 0]).T, dtype=float)
 
     def integral(self) -> PiecewiseChebyshev:
         """The running integral ∫₀^ξ f, exact for the series; error grows by ≤ 1 (length of [0, 1])."""
-        new: list[FloatArray] = []
-        offset = np.zeros(self.count)
-        for p, coef in enumerate(self.coefficients):
-            half = 0.5 * (self.edges[p + 1] - self.edges[p])
-            integ = cheb.chebint(coef, lbnd=-1.0, scl=half, axis=0)
-            integ[0] += offset
-            new.append(integ)
-            offset = np.asarray(cheb.chebval(1.0, integ), dtype=float)
-        return PiecewiseChebyshev(self.edges, tuple(new), self.error.copy())
+        half = 0.5 * np.diff(self.edges)[:, None, None]
+        integ = half * cheb.chebint(self.coefficients, lbnd=-1.0, axis=1)
+        ends = np.sum(integ, axis=1)  # each panel's integral (the series at t = 1)
+        integ[:, 0, :] += np.cumsum(ends, axis=0) - ends  # plus all the panels before it
+        return PiecewiseChebyshev(self.edges, integ, self.error.copy())
 
     def times_x(self) -> PiecewiseChebyshev:
-        """The series of ξ·f(ξ), exact."""
-        new = []
-        for p, coef in enumerate(self.coefficients):
-            a, b = self.edges[p], self.edges[p + 1]
-            # ξ = (a + b)/2 + (b − a)/2 · t on the panel
-            xt = _times_t(coef)
-            grown = np.zeros((coef.shape[0] + 1, coef.shape[1]))
-            grown[:-1] = 0.5 * (a + b) * coef
-            grown += 0.5 * (b - a) * xt
-            new.append(grown)
-        return PiecewiseChebyshev(self.edges, tuple(new), self.error.copy())
+        """The series of ξ·f(ξ), exact: ξ = (a + b)/2 + (b − a)/2 · t on each panel."""
+        a, b = self.edges[:-1, None, None], self.edges[1:, None, None]
+        grown = 0.5 * (b - a) * _times_t(self.coefficients)
+        grown[:, :-1] += 0.5 * (a + b) * self.coefficients
+        return PiecewiseChebyshev(self.edges, grown, self.error.copy())
 
     def stack(self, other: PiecewiseChebyshev) -> PiecewiseChebyshev:
         """Both sets of functions on the same panels (edges must agree)."""
         assert np.array_equal(self.edges, other.edges)
-        coefs = []
-        for a, b in zip(self.coefficients, other.coefficients, strict=True):
-            n = max(a.shape[0], b.shape[0])
-            m = np.zeros((n, a.shape[1] + b.shape[1]))
-            m[: a.shape[0], : a.shape[1]] = a
-            m[: b.shape[0], a.shape[1] :] = b
-            coefs.append(m)
-        return PiecewiseChebyshev(self.edges, tuple(coefs), np.concatenate([self.error, other.error]))
+        n = max(self.coefficients.shape[1], other.coefficients.shape[1])
+        coefs = np.concatenate([_padded(self.coefficients, n), _padded(other.coefficients, n)], axis=2)
+        return PiecewiseChebyshev(self.edges, coefs, np.concatenate([self.error, other.error]))
 
-    @property
-    def degrees(self) -> tuple[int, ...]:
-        return tuple(c.shape[0] - 1 for c in self.coefficients)
+    def columns(self, order: Sequence[int]) -> PiecewiseChebyshev:
+        """The functions ``order``, in that order."""
+        index = list(order)
+        return PiecewiseChebyshev(self.edges, self.coefficients[:, :, index], self.error[index])
+
+
+def _padded(coefficients: FloatArray, n: int) -> FloatArray:
+    """Coefficients (P, m, k) padded with zero rows to (P, n, k)."""
+    out = np.zeros((coefficients.shape[0], n, coefficients.shape[2]))
+    out[:, : coefficients.shape[1]] = coefficients
+    return out
 
 
 def fit(
@@ -132,107 +128,129 @@ def fit(
 ) -> PiecewiseChebyshev:
     """Fit the k functions ``function(x) -> (k, n)`` on [0, 1] adaptively.
 
-    Each panel's series is chopped by :func:`standard_chop` at ``tolerance``
-    (relative to each function's size on the panel); a panel whose series is
-    not resolved at ``max_points`` points (513 by default) is split.  The returned ``error``
-    is the size of the discarded tail plus the sampling round-off; for a panel
-    left unresolved (too many panels, or one shorter than 1e-6) it is the whole
-    upper half of its series, so callers can refuse it.
+    Each panel's series is chopped at ``tolerance`` (relative to each function's
+    size on the panel; :func:`standard_chop` decides where a quick test does not,
+    see :func:`_chop`); a panel whose series is not resolved at ``max_points``
+    points (513 by default) is split.  All panels at the same number of points
+    are sampled by one call of ``function`` (a table of 1000 stations is fitted
+    in a few array operations).  The returned ``error`` is the size of the
+    discarded tail plus the sampling round-off; for a panel left unresolved (too
+    many panels, or one shorter than 1e-6) it is the whole upper half of its
+    series, so callers can refuse it.
     """
-    edges_in = [0.0, *sorted(float(p) for p in breakpoints if 0.0 < p < 1.0), 1.0]
-    pending = [(edges_in[i], edges_in[i + 1]) for i in range(len(edges_in) - 1)]
+    edges_in = np.array([0.0, *sorted(float(p) for p in breakpoints if 0.0 < p < 1.0), 1.0])
+    pending: dict[int, list[tuple[float, float]]] = {_MIN_POINTS: list(zip(edges_in[:-1], edges_in[1:], strict=True))}
     done: list[tuple[float, float, FloatArray, FloatArray]] = []
-    scale = None
+    scale: FloatArray | None = None
     while pending:
-        a, b = pending.pop(0)
-        n = _MIN_POINTS
-        while True:
-            x = 0.5 * (a + b) + 0.5 * (b - a) * _points(n)
-            values = np.atleast_2d(np.asarray(function(x), dtype=float)).T  # (n, k)
-            if scale is None:
-                scale = np.maximum(np.max(np.abs(values), axis=0), np.finfo(float).tiny)
+        n = min(pending)
+        panels = np.array(pending.pop(n))
+        a, b = panels[:, 0:1], panels[:, 1:2]
+        x = 0.5 * (a + b) + 0.5 * (b - a) * _points(n)  # (P, n)
+        values = np.asarray(function(x.ravel()), dtype=float).reshape(-1, *x.shape).transpose(2, 1, 0)  # (n, P, k)
+        sampled = np.max(np.abs(values), axis=(0, 1))
+        scale = np.maximum(sampled if scale is None else np.maximum(scale, sampled), np.finfo(float).tiny)
+        coef = _coefficients(values.reshape(n, -1)).reshape(values.shape)
+        keep = _chop(coef, tolerance)
+        total = len(done) + sum(len(v) for v in pending.values()) + panels.shape[0]
+        for i, (left, right) in enumerate(panels):
+            if keep[i] < n:
+                error = np.sum(np.abs(coef[keep[i] :, i]), axis=0) + n * _EPS * scale
+                done.append((left, right, coef[: keep[i], i], error))
+            elif n < max_points:
+                pending.setdefault(2 * n - 1, []).append((left, right))
+            elif total + 1 > max_panels or (right - left) < 1e-6:
+                # unresolved: the whole upper half of the series is the (pessimistic) error,
+                # which the callers compare with their tolerance
+                done.append((left, right, coef[:, i], np.sum(np.abs(coef[n // 2 :, i]), axis=0)))
             else:
-                scale = np.maximum(scale, np.max(np.abs(values), axis=0))
-            coef = _coefficients(values)
-            keep = _chop_columns(coef, tolerance)
-            if keep < n:
-                error = np.sum(np.abs(coef[keep:]), axis=0) + n * _EPS * scale
-                done.append((a, b, coef[:keep], error))
-                break
-            if n >= max_points:
-                if len(done) + len(pending) + 2 > max_panels or (b - a) < 1e-6:
-                    # unresolved: the whole upper half of the series is the (pessimistic) error,
-                    # which the callers compare with their tolerance
-                    done.append((a, b, coef, np.sum(np.abs(coef[n // 2 :]), axis=0)))
-                    break
-                mid = 0.5 * (a + b)
-                pending[:0] = [(a, mid), (mid, b)]
-                break
-            n = 2 * n - 1
+                mid = 0.5 * (left + right)
+                pending.setdefault(_MIN_POINTS, []).extend([(left, mid), (mid, right)])
+                total += 1
     done.sort(key=lambda item: item[0])
     edges = np.array([d[0] for d in done] + [done[-1][1]])
+    width = max(d[2].shape[0] for d in done)
+    coefficients = np.zeros((len(done), width, done[0][2].shape[1]))
+    for i, d in enumerate(done):
+        coefficients[i, : d[2].shape[0]] = d[2]
     error = np.max(np.array([d[3] for d in done]), axis=0)
-    return PiecewiseChebyshev(edges, tuple(d[2] for d in done), error)
+    return PiecewiseChebyshev(edges, coefficients, error)
+
+
+def _chop(coef: FloatArray, tolerance: float) -> NDArray[np.int_]:
+    """How many leading coefficients each panel of ``coef`` (n, P, k) needs; n when some
+    column is unresolved (:func:`standard_chop` of every column, at once)."""
+    n, panels, k = coef.shape
+    keep = standard_chop_columns(coef.reshape(n, panels * k), tolerance).reshape(panels, k)
+    return np.asarray(np.max(keep, axis=1), dtype=int)
+
+
+def standard_chop(coefficients: FloatArray, tolerance: float) -> int:
+    """Aurentz and Trefethen's chopping rule for one series (see :func:`standard_chop_columns`)."""
+    return int(standard_chop_columns(np.asarray(coefficients, dtype=float)[:, None], tolerance)[0])
 
 
 def _times_t(coef: FloatArray) -> FloatArray:
-    """Coefficients of t·f(t) for the columns f of ``coef`` (n, k); shape (n + 1, k).
+    """Coefficients of t·f(t) for the columns f of ``coef`` (..., n, k); shape (..., n + 1, k).
 
     t T₀ = T₁ and t Tⱼ = (Tⱼ₊₁ + Tⱼ₋₁)/2.  Written out rather than by
     :func:`numpy.polynomial.chebyshev.chebmulx`, which trims trailing zeros and so
     returns columns of different lengths when a coefficient is exactly zero.
     """
-    n = coef.shape[0]
-    out = np.zeros((n + 1,) + coef.shape[1:])
-    out[1] = coef[0]
+    n = coef.shape[-2]
+    out = np.zeros(coef.shape[:-2] + (n + 1, coef.shape[-1]))
+    out[..., 1, :] = coef[..., 0, :]
     if n > 1:
-        out[2:] += 0.5 * coef[1:]
-        out[:-2] += 0.5 * coef[1:]
+        out[..., 2:, :] += 0.5 * coef[..., 1:, :]
+        out[..., :-2, :] += 0.5 * coef[..., 1:, :]
     return out
 
 
-def _chop_columns(coef: FloatArray, tolerance: float) -> int:
-    """How many leading rows of ``coef`` (n, k) every column needs; n when some column is unresolved."""
-    return max(standard_chop(coef[:, j], tolerance) for j in range(coef.shape[1]))
+def standard_chop_columns(coefficients: FloatArray, tolerance: float) -> NDArray[np.int_]:
+    """Aurentz and Trefethen's chopping rule ("Chopping a Chebyshev series", ACM TOMS 43, 2017),
+    for every column of ``coefficients`` (n, C) at once.
 
-
-def standard_chop(coefficients: FloatArray, tolerance: float) -> int:
-    """Aurentz and Trefethen's chopping rule ("Chopping a Chebyshev series", ACM TOMS 43, 2017).
-
-    Returns how many leading coefficients to keep; ``len(coefficients)`` means
-    the series is not resolved.  The rule looks for a plateau in the
-    normalised, monotone envelope of |cₖ| (where round-off takes over), so a
-    function sampled with noise above ε, such as a compliance whose
-    determinant lost digits to cancellation, is accepted at its noise level
-    instead of being refined for ever; then it keeps the coefficients up to
-    the minimum of log₁₀ envelope plus a ramp of slope ⅓·|log₁₀ tol|.
+    Returns how many leading coefficients of each column to keep; n means the
+    series is not resolved.  The rule looks for a plateau in the normalised,
+    monotone envelope of |cₖ| (where round-off takes over), so a function
+    sampled with noise above ε, such as a compliance whose determinant lost
+    digits to cancellation, is accepted at its noise level instead of being
+    refined for ever; then it keeps the coefficients up to the minimum of
+    log₁₀ envelope plus a ramp of slope ⅓·|log₁₀ tol|.
     """
-    n = coefficients.size
+    n, columns = coefficients.shape
     if n < 17:
-        return n
-    envelope = np.maximum.accumulate(np.abs(coefficients)[::-1])[::-1]
-    if envelope[0] == 0.0:
-        return 1
-    envelope = envelope / envelope[0]
+        return np.full(columns, n)
+    envelope = np.maximum.accumulate(np.abs(coefficients)[::-1], axis=0)[::-1]
+    zero = envelope[0] == 0.0
+    envelope = envelope / np.where(zero, 1.0, envelope[0])
     log_tol = np.log(tolerance)
-    plateau = -1
-    j2 = 0
-    for j in range(1, n):  # 0-based j; the paper's j is j + 1
-        j2 = int(np.floor(1.25 * (j + 1) + 5.5)) - 1  # MATLAB's round, half away from zero
-        if j2 > n - 1:
-            return n
-        e1, e2 = envelope[j], envelope[j2]
-        if e1 == 0.0 or e2 / e1 > 3.0 * (1.0 - np.log(e1) / log_tol):
-            plateau = j - 1
-            break
-    if envelope[plateau] == 0.0:
-        return plateau + 1
+    # the plateau test at every j (0-based; the paper's j is j + 1) whose partner j2 is in range
+    j = np.arange(1, n)
+    j2 = np.floor(1.25 * (j + 1) + 5.5).astype(int) - 1  # MATLAB's round, half away from zero
+    j, j2 = j[j2 <= n - 1], j2[j2 <= n - 1]
+    e1, e2 = envelope[j], envelope[j2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        plateau_at = (e1 == 0.0) | (e2 / e1 > 3.0 * (1.0 - np.log(e1) / log_tol))
+    found = np.any(plateau_at, axis=0)
+    first = np.argmax(plateau_at, axis=0)
+    plateau = j[first] - 1
+    keep = np.full(columns, n)
+    keep[zero] = 1
+    index = np.arange(columns)
+    at_plateau = envelope[plateau, index]
+    exact = found & ~zero & (at_plateau == 0.0)
+    keep[exact] = plateau[exact] + 1
+    ramped = found & ~zero & ~exact
     floor = tolerance ** (7.0 / 6.0)
-    j3 = int(np.sum(envelope >= floor))
-    ramp_end = j2 + 1
-    env = envelope.copy()
-    if j3 < ramp_end:
-        ramp_end = j3 + 1
-        env[ramp_end - 1] = floor
-    cc = np.log10(env[:ramp_end]) + np.linspace(0.0, -np.log10(tolerance) / 3.0, ramp_end)
-    return max(int(np.argmin(cc)), 1)
+    j3 = np.sum(envelope >= floor, axis=0)
+    ramp_end = j2[first] + 1
+    short = j3 < ramp_end
+    ramp_end = np.where(short, j3 + 1, ramp_end)
+    rows = np.arange(n)[:, None]
+    env = np.where(short & (rows == ramp_end - 1), floor, envelope)
+    with np.errstate(divide="ignore"):
+        slope = -np.log10(tolerance) / 3.0 / np.maximum(ramp_end - 1, 1)
+        cc = np.where(rows < ramp_end, np.log10(env) + rows * slope, np.inf)
+    keep[ramped] = np.maximum(np.argmin(cc, axis=0), 1)[ramped]
+    return keep

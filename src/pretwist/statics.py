@@ -121,7 +121,7 @@ def integral_functions(beam: Beam) -> IntegralFunctions:
 def _interleave(a: PiecewiseChebyshev, b: PiecewiseChebyshev) -> PiecewiseChebyshev:
     stacked = a.stack(b)  # columns a0 a1 a2 b0 b1 b2
     order = [0, 3, 1, 4, 2, 5]
-    return PiecewiseChebyshev(stacked.edges, tuple(c[:, order] for c in stacked.coefficients), stacked.error[order])
+    return stacked.columns(order)
 
 
 class ShiftingValues(NamedTuple):
