@@ -90,7 +90,12 @@ def interval_integrals(
     phis = phi_functions(z, d + 1)  # (n_modes, n_int, d+1)
     factorials = np.array([float(math.factorial(k)) for k in range(d + 1)])
     c = delta[None, :] * np.sum(beta * factorials * phis, axis=-1)
-    return c, np.asarray(_interpolation_tail(values, d) * delta[None, :], dtype=float)
+    # a last coefficient at the round-off of the values (16ε of their size; the DCT sums d + 1
+    # of them) is noise, not interpolation error: summed as if it were over thousands of
+    # intervals it dwarfed the real error of the high modes (NREL blade: 1e-9 at every grid)
+    noise = 16 * np.finfo(float).eps * np.max(np.abs(values), axis=-1)
+    tail = np.maximum(_interpolation_tail(values, d) - noise, 0.0)
+    return c, np.asarray(tail * delta[None, :], dtype=float)
 
 
 def accumulate(lam: ComplexArray, grid: FloatArray, c: ComplexArray) -> ComplexArray:

@@ -274,7 +274,7 @@ def _galerkin_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mod
                 f"{float(np.min(np.diff(edges))):.2g} of the span: merge table stations that close, "
                 "or pass a looser tolerance"
             )
-        p_low = p_mid
+        p_low = p_mid + step * (_steps_needed(last, before, difference, tolerance * freq1, floor, n_rigid) - 1)
         step = step if elements > SPARSE_ELEMENTS else 2 * step
     missed = _sturm_missed(K, M, freq1, difference)
     if missed:  # Lanczos skipped a mode (a cluster); the count is exact, so ask for enough
@@ -356,6 +356,28 @@ class _TruncatedShapes:
     def __call__(self, xi: FloatArray, derived: bool = True) -> ModeShapes:
         full = self.shapes(xi, derived)
         return ModeShapes(*(field[: self.count] for field in full))
+
+
+def _steps_needed(
+    last: FloatArray, before: FloatArray, difference: FloatArray, wanted: FloatArray, floor: FloatArray, n_rigid: int
+) -> int:
+    """How many degree steps the finest level should rise: 1, or up to 4 when every mode
+    converges at a measured rate r = last/before per step (so ``difference``·rˢ ≤ ``wanted``).
+
+    A model with many modes (say 78 on the NREL blade) otherwise climbs one step at a
+    time, each with a full eigensolution.
+    """
+    elastic = slice(n_rigid, None)
+    resolved = (before > 10 * floor)[elastic]
+    short = (difference > wanted)[elastic]
+    if not np.any(short) or not np.all(resolved[short]):
+        return 1
+    rate = last[elastic][short] / np.maximum(before[elastic][short], np.finfo(float).tiny)
+    if np.any(rate >= 0.5):
+        return 1
+    ratio = wanted[elastic][short] / difference[elastic][short]  # < 1: these modes are short of it
+    steps = np.ceil(np.log(ratio) / np.log(np.maximum(rate, 1e-16)))
+    return int(np.clip(np.max(steps), 1, 4))
 
 
 def _rate_factor(last: FloatArray, before: FloatArray, floor: FloatArray) -> FloatArray:

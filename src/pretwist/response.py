@@ -28,6 +28,7 @@ comparison.  Sampled inputs are never differentiated.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -112,6 +113,7 @@ class Transient:
     truncation_estimate: float
     integration_estimate: float
     convergence: tuple[tuple[int, float], ...]
+    grid_tolerance: float = 0.0  # the integration grid's relative target that met the estimate
 
     def fields(self, xi: ArrayLike) -> ResponseFields:
         """W, V with slopes, moments and shears at the stations ``xi``: (n_tau, n_xi) each."""
@@ -237,9 +239,10 @@ def transient_response(
     modes
         Modes already computed by :func:`~pretwist.modes.natural_frequencies` for this
         beam and these ends (reused as they are), or a number of modes.  ``None``
-        (default) chooses it: the count doubles
-        from 12 until the truncation estimate is below ``tolerance`` times the
-        largest |W|, |V|, or raises :class:`~pretwist.errors.ConvergenceError`.
+        (default) chooses it: from 12 modes, the count grows (doubling, then to the
+        count the estimates' measured rate of decay predicts) until the truncation
+        estimate is below ``tolerance`` times the largest |W|, |V|, or raises
+        :class:`~pretwist.errors.ConvergenceError`.
     tolerance
         Relative accuracy target of the modal truncation and, a hundred times
         tighter, of the time integration; the integration grid is refined until
@@ -275,8 +278,10 @@ def transient_response(
         return _solve(beam, ends, excitation, initial, t, int(modes), shifting, tolerance, damping, ())
     history: list[tuple[int, float]] = []
     count = 12
+    grid: float | None = None  # the grid target the last count needed: the next starts there
     while True:
-        result = _solve(beam, ends, excitation, initial, t, count, shifting, tolerance, damping, tuple(history))
+        result = _solve(beam, ends, excitation, initial, t, count, shifting, tolerance, damping, tuple(history), grid)
+        grid = result.grid_tolerance
         history.append((count, result.truncation_estimate))
         scale = _response_scale(result)
         if result.truncation_estimate <= tolerance * max(scale, np.finfo(float).tiny):
@@ -286,7 +291,25 @@ def transient_response(
                 f"the modal series did not reach {tolerance:g} relative with {count} modes "
                 f"(estimate {result.truncation_estimate:.3g} of {scale:.3g}); pass modes= or a looser tolerance"
             )
-        count = min(2 * count, MAX_MODES)
+        count = _next_count(history, tolerance * max(scale, np.finfo(float).tiny))
+
+
+def _next_count(history: list[tuple[int, float]], target: float) -> int:
+    """The next mode count of the automatic choice: double after the first solve; then
+    predicted from the last two estimates, which fall like N^-α (α measured, kept in
+    [1, 8]), with a 20% margin, and kept between 1.25× and 4× the last count.
+
+    Each modal solve costs more than in proportion to its count, so aiming at the
+    count that meets the target beats doubling past it (the NREL blade's root-motion
+    transient: 12, 24, 71 modes instead of 12, 24, 48, 96).
+    """
+    count, estimate = history[-1]
+    if len(history) < 2 or not (estimate > 0 and history[-2][1] > estimate):
+        return min(2 * count, MAX_MODES)
+    previous_count, previous_estimate = history[-2]
+    alpha = float(np.clip(np.log(previous_estimate / estimate) / np.log(count / previous_count), 1.0, 8.0))
+    predicted = 1.2 * count * (estimate / target) ** (1.0 / alpha)
+    return int(min(max(np.ceil(predicted), np.ceil(1.25 * count), count + 1), 4 * count, MAX_MODES))
 
 
 _CHECK = np.linspace(0.0, 1.0, 41)
@@ -431,7 +454,9 @@ def _solve(
     if integration_estimate > wanted:
         current = 1e-2 * tolerance if grid_tolerance is None else grid_tolerance
         if current > 1e-15:  # the grid's target was relative to the forcing: tighten it in proportion
-            tighter = max(current * wanted / (4 * integration_estimate), 1e-15)
+            # at least 100x: below the grid floor (200 intervals and the instants) a small step
+            # leaves the grid as it is, and the solve is repeated for nothing
+            tighter = max(current * min(wanted / (4 * integration_estimate), 1e-2), 1e-15)
             return _solve(beam, ends, excitation, initial, t, modes, shifting, tolerance, damping, history, tighter)
         raise ConvergenceError(
             f"the time integration reached {integration_estimate:.3g} (of a response of {scale:.3g}), "
@@ -453,14 +478,31 @@ def _solve(
         truncation_estimate=truncation,
         integration_estimate=integration_estimate,
         convergence=history + ((count, truncation),),
+        grid_tolerance=1e-2 * tolerance if grid_tolerance is None else grid_tolerance,
     )
 
 
 def _quadrature(beam: Beam, count: int) -> tuple[FloatArray, FloatArray]:
-    """Gauss–Legendre nodes and weights on [0, 1], split at the beam's breakpoints."""
-    n = max(64, 3 * count + 32)
-    t, w = np.polynomial.legendre.leggauss(n)
+    """Gauss–Legendre nodes and weights on [0, 1], split at the beam's breakpoints.
+
+    Each piece of length h gets 3·count·h + 52 points (at least 20): mode n has
+    about n/2 half-waves over the span, so a piece needs points in proportion to
+    its share of them (on one piece, [0, 1], this is the former rule, 3·count + 32
+    with a floor of 64; a 49-station table no longer gets that on each of its 48).
+    """
     edges = np.array([0.0, *beam.breakpoints, 1.0])
-    xs = [a + 0.5 * (b - a) * (t + 1) for a, b in zip(edges[:-1], edges[1:], strict=True)]
-    ws = [0.5 * (b - a) * w for a, b in zip(edges[:-1], edges[1:], strict=True)]
+    xs, ws = [], []
+    for a, b in zip(edges[:-1], edges[1:], strict=True):
+        n = max(20, int(np.ceil((3 * count + 32) * (b - a))) + 20, 64 if b - a == 1.0 else 0)
+        t, w = _gauss_legendre(n)
+        xs.append(a + 0.5 * (b - a) * (t + 1))
+        ws.append(0.5 * (b - a) * w)
     return np.concatenate(xs), np.concatenate(ws)
+
+
+@functools.lru_cache(maxsize=64)
+def _gauss_legendre(n: int) -> tuple[FloatArray, FloatArray]:
+    t, w = np.polynomial.legendre.leggauss(n)
+    t.flags.writeable = False
+    w.flags.writeable = False
+    return t, w
