@@ -131,3 +131,23 @@ def test_damped_harmonic_gives_complex_parts(tmp_path, capsys):
     path.write_text(EXAMPLE3 + "[damping]\nzeta = 0.02\n")
     data = run_json(capsys, "harmonic", path, "--xi", "1", "--json")
     assert data["method"] == "modal" and "W_cos" in data
+
+
+def test_modal_commands_take_the_eigen_solver_options(capsys, example3):
+    """harmonic --eigensolver/--mode-tolerance: the same 20-mode series from the transfer method's
+    modes; control --method modal --modes: the inputs of the exact (direct) control."""
+    galerkin = run_json(capsys, "harmonic", example3, "--xi", "0.5,1", "--method", "modal", "--modes", "20", "--json")
+    transfer = run_json(
+        capsys, "harmonic", example3, "--xi", "0.5,1", "--method", "modal", "--modes", "20",
+        "--eigensolver", "transfer", "--mode-tolerance", "1e-8", "--json",
+    )  # fmt: skip
+    np.testing.assert_allclose(transfer["W"], galerkin["W"], rtol=1e-7)  # the same series, other modes
+    exact = run_json(capsys, "control", example3, "--zero-at", "1", "--inputs", "2,4", "--xi", "1", "--json")
+    modal = run_json(
+        capsys, "control", example3, "--zero-at", "1", "--inputs", "2,4", "--xi", "1", "--method", "modal",
+        "--modes", "40", "--json",
+    )  # fmt: skip
+    for i in ("2", "4"):
+        assert abs(modal["inputs"][i] - exact["inputs"][i]) <= 1e-6 * abs(exact["inputs"][i])
+    assert_cli_rejects(["harmonic", str(example3), "--mode-tolerance", "0"], "--mode-tolerance")
+    assert_cli_rejects(["control", str(example3), "--zero-at", "1", "--inputs", "2,4", "--modes", "x"], "--modes")

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 import scipy.sparse
 
+from conftest import assert_cli_rejects
 from pretwist import Beam, Ends, InvalidInputError, natural_frequencies, shifting_functions
 from pretwist._galerkin import Discretisation, SampledBeam, assemble
 from pretwist.modes import _sturm_missed
@@ -134,8 +135,27 @@ def test_bad_tables_name_the_station(xi: list[float], value: list[float], field:
 
 
 def test_a_non_positive_rigidity_in_a_table_names_the_station() -> None:
-    with pytest.raises(InvalidInputError, match=r"beam\.B1.*xi = 0\.5"):
+    with pytest.raises(InvalidInputError, match=r"beam\.B1 \(table\).*station 2 of 3 \(xi = 0\.5\)"):
         Beam.principal(B1={"xi": [0, 0.5, 1], "value": [1, 0, 1]}, B2=2.0)
+    with pytest.raises(InvalidInputError, match=r"beam\.M \(table\).*-1 at station 3 of 4"):
+        Beam.principal(B1=1.0, B2=2.0, M={"xi": [0, 0.25, 0.5, 1], "value": [1, 1, -1, 1]})
+
+
+@pytest.mark.parametrize(
+    ("table", "named"),
+    [
+        ("{ xi = [0, 0.5, 0.5, 1], value = [1, 2, 3, 4] }", "duplicated station"),
+        ("{ xi = [0, 0.6, 0.4, 1], value = [1, 2, 3, 4] }", "below the one before"),
+        ("{ xi = [0], value = [1] }", "at least two stations"),
+        ("{ xi = [0, 0.5, 1], value = [1, 2] }", "one value for each station"),
+        ("{ xi = [0, 0.5, 1], value = [1, -2, 1] }", "station 2 of 3"),
+    ],
+)
+def test_bad_tables_exit_2_with_one_line_naming_the_table(tmp_path: Path, table: str, named: str) -> None:
+    problem = tmp_path / "bad.toml"
+    problem.write_text(f'[beam]\nB1 = {table}\nB2 = 2.0\n[ends]\nleft = "clamped"\nright = "free"\n')
+    assert_cli_rejects(["modes", str(problem)], "B1")
+    assert_cli_rejects(["modes", str(problem)], named)
 
 
 def test_stations_far_closer_than_the_rest_are_merged_into_one_element() -> None:
@@ -152,3 +172,67 @@ def test_stations_far_closer_than_the_rest_are_merged_into_one_element() -> None
     assert bracketed.all()
     error = np.abs(modes.frequencies - np.sqrt(roots))
     assert np.all(error <= 1e-10 * np.sqrt(roots))
+
+
+def test_raising_the_count_reuses_the_modes() -> None:
+    """start=: enough modes are returned as they are; more start at the last resolution."""
+    beam = nrel_beam("linear")
+    ten = natural_frequencies(beam, CANTILEVER, 10)
+    five = natural_frequencies(beam, CANTILEVER, 5, start=ten)
+    np.testing.assert_array_equal(five.frequencies, ten.frequencies[:5])
+    np.testing.assert_array_equal(five.shapes([0.3, 1.0]).W, ten.shapes([0.3, 1.0]).W[:5])
+    twenty = natural_frequencies(beam, CANTILEVER, 20, start=ten)
+    fresh = natural_frequencies(beam, CANTILEVER, 20)
+    assert int(twenty.resolution.split("p = ")[1].split()[0]) >= int(ten.resolution.split("p = ")[1].split()[0])
+    gap = np.abs(twenty.frequencies - fresh.frequencies)
+    assert np.all(gap <= twenty.error_estimate + fresh.error_estimate)
+    with pytest.raises(InvalidInputError, match="start"):
+        natural_frequencies(beam, Ends.from_restraints(left="clamped", right="hinged"), 20, start=ten)
+
+
+def test_modal_solvers_take_modes_and_eigen_options_on_the_nrel_blade() -> None:
+    """frequency_response, harmonic_response and control with modes= computed Modes or a count:
+    each equals its other readings, within its estimate (and control the exact one)."""
+    from pretwist import HarmonicLoads, control, frequency_response, harmonic_response
+
+    beam = nrel_beam("linear")
+    loads = HarmonicLoads.of(F={2: 0.01})  # a root displacement through the rigid restraint
+    modes = natural_frequencies(beam, CANTILEVER, 30)
+    omega = 0.5 * float(modes.frequencies[0])
+    given = frequency_response(beam, CANTILEVER, [omega, 3.4 * omega], loads, [1.0], modes=modes)
+    counted = frequency_response(beam, CANTILEVER, [omega, 3.4 * omega], loads, [1.0], modes=30)
+    np.testing.assert_allclose(given[0], counted[0], rtol=1e-12)
+    direct = harmonic_response(beam, CANTILEVER, omega, loads)
+    modal = harmonic_response(beam, CANTILEVER, omega, loads, method="modal", modes=modes)
+    w_direct, _ = direct.amplitudes([1.0])
+    w_modal, _ = modal.amplitudes([1.0])
+    assert abs(w_modal[0] - w_direct[0]) <= modal.truncation_estimate + direct.truncation_estimate
+    exact = control(beam, CANTILEVER, omega, loads, [1.0], [3, 4])
+    chosen = control(beam, CANTILEVER, omega, loads, [1.0], [3, 4], method="modal", tolerance=1e-7)
+    given = control(beam, CANTILEVER, omega, loads, [1.0], [3, 4], method="modal", modes=modes)
+    for i in (3, 4):  # the count chosen for 1e-7; 30 modes of a root slope input leave ~2e-5
+        assert abs(chosen.inputs[i] - exact.inputs[i]) <= 1e-6 * abs(exact.inputs[i])
+        assert abs(given.inputs[i] - exact.inputs[i]) <= 1e-4 * abs(exact.inputs[i])
+    with pytest.raises(InvalidInputError, match="options"):
+        control(beam, CANTILEVER, omega, loads, [1.0], [3, 4], modes_count=3)
+
+
+def test_root_motion_transient_of_the_nrel_blade_meets_its_tolerance() -> None:
+    """The automatic count (12, 24, then predicted) against 150 modes, within the estimates."""
+    from pretwist.excitation import Excitation
+    from pretwist.response import transient_response
+
+    beam = nrel_beam("linear")
+    ends = Ends.from_betas([math.inf, math.inf, math.inf, math.inf, 0.0, 0.0, 0.0, 0.0])
+    excitation = Excitation.of(F={2: "0.02*(1 - cos(2*tau))", 4: "0.01*sin(1.5*tau)**2"})
+    tau = np.linspace(0.0, 10.0, 201)
+    auto = transient_response(beam, ends, excitation, tau)
+    counts = [c for c, _ in auto.convergence]
+    assert counts[:2] == [12, 24] and len(counts) <= 4
+    reference = transient_response(beam, ends, excitation, tau, modes=150)
+    xi = np.linspace(0.0, 1.0, 21)
+    (w, v), (W, V) = auto.displacements(xi), reference.displacements(xi)
+    error = max(np.max(np.abs(w - W)), np.max(np.abs(v - V)))
+    scale = max(np.max(np.abs(W)), np.max(np.abs(V)))
+    assert error <= auto.truncation_estimate + auto.integration_estimate + reference.truncation_estimate
+    assert error <= 1e-6 * scale

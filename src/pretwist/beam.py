@@ -241,6 +241,17 @@ class Beam:
             )
             if law is not None
         }
+        for name, law in given.items():  # a table names the station: index and ξ
+            stations, table = np.array(law.stations), np.array(law.values)
+            positive = name in ("M", "Byy", "Bzz", "B1", "B2")
+            bad = ~np.isfinite(table) | ((table <= 0) if positive else False)
+            if stations.size and np.any(bad):
+                i = int(np.argmax(bad))
+                raise InvalidInputError(
+                    f"beam.{name} (table)",
+                    f"{table[i]:.6g} at station {i + 1} of {stations.size} (xi = {stations[i]:.6g})",
+                    f"{name} must be {'positive and ' if positive else ''}finite at every station",
+                )
         values = {name: law(x) for name, law in given.items()}
         for name, v in values.items():
             bad = ~np.isfinite(v)

@@ -69,6 +69,7 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--tau", default="0:5:0.05", help="instants: a list or a range start:stop:step")
     p.add_argument("--modes", default=None, help="number of modes (default: chosen to meet --tolerance)")
     p.add_argument("--tolerance", default="1e-6", help="relative truncation tolerance (default 1e-6)")
+    _eigen_arguments(p, method="--method")
     p.add_argument("--plot", metavar="PNG", help="draw W and V over (xi, tau) to this PNG file")
     p.add_argument("--csv", metavar="FILE", help="write a tidy table tau, xi, W, V, quasi-static W, V")
     p.add_argument("--json", action="store_true", help="print JSON")
@@ -80,6 +81,7 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--method", default="direct", choices=["direct", "modal"], help="direct BVP (exact) or modal series")
     p.add_argument("--modes", default=None, help="modal series: number of modes (default: chosen to meet --tolerance)")
     p.add_argument("--tolerance", default="1e-8", help="relative accuracy of the amplitudes (default 1e-8)")
+    _eigen_arguments(p, method="--eigensolver")
     p.add_argument("--band", help="sweep omega over a list or range start:stop:step (modal series)")
     p.add_argument("--plot", metavar="PNG", help="with --band: draw the frequency response at the last station")
     p.add_argument("--json", action="store_true", help="print JSON")
@@ -91,6 +93,10 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--inputs", help="input indices 1..8, e.g. 2,4 (omit with --search)")
     p.add_argument("--search", action="store_true", help="rank every admissible input subset by effort")
     p.add_argument("--xi", default="0:1:0.1", help="stations of the controlled response")
+    p.add_argument("--method", default="direct", choices=["direct", "modal"], help="direct BVP (exact) or modal series")
+    p.add_argument("--modes", default=None, help="modal series: number of modes (default: chosen to meet --tolerance)")
+    p.add_argument("--tolerance", default="1e-8", help="relative accuracy of the amplitudes (default 1e-8)")
+    _eigen_arguments(p, method="--eigensolver")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=_run_control)
 
@@ -99,6 +105,24 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=_run_stiffness)
     return parser
+
+
+def _eigen_arguments(p: argparse.ArgumentParser, *, method: str) -> None:
+    """The eigen-solver options of a modal command (``method`` is the option's name)."""
+    p.add_argument(
+        method, dest="eigensolver", default="galerkin", choices=["galerkin", "transfer"],
+        help="eigen-solver of the modes (default galerkin)",
+    )  # fmt: skip
+    p.add_argument(
+        "--mode-tolerance", default="1e-11", help="relative accuracy of each natural frequency (default 1e-11)"
+    )
+
+
+def _eigen_options(args: argparse.Namespace) -> dict[str, object]:
+    return {
+        "eigensolver": args.eigensolver,
+        "mode_tolerance": _parse_tolerance(args.mode_tolerance, "--mode-tolerance"),
+    }
 
 
 def _run_shifting(args: argparse.Namespace) -> str:
@@ -184,6 +208,7 @@ def _run_response(args: argparse.Namespace) -> str:
         modes=modes,
         tolerance=tolerance,
         damping=problem.damping,
+        **_eigen_options(args),  # type: ignore[arg-type]
     )
     w, v = result.displacements(xi)
     if args.csv:
@@ -207,13 +232,13 @@ def _run_response(args: argparse.Namespace) -> str:
     return "\n".join(lines)
 
 
-def _parse_tolerance(text: str) -> float:
+def _parse_tolerance(text: str, field: str = "--tolerance") -> float:
     try:
         value = float(text)
     except ValueError:
         value = float("nan")
     if not 0 < value < 1:
-        raise InvalidInputError("--tolerance", text, "a relative tolerance in (0, 1)")
+        raise InvalidInputError(field, text, "a relative tolerance in (0, 1)")
     return value
 
 
@@ -226,8 +251,9 @@ def _run_harmonic(args: argparse.Namespace) -> str:
     if args.band:
         band = parse_grid(args.band, field="--band", lower=0.0, upper=None)
         w, v = frequency_response(
-            problem.beam, ends, band, problem.harmonic, xi, damping=problem.damping, tolerance=tolerance, modes=modes
-        )
+            problem.beam, ends, band, problem.harmonic, xi, damping=problem.damping, tolerance=tolerance, modes=modes,
+            **_eigen_options(args),  # type: ignore[arg-type]
+        )  # fmt: skip
         if args.plot:
             from .plotting import plot_frf
 
@@ -246,7 +272,7 @@ def _run_harmonic(args: argparse.Namespace) -> str:
     method = "modal" if damped else args.method
     r = harmonic_response(
         problem.beam, ends, omega, problem.harmonic, method=method, damping=problem.damping,
-        tolerance=tolerance, modes=modes,
+        tolerance=tolerance, modes=modes, **_eigen_options(args),  # type: ignore[arg-type]
     )  # fmt: skip
     w, v = r.amplitudes(xi)
     payload = {
@@ -272,11 +298,15 @@ def _run_control(args: argparse.Namespace) -> str:
         raise InvalidInputError("--zero-at", args.zero_at, "stations must be distinct")
     if stations.size > 4:
         raise InvalidInputError("--zero-at", args.zero_at, "at most four stations (eight inputs)")
+    options = {
+        "method": args.method, "tolerance": _parse_tolerance(args.tolerance),
+        "modes": None if args.modes is None else _parse_count(args.modes, field="--modes"), **_eigen_options(args),
+    }  # fmt: skip
     problem = load_problem(args.problem)
     ends = problem.require_ends()
     omega = problem.require_omega()
     if args.search:
-        ranked = search_controls(problem.beam, ends, omega, problem.harmonic, stations)
+        ranked = search_controls(problem.beam, ends, omega, problem.harmonic, stations, **options)
         if not ranked:
             raise InvalidInputError(
                 "--zero-at", args.zero_at,
@@ -296,7 +326,7 @@ def _run_control(args: argparse.Namespace) -> str:
         chosen = [int(t) for t in args.inputs.split(",")]
     except ValueError:
         raise InvalidInputError("--inputs", args.inputs, "input indices 1..8 separated by commas") from None
-    c = control(problem.beam, ends, omega, problem.harmonic, stations, chosen)
+    c = control(problem.beam, ends, omega, problem.harmonic, stations, chosen, **options)
     w, v = c.amplitudes(xi)
     payload = {
         "inputs": {str(i): value for i, value in c.inputs.items()},

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass, replace
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -30,7 +30,7 @@ from numpy.typing import ArrayLike, NDArray
 from .beam import Beam
 from .ends import Ends
 from .errors import InvalidInputError
-from .harmonic import HarmonicLoads, HarmonicResponse, harmonic_response
+from .harmonic import HarmonicLoads, HarmonicResponse, _ModalEvaluator, harmonic_response
 
 __all__ = ["Control", "control", "search_controls"]
 
@@ -103,16 +103,55 @@ def control(
     loads: HarmonicLoads,
     stations: ArrayLike,
     inputs: ArrayLike,
+    **options: Any,
 ) -> Control:
     """The inputs ``inputs`` (indices 1..8) that make Ŵ = V̂ = 0 at ``stations`` (Eqs. 64–66).
 
     The loads' own boundary amplitudes, if any, stay applied.  Responses come from the
-    exact direct solution.
+    exact direct solution by default; ``options`` are those of
+    :func:`~pretwist.harmonic.harmonic_response` (``method="modal"`` with ``modes=``
+    computed Modes or a count, ``tolerance``, ``eigensolver``, ``mode_tolerance``),
+    applied to the uncontrolled and to every unit response.
     """
     st, chosen = _check_choice(stations, inputs)
-    base = harmonic_response(beam, ends, omega, loads)
-    units = {i: _unit_response(beam, ends, omega, i) for i in chosen}
+    base, units = _responses(beam, ends, omega, loads, chosen, options)
     return _solve(st, chosen, base, units)
+
+
+_OPTIONS = ("method", "tolerance", "modes", "eigensolver", "mode_tolerance")
+
+
+def _responses(
+    beam: Beam, ends: Ends, omega: float, loads: HarmonicLoads, chosen: tuple[int, ...], options: dict[str, Any]
+) -> tuple[HarmonicResponse, dict[int, HarmonicResponse]]:
+    """The uncontrolled response and the unit responses of ``chosen``.
+
+    With the modal method and a count chosen for the tolerance, the unit responses
+    reuse the uncontrolled one's modes; one whose truncation estimate misses the
+    tolerance with them is solved again with its own count.
+    """
+    unknown = sorted(set(options) - set(_OPTIONS))
+    if unknown:
+        raise InvalidInputError("options", unknown, f"options of harmonic_response: {', '.join(_OPTIONS)}")
+    base = harmonic_response(beam, ends, omega, loads, **options)
+    automatic = options.get("method", "direct") == "modal" and options.get("modes") is None
+    if not automatic:
+        return base, {i: _unit_response(beam, ends, omega, i, options) for i in chosen}
+    assert isinstance(base._evaluate, _ModalEvaluator)
+    shared = {**options, "modes": base._evaluate.modes}
+    tolerance = float(options.get("tolerance", 1e-8))
+    units = {}
+    for i in chosen:
+        unit = _unit_response(beam, ends, omega, i, shared)
+        w, v = unit.amplitudes(_CHECK)
+        peak = float(max(np.max(np.abs(w)), np.max(np.abs(v))))
+        if unit.truncation_estimate > tolerance * max(peak, np.finfo(float).tiny):
+            unit = _unit_response(beam, ends, omega, i, options)
+        units[i] = unit
+    return base, units
+
+
+_CHECK = np.linspace(0.0, 1.0, 41)
 
 
 def _solve(
@@ -159,7 +198,9 @@ def _solve(
     return replace(result, residual=float(max(np.max(np.abs(w)), np.max(np.abs(v)))))
 
 
-def _unit_response(beam: Beam, ends: Ends, omega: float, i: int) -> HarmonicResponse:
+def _unit_response(
+    beam: Beam, ends: Ends, omega: float, i: int, options: dict[str, Any] | None = None
+) -> HarmonicResponse:
     """The response W_i*, V_i* to a unit F̂ᵢ (the amplitude of F̄ᵢ), Eq. (62)."""
     beta = ends.beta[i - 1]
     # F̄ = γ1 F + γ2 F*: a unit F̄ is F = 1/γ1 for a restrained quantity, F* = 1/γ2 for a free one
@@ -167,17 +208,19 @@ def _unit_response(beam: Beam, ends: Ends, omega: float, i: int) -> HarmonicResp
         loads = HarmonicLoads.of(F={i: 1.0 / float(ends.gamma1[i - 1])})
     else:
         loads = HarmonicLoads.of(Fstar={i: 1.0 / float(ends.gamma2[i - 1])})
-    return harmonic_response(beam, ends, omega, loads)
+    return harmonic_response(beam, ends, omega, loads, **(options or {}))
 
 
-def search_controls(beam: Beam, ends: Ends, omega: float, loads: HarmonicLoads, stations: ArrayLike) -> list[Control]:
+def search_controls(
+    beam: Beam, ends: Ends, omega: float, loads: HarmonicLoads, stations: ArrayLike, **options: Any
+) -> list[Control]:
     """Every subset of 2k inputs that holds the k stations exactly, ranked by effort ‖F̂‖₂.
 
-    The uncontrolled and the eight unit responses are solved once and shared.
+    The uncontrolled and the eight unit responses are solved once and shared; ``options``
+    as in :func:`control`.
     """
     st, _ = _check_choice(stations, [1])
-    base = harmonic_response(beam, ends, omega, loads)
-    units = {i: _unit_response(beam, ends, omega, i) for i in range(1, 9)}
+    base, units = _responses(beam, ends, omega, loads, tuple(range(1, 9)), options)
     found = []
     for subset in itertools.combinations(range(1, 9), 2 * len(st)):
         try:

@@ -32,7 +32,7 @@ from .beam import Beam
 from .ends import Ends, input_index
 from .errors import ConvergenceError, InvalidInputError, ResonanceError
 from .laws import Law, as_law
-from .modes import MAX_MODES, Modes, natural_frequencies
+from .modes import MAX_MODES, EigenSolver, Modes, natural_frequencies, span_quadrature
 from .statics import ShiftingFunctions, check_statically_determinate, shifting_functions
 
 __all__ = ["HarmonicLoads", "HarmonicPoint", "HarmonicResponse", "harmonic_response", "frequency_response"]
@@ -186,10 +186,19 @@ def harmonic_response(
     damping: float | ArrayLike = 0.0,
     tolerance: float = 1e-8,
     modes: int | Modes | None = None,
+    eigensolver: str | EigenSolver = "galerkin",
+    mode_tolerance: float = 1e-11,
 ) -> HarmonicResponse:
     """The steady response to ``loads`` at excitation frequency ``omega`` (Eqs. 60–63).
 
     Raises :class:`~pretwist.errors.ResonanceError` at an undamped resonance.
+
+    ``method`` is ``"direct"`` (the exact boundary-value solution) or ``"modal"``
+    (the series of Eq. 61, with ``modes`` computed :class:`~pretwist.modes.Modes`,
+    a count, or None to choose the count for ``tolerance``).  ``eigensolver`` and
+    ``mode_tolerance`` are the ``method`` and ``tolerance`` of
+    :func:`~pretwist.modes.natural_frequencies` wherever modes are computed here
+    (the modal series, and the resonance check of both methods).
 
     Examples
     --------
@@ -208,14 +217,26 @@ def harmonic_response(
     if method == "direct":
         if np.any(zeta_in != 0):
             raise InvalidInputError("damping", zeta_in.tolist(), "the direct method is undamped; use method='modal'")
-        _resonance_refusal(beam, ends, omega)
+        _resonance_refusal(beam, ends, omega, modes, _Eigen(eigensolver, mode_tolerance))
         from .transfer import harmonic_state
 
         evaluate, estimate = harmonic_state(beam, ends, omega**2, boundary, loads, tolerance)
         return HarmonicResponse(omega, boundary, "direct", 0, estimate, evaluate)
     if method != "modal":
         raise InvalidInputError("method", method, "'direct' or 'modal'")
-    return _modal(beam, ends, np.array([omega]), loads, boundary, damping, tolerance, modes)[0]
+    eigen = _Eigen(eigensolver, mode_tolerance)
+    return _modal(beam, ends, np.array([omega]), loads, boundary, damping, tolerance, modes, eigen)[0]
+
+
+@dataclass(frozen=True)
+class _Eigen:
+    """The eigen-solver options of the modal paths: natural_frequencies' method and tolerance."""
+
+    method: str | EigenSolver = "galerkin"
+    tolerance: float = 1e-11
+
+    def modes(self, beam: Beam, ends: Ends, count: int, start: Modes | None = None) -> Modes:
+        return natural_frequencies(beam, ends, count, method=self.method, tolerance=self.tolerance, start=start)
 
 
 _PROJECTION_FLOOR = 1e-10  # relative floor of the modal series' estimate (see _modal)
@@ -225,7 +246,9 @@ _PROJECTION_FLOOR = 1e-10  # relative floor of the modal series' estimate (see _
 RESONANCE_WINDOW = 1e-9
 
 
-def _resonance_refusal(beam: Beam, ends: Ends, omega: float) -> None:
+def _resonance_refusal(
+    beam: Beam, ends: Ends, omega: float, given: int | Modes | None = None, eigen: _Eigen | None = None
+) -> None:
     """Refuse ϖ within :data:`RESONANCE_WINDOW` (relative) of a natural frequency.
 
     The frequencies come from the default eigen-solver (accurate to ~1e-13, with an
@@ -239,13 +262,13 @@ def _resonance_refusal(beam: Beam, ends: Ends, omega: float) -> None:
                 "steady solution; restrain the beam or give omega > 0"
             )
         return
+    eigen = eigen or _Eigen()
+    modes = given if isinstance(given, Modes) else None
     count = 8
-    while True:
-        modes = natural_frequencies(beam, ends, count)
-        if modes.frequencies[-1] > omega * (1 + 1e-3) or count >= MAX_MODES:
-            break
+    while modes is None or not (modes.frequencies[-1] > omega * (1 + 1e-3) or modes.count >= MAX_MODES):
+        modes = eigen.modes(beam, ends, count, modes)  # reuses the last modes' resolution
         count = min(2 * count, MAX_MODES)
-    _resonance_check(modes, omega, np.zeros(count))
+    _resonance_check(modes, omega, np.zeros(modes.count))
 
 
 def _count_covering(beam: Beam, ends: Ends, omega: float) -> int:
@@ -265,6 +288,8 @@ def frequency_response(
     damping: float | ArrayLike = 0.0,
     tolerance: float = 1e-8,
     modes: int | Modes | None = None,
+    eigensolver: str | EigenSolver = "galerkin",
+    mode_tolerance: float = 1e-11,
 ) -> tuple[ComplexArray, ComplexArray]:
     """Complex amplitudes Ŵ, V̂ over a band of ϖ by the modal series: (n_omega, n_xi) each.
 
@@ -276,7 +301,8 @@ def frequency_response(
     boundary = loads.boundary_amplitudes(ends)
     if np.any(boundary != 0):
         check_statically_determinate(ends)
-    responses = _modal(beam, ends, w, loads, boundary, damping, tolerance, modes, band=True)
+    eigen = _Eigen(eigensolver, mode_tolerance)
+    responses = _modal(beam, ends, w, loads, boundary, damping, tolerance, modes, eigen, band=True)
     x = np.atleast_1d(np.asarray(xi, dtype=float))
     if x.ndim != 1 or not np.all(np.isfinite(x)) or np.any((x < 0) | (x > 1)):
         raise InvalidInputError("xi", np.asarray(xi).tolist(), "stations must be finite and lie in [0, 1]")
@@ -301,6 +327,7 @@ def _modal(
     damping: float | ArrayLike,
     tolerance: float,
     fixed: int | Modes | None,
+    eigen: _Eigen,
     band: bool = False,
 ) -> list[HarmonicResponse]:
     shifting = shifting_functions(beam, ends) if np.any(boundary != 0) else None
@@ -314,17 +341,16 @@ def _modal(
     else:
         count = fixed or max(12, _count_covering(beam, ends, float(np.max(omegas))) + 4)
     check = np.linspace(0.0, 1.0, 41)
+    modes: Modes | None = None
     while True:
-        modes = fixed if isinstance(fixed, Modes) else natural_frequencies(beam, ends, count)
+        modes = fixed if isinstance(fixed, Modes) else eigen.modes(beam, ends, count, modes)
         zeta = np.asarray(damping, dtype=float)
         zeta = np.full(count, float(zeta)) if zeta.ndim == 0 else zeta[:count]
         if zeta.size < count or np.any((zeta < 0) | (zeta >= 1)):
             raise InvalidInputError("damping", np.asarray(damping).tolist(), "ratios in [0, 1), one or one per mode")
         for omega in omegas:
             _resonance_check(modes, float(omega), zeta)
-        t, wq = np.polynomial.legendre.leggauss(max(64, 3 * count + 32))
-        xq = 0.5 * (t + 1)
-        wq = 0.5 * wq
+        xq, wq = span_quadrature(beam, count)  # split at the stations of a table
         shape_w, shape_v = modes.displacements(xq)
         force = (shape_w * wq) @ loads.P(xq) + (shape_v * wq) @ loads.Q(xq)
         for p in loads.points:
@@ -359,9 +385,9 @@ def _modal(
                 f"the harmonic modal series did not reach {tolerance:g} with {count} modes; pass modes= or loosen it"
             )
         count = min(2 * count, MAX_MODES)
-    # the projections f̂ₙ, aₙᵢ are Gauss sums over the span (not split at breakpoints) of shapes
-    # accurate to ~1e-13: measured 1.2e-12 of the peak on a B2/B1 = 1e4, 3π-twist beam whose
-    # truncation estimate was 1.7e-14, so the reported estimate has a floor of 1e-10 of the peak
+    # the projections f̂ₙ, aₙᵢ are Gauss sums (split at the breakpoints) of shapes accurate to
+    # ~1e-13: measured 1.2e-12 of the peak on a B2/B1 = 1e4, 3π-twist beam whose truncation
+    # estimate was 1.7e-14, so the reported estimate has a floor of 1e-10 of the peak
     floor = _PROJECTION_FLOOR * np.max(np.abs(modal @ cw + (0.0 if shifting is None else boundary @ qs.g)), axis=1)
     responses = []
     for k, omega in enumerate(omegas):

@@ -29,6 +29,7 @@ the z-plane share ∫ M Ŵj Ŵn, largest first.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, NamedTuple, Protocol, runtime_checkable
@@ -171,6 +172,7 @@ def natural_frequencies(
     *,
     method: str | EigenSolver = "galerkin",
     tolerance: float = 1e-11,
+    start: Modes | None = None,
 ) -> Modes:
     """The first ``count`` natural frequencies and modes of ``beam`` with ``ends``.
 
@@ -185,6 +187,11 @@ def natural_frequencies(
         Target relative accuracy of each Λn (absolute for Λ = 0).  The Galerkin
         solver raises its resolution until two nested resolutions agree to it,
         or raises :class:`~pretwist.errors.ConvergenceError`.
+    start
+        Modes already computed for this beam and these ends by the same method and
+        tolerance (say, for a smaller count): their first ``count`` are returned
+        as they are if there are enough, and otherwise the Galerkin solver starts
+        its search at their resolution instead of from the coarsest one.
 
     Examples
     --------
@@ -198,6 +205,13 @@ def natural_frequencies(
         raise InvalidInputError("count", count, f"a whole number of modes from 1 to {MAX_MODES}")
     if not (isinstance(tolerance, float | int) and 0 < tolerance < 1):
         raise InvalidInputError("tolerance", tolerance, "a relative tolerance in (0, 1)")
+    if start is not None:
+        if not isinstance(start, Modes) or start.beam != beam or start.ends != ends:
+            raise InvalidInputError("start", type(start).__name__, "Modes of this beam and these ends")
+        if start.count >= count and (not isinstance(method, str) or start.method == method):
+            return _first_modes(start, int(count))
+        if method == "galerkin" and isinstance(start._shapes, _GalerkinShapes):
+            return _galerkin_modes(beam, ends, int(count), float(tolerance), start._shapes.disc.p)
     if isinstance(method, str):
         solvers: dict[str, Callable[[Beam, Ends, int, float], Modes]] = {"galerkin": _galerkin_modes}
         if method == "transfer":
@@ -225,7 +239,9 @@ def _initial_degree(count: int, elements: int) -> int:
     return max(12, -(-(2 * count + 8) // elements) + (0 if elements == 1 else 6))
 
 
-def _galerkin_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Modes:
+def _galerkin_modes(beam: Beam, ends: Ends, count: int, tolerance: float, start_degree: int = 0) -> Modes:
+    """The Galerkin solve; ``start_degree``, the finest degree that served fewer modes, makes
+    the first convergence check use it (more modes never need less)."""
     edges = element_edges(beam.breakpoints)
     elements = edges.size - 1
     rigid = ends.rigid_body_motions()
@@ -236,6 +252,8 @@ def _galerkin_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mod
     sigma = 500.0 * bmin / mmax
     p_low = _initial_degree(count, elements)
     step = 8 if elements <= SPARSE_ELEMENTS else (4 if elements <= 50 else 2)
+    if elements > SPARSE_ELEMENTS:  # (dense models double their step: keep their ladder)
+        p_low = max(p_low, start_degree - 2 * step)
     # dense models are held whole (size² floats); sparse ones grow linearly, so only memory caps them
     max_size = 6000 if elements <= SPARSE_ELEMENTS else 2_000_000
     history: list[float] = []
@@ -278,7 +296,7 @@ def _galerkin_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mod
         step = step if elements > SPARSE_ELEMENTS else 2 * step
     missed = _sturm_missed(K, M, freq1, difference)
     if missed:  # Lanczos skipped a mode (a cluster); the count is exact, so ask for enough
-        more = _galerkin_modes(beam, ends, min(count + missed + 2, MAX_MODES), tolerance)
+        more = _galerkin_modes(beam, ends, min(count + missed + 2, MAX_MODES), tolerance, p1)
         return _first_modes(more, count)
     full = full1
     full[:n_rigid] = _rigid_coefficients(rigid, disc)
@@ -796,3 +814,30 @@ class _TransferShapes:
             W=values[0], V=values[4], slope_W=values[1], slope_V=values[5],
             moment_W=values[2], moment_V=values[6], shear_W=values[3], shear_V=values[7],
         )  # fmt: skip
+
+
+def span_quadrature(beam: Beam, count: int) -> tuple[FloatArray, FloatArray]:
+    """Gauss–Legendre nodes and weights on [0, 1], split at the beam's breakpoints, for the
+    modal projections (mass products, loads, initial conditions) of ``count`` modes.
+
+    Each piece of length h gets 3·count·h + 52 points (at least 20): mode n has
+    about n/2 half-waves over the span, so a piece needs points in proportion to
+    its share of them (on one piece, [0, 1], this is the former rule, 3·count + 32
+    with a floor of 64; a 49-station table no longer gets that on each of its 48).
+    """
+    edges = np.array([0.0, *beam.breakpoints, 1.0])
+    xs, ws = [], []
+    for a, b in zip(edges[:-1], edges[1:], strict=True):
+        n = max(20, int(np.ceil((3 * count + 32) * (b - a))) + 20, 64 if b - a == 1.0 else 0)
+        t, w = _gauss_legendre(n)
+        xs.append(a + 0.5 * (b - a) * (t + 1))
+        ws.append(0.5 * (b - a) * w)
+    return np.concatenate(xs), np.concatenate(ws)
+
+
+@functools.lru_cache(maxsize=64)
+def _gauss_legendre(n: int) -> tuple[FloatArray, FloatArray]:
+    t, w = np.polynomial.legendre.leggauss(n)
+    t.flags.writeable = False
+    w.flags.writeable = False
+    return t, w

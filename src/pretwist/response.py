@@ -28,7 +28,6 @@ comparison.  Sampled inputs are never differentiated.
 
 from __future__ import annotations
 
-import functools
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -40,7 +39,7 @@ from .beam import Beam
 from .ends import Ends
 from .errors import ConvergenceError, InvalidInputError
 from .excitation import Excitation, InitialConditions
-from .modes import MAX_MODES, Modes, ModeShapes, natural_frequencies
+from .modes import MAX_MODES, EigenSolver, Modes, ModeShapes, natural_frequencies, span_quadrature
 from .statics import ShiftingFunctions, check_statically_determinate, shifting_functions
 from .timefunctions import TimeFunction
 
@@ -225,6 +224,8 @@ def transient_response(
     modes: int | Modes | None = None,
     tolerance: float = 1e-6,
     damping: float | ArrayLike = 0.0,
+    eigensolver: str | EigenSolver = "galerkin",
+    mode_tolerance: float = 1e-11,
 ) -> Transient:
     """Solve the forced vibration problem (3)–(14) at the instants ``tau``.
 
@@ -249,6 +250,10 @@ def transient_response(
         its estimate meets that, or :class:`~pretwist.errors.ConvergenceError` is raised.
     damping
         Modal damping ratio ζₙ, one for all modes or one per mode (the paper: 0).
+    eigensolver, mode_tolerance
+        The ``method`` and ``tolerance`` of :func:`~pretwist.modes.natural_frequencies`
+        when the modes are computed here; a count raised by the automatic choice
+        starts from the modes of the last one (``start=``).
 
     Examples
     --------
@@ -272,15 +277,21 @@ def transient_response(
     if isinstance(modes, Modes):
         _check_modes_match(modes, beam, ends)
         return _solve(beam, ends, excitation, initial, t, modes, shifting, tolerance, damping, ())
+
+    def computed(count: int, start: Modes | None = None) -> Modes:
+        return natural_frequencies(beam, ends, count, method=eigensolver, tolerance=mode_tolerance, start=start)
+
     if modes is not None:
         if isinstance(modes, bool) or not isinstance(modes, int | np.integer) or not 1 <= modes <= MAX_MODES:
             raise InvalidInputError("modes", modes, f"a whole number of modes from 1 to {MAX_MODES}")
-        return _solve(beam, ends, excitation, initial, t, int(modes), shifting, tolerance, damping, ())
+        return _solve(beam, ends, excitation, initial, t, computed(int(modes)), shifting, tolerance, damping, ())
     history: list[tuple[int, float]] = []
     count = 12
     grid: float | None = None  # the grid target the last count needed: the next starts there
+    last: Modes | None = None
     while True:
-        result = _solve(beam, ends, excitation, initial, t, count, shifting, tolerance, damping, tuple(history), grid)
+        last = computed(count, last)
+        result = _solve(beam, ends, excitation, initial, t, last, shifting, tolerance, damping, tuple(history), grid)
         grid = result.grid_tolerance
         history.append((count, result.truncation_estimate))
         scale = _response_scale(result)
@@ -326,22 +337,21 @@ def _solve(
     excitation: Excitation,
     initial: InitialConditions,
     t: FloatArray,
-    count: int | Modes,
+    modes: Modes,
     shifting: ShiftingFunctions | None,
     tolerance: float,
     damping: float | ArrayLike,
     history: tuple[tuple[int, float], ...],
     grid_tolerance: float | None = None,
 ) -> Transient:
-    """One solve with ``count`` modes.  ``grid_tolerance`` is the relative interpolation
+    """One solve with ``modes``.  ``grid_tolerance`` is the relative interpolation
     target of the integration grid (1e-2·tolerance at first); it is tightened, and the
     solve repeated, until the integration estimate meets 1e-2·tolerance of the response."""
-    modes = count if isinstance(count, Modes) else natural_frequencies(beam, ends, count)
     count = modes.count
     zeta = _damping(damping, count)
     freq = modes.frequencies
     rigid = freq == 0.0
-    xq, wq = _quadrature(beam, count)
+    xq, wq = span_quadrature(beam, count)
     shape_w, shape_v = modes.displacements(xq)
     mass = beam.M(xq) * wq
     # aₙᵢ = ∫ M (Ŵₙ gᵢ + V̂ₙ ḡᵢ) dξ  (Eq. 63 without ϖ²)
@@ -480,29 +490,3 @@ def _solve(
         convergence=history + ((count, truncation),),
         grid_tolerance=1e-2 * tolerance if grid_tolerance is None else grid_tolerance,
     )
-
-
-def _quadrature(beam: Beam, count: int) -> tuple[FloatArray, FloatArray]:
-    """Gauss–Legendre nodes and weights on [0, 1], split at the beam's breakpoints.
-
-    Each piece of length h gets 3·count·h + 52 points (at least 20): mode n has
-    about n/2 half-waves over the span, so a piece needs points in proportion to
-    its share of them (on one piece, [0, 1], this is the former rule, 3·count + 32
-    with a floor of 64; a 49-station table no longer gets that on each of its 48).
-    """
-    edges = np.array([0.0, *beam.breakpoints, 1.0])
-    xs, ws = [], []
-    for a, b in zip(edges[:-1], edges[1:], strict=True):
-        n = max(20, int(np.ceil((3 * count + 32) * (b - a))) + 20, 64 if b - a == 1.0 else 0)
-        t, w = _gauss_legendre(n)
-        xs.append(a + 0.5 * (b - a) * (t + 1))
-        ws.append(0.5 * (b - a) * w)
-    return np.concatenate(xs), np.concatenate(ws)
-
-
-@functools.lru_cache(maxsize=64)
-def _gauss_legendre(n: int) -> tuple[FloatArray, FloatArray]:
-    t, w = np.polynomial.legendre.leggauss(n)
-    t.flags.writeable = False
-    w.flags.writeable = False
-    return t, w
