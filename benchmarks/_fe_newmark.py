@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.linalg
+import scipy.sparse
 
 from _fe_hermite import _hermite, matrices
 
@@ -34,15 +35,24 @@ def response(section, prescribed, tau_end, dt, stations, elements=40, outputs=No
     force = -(Mfp @ ap + Kfp @ up)  # (n_f, n_t)
     beta, gamma = 0.25, 0.5
     a0, a2, a3 = 1 / (beta * dt**2), 1 / (beta * dt), 1 / (2 * beta) - 1
-    factor = scipy.linalg.cho_factor(Kff + a0 * Mff)
+    # the dofs (W, W', V, V' node by node) make K and M banded: a banded Cholesky and a sparse
+    # M product per step, the strongest fair form of the scheme (dense LAPACK was 40x slower)
+    A = Kff + a0 * Mff
+    rows, cols = np.nonzero(A)
+    band = int(np.max(np.abs(rows - cols)))
+    lower = np.zeros((band + 1, A.shape[0]))
+    for k in range(band + 1):
+        lower[k, : A.shape[0] - k] = np.diag(A, -k)
+    factor = scipy.linalg.cholesky_banded(lower, lower=True)
+    Mff_sparse = scipy.sparse.csr_matrix(Mff)
     u = np.zeros(fdofs.size)
     v = np.zeros(fdofs.size)
     a = np.linalg.solve(Mff, force[:, 0])
     keep = np.searchsorted(t, outputs) if outputs is not None else np.arange(t.size)
     stored = np.zeros((fdofs.size, t.size))
     for n in range(steps):
-        rhs = force[:, n + 1] + Mff @ (a0 * u + a2 * v + a3 * a)
-        u_new = scipy.linalg.cho_solve(factor, rhs)
+        rhs = force[:, n + 1] + Mff_sparse @ (a0 * u + a2 * v + a3 * a)
+        u_new = scipy.linalg.cho_solve_banded((factor, True), rhs)
         a_new = a0 * (u_new - u) - a2 * v - a3 * a
         v = v + dt * ((1 - gamma) * a + gamma * a_new)
         u, a = u_new, a_new

@@ -3,12 +3,16 @@
 Compares, in one run, pretwist's default solver against a conventional
 Hermite-cubic finite-element model (10-160 elements) and, where it installs,
 pybmodes.  Errors are relative to pretwist's transfer-matrix result; times are
-medians of warm in-process solves.  Prints JSON with ``--json``.
+medians of the process CPU time of warm in-process solves, one BLAS thread.  Prints JSON with ``--json``.
 
     python benchmarks/modes.py --json
 """
 
 from __future__ import annotations
+
+import os
+
+os.environ["OPENBLAS_NUM_THREADS"] = "1"  # one BLAS thread for every method (before numpy loads)
 
 import argparse
 import json
@@ -36,9 +40,9 @@ def median_seconds(run, repeats: int, warmup: int = 3) -> float:
         run()
     samples = []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = time.process_time()
         run()
-        samples.append(time.perf_counter() - start)
+        samples.append(time.process_time() - start)
     return statistics.median(samples)
 
 

@@ -57,9 +57,9 @@ def median_seconds(run, repeats):
     run()
     samples = []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = time.process_time()
         run()
-        samples.append(time.perf_counter() - start)
+        samples.append(time.process_time() - start)
     return statistics.median(samples)
 
 
@@ -101,9 +101,9 @@ def main(plot: str | None = None):
     newmark = []
     elements = 160
     for dt in (4e-3, 2e-3, 1e-3, 5e-4):
-        start = time.perf_counter()
+        start = time.process_time()
         w, v = newmark_response(section, prescribed, 10.0, dt, COMPARE, elements=elements, outputs=TAU)
-        elapsed = time.perf_counter() - start
+        elapsed = time.process_time() - start
         newmark.append({"elements": elements, "dt": dt, "seconds": elapsed,
                         "max_rel_error": relative_error(w, v, ref_w, ref_v)})  # fmt: skip
         if newmark[-1]["max_rel_error"] <= 1e-6 or elapsed > 20:

@@ -1,0 +1,271 @@
+"""Benchmark: real blade tables. The NREL 5-MW blade (49 stations, read linearly), 10 modes.
+
+Compares, in one run and on process CPU time with one BLAS thread (medians):
+
+* pretwist with its default settings;
+* a sparse Hermite-cubic FE with elements on the stations, 4 and 8 per interval
+  (benchmarks/_fe_sparse.py: vectorised assembly, shift-invert Lanczos);
+* pybmodes (the bench extra) on its usual uniform meshes of 20 to 160 elements.
+
+Errors are against the independent multiple-shooting reference of the tests
+(tests/shooting_reference.py, DOP853 at rtol 1e-13, good to ~2e-14).  Then station
+scaling: the NREL properties resampled at 10 to 1000 stations, each size solved in a
+fresh process (time, peak traced allocations, and the growth of the peak resident set),
+with the fitted time exponent from 100 to 1000 stations; the shifting functions of the
+1000-station table; and the root-motion transient of the NREL table with the automatic
+mode count.
+
+    python benchmarks/blades.py --json
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ["OPENBLAS_NUM_THREADS"] = "1"
+os.environ["OMP_NUM_THREADS"] = "1"
+
+import argparse  # noqa: E402
+import json  # noqa: E402
+import math  # noqa: E402
+import statistics  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+sys.path.insert(0, str(HERE.parent / "tests"))
+from _fe_sparse import cantilever_frequencies  # noqa: E402
+from pretwist import Beam, Ends, natural_frequencies, shifting_functions  # noqa: E402
+from shooting_reference import refine_roots  # noqa: E402
+
+DATA = HERE.parents[1] / "shared" / "data" / "NRELOffshrBsline5MW_Blade.dat"
+COUNT = 10
+CANTILEVER = Ends.from_restraints(left="clamped", right="free")
+LENGTH = 61.5  # m: TipRad 63 - HubRad 1.5 of the NREL 5-MW rotor
+
+
+def nrel_table() -> dict[str, np.ndarray]:
+    """BlFract, StrcTwst [deg], BMassDen [kg/m] (with AdjBlMs), FlpStff, EdgStff [N m^2]."""
+    rows = []
+    for line in DATA.read_text().splitlines():
+        parts = line.split()
+        if len(parts) == 5:
+            try:
+                rows.append([float(p) for p in parts])
+            except ValueError:
+                continue
+    x, twist, mass, flap, edge = np.array(rows).T
+    (factor,) = [float(line.split()[0]) for line in DATA.read_text().splitlines() if "AdjBlMs" in line]
+    return {"xi": x, "twist_deg": twist, "mass": mass * factor, "flap": flap, "edge": edge}
+
+
+def dimensionless(table: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    return {
+        "xi": table["xi"],
+        "B1": table["flap"] / table["flap"][0],
+        "B2": table["edge"] / table["flap"][0],
+        "twist": np.deg2rad(table["twist_deg"]),
+        "M": table["mass"] / table["mass"][0],
+    }
+
+
+def beam_of(d: dict[str, np.ndarray]) -> Beam:
+    return Beam.principal(
+        B1={"xi": d["xi"], "value": d["B1"]},
+        B2={"xi": d["xi"], "value": d["B2"]},
+        twist={"xi": d["xi"], "value": d["twist"]},
+        M={"xi": d["xi"], "value": d["M"]},
+        interpolation="linear",
+    )
+
+
+def resampled(table: dict[str, np.ndarray], stations: int) -> dict[str, np.ndarray]:
+    """The NREL properties at ``stations`` equally spaced stations (linear reading)."""
+    d = dimensionless(table)
+    x = np.linspace(0.0, 1.0, stations)
+    return {"xi": x, **{k: np.interp(x, d["xi"], d[k]) for k in ("B1", "B2", "twist", "M")}}
+
+
+def cpu_median(run, repeats: int, warmup: int = 2) -> float:
+    """Median process CPU time of ``run`` (seconds)."""
+    for _ in range(warmup):
+        run()
+    samples = []
+    for _ in range(repeats):
+        start = time.process_time()
+        run()
+        samples.append(time.process_time() - start)
+    return statistics.median(samples)
+
+
+def max_rel_error(values: np.ndarray, reference: np.ndarray) -> float:
+    return float(np.max(np.abs(np.asarray(values)[: reference.size] - reference) / reference))
+
+
+def pybmodes_case(table: dict[str, np.ndarray], elements: int, reference: np.ndarray) -> dict[str, float] | None:
+    """The NREL blade in pybmodes, SI, uniform mesh of ``elements``; flap and edge bending only
+    (torsion and axial made very stiff, rotary inertia negligible)."""
+    try:
+        from pybmodes.io.bmi import BMIFile, ScalingFactors, TipMassProps
+        from pybmodes.io.sec_props import SectionProperties
+        from pybmodes.models._pipeline import run_fem
+    except ImportError:
+        return None
+    x = table["xi"]
+    tiny = 1e-9 * np.ones_like(x)
+    big = 1e4 * np.maximum(table["flap"], table["edge"])
+    sp = SectionProperties(
+        title="nrel", n_secs=x.size, span_loc=x, str_tw=table["twist_deg"], tw_iner=table["twist_deg"],
+        mass_den=table["mass"], flp_iner=tiny, edge_iner=tiny, flp_stff=table["flap"], edge_stff=table["edge"],
+        tor_stff=big, axial_stff=1e6 * big, cg_offst=0 * x, sc_offst=0 * x, tc_offst=0 * x,
+    )  # fmt: skip
+    bmi = BMIFile(
+        title="nrel", echo=False, beam_type=1, rot_rpm=0.0, rpm_mult=1.0, radius=LENGTH, hub_rad=0.0,
+        precone=0.0, bl_thp=0.0, hub_conn=1, n_modes_print=COUNT, tab_delim=False, mid_node_tw=False,
+        tip_mass=TipMassProps(0, 0, 0, 0, 0, 0, 0, 0, 0), id_mat=1, sec_props_file="",
+        scaling=ScalingFactors(), n_elements=elements, el_loc=np.linspace(0.0, 1.0, elements + 1),
+    )  # fmt: skip
+    scale = LENGTH**2 * math.sqrt(table["mass"][0] / table["flap"][0])
+
+    def solve() -> np.ndarray:
+        result = run_fem(bmi, n_modes=COUNT + 4, sp=sp)
+        return np.sort(2 * math.pi * np.asarray(result.frequencies) * scale)[:COUNT]
+
+    values = solve()
+    return {"elements": elements, "seconds": cpu_median(solve, 7), "max_rel_error": max_rel_error(values, reference)}
+
+
+_CHILD = """
+import json, resource, sys, time, tracemalloc
+sys.path.insert(0, {here!r})
+import numpy as np
+from blades import beam_of, nrel_table, resampled, CANTILEVER, COUNT
+from pretwist import natural_frequencies
+table = resampled(nrel_table(), {stations})
+if not {solve}:  # the baseline: the same process without the solve
+    print(json.dumps({{"rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}}))
+    raise SystemExit
+modes = natural_frequencies(beam_of(table), CANTILEVER, COUNT)
+rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+samples = []
+for _ in range({repeats}):
+    start = time.process_time()
+    modes = natural_frequencies(beam_of(table), CANTILEVER, COUNT)
+    samples.append(time.process_time() - start)
+tracemalloc.start()
+natural_frequencies(beam_of(table), CANTILEVER, COUNT)
+traced = tracemalloc.get_traced_memory()[1]
+tracemalloc.stop()
+print(json.dumps({{"stations": {stations}, "seconds": sorted(samples)[len(samples) // 2],
+                  "traced_peak_mib": traced / 2**20, "rss_mib": rss, "resolution": modes.resolution,
+                  "max_rel_estimate": float(np.max(modes.error_estimate / modes.frequencies))}}))
+"""
+
+
+def _child(stations: int, solve: bool) -> dict[str, object]:
+    code = _CHILD.format(here=str(HERE), stations=stations, repeats=5, solve=solve)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=os.environ)
+    result: dict[str, object] = json.loads(out.stdout.strip().splitlines()[-1])
+    return result
+
+
+def scaling(sizes: tuple[int, ...]) -> dict[str, object]:
+    """Each size in a fresh process; the peak resident set is compared with that of the same
+    process stopped before the solve (tracemalloc sees numpy's arrays, not SuperLU's factors)."""
+    rows = []
+    for n in sizes:
+        row = _child(n, True)
+        baseline = _child(n, False)
+        row["rss_growth_mib"] = float(row.pop("rss_mib")) - float(baseline["rss_mib"])  # type: ignore[arg-type]
+        rows.append(row)
+    fit = [r for r in rows if 100 <= int(r["stations"]) <= 1000]  # type: ignore[call-overload]
+    exponent = float(
+        np.polyfit(np.log([float(r["stations"]) for r in fit]), np.log([float(r["seconds"]) for r in fit]), 1)[0]  # type: ignore[arg-type]
+    )
+    return {"rows": rows, "time_exponent_100_to_1000": exponent}
+
+
+def main() -> dict[str, object]:
+    table = nrel_table()
+    d = dimensionless(table)
+    beam = beam_of(d)
+    modes = natural_frequencies(beam, CANTILEVER, COUNT)
+    roots, bracketed = refine_roots(beam, CANTILEVER.beta, modes.frequencies**2)
+    assert bracketed.all()
+    reference = np.sqrt(roots)
+    error = np.abs(modes.frequencies - reference) / reference
+    pretwist = {
+        "seconds": cpu_median(lambda: natural_frequencies(beam, CANTILEVER, COUNT), 21),
+        "max_rel_error": float(np.max(error)),
+        "max_estimate_over_error": float(np.max(modes.error_estimate / reference / np.maximum(error, 2e-14))),
+        "min_estimate_over_error": float(np.min(modes.error_estimate / reference / np.maximum(error, 2e-14))),
+        "resolution": modes.resolution,
+    }
+    fe = []
+    for per in (4, 8):
+        values = cantilever_frequencies(d, per, COUNT)
+        seconds = cpu_median(lambda p=per: cantilever_frequencies(d, p, COUNT), 11)
+        fe.append({"per_interval": per, "seconds": seconds, "max_rel_error": max_rel_error(values, reference)})
+    peer = [c for c in (pybmodes_case(table, e, reference) for e in (20, 40, 80, 160)) if c is not None]
+    ratios = {f"fe_sparse_{c['per_interval']}_over_pretwist_seconds": c["seconds"] / pretwist["seconds"] for c in fe}
+    if peer:
+        best = min(peer, key=lambda c: c["max_rel_error"])
+        ratios["pybmodes_best_over_pretwist_seconds"] = best["seconds"] / pretwist["seconds"]
+    big = beam_of(resampled(table, 1000))
+    statics = {"stations": 1000, "seconds": cpu_median(lambda: shifting_functions(big, CANTILEVER), 5)}
+    return {
+        "problem": "NREL 5-MW blade, 49 stations read linearly, clamped-free, first 10 frequencies",
+        "reference": "multiple shooting, DOP853 rtol 1e-13 (tests/shooting_reference.py)",
+        "pretwist": pretwist,
+        "fe_sparse_hermite": fe,
+        "pybmodes": peer,
+        "ratios": ratios,
+        "scaling": scaling((10, 20, 50, 100, 200, 500, 1000)),
+        "shifting_functions": statics,
+        "root_motion_transient": transient(beam),
+    }
+
+
+def transient(beam: Beam) -> dict[str, object]:
+    """W(0) = 0.02 (1 - cos 2 tau), V(0) = 0.01 sin^2(1.5 tau) prescribed; 1001 instants, 101 stations."""
+    from pretwist.excitation import Excitation
+    from pretwist.response import transient_response
+
+    inf = float("inf")
+    ends = Ends(beta=(inf, inf, inf, inf, 0.0, 0.0, 0.0, 0.0))
+    excitation = Excitation.of(F={2: "0.02*(1 - cos(2*tau))", 4: "0.01*sin(1.5*tau)**2"})
+    tau, xi = np.linspace(0.0, 10.0, 1001), np.linspace(0.0, 1.0, 101)
+
+    def run():
+        result = transient_response(beam, ends, excitation, tau)
+        result.displacements(xi)
+        return result
+
+    result = run()
+    return {
+        "seconds": cpu_median(run, 3, warmup=0),
+        "mode_counts": [c for c, _ in result.convergence],
+        "truncation_estimate": result.truncation_estimate,
+    }
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", action="store_true")
+    args = parser.parse_args()
+    result = main()
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        p = result["pretwist"]
+        print(f"pretwist {p['seconds'] * 1e3:8.2f} ms  error {p['max_rel_error']:.1e}")
+        for c in result["fe_sparse_hermite"]:
+            print(f"FE {c['per_interval']}/interval {c['seconds'] * 1e3:8.2f} ms  error {c['max_rel_error']:.1e}")
+        for c in result["pybmodes"]:
+            print(f"pybmodes {c['elements']:4d} {c['seconds'] * 1e3:8.2f} ms  error {c['max_rel_error']:.1e}")
+        print(json.dumps(result["scaling"], indent=1))
