@@ -28,10 +28,8 @@ os.environ["OMP_NUM_THREADS"] = "1"
 import argparse  # noqa: E402
 import json  # noqa: E402
 import math  # noqa: E402
-import statistics  # noqa: E402
 import subprocess  # noqa: E402
 import sys  # noqa: E402
-import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
@@ -40,67 +38,20 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 sys.path.insert(0, str(HERE.parent / "tests"))
 from _fe_sparse import cantilever_frequencies  # noqa: E402
+from _timing import cpu_median  # noqa: E402
+from nrel_blade import dimensionless, nrel_columns, resampled  # noqa: E402
 from pretwist import Beam, Ends, natural_frequencies, shifting_functions  # noqa: E402
 from shooting_reference import refine_roots  # noqa: E402
 
-DATA = HERE.parents[1] / "shared" / "data" / "NRELOffshrBsline5MW_Blade.dat"
 COUNT = 10
 CANTILEVER = Ends.from_restraints(left="clamped", right="free")
 LENGTH = 61.5  # m: TipRad 63 - HubRad 1.5 of the NREL 5-MW rotor
 
 
-def nrel_table() -> dict[str, np.ndarray]:
-    """BlFract, StrcTwst [deg], BMassDen [kg/m] (with AdjBlMs), FlpStff, EdgStff [N m^2]."""
-    rows = []
-    for line in DATA.read_text().splitlines():
-        parts = line.split()
-        if len(parts) == 5:
-            try:
-                rows.append([float(p) for p in parts])
-            except ValueError:
-                continue
-    x, twist, mass, flap, edge = np.array(rows).T
-    (factor,) = [float(line.split()[0]) for line in DATA.read_text().splitlines() if "AdjBlMs" in line]
-    return {"xi": x, "twist_deg": twist, "mass": mass * factor, "flap": flap, "edge": edge}
-
-
-def dimensionless(table: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-    return {
-        "xi": table["xi"],
-        "B1": table["flap"] / table["flap"][0],
-        "B2": table["edge"] / table["flap"][0],
-        "twist": np.deg2rad(table["twist_deg"]),
-        "M": table["mass"] / table["mass"][0],
-    }
-
-
 def beam_of(d: dict[str, np.ndarray]) -> Beam:
     return Beam.principal(
-        B1={"xi": d["xi"], "value": d["B1"]},
-        B2={"xi": d["xi"], "value": d["B2"]},
-        twist={"xi": d["xi"], "value": d["twist"]},
-        M={"xi": d["xi"], "value": d["M"]},
-        interpolation="linear",
+        **{k: {"xi": d["xi"], "value": d[k]} for k in ("B1", "B2", "twist", "M")}, interpolation="linear"
     )
-
-
-def resampled(table: dict[str, np.ndarray], stations: int) -> dict[str, np.ndarray]:
-    """The NREL properties at ``stations`` equally spaced stations (linear reading)."""
-    d = dimensionless(table)
-    x = np.linspace(0.0, 1.0, stations)
-    return {"xi": x, **{k: np.interp(x, d["xi"], d[k]) for k in ("B1", "B2", "twist", "M")}}
-
-
-def cpu_median(run, repeats: int, warmup: int = 2) -> float:
-    """Median process CPU time of ``run`` (seconds)."""
-    for _ in range(warmup):
-        run()
-    samples = []
-    for _ in range(repeats):
-        start = time.process_time()
-        run()
-        samples.append(time.process_time() - start)
-    return statistics.median(samples)
 
 
 def max_rel_error(values: np.ndarray, reference: np.ndarray) -> float:
@@ -141,17 +92,21 @@ def pybmodes_case(table: dict[str, np.ndarray], elements: int, reference: np.nda
 
 
 _CHILD = """
-import json, resource, sys, time, tracemalloc
+import json, sys, time, tracemalloc
 sys.path.insert(0, {here!r})
 import numpy as np
-from blades import beam_of, nrel_table, resampled, CANTILEVER, COUNT
+from blades import beam_of, resampled, CANTILEVER, COUNT
 from pretwist import natural_frequencies
-table = resampled(nrel_table(), {stations})
+def peak_rss():
+    # VmHWM belongs to this process image (ru_maxrss would carry the parent's peak across exec)
+    with open("/proc/self/status") as status:
+        return next(int(line.split()[1]) for line in status if line.startswith("VmHWM")) / 1024
+table = resampled({stations})
 if not {solve}:  # the baseline: the same process without the solve
-    print(json.dumps({{"rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}}))
+    print(json.dumps({{"rss_mib": peak_rss()}}))
     raise SystemExit
 modes = natural_frequencies(beam_of(table), CANTILEVER, COUNT)
-rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+rss = peak_rss()
 samples = []
 for _ in range({repeats}):
     start = time.process_time()
@@ -191,7 +146,7 @@ def scaling(sizes: tuple[int, ...]) -> dict[str, object]:
 
 
 def main() -> dict[str, object]:
-    table = nrel_table()
+    table = nrel_columns()
     d = dimensionless(table)
     beam = beam_of(d)
     modes = natural_frequencies(beam, CANTILEVER, COUNT)
@@ -216,7 +171,7 @@ def main() -> dict[str, object]:
     if peer:
         best = min(peer, key=lambda c: c["max_rel_error"])
         ratios["pybmodes_best_over_pretwist_seconds"] = best["seconds"] / pretwist["seconds"]
-    big = beam_of(resampled(table, 1000))
+    big = beam_of(resampled(1000))
     statics = {"stations": 1000, "seconds": cpu_median(lambda: shifting_functions(big, CANTILEVER), 5)}
     return {
         "problem": "NREL 5-MW blade, 49 stations read linearly, clamped-free, first 10 frequencies",
@@ -256,16 +211,7 @@ def transient(beam: Beam) -> dict[str, object]:
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--json", action="store_true")
-    args = parser.parse_args()
-    result = main()
-    if args.json:
-        print(json.dumps(result, indent=2))
-    else:
-        p = result["pretwist"]
-        print(f"pretwist {p['seconds'] * 1e3:8.2f} ms  error {p['max_rel_error']:.1e}")
-        for c in result["fe_sparse_hermite"]:
-            print(f"FE {c['per_interval']}/interval {c['seconds'] * 1e3:8.2f} ms  error {c['max_rel_error']:.1e}")
-        for c in result["pybmodes"]:
-            print(f"pybmodes {c['elements']:4d} {c['seconds'] * 1e3:8.2f} ms  error {c['max_rel_error']:.1e}")
-        print(json.dumps(result["scaling"], indent=1))
+    parser.add_argument("--json", action="store_true", help="the whole result (default: the ratios and pretwist's row)")
+    measured = main()
+    shown = measured if parser.parse_args().json else {k: measured[k] for k in ("pretwist", "ratios")}
+    print(json.dumps(shown, indent=2))

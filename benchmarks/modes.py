@@ -17,15 +17,14 @@ os.environ["OPENBLAS_NUM_THREADS"] = "1"  # one BLAS thread for every method (be
 import argparse
 import json
 import math
-import statistics
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _fe_hermite import cantilever_frequencies  # noqa: E402
+from _timing import cpu_median  # noqa: E402
 from pretwist import Beam, Ends, natural_frequencies  # noqa: E402
 
 COUNT = 10
@@ -33,17 +32,6 @@ COUNT = 10
 
 def blade() -> Beam:
     return Beam.principal(B1="1 - 0.1*xi", B2="100*(1 - 0.1*xi)**3", twist="pi*xi", M="1 - 0.1*xi")
-
-
-def median_seconds(run, repeats: int, warmup: int = 3) -> float:
-    for _ in range(warmup):
-        run()
-    samples = []
-    for _ in range(repeats):
-        start = time.process_time()
-        run()
-        samples.append(time.process_time() - start)
-    return statistics.median(samples)
 
 
 def max_rel_error(values: np.ndarray, reference: np.ndarray) -> float:
@@ -83,7 +71,7 @@ def pybmodes_case(elements: int, reference: np.ndarray) -> dict[str, float] | No
     bending = np.sort(freq)[:COUNT]
     return {
         "elements": elements,
-        "seconds": median_seconds(solve, 15),
+        "seconds": cpu_median(solve, 15),
         "max_rel_error": max_rel_error(bending, reference),
     }
 
@@ -94,7 +82,7 @@ def main() -> dict[str, object]:
     reference = natural_frequencies(beam, ends, COUNT, method="transfer").frequencies
     ours = natural_frequencies(beam, ends, COUNT).frequencies
     pretwist = {
-        "seconds": median_seconds(lambda: natural_frequencies(beam, ends, COUNT), 51),
+        "seconds": cpu_median(lambda: natural_frequencies(beam, ends, COUNT), 51),
         "max_rel_error": max_rel_error(ours, reference),
     }
 
@@ -105,7 +93,7 @@ def main() -> dict[str, object]:
     fe = []
     for elements in (10, 20, 40, 80, 160):
         values = cantilever_frequencies(section, elements, COUNT)
-        seconds = median_seconds(lambda e=elements: cantilever_frequencies(section, e, COUNT), 15)
+        seconds = cpu_median(lambda e=elements: cantilever_frequencies(section, e, COUNT), 15)
         fe.append({"elements": elements, "seconds": seconds, "max_rel_error": max_rel_error(values, reference)})
     peer = []
     for elements in (10, 20, 40, 80):

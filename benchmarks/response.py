@@ -27,7 +27,6 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import argparse  # noqa: E402
 import json  # noqa: E402
-import statistics  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
 from pathlib import Path  # noqa: E402
@@ -36,6 +35,7 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _fe_newmark import response as newmark_response  # noqa: E402
+from _timing import cpu_median  # noqa: E402
 from pretwist import Beam, Ends  # noqa: E402
 from pretwist.excitation import Excitation  # noqa: E402
 from pretwist.response import transient_response  # noqa: E402
@@ -53,16 +53,6 @@ def problem():
     return beam, ends, excitation
 
 
-def median_seconds(run, repeats):
-    run()
-    samples = []
-    for _ in range(repeats):
-        start = time.process_time()
-        run()
-        samples.append(time.process_time() - start)
-    return statistics.median(samples)
-
-
 def relative_error(w, v, ref_w, ref_v):
     scale = max(np.max(np.abs(ref_w)), np.max(np.abs(ref_v)))
     return float(max(np.max(np.abs(w - ref_w)), np.max(np.abs(v - ref_v))) / scale)
@@ -76,7 +66,7 @@ def main(plot: str | None = None):
     def ours():
         return transient_response(beam, ends, excitation, TAU, modes=30).displacements(XI)
 
-    seconds = median_seconds(ours, 9)
+    seconds = cpu_median(ours, 9)
     r30 = transient_response(beam, ends, excitation, TAU, modes=30)
     pretwist = {
         "seconds": seconds,

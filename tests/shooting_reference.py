@@ -185,10 +185,39 @@ def signed_log_det(
     L, R = boundary_rows(beta)
     signs, logs = [], []
     for k in range(lams.size):
-        sign, logdet = np.linalg.slogdet(_block_matrix(seg, k, L, R))
+        A = _block_matrix(seg, k, L, R)
+        sign, logdet = np.linalg.slogdet(A) if A.shape[0] <= _DENSE_LIMIT else _sparse_slogdet(A)
         signs.append(sign)
         logs.append(logdet)
     return np.array(signs), np.array(logs)
+
+
+_DENSE_LIMIT = 2000  # beyond this the block-bidiagonal matrix is factored sparse (O(n), not O(n^3))
+
+
+def _sparse_slogdet(A: np.ndarray) -> tuple[float, float]:
+    """sign and log|det| by SuperLU with partial pivoting: det = sign(Pr) sign(Pc) prod U_ii."""
+    import scipy.sparse
+    import scipy.sparse.linalg
+
+    lu = scipy.sparse.linalg.splu(scipy.sparse.csc_matrix(A), diag_pivot_thresh=1.0)
+    u = lu.U.diagonal()
+    sign = float(np.prod(np.sign(u))) * _parity(lu.perm_r) * _parity(lu.perm_c)
+    return sign, float(np.sum(np.log(np.abs(u))))
+
+
+def _parity(perm: np.ndarray) -> float:
+    """+1 for an even permutation, -1 for an odd one (n minus the number of cycles)."""
+    seen = np.zeros(perm.size, dtype=bool)
+    cycles = 0
+    for start in range(perm.size):
+        if not seen[start]:
+            cycles += 1
+            j = start
+            while not seen[j]:
+                seen[j] = True
+                j = perm[j]
+    return 1.0 if (perm.size - cycles) % 2 == 0 else -1.0
 
 
 def eigenvalue_edges(beam: Beam, lam_max: float) -> np.ndarray:

@@ -15,42 +15,24 @@ import pytest
 import scipy.sparse
 
 from conftest import assert_cli_rejects
+from nrel_blade import dimensionless, nrel_columns, resampled
 from pretwist import Beam, Ends, InvalidInputError, natural_frequencies, shifting_functions
 from pretwist._galerkin import Discretisation, SampledBeam, assemble
 from pretwist.modes import _sturm_missed
 from shooting_reference import refine_roots, static_states
 
-DATA = Path(__file__).resolve().parents[2] / "shared" / "data" / "NRELOffshrBsline5MW_Blade.dat"
 FLOOR = 2e-14  # the shooting reference moves by < 1e-15 between rtol 1e-12 and 3e-14 (measured); 20x that
 CANTILEVER = Ends.from_restraints(left="clamped", right="free")
 
 
-def nrel_table() -> np.ndarray:
-    """BlFract, StrcTwst [deg], BMassDen, FlpStff, EdgStff: (49, 5)."""
-    assert DATA.exists(), f"the NREL 5-MW blade file is expected at {DATA} (shared/data beside the repository)"
-    rows = []
-    for line in DATA.read_text().splitlines():
-        parts = line.split()
-        if len(parts) == 5:
-            try:
-                rows.append([float(p) for p in parts])
-            except ValueError:
-                continue
-    table = np.array(rows)
-    assert table.shape == (49, 5)
-    return table
-
-
 def nrel_beam(interpolation: str) -> Beam:
-    x, twist, mass, flap, edge = nrel_table().T
-    (factor,) = [float(line.split()[0]) for line in DATA.read_text().splitlines() if "AdjBlMs" in line]
-    mass = mass * factor  # the file's AdjBlMs (1.04536)
+    d = dimensionless(nrel_columns())
+    return beam_of(d, interpolation)
+
+
+def beam_of(d: dict[str, np.ndarray], interpolation: str) -> Beam:
     return Beam.principal(
-        B1={"xi": x, "value": flap / flap[0]},
-        B2={"xi": x, "value": edge / flap[0]},
-        twist={"xi": x, "value": np.deg2rad(twist)},
-        M={"xi": x, "value": mass / mass[0]},
-        interpolation=interpolation,
+        **{k: {"xi": d["xi"], "value": d[k]} for k in ("B1", "B2", "twist", "M")}, interpolation=interpolation
     )
 
 
@@ -94,6 +76,24 @@ def test_random_tables_against_shooting(stations: int) -> None:
     )
     ends = Ends.from_betas([math.inf, 2e3, math.inf, 40.0, 0.0, 0.0, 1e-3, 0.0])
     _check_against_shooting(beam, ends, 6)
+
+
+@pytest.mark.parametrize(("stations", "interpolation"), [(10, "linear"), (300, "pchip"), (1000, "linear")])
+def test_resampled_nrel_tables_from_10_to_1000_stations_against_shooting(stations: int, interpolation: str) -> None:
+    """At 1000 stations the estimate was 80x below the difference from shooting (1.2e-12): the
+    energies of 999 elements carry round-off that the nested levels share, so the floor now
+    grows with the element count.  The reference moves by < 1.4e-14 there between DOP853 rtol
+    1e-13 and 3e-14 (VALIDATION.md), so FLOOR holds at every size."""
+    beam = beam_of(resampled(stations), interpolation)
+    modes = natural_frequencies(beam, CANTILEVER, 4 if stations > 500 else 6)  # the reference's cost
+    roots, bracketed = refine_roots(beam, CANTILEVER.beta, modes.frequencies**2)
+    assert bracketed.all()
+    reference = np.sqrt(roots)
+    error = np.abs(modes.frequencies - reference)
+    floor = FLOOR * reference
+    assert np.all(error <= 1e-10 * reference)
+    assert np.all(error <= modes.error_estimate + floor)
+    assert np.all(modes.error_estimate <= 100 * np.maximum(error, floor))
 
 
 def test_nrel_shifting_functions_against_shooting() -> None:

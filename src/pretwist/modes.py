@@ -279,7 +279,7 @@ def _galerkin_modes(beam: Beam, ends: Ends, count: int, tolerance: float, start_
         freq1 = _frequencies(lam1)
         last = np.abs(freq1 - _frequencies(lam_mid))
         before = np.abs(_frequencies(lam_mid) - _frequencies(lam_low))
-        floor = _roundoff_floor(freq1, p1)
+        floor = _roundoff_floor(freq1, p1, elements)
         difference = last * _rate_factor(last, before, floor) + floor
         if np.all(difference[n_rigid:] <= np.maximum(tolerance * freq1, 2 * floor)[n_rigid:]):
             break
@@ -576,15 +576,21 @@ def _frequencies(lam: FloatArray) -> FloatArray:
     return np.asarray(np.sqrt(np.maximum(lam, 0.0)), dtype=float)
 
 
-def _roundoff_floor(freq: FloatArray, p: int) -> FloatArray:
-    """Round-off left in a quadrature Rayleigh quotient of degree-p shapes: max(16, p²)·ε relative.
+def _roundoff_floor(freq: FloatArray, p: int, elements: int = 1) -> FloatArray:
+    """Round-off left in a quadrature Rayleigh quotient of degree-p shapes on ``elements``
+    elements: max(16, p², 6·elements)·ε relative.
 
-    The nested levels share their low-degree functions, so they share that
-    round-off and their differences cannot show it.  Its size grows like p²
-    (the curvatures of degree-p polynomials): measured 1.6e-13 at p = 112 on an
-    adversarial beam (the floor there is 2.8e-12), ~1e-15 at p = 20.
+    The nested levels share their low-degree functions (and, since the estimate
+    uses the fine vectors truncated, their round-off), so their differences
+    cannot show it.  It grows like p² (the curvatures of degree-p polynomials:
+    measured 1.6e-13 at p = 112 on an adversarial beam, ~1e-15 at p = 20) and
+    with the number of elements (the energies are sums over them, and short
+    elements' curvatures cancel larger Hermite terms): the NREL properties on
+    999 elements are 1.2e-12 (5400ε) above the shooting roots, which move by
+    < 1.4e-14 between DOP853 rtol 1e-13 and 3e-14, and they rise with p (an
+    upper bound would fall), by 1500ε from p = 8 to 14.
     """
-    return np.asarray(max(16.0, float(p) ** 2) * _EPS * freq, dtype=float)
+    return np.asarray(max(16.0, float(p) ** 2, 6.0 * elements) * _EPS * freq, dtype=float)
 
 
 def _full_mass(M: Matrix, free: NDArray[np.int_], size: int) -> Matrix:

@@ -1,0 +1,20 @@
+"""Process CPU time of a warm call, the measure of every benchmark here (one BLAS thread is set
+by each benchmark before numpy loads)."""
+
+from __future__ import annotations
+
+import statistics
+import time
+from collections.abc import Callable
+
+
+def cpu_median(run: Callable[[], object], repeats: int, warmup: int = 2) -> float:
+    """Median process CPU time of ``run`` in seconds, after ``warmup`` calls."""
+    for _ in range(warmup):
+        run()
+    samples = []
+    for _ in range(repeats):
+        start = time.process_time()
+        run()
+        samples.append(time.process_time() - start)
+    return statistics.median(samples)
