@@ -42,6 +42,8 @@ test: lint typecheck unit
 # benchmarks print JSON; pybmodes (the peer) comes with the bench extra
 bench: $(STAMP_BENCH)
 	$(BIN)/python benchmarks/modes.py --json
+	$(BIN)/python benchmarks/blades.py --json
+	$(BIN)/python benchmarks/response.py --json
 
 clean:
 	rm -rf $(VENV) build src/*.egg-info .pytest_cache .mypy_cache .ruff_cache
