@@ -21,36 +21,62 @@ MAX_GRID_POINTS = 1_000_000
 
 
 def parse_grid(text: str, *, field: str, lower: float | None = None, upper: float | None = None) -> FloatArray:
-    """A list ``1,3,5`` or an inclusive range ``start:stop:step`` as an array."""
+    """A list ``1,3,5`` or an inclusive range ``start:stop:step`` as an array.
+
+    Each way to get it wrong has its own message: not numbers, a range of other
+    than three parts, a zero or negative step, a reversed range, more than
+    :data:`MAX_GRID_POINTS` points, and values outside [lower, upper].
+    """
     if text is None or not text.strip():
         raise InvalidInputError(field, text, "a list such as 0,0.5,1 or a range start:stop:step")
     text = text.strip()
-    try:
-        if ":" in text:
-            parts = [float(p) for p in text.split(":")]
-            if len(parts) != 3:
-                raise ValueError
-            start, stop, step = parts
-            if not all(math.isfinite(p) for p in parts) or step <= 0 or stop < start:
-                raise InvalidInputError(field, text, "a range start:stop:step needs step > 0 and stop >= start")
-            count = int(math.floor((stop - start) / step * (1 + 1e-12) + 1e-9)) + 1
-            if count > MAX_GRID_POINTS:
-                raise InvalidInputError(field, text, f"at most {MAX_GRID_POINTS} points")
-            values = start + step * np.arange(count)
-            values[-1] = min(values[-1], stop)
-        else:
+    if ":" in text:
+        values = _parse_range(text, field)
+    else:
+        try:
             values = np.array([float(p) for p in text.split(",")])
-    except ValueError:
-        raise InvalidInputError(field, text, "a list such as 0,0.5,1 or a range start:stop:step") from None
+        except ValueError:
+            raise InvalidInputError(field, text, "numbers separated by commas, or a range start:stop:step") from None
     if values.size == 0 or not np.all(np.isfinite(values)):
         raise InvalidInputError(field, text, "finite numbers")
     if values.size > MAX_GRID_POINTS:
         raise InvalidInputError(field, text, f"at most {MAX_GRID_POINTS} points")
-    if lower is not None and np.any(values < lower) or upper is not None and np.any(values > upper):
-        bad = values[
-            (values < (lower if lower is not None else -np.inf)) | (values > (upper if upper is not None else np.inf))
-        ][0]
-        raise InvalidInputError(field, float(bad), f"every value must lie in [{lower:g}, {upper:g}]")
+    low = -np.inf if lower is None else lower
+    high = np.inf if upper is None else upper
+    outside = (values < low) | (values > high)
+    if np.any(outside):
+        bad = float(values[outside][0])
+        if upper is None:
+            allowed = f"every value must be >= {low:g}"
+        elif lower is None:
+            allowed = f"every value must be <= {high:g}"
+        else:
+            allowed = f"every value must lie in [{low:g}, {high:g}]"
+        raise InvalidInputError(field, bad, allowed)
+    return np.asarray(values, dtype=float)
+
+
+def _parse_range(text: str, field: str) -> FloatArray:
+    try:
+        parts = [float(p) for p in text.split(":")]
+    except ValueError:
+        raise InvalidInputError(field, text, "a range start:stop:step of three numbers") from None
+    if len(parts) != 3:
+        raise InvalidInputError(field, text, "a range start:stop:step of three numbers")
+    start, stop, step = parts
+    if not all(math.isfinite(p) for p in parts):
+        raise InvalidInputError(field, text, "a range of finite numbers")
+    if step == 0:
+        raise InvalidInputError(field, text, "a range whose step is not zero")
+    if step < 0:
+        raise InvalidInputError(field, text, "a range whose step is positive (start:stop:step, start <= stop)")
+    if stop < start:
+        raise InvalidInputError(field, text, "a range whose stop is not below its start (start:stop:step)")
+    count = (stop - start) / step * (1 + 1e-12) + 1e-9
+    if count + 1 > MAX_GRID_POINTS:
+        raise InvalidInputError(field, text, f"a range of at most {MAX_GRID_POINTS} points")
+    values = start + step * np.arange(int(math.floor(count)) + 1)
+    values[-1] = min(values[-1], stop)
     return np.asarray(values, dtype=float)
 
 
@@ -76,19 +102,34 @@ def write_atomically(path: str | Path, write: Callable[[Path], None]) -> None:
 
     If ``write`` fails, the temporary file is removed and ``path`` is untouched.
     """
-    target = Path(path)
-    folder = target.parent if str(target.parent) else Path(".")
-    if not folder.is_dir():
-        raise InvalidInputError("output", str(path), "the folder of an output file must exist")
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=target.suffix or ".tmp", dir=folder)
+    target = check_output(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=target.suffix or ".tmp", dir=target.parent)
     os.close(fd)
     tmp_path = Path(tmp)
     try:
         write(tmp_path)
+        umask = os.umask(0)  # mkstemp makes 0600: give the file the usual permissions
+        os.umask(umask)
+        os.chmod(tmp_path, 0o666 & ~umask)
         os.replace(tmp_path, target)
     except BaseException:
         tmp_path.unlink(missing_ok=True)
         raise
+
+
+def check_output(path: str | Path, field: str = "output") -> Path:
+    """An output path that can be written: its folder exists and it is not a directory.
+
+    Commands check every output before writing any, so that a bad second output
+    leaves no first file behind.
+    """
+    target = Path(path)
+    if target.is_dir():
+        raise InvalidInputError(field, str(path), "a file name, not a directory")
+    folder = target.parent if str(target.parent) else Path(".")
+    if not folder.is_dir():
+        raise InvalidInputError(field, str(path), "a file in a folder that exists")
+    return target.parent / target.name if str(target.parent) else Path(".") / target.name
 
 
 def format_table(header: Sequence[str], rows: Sequence[Sequence[float | str]], *, width: int = 13) -> str:

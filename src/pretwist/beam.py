@@ -37,6 +37,8 @@ FloatArray = NDArray[np.float64]
 
 #: Points of the dense grid on which admissibility is checked.
 _CHECK_POINTS = 2001
+#: Dimensionless rigidities and masses must lie within [1/this, this].
+_MAX_DIMENSIONLESS = 1e12
 
 
 class Section(NamedTuple):
@@ -268,6 +270,20 @@ class Beam:
                     f"{values[name][i]:.6g} at {_where(values[name] <= 0, x)}",
                     f"{name} must be positive everywhere on [0, 1]",
                 )
+        for name in ("M", "Byy", "Bzz", "B1", "B2", "Byz"):
+            if name in values:
+                size = np.abs(values[name])
+                big = size > _MAX_DIMENSIONLESS
+                if np.any(big) or (name != "Byz" and np.any(size < 1.0 / _MAX_DIMENSIONLESS)):
+                    bad = big | ((size < 1.0 / _MAX_DIMENSIONLESS) if name != "Byz" else False)
+                    i = int(np.argmax(bad))
+                    raise InvalidInputError(
+                        f"beam.{name}",
+                        f"{values[name][i]:.6g} at {_where(bad, x)}",
+                        f"a dimensionless {name} between {1 / _MAX_DIMENSIONLESS:g} and {_MAX_DIMENSIONLESS:g} "
+                        "(the laws are divided by the root's rigidity and mass; products of larger values "
+                        "overflow double precision)",
+                    )
         if "Byz" in values:
             det = values["Byy"] * values["Bzz"] - values["Byz"] ** 2
             bad = det <= 1e-14 * values["Byy"] * values["Bzz"]

@@ -18,7 +18,7 @@ from typing import NoReturn
 import numpy as np
 
 from . import __version__
-from ._cli_support import format_table, parse_grid, to_json
+from ._cli_support import check_output, format_table, parse_grid, to_json
 from .control import control, search_controls
 from .ends import QUANTITY_NAMES
 from .errors import ConvergenceError, InvalidInputError, PretwistError
@@ -368,6 +368,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = _build_parser()
     args = parser.parse_args(argv)
     try:
+        _check_outputs(args)
         with np.errstate(all="ignore"):
             output = args.run(args)
     except InvalidInputError as exc:
@@ -385,6 +386,20 @@ def main(argv: Sequence[str] | None = None) -> int:
     if output:
         sys.stdout.write(output + "\n")
     return 0
+
+
+def _check_outputs(args: argparse.Namespace) -> None:
+    """Every output path is checked before anything is solved or written, so a bad second
+    output (``--csv ok.csv --plot nodir/x.png``) leaves no first file behind."""
+    for option in ("csv", "plot"):
+        value = getattr(args, option, None)
+        if value:
+            check_output(value, f"--{option}")
+    if getattr(args, "plot", None):
+        import importlib.util
+
+        if importlib.util.find_spec("matplotlib") is None:
+            raise InvalidInputError("--plot", args.plot, "plotting needs matplotlib: pip install 'pretwist[plot]'")
 
 
 def _fail(message: str, *, status: int = EXIT_USAGE) -> int:

@@ -40,13 +40,16 @@ def _save(figure: Any, path: str | Path) -> None:
         plt.close(figure)
 
 
+_MAX_PANELS = 24
+
+
 def plot_modes(modes: Modes, path: str | Path, *, points: int = 201) -> None:
     """W (solid) and V (dashed) of every mode against ξ, one panel per mode."""
     plt = _pyplot()
     xi = np.linspace(0.0, 1.0, points)
     shapes = modes.shapes(xi)
-    n = modes.count
-    cols = min(n, 3)
+    n = min(modes.count, _MAX_PANELS)  # a figure of sane size: the first 24 modes
+    cols = min(n, 3 if n <= 9 else 4)
     rows = -(-n // cols)
     figure, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 2.8 * rows), squeeze=False, sharex=True)
     for k, ax in enumerate(axes.flat):
@@ -62,7 +65,8 @@ def plot_modes(modes: Modes, path: str | Path, *, points: int = 201) -> None:
         if k >= n - cols:
             ax.set_xlabel("ξ")
     axes.flat[0].legend(fontsize=8)
-    figure.suptitle(f"mode shapes ({modes.method}, {modes.resolution})", fontsize=10)
+    shown = f"first {n} of {modes.count} modes, " if n < modes.count else ""
+    figure.suptitle(f"mode shapes ({shown}{modes.method}, {modes.resolution})", fontsize=10)
     figure.tight_layout()
     _save(figure, path)
 

@@ -84,7 +84,7 @@ def load_problem(path: str | Path, *, with_ends: bool = True) -> Problem:
     """Read and validate a problem file; ``with_ends=False`` ignores any [ends] table."""
     p = Path(path)
     try:
-        text = p.read_bytes().decode("utf-8")
+        text = _read_bounded(p).decode("utf-8")
     except FileNotFoundError:
         raise InvalidInputError("problem", str(path), "no such file") from None
     except IsADirectoryError:
@@ -98,6 +98,27 @@ def load_problem(path: str | Path, *, with_ends: bool = True) -> Problem:
     except tomllib.TOMLDecodeError as exc:
         raise InvalidInputError("problem", str(path), f"valid TOML ({exc})") from None
     return parse_problem(data, with_ends=with_ends, base=p.parent)
+
+
+#: The largest problem file read (a table of 1e5 stations is a few MiB).
+MAX_PROBLEM_BYTES = 64 * 2**20
+
+
+def _read_bounded(path: Path) -> bytes:
+    """The bytes of a regular file of at most :data:`MAX_PROBLEM_BYTES`; a FIFO, a device
+    (``/dev/zero``) or a directory is refused before it is opened, so nothing blocks."""
+    import stat
+
+    mode = path.stat().st_mode
+    if stat.S_ISDIR(mode):
+        raise IsADirectoryError(str(path))
+    if not stat.S_ISREG(mode):
+        raise InvalidInputError("problem", str(path), "a regular file (not a FIFO, socket or device)")
+    with path.open("rb") as handle:
+        data = handle.read(MAX_PROBLEM_BYTES + 1)
+    if len(data) > MAX_PROBLEM_BYTES:
+        raise InvalidInputError("problem", str(path), f"a file of at most {MAX_PROBLEM_BYTES // 2**20} MiB")
+    return data
 
 
 def parse_problem(data: Mapping[str, Any], *, with_ends: bool = True, base: Path | None = None) -> Problem:
