@@ -26,12 +26,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _fe_hermite import cantilever_frequencies  # noqa: E402
 from _timing import cpu_median  # noqa: E402
 from pretwist import Beam, Ends, natural_frequencies  # noqa: E402
+from pretwist.paper import fig2_blade  # noqa: E402
 
 COUNT = 10
 
 
 def blade() -> Beam:
-    return Beam.principal(B1="1 - 0.1*xi", B2="100*(1 - 0.1*xi)**3", twist="pi*xi", M="1 - 0.1*xi")
+    return fig2_blade()
 
 
 def max_rel_error(values: np.ndarray, reference: np.ndarray) -> float:

@@ -36,8 +36,9 @@ import numpy as np  # noqa: E402
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _fe_newmark import response as newmark_response  # noqa: E402
 from _timing import cpu_median  # noqa: E402
-from pretwist import Beam, Ends  # noqa: E402
+from pretwist import Ends  # noqa: E402
 from pretwist.excitation import Excitation  # noqa: E402
+from pretwist.paper import fig2_blade  # noqa: E402
 from pretwist.response import transient_response  # noqa: E402
 
 INF = float("inf")
@@ -47,7 +48,7 @@ COMPARE = np.array([0.25, 0.5, 0.75, 1.0])
 
 
 def problem():
-    beam = Beam.principal(B1="1 - 0.1*xi", B2="100*(1 - 0.1*xi)**3", twist="pi*xi", M="1 - 0.1*xi")
+    beam = fig2_blade()
     ends = Ends(beta=(INF, INF, INF, INF, 0.0, 0.0, 0.0, 0.0))
     excitation = Excitation.of(F={2: "0.02*(1 - cos(2*tau))", 4: "0.01*sin(1.5*tau)**2"})
     return beam, ends, excitation

@@ -11,10 +11,11 @@ from __future__ import annotations
 import numpy as np
 
 from pretwist import Beam, Ends, shifting_functions, stiffness_matrix
+from pretwist.paper import fig2_blade as paper_fig2_blade
 
 
 def fig2_blade() -> Beam:
-    return Beam.principal(B1="1 - 0.1*xi", B2="100*(1 - 0.1*xi)**3", twist="pi*xi", M="1 - 0.1*xi")
+    return paper_fig2_blade()
 
 
 def main() -> dict[str, float]:

@@ -22,6 +22,7 @@ import numpy as np
 from pretwist import Beam, Ends
 from pretwist.control import control
 from pretwist.harmonic import HarmonicLoads, HarmonicPoint, harmonic_response
+from pretwist.paper import fig2_blade
 
 ENDS = Ends.from_restraints(left="clamped", right="free")
 LOADS = HarmonicLoads.of(points=(HarmonicPoint(at=0.5, P=0.003),))
@@ -34,7 +35,7 @@ PRINTED = {
 
 
 def blade(twist: str = "pi*xi") -> Beam:
-    return Beam.principal(B1="1 - 0.1*xi", B2="100*(1 - 0.1*xi)**3", twist=twist, M="1 - 0.1*xi")
+    return fig2_blade(twist)
 
 
 def fig2_curves(phis: np.ndarray) -> dict[str, tuple[np.ndarray, np.ndarray]]:

@@ -9,12 +9,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from pretwist import Beam, Ends, natural_frequencies
+from pretwist import Ends, natural_frequencies
+from pretwist.paper import fig2_blade
 
 
 def main() -> dict[str, float]:
     """Key numbers (asserted by tests/test_examples.py)."""
-    beam = Beam.principal(B1="1 - 0.1*xi", B2="100*(1 - 0.1*xi)**3", twist="pi*xi", M="1 - 0.1*xi")
+    beam = fig2_blade()
     ends = Ends.from_restraints(left="clamped", right="free")
     galerkin = natural_frequencies(beam, ends, 10)
     transfer = natural_frequencies(beam, ends, 10, method="transfer")
@@ -29,7 +30,7 @@ def main() -> dict[str, float]:
 
 
 if __name__ == "__main__":
-    beam = Beam.principal(B1="1 - 0.1*xi", B2="100*(1 - 0.1*xi)**3", twist="pi*xi", M="1 - 0.1*xi")
+    beam = fig2_blade()
     ends = Ends.from_restraints(left="clamped", right="free")
     g = natural_frequencies(beam, ends, 10)
     t = natural_frequencies(beam, ends, 10, method="transfer")

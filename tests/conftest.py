@@ -11,12 +11,13 @@ import pytest
 import scipy.integrate
 
 from pretwist import Beam
+from pretwist.paper import fig2_blade as paper_fig2_blade
 
 
 @pytest.fixture
 def fig2_blade() -> Beam:
     """The tapered blade of Figs. 2-3 with theta = pi*xi (M = 1 - 0.1 xi, see the seed README)."""
-    return Beam.principal(B1="1 - 0.1*xi", B2="100*(1 - 0.1*xi)**3", twist="pi*xi", M="1 - 0.1*xi")
+    return paper_fig2_blade()
 
 
 @pytest.fixture

@@ -12,13 +12,11 @@ import pytest
 
 from conftest import assert_cli_rejects
 from pretwist.cli import main
+from pretwist.paper import FIG2_LAWS, fig2_beam_toml
 
-PROBLEM = """
-[beam]
-B1 = "1 - 0.1*xi"
-B2 = "100*(1 - 0.1*xi)**3"
-twist = "pi*xi"
-M = "1 - 0.1*xi"
+PROBLEM = (
+    fig2_beam_toml()
+    + """
 [ends]
 left = "clamped"
 right = "free"
@@ -28,6 +26,7 @@ F = { 2 = "0.01*sin(tau)" }
 omega = 1.0
 F = { 2 = 0.01 }
 """
+)
 
 
 @pytest.fixture
@@ -58,7 +57,7 @@ def test_grid_options_each_get_their_own_message(problem: Path, args: list[str],
 
 def test_a_rigidity_that_would_overflow_is_refused(tmp_path: Path) -> None:
     path = tmp_path / "big.toml"
-    path.write_text(PROBLEM.replace('B2 = "100*(1 - 0.1*xi)**3"', "B2 = 1e300"))
+    path.write_text(PROBLEM.replace(f'B2 = "{FIG2_LAWS["B2"]}"', "B2 = 1e300"))
     assert_cli_rejects(["modes", str(path)], "beam.B2")
 
 

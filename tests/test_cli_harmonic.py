@@ -8,13 +8,11 @@ import pytest
 
 from conftest import assert_cli_rejects
 from pretwist.cli import main
+from pretwist.paper import fig2_beam_toml
 
-EXAMPLE3 = """
-[beam]
-B1 = "1 - 0.1*xi"
-B2 = "100*(1 - 0.1*xi)**3"
-twist = "pi*xi"
-M = "1 - 0.1*xi"
+EXAMPLE3 = (
+    fig2_beam_toml()
+    + """
 [ends]
 left = "clamped"
 right = "free"
@@ -27,6 +25,7 @@ at = 0.5
 P = 0.003
 Q = 0.0
 """
+)
 
 
 @pytest.fixture
@@ -83,7 +82,9 @@ def test_control_minimum_norm_is_said(capsys, example3):
 def test_control_search(capsys, example3):
     data = run_json(capsys, "control", example3, "--zero-at", "1.0", "--search", "--json")
     efforts = [r["effort"] for r in data["ranking"]]
-    assert efforts == sorted(efforts) and set(data["ranking"][0]["inputs"]) == {"2", "4"}
+    norms = [float(np.linalg.norm(list(r["inputs"].values()))) for r in data["ranking"]]
+    np.testing.assert_allclose(efforts, norms, rtol=1e-14)  # the effort is the reported inputs' norm
+    assert norms == sorted(norms) and set(data["ranking"][0]["inputs"]) == {"2", "4"}
 
 
 @pytest.mark.parametrize(

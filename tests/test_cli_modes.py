@@ -7,19 +7,18 @@ import numpy as np
 import pytest
 
 from conftest import assert_cli_rejects
-from pretwist import Beam, Ends, natural_frequencies
+from pretwist import Ends, natural_frequencies
 from pretwist.cli import main
+from pretwist.paper import fig2_beam_toml, fig2_blade
 
-FIG2 = """
-[beam]
-B1 = "1 - 0.1*xi"
-B2 = "100*(1 - 0.1*xi)**3"
-twist = "pi*xi"
-M = "1 - 0.1*xi"
+FIG2 = (
+    fig2_beam_toml()
+    + """
 [ends]
 left = "clamped"
 right = "free"
 """
+)
 
 
 @pytest.fixture
@@ -37,7 +36,7 @@ def test_modes_json_contract(capsys, fig2_file):
     assert set(data) == {"frequencies", "error_estimate", "xi", "W", "V"}
     assert data["xi"] == [0.0, 0.5, 1.0]
     assert np.shape(data["W"]) == (4, 3) and np.shape(data["V"]) == (4, 3)
-    beam = Beam.principal(B1="1 - 0.1*xi", B2="100*(1 - 0.1*xi)**3", twist="pi*xi", M="1 - 0.1*xi")
+    beam = fig2_blade()
     ref = natural_frequencies(beam, Ends.from_restraints(left="clamped", right="free"), 4, method="transfer")
     np.testing.assert_allclose(data["frequencies"], ref.frequencies, rtol=1e-10)
     assert all(0 <= e < 1e-10 * f for e, f in zip(data["error_estimate"], data["frequencies"], strict=True))

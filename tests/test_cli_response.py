@@ -8,6 +8,7 @@ import pytest
 
 from conftest import assert_cli_rejects
 from pretwist.cli import main
+from pretwist.paper import fig2_beam_toml
 
 TABLE1 = """
 [beam]
@@ -20,12 +21,9 @@ right = "hinged"
 F = { 6 = "0.01*tau**2" }
 """
 
-BLADE = """
-[beam]
-B1 = "1 - 0.1*xi"
-B2 = "100*(1 - 0.1*xi)**3"
-twist = "pi*xi"
-M = "1 - 0.1*xi"
+BLADE = (
+    fig2_beam_toml()
+    + """
 [ends]
 left = "clamped"
 right = "free"
@@ -41,6 +39,7 @@ V0_rate = "0"
 [damping]
 zeta = 0.01
 """
+)
 
 
 def write(tmp_path: Path, text: str, name: str = "p.toml") -> Path:
@@ -122,7 +121,7 @@ def test_bad_csv_series(tmp_path):
 @pytest.mark.parametrize(
     "args, field",
     [
-        (["--tau", "-1,2"], "--tau"),
+        (["--tau=-1,2"], "--tau"),  # with '=': as a separate word argparse would refuse it first
         (["--tau", "2,1"], "--tau"),
         (["--tau", ""], "--tau"),
         (["--xi", "2"], "--xi"),

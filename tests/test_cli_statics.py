@@ -12,16 +12,15 @@ import pytest
 from conftest import assert_cli_rejects
 from pretwist import Beam, Ends, shifting_functions, stiffness_matrix
 from pretwist.cli import main
+from pretwist.paper import fig2_beam_toml, fig2_blade
 
-FIG2 = """
-[beam]
-B1 = "1 - 0.1*xi"
-B2 = "100*(1 - 0.1*xi)**3"
-twist = "pi*xi"
-M = "1 - 0.1*xi"
+FIG2 = (
+    fig2_beam_toml()
+    + """
 [ends]
 beta = [inf, inf, inf, inf, 0, 0, 0, 0]
 """
+)
 
 
 def run(capsys, *args):
@@ -44,7 +43,7 @@ def test_shifting_json_contract(capsys, fig2_file):
     assert set(data) == {"xi", "g", "gbar"}
     assert data["xi"] == [0.0, 0.5, 1.0]
     assert np.shape(data["g"]) == (8, 3) and np.shape(data["gbar"]) == (8, 3)
-    beam = Beam.principal(B1="1 - 0.1*xi", B2="100*(1 - 0.1*xi)**3", twist="pi*xi", M="1 - 0.1*xi")
+    beam = fig2_blade()
     sf = shifting_functions(beam, Ends.from_restraints(left="clamped", right="free"))
     np.testing.assert_allclose(data["g"], sf.g(np.array([0, 0.5, 1.0])), rtol=1e-15)
 

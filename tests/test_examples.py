@@ -55,3 +55,29 @@ def test_example3_and_fig2():
     # physical estimate: at omega = 1 << Lambda_1 the root translation that cancels the tip
     # motion is about minus the tip amplitude (2.5e-4 in z): the printed -0.04757 is ~200x that
     assert -3e-4 < numbers["F2_tip"] < -2e-4
+
+
+PROBLEMS = sorted((Path(__file__).resolve().parents[1] / "examples" / "problems").glob("*.toml"))
+
+
+def test_there_are_example_problem_files() -> None:
+    assert len(PROBLEMS) >= 3
+
+
+@pytest.mark.parametrize("path", PROBLEMS, ids=[p.stem for p in PROBLEMS])
+def test_every_example_problem_file_loads_and_runs(path: Path, capsys) -> None:
+    """Each file in examples/problems loads, and the commands its tables call for run on it."""
+    import json
+
+    from pretwist.cli import main
+    from pretwist.problem import load_problem
+
+    problem = load_problem(path)
+    commands = [["modes", str(path), "--count", "2", "--json"]]
+    if problem.excitation is not None and problem.excitation.has_boundary_inputs:
+        commands.append(["response", str(path), "--tau", "0:1:0.5", "--xi", "1", "--json"])
+    if problem.harmonic is not None and problem.omega is not None:
+        commands.append(["harmonic", str(path), "--xi", "1", "--json"])
+    for command in commands:
+        assert main(command) == 0, command
+        assert json.loads(capsys.readouterr().out)

@@ -1,5 +1,6 @@
 """Steady harmonic response (Eqs. 60-63) and boundary vibration control (Eqs. 64-66)."""
 
+import itertools
 import math
 import sys
 from pathlib import Path
@@ -188,10 +189,20 @@ def test_fewer_inputs_than_conditions_gives_least_squares(fig2_blade):
 
 
 def test_search_ranks_subsets_by_effort(fig2_blade):
+    """Against control() of every pair of inputs, solved one by one: the same efforts, and the
+    search's first is the independent minimum (a sorted list alone is sorted by construction)."""
     ranked = search_controls(fig2_blade, CANTILEVER, 1.0, FIG3_LOADS, [1.0])
-    efforts = [c.effort for c in ranked]
-    assert efforts == sorted(efforts) and len(ranked) >= 20
-    assert set(ranked[0].inputs) == {2, 4}
+    alone = {}
+    for pair in itertools.combinations(range(1, 9), 2):
+        try:
+            alone[pair] = control(fig2_blade, CANTILEVER, 1.0, FIG3_LOADS, [1.0], list(pair)).effort
+        except InvalidInputError:
+            continue
+    assert {tuple(c.inputs) for c in ranked} == set(alone)
+    for c in ranked:
+        assert c.effort == pytest.approx(alone[tuple(c.inputs)], rel=1e-12)
+        assert c.effort == pytest.approx(float(np.linalg.norm(list(c.inputs.values()))), rel=1e-14)
+    assert ranked[0].effort == min(alone.values()) and set(ranked[0].inputs) == {2, 4}
 
 
 def test_inputs_that_cannot_act_are_refused():
