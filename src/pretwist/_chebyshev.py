@@ -19,7 +19,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.polynomial.chebyshev as cheb
-import scipy.fft
 from numpy.typing import ArrayLike, NDArray
 
 FloatArray = NDArray[np.float64]
@@ -36,6 +35,8 @@ def _coefficients(values: FloatArray) -> FloatArray:
     ``values`` has shape (n, k) at x_j = cos(π j/(n−1)), j = 0..n−1 (descending).
     """
     n = values.shape[0]
+    import scipy.fft  # here, not at import: it is most of pretwist's import time
+
     c = scipy.fft.dct(values, type=1, axis=0) / (n - 1)
     c[0] /= 2
     c[-1] /= 2

@@ -24,7 +24,6 @@ from collections.abc import Callable
 from functools import lru_cache
 
 import numpy as np
-import scipy.fft
 from numpy.typing import NDArray
 
 FloatArray = NDArray[np.float64]
@@ -168,6 +167,8 @@ def refine_grid(
 def _interpolation_tail(values: ComplexArray, d: int) -> FloatArray:
     """Half the last Chebyshev coefficient of each interval's interpolant (DCT-I of the Lobatto
     values): the size of the interpolation error; shape values.shape[:-1]."""
+    import scipy.fft  # here, not at import: it is most of pretwist's import time
+
     real = scipy.fft.dct(values.real, type=1, axis=-1) / d
     imag = scipy.fft.dct(values.imag, type=1, axis=-1) / d
     return np.asarray(np.abs(real[..., -1] + 1j * imag[..., -1]) / 2, dtype=float)

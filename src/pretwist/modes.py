@@ -36,8 +36,6 @@ from typing import TYPE_CHECKING, Any, NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
 import numpy.polynomial.chebyshev as cheb
-import scipy.fft
-import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
 from ._galerkin import (
@@ -746,6 +744,8 @@ class _GalerkinShapes:
         _, _, d2 = local_basis(nodes, self.disc.p, h)
         wpp, vpp = cz @ d2, cy @ d2
         moments = np.concatenate([s.Byy * wpp + s.Byz * vpp, s.Bzz * vpp + s.Byz * wpp])  # (2 n_modes, n)
+        import scipy.fft  # here, not at import: it is most of pretwist's import time
+
         coef = scipy.fft.dct(moments, type=2, axis=1) / n
         coef[:, 0] /= 2
         deriv = cheb.chebder(coef.T) * (2.0 / h)
