@@ -95,7 +95,16 @@ class Law:
     stations: tuple[float, ...] = ()
     values: tuple[float, ...] = ()
     interpolation: Interpolation | None = None
+    #: What a callable law was made from (compared by identity, pickled by reference);
+    #: None for the other kinds, which are compared and rebuilt from their data.
+    source: Callable[[FloatArray], Any] | None = field(default=None, repr=False)
     _function: Callable[[FloatArray], FloatArray] = field(repr=False, compare=False)
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        """Pickle by source: the expression text, the table and its reading, the constant,
+        or the callable itself (a module-level function pickles; a lambda cannot)."""
+        return (_rebuild, (self.kind.value, self.description, self.stations, self.values,
+                           None if self.interpolation is None else self.interpolation.value, self.source))  # fmt: skip
 
     def __call__(self, xi: ArrayLike) -> FloatArray:
         """Evaluate on an array of ξ; the result has the shape of ``xi``."""
@@ -187,7 +196,27 @@ class Law:
     @classmethod
     def from_callable(cls, function: Callable[[FloatArray], Any], *, name: str = "") -> Law:
         label = name or getattr(function, "__name__", "callable")
-        return cls(kind=LawKind.CALLABLE, description=f"<{label}>", _function=function)
+        return cls(kind=LawKind.CALLABLE, description=f"<{label}>", source=function, _function=function)
+
+
+def _rebuild(
+    kind: str,
+    description: str,
+    stations: tuple[float, ...],
+    values: tuple[float, ...],
+    interpolation: str | None,
+    source: Callable[[FloatArray], Any] | None,
+) -> Law:
+    """The inverse of :meth:`Law.__reduce__`."""
+    which = LawKind(kind)
+    if which is LawKind.CONSTANT:
+        return Law.constant(float(description))
+    if which is LawKind.EXPRESSION:
+        return Law.expression(description)
+    if which is LawKind.TABLE:
+        return Law.table(stations, values, interpolation=interpolation or Interpolation.LINEAR)
+    assert source is not None
+    return Law.from_callable(source, name=description[1:-1])
 
 
 def _table_function(x: FloatArray, y: FloatArray, rule: Interpolation) -> Callable[[FloatArray], FloatArray]:

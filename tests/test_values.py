@@ -1,0 +1,76 @@
+"""Values that are values (issue 11): laws compare, hash and pickle by their source; beams and
+modes pickle with the standard library and come back equal, evaluating to the same numbers."""
+
+from __future__ import annotations
+
+import pickle
+
+import numpy as np
+import pytest
+
+from pretwist import Beam, Ends, natural_frequencies
+from pretwist.laws import Law, as_law
+from pretwist.paper import fig2_blade
+
+
+def root_taper(xi: np.ndarray) -> np.ndarray:
+    """A module-level law: a callable that pickles by reference."""
+    return 1.0 - 0.2 * xi
+
+
+def round_trip(value: object) -> object:
+    return pickle.loads(pickle.dumps(value))
+
+
+@pytest.mark.parametrize(
+    "law",
+    [
+        as_law("1 - 0.1*xi"),
+        as_law(2.5),
+        as_law({"xi": [0, 0.3, 1], "value": [1, 2, 4]}),
+        as_law({"xi": [0, 0.3, 1], "value": [1, 2, 4], "interpolation": "pchip"}),
+        as_law(root_taper),
+    ],
+    ids=["expression", "constant", "linear table", "pchip table", "callable"],
+)
+def test_laws_pickle_to_an_equal_law_with_the_same_values(law: Law) -> None:
+    back = round_trip(law)
+    assert back == law and hash(back) == hash(law)
+    x = np.linspace(0.0, 1.0, 17)
+    np.testing.assert_array_equal(back(x), law(x))
+
+
+def test_laws_compare_by_their_data() -> None:
+    table = {"xi": [0, 0.5, 1], "value": [1, 2, 4]}
+    assert as_law(table) == as_law(dict(table)) and hash(as_law(table)) == hash(as_law(dict(table)))
+    assert as_law(table) != as_law({"xi": [0, 0.5, 1], "value": [1, 2, 5]})
+    assert as_law(table) != as_law({**table, "interpolation": "pchip"})
+    assert as_law("1 - 0.1*xi") == as_law("1 - 0.1*xi") != as_law("1 - 0.2*xi")
+
+    def one(x: np.ndarray) -> np.ndarray:
+        return 1 + 0 * x
+
+    def other(x: np.ndarray) -> np.ndarray:
+        return 2 + 0 * x
+
+    other.__name__ = "one"  # the same label: they still differ
+    assert as_law(one) == as_law(one) and as_law(one) != as_law(other)
+
+
+def test_beams_ends_and_modes_pickle() -> None:
+    ends = Ends.from_restraints(left="clamped", right="free")
+    beams = [
+        fig2_blade(),
+        Beam.fixed_frame(Byy="1 + xi", Bzz="3", Byz="0.1*xi", M={"xi": [0, 0.5, 1], "value": [1, 0.8, 0.7]}),
+    ]
+    for beam in beams:
+        assert round_trip(beam) == beam and round_trip(ends) == ends
+        for method in ("galerkin", "transfer"):
+            modes = natural_frequencies(beam, ends, 3, method=method)
+            back = round_trip(modes)
+            assert isinstance(back, type(modes))
+            np.testing.assert_array_equal(back.frequencies, modes.frequencies)
+            np.testing.assert_array_equal(back.error_estimate, modes.error_estimate)
+            x = np.array([0.2, 0.7, 1.0])
+            np.testing.assert_array_equal(back.shapes(x).W, modes.shapes(x).W)
+            np.testing.assert_array_equal(back.shapes(x).shear_V, modes.shapes(x).shear_V)
