@@ -29,14 +29,13 @@ the z-plane share ∫ M Ŵj Ŵn, largest first.
 
 from __future__ import annotations
 
-import functools
 from collections.abc import Callable
-from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, NamedTuple, Protocol, runtime_checkable
+from dataclasses import dataclass
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 import numpy.polynomial.chebyshev as cheb
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
 
 from ._galerkin import (
     SPARSE_ELEMENTS,
@@ -49,111 +48,23 @@ from ._galerkin import (
     local_basis,
     projected_matrices,
 )
+from ._modal import (
+    _EPS,
+    _SIGN_GRID,
+    MAX_MODES,
+    Modes,
+    ModeShapes,
+    _same_frequency,
+    _Shapes,
+    span_quadrature,
+)
 from .beam import Beam
 from .ends import Ends, Plane
 from .errors import ConvergenceError, InvalidInputError
 
-if TYPE_CHECKING:
-    from .transfer import TransferModel
-
-__all__ = ["Modes", "ModeShapes", "EigenSolver", "natural_frequencies", "MAX_MODES"]
+__all__ = ["Modes", "ModeShapes", "EigenSolver", "natural_frequencies", "MAX_MODES", "span_quadrature"]
 
 FloatArray = NDArray[np.float64]
-
-#: The largest number of modes one call may ask for.
-MAX_MODES = 500
-_EPS = np.finfo(float).eps
-_SIGN_GRID = np.linspace(0.0, 1.0, 101)
-
-
-class ModeShapes(NamedTuple):
-    """Mode shapes and their derived quantities; each field has shape (n_modes, n_xi).
-
-    ``moment_W`` is Mw = Byy Ŵ'' + Byz V̂'' (= −Mz), ``shear_W`` is Mw'; the
-    ``_V`` fields are Mv = Bzz V̂'' + Byz Ŵ'' and Mv'.
-    """
-
-    W: FloatArray
-    V: FloatArray
-    slope_W: FloatArray
-    slope_V: FloatArray
-    moment_W: FloatArray
-    moment_V: FloatArray
-    shear_W: FloatArray
-    shear_V: FloatArray
-
-
-class _Shapes(Protocol):
-    def __call__(self, xi: FloatArray, derived: bool = True) -> ModeShapes: ...
-
-
-@dataclass(frozen=True)
-class Modes:
-    """The first modes of a restrained beam.
-
-    Attributes
-    ----------
-    beam, ends
-        What was solved.
-    frequencies
-        Λn, dimensionless natural frequencies in τ units (Λn² is the eigenvalue
-        of Eq. 38); shape (n,), ascending, rigid-body zeros first.
-    error_estimate
-        Estimated absolute error of each Λn; shape (n,).
-    rigid_body_modes
-        How many of the leading modes are rigid-body motions (Λ = 0).
-    method
-        The solver that produced them.
-    resolution
-        A short description of the discretisation (e.g. "1 element, p = 36").
-    """
-
-    beam: Beam
-    ends: Ends
-    frequencies: FloatArray
-    error_estimate: FloatArray
-    rigid_body_modes: int
-    method: str
-    resolution: str
-    _shapes: _Shapes = field(repr=False, compare=False)
-
-    def __post_init__(self) -> None:
-        n = self.frequencies.shape
-        assert self.frequencies.ndim == 1 and self.error_estimate.shape == n
-        assert np.all(np.diff(self.frequencies) >= -1e-12 * max(1.0, float(np.max(self.frequencies))))
-
-    @property
-    def count(self) -> int:
-        return int(self.frequencies.size)
-
-    @property
-    def eigenvalues(self) -> FloatArray:
-        """Λn², shape (n,)."""
-        return np.asarray(self.frequencies**2, dtype=float)
-
-    def shapes(self, xi: ArrayLike) -> ModeShapes:
-        """Ŵn, V̂n with slopes, moments and shears at ``xi`` (1-D in [0, 1])."""
-        return self._shapes(_stations(xi))
-
-    def displacements(self, xi: ArrayLike) -> tuple[FloatArray, FloatArray]:
-        """Ŵn, V̂n only (cheaper than :meth:`shapes`); (n_modes, n_xi) each."""
-        s = self._shapes(_stations(xi), derived=False)
-        return s.W, s.V
-
-    def norms(self, points: int = 400) -> FloatArray:
-        """εn = ∫ M (Ŵn² + V̂n²) dξ by Gauss–Legendre quadrature (1 after normalisation)."""
-        t, w = np.polynomial.legendre.leggauss(points)
-        x = 0.5 * (t + 1)
-        s = self.shapes(x)
-        m = self.beam.M(x)
-        return np.asarray(0.5 * ((s.W**2 + s.V**2) * m) @ w, dtype=float)
-
-
-def _stations(xi: ArrayLike) -> FloatArray:
-    x = np.atleast_1d(np.asarray(xi, dtype=float))
-    if x.ndim != 1 or np.any((x < 0) | (x > 1)) or not np.all(np.isfinite(x)):
-        raise InvalidInputError("xi", x.tolist(), "stations must be finite and lie in [0, 1]")
-    return x
 
 
 @runtime_checkable
@@ -638,11 +549,6 @@ def _normalise(vectors: FloatArray, mass: FloatArray, orthogonalise: int) -> Flo
     return out
 
 
-def _same_frequency(a: float, b: float, error_a: float, error_b: float) -> bool:
-    """Whether two computed frequencies are one degenerate eigenvalue, within what is resolved."""
-    return abs(b - a) <= max(1e-9 * a, 10 * (error_a + error_b))
-
-
 def _canonical_degenerate(
     vectors: FloatArray,
     freq: FloatArray,
@@ -753,97 +659,3 @@ class _GalerkinShapes:
         q = cheb.chebval(t, deriv)
         k = cz.shape[0]
         return m[:k], m[k:], q[:k], q[k:]
-
-
-# --- shapes of the transfer-matrix solver ---------------------------------------------------------
-
-
-def transfer_shapes(ends: Ends, lam: FloatArray, error: FloatArray, model: TransferModel, rigid: int) -> _Shapes:
-    """Mode shapes of :mod:`pretwist.transfer`, under the same conventions as the Galerkin ones."""
-    from .transfer import null_states, quadrature_weights, rigid_states
-
-    blocks: list[FloatArray] = []
-    clusters: list[tuple[int, int]] = []
-    if rigid:
-        blocks.append(rigid_states(model, ends.rigid_body_motions()))
-    freq = np.sqrt(np.maximum(lam, 0.0))
-    i = rigid
-    while i < lam.size:
-        j = i + 1
-        while j < lam.size and _same_frequency(freq[i], freq[j], error[i], error[j]):
-            j += 1
-        blocks.append(null_states(model, ends, float(np.mean(lam[i:j])), j - i))
-        if j - i > 1:
-            clusters.append((i, j))
-        i = j
-    states = np.concatenate(blocks, axis=0)  # (n, n_sub, points, 8)
-    weight = quadrature_weights(model) * model.beam.M(model.stations())
-    w, v = states[..., 0], states[..., 4]
-
-    def gram(a: FloatArray, b: FloatArray) -> FloatArray:
-        return np.asarray(np.einsum("isp,jsp,sp->ij", a, b, weight), dtype=float)
-
-    # mass-orthonormalise: rigid motions among themselves, each cluster among itself, scale the rest
-    groups = ([(0, rigid)] if rigid else []) + clusters
-    grouped = {k for a, b in groups for k in range(a, b)}
-    groups += [(k, k + 1) for k in range(lam.size) if k not in grouped]
-    for a, b in groups:
-        g = gram(w[a:b], w[a:b]) + gram(v[a:b], v[a:b])
-        chol = np.linalg.cholesky(g)
-        states[a:b] = np.einsum("ij,j...->i...", np.linalg.inv(chol), states[a:b])
-        w, v = states[..., 0], states[..., 4]
-    for a, b in clusters:
-        share = gram(w[a:b], w[a:b])
-        _, rotation = np.linalg.eigh(share)
-        states[a:b] = np.einsum("ji,j...->i...", rotation[:, ::-1], states[a:b])
-    shapes = _TransferShapes(model, states)
-    s = shapes(_SIGN_GRID)
-    amplitude = s.W**2 + s.V**2
-    for n in range(states.shape[0]):
-        k = int(np.argmax(amplitude[n] >= (1 - 1e-9) * amplitude[n].max()))
-        dominant = s.W[n, k] if abs(s.W[n, k]) >= abs(s.V[n, k]) else s.V[n, k]
-        if dominant < 0:
-            states[n] = -states[n]
-    return _TransferShapes(model, states)
-
-
-@dataclass(frozen=True)
-class _TransferShapes:
-    model: TransferModel
-    states: FloatArray  # (n_modes, n_sub, points, 8)
-
-    def __call__(self, xi: FloatArray, derived: bool = True) -> ModeShapes:
-        from .transfer import interpolate
-
-        values = interpolate(self.model, np.moveaxis(self.states, -1, 0), xi)
-        return ModeShapes(
-            W=values[0], V=values[4], slope_W=values[1], slope_V=values[5],
-            moment_W=values[2], moment_V=values[6], shear_W=values[3], shear_V=values[7],
-        )  # fmt: skip
-
-
-def span_quadrature(beam: Beam, count: int) -> tuple[FloatArray, FloatArray]:
-    """Gauss–Legendre nodes and weights on [0, 1], split at the beam's breakpoints, for the
-    modal projections (mass products, loads, initial conditions) of ``count`` modes.
-
-    Each piece of length h gets 3·count·h + 52 points (at least 20): mode n has
-    about n/2 half-waves over the span, so a piece needs points in proportion to
-    its share of them (on one piece, [0, 1], this is the former rule, 3·count + 32
-    with a floor of 64; a 49-station table no longer gets that on each of its 48).
-    """
-    edges = np.array([0.0, *beam.breakpoints, 1.0])
-    xs, ws = [], []
-    for a, b in zip(edges[:-1], edges[1:], strict=True):
-        n = max(20, int(np.ceil((3 * count + 32) * (b - a))) + 20, 64 if b - a == 1.0 else 0)
-        t, w = _gauss_legendre(n)
-        xs.append(a + 0.5 * (b - a) * (t + 1))
-        ws.append(0.5 * (b - a) * w)
-    return np.concatenate(xs), np.concatenate(ws)
-
-
-@functools.lru_cache(maxsize=64)
-def _gauss_legendre(n: int) -> tuple[FloatArray, FloatArray]:
-    t, w = np.polynomial.legendre.leggauss(n)
-    t.flags.writeable = False
-    w.flags.writeable = False
-    return t, w

@@ -52,13 +52,13 @@ import scipy.linalg
 import scipy.optimize
 from numpy.typing import NDArray
 
+from ._modal import _SIGN_GRID, Modes, ModeShapes, _same_frequency, _Shapes
 from .beam import Beam
 from .ends import Ends, Plane
 from .errors import ConvergenceError
 
 if TYPE_CHECKING:
     from .harmonic import HarmonicLoads
-    from .modes import Modes
 
 __all__ = ["transfer_modes", "count_below", "TransferModel"]
 
@@ -409,8 +409,6 @@ def transfer_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mode
     ``tolerance`` is not a resolution knob here: roots are closed to machine
     precision and the collocation is fixed; the error estimate says what was reached.
     """
-    from .modes import Modes, transfer_shapes
-
     lam, model = transfer_roots(beam, ends, count)
     rigid = sum(m.shape[0] for m in ends.rigid_body_motions().values())
     lam, lam_error = _rayleigh_refined(model, ends, lam, rigid)
@@ -728,3 +726,66 @@ def _shooting_solve(
     starts = np.linalg.solve(A * scale[:, None], b * scale[:, None]).reshape(n + 1, 8, k_cols)
     states = np.einsum("spij,sjk->kspi", Y, starts[:n]) + np.moveaxis(particular, -1, 0)
     return np.asarray(states, dtype=float)
+
+
+# --- mode shapes, under the conventions of the Galerkin ones --------------------------------------
+
+
+def transfer_shapes(ends: Ends, lam: FloatArray, error: FloatArray, model: TransferModel, rigid: int) -> _Shapes:
+    """Mode shapes of :mod:`pretwist.transfer`, under the same conventions as the Galerkin ones."""
+    blocks: list[FloatArray] = []
+    clusters: list[tuple[int, int]] = []
+    if rigid:
+        blocks.append(rigid_states(model, ends.rigid_body_motions()))
+    freq = np.sqrt(np.maximum(lam, 0.0))
+    i = rigid
+    while i < lam.size:
+        j = i + 1
+        while j < lam.size and _same_frequency(freq[i], freq[j], error[i], error[j]):
+            j += 1
+        blocks.append(null_states(model, ends, float(np.mean(lam[i:j])), j - i))
+        if j - i > 1:
+            clusters.append((i, j))
+        i = j
+    states = np.concatenate(blocks, axis=0)  # (n, n_sub, points, 8)
+    weight = quadrature_weights(model) * model.beam.M(model.stations())
+    w, v = states[..., 0], states[..., 4]
+
+    def gram(a: FloatArray, b: FloatArray) -> FloatArray:
+        return np.asarray(np.einsum("isp,jsp,sp->ij", a, b, weight), dtype=float)
+
+    # mass-orthonormalise: rigid motions among themselves, each cluster among itself, scale the rest
+    groups = ([(0, rigid)] if rigid else []) + clusters
+    grouped = {k for a, b in groups for k in range(a, b)}
+    groups += [(k, k + 1) for k in range(lam.size) if k not in grouped]
+    for a, b in groups:
+        g = gram(w[a:b], w[a:b]) + gram(v[a:b], v[a:b])
+        chol = np.linalg.cholesky(g)
+        states[a:b] = np.einsum("ij,j...->i...", np.linalg.inv(chol), states[a:b])
+        w, v = states[..., 0], states[..., 4]
+    for a, b in clusters:
+        share = gram(w[a:b], w[a:b])
+        _, rotation = np.linalg.eigh(share)
+        states[a:b] = np.einsum("ji,j...->i...", rotation[:, ::-1], states[a:b])
+    shapes = _TransferShapes(model, states)
+    s = shapes(_SIGN_GRID)
+    amplitude = s.W**2 + s.V**2
+    for n in range(states.shape[0]):
+        k = int(np.argmax(amplitude[n] >= (1 - 1e-9) * amplitude[n].max()))
+        dominant = s.W[n, k] if abs(s.W[n, k]) >= abs(s.V[n, k]) else s.V[n, k]
+        if dominant < 0:
+            states[n] = -states[n]
+    return _TransferShapes(model, states)
+
+
+@dataclass(frozen=True)
+class _TransferShapes:
+    model: TransferModel
+    states: FloatArray  # (n_modes, n_sub, points, 8)
+
+    def __call__(self, xi: FloatArray, derived: bool = True) -> ModeShapes:
+        values = interpolate(self.model, np.moveaxis(self.states, -1, 0), xi)
+        return ModeShapes(
+            W=values[0], V=values[4], slope_W=values[1], slope_V=values[5],
+            moment_W=values[2], moment_V=values[6], shear_W=values[3], shear_V=values[7],
+        )  # fmt: skip

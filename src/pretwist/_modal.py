@@ -1,0 +1,150 @@
+"""The modal layer's values: the modes of a beam with its ends, whatever solver found them.
+
+:class:`Modes` holds the natural frequencies Λn with their error estimates and the mode
+shapes, normalised to εn = 1 (Eq. 44); :func:`span_quadrature` is the rule that every
+modal projection (mass products, loads, initial conditions) integrates with.  The
+eigen-solvers (:mod:`pretwist.modes`, Galerkin; :mod:`pretwist.transfer`, the paper's
+method) both build these, so neither imports the other's module for them.
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass, field
+from typing import NamedTuple, Protocol
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .beam import Beam
+from .ends import Ends
+from .errors import InvalidInputError
+
+FloatArray = NDArray[np.float64]
+
+#: The largest number of modes one call may ask for.
+MAX_MODES = 500
+_EPS = np.finfo(float).eps
+_SIGN_GRID = np.linspace(0.0, 1.0, 101)
+
+
+class ModeShapes(NamedTuple):
+    """Mode shapes and their derived quantities; each field has shape (n_modes, n_xi).
+
+    ``moment_W`` is Mw = Byy Ŵ'' + Byz V̂'' (= −Mz), ``shear_W`` is Mw'; the
+    ``_V`` fields are Mv = Bzz V̂'' + Byz Ŵ'' and Mv'.
+    """
+
+    W: FloatArray
+    V: FloatArray
+    slope_W: FloatArray
+    slope_V: FloatArray
+    moment_W: FloatArray
+    moment_V: FloatArray
+    shear_W: FloatArray
+    shear_V: FloatArray
+
+
+class _Shapes(Protocol):
+    def __call__(self, xi: FloatArray, derived: bool = True) -> ModeShapes: ...
+
+
+@dataclass(frozen=True)
+class Modes:
+    """The first modes of a restrained beam.
+
+    Attributes
+    ----------
+    beam, ends
+        What was solved.
+    frequencies
+        Λn, dimensionless natural frequencies in τ units (Λn² is the eigenvalue
+        of Eq. 38); shape (n,), ascending, rigid-body zeros first.
+    error_estimate
+        Estimated absolute error of each Λn; shape (n,).
+    rigid_body_modes
+        How many of the leading modes are rigid-body motions (Λ = 0).
+    method
+        The solver that produced them.
+    resolution
+        A short description of the discretisation (e.g. "1 element, p = 36").
+    """
+
+    beam: Beam
+    ends: Ends
+    frequencies: FloatArray
+    error_estimate: FloatArray
+    rigid_body_modes: int
+    method: str
+    resolution: str
+    _shapes: _Shapes = field(repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        n = self.frequencies.shape
+        assert self.frequencies.ndim == 1 and self.error_estimate.shape == n
+        assert np.all(np.diff(self.frequencies) >= -1e-12 * max(1.0, float(np.max(self.frequencies))))
+
+    @property
+    def count(self) -> int:
+        return int(self.frequencies.size)
+
+    @property
+    def eigenvalues(self) -> FloatArray:
+        """Λn², shape (n,)."""
+        return np.asarray(self.frequencies**2, dtype=float)
+
+    def shapes(self, xi: ArrayLike) -> ModeShapes:
+        """Ŵn, V̂n with slopes, moments and shears at ``xi`` (1-D in [0, 1])."""
+        return self._shapes(_stations(xi))
+
+    def displacements(self, xi: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """Ŵn, V̂n only (cheaper than :meth:`shapes`); (n_modes, n_xi) each."""
+        s = self._shapes(_stations(xi), derived=False)
+        return s.W, s.V
+
+    def norms(self, points: int = 400) -> FloatArray:
+        """εn = ∫ M (Ŵn² + V̂n²) dξ by Gauss–Legendre quadrature (1 after normalisation)."""
+        t, w = np.polynomial.legendre.leggauss(points)
+        x = 0.5 * (t + 1)
+        s = self.shapes(x)
+        m = self.beam.M(x)
+        return np.asarray(0.5 * ((s.W**2 + s.V**2) * m) @ w, dtype=float)
+
+
+def _stations(xi: ArrayLike) -> FloatArray:
+    x = np.atleast_1d(np.asarray(xi, dtype=float))
+    if x.ndim != 1 or np.any((x < 0) | (x > 1)) or not np.all(np.isfinite(x)):
+        raise InvalidInputError("xi", x.tolist(), "stations must be finite and lie in [0, 1]")
+    return x
+
+
+def _same_frequency(a: float, b: float, error_a: float, error_b: float) -> bool:
+    """Whether two computed frequencies are one degenerate eigenvalue, within what is resolved."""
+    return abs(b - a) <= max(1e-9 * a, 10 * (error_a + error_b))
+
+
+def span_quadrature(beam: Beam, count: int) -> tuple[FloatArray, FloatArray]:
+    """Gauss–Legendre nodes and weights on [0, 1], split at the beam's breakpoints, for the
+    modal projections (mass products, loads, initial conditions) of ``count`` modes.
+
+    Each piece of length h gets 3·count·h + 52 points (at least 20): mode n has
+    about n/2 half-waves over the span, so a piece needs points in proportion to
+    its share of them (on one piece, [0, 1], this is the former rule, 3·count + 32
+    with a floor of 64; a 49-station table no longer gets that on each of its 48).
+    """
+    edges = np.array([0.0, *beam.breakpoints, 1.0])
+    xs, ws = [], []
+    for a, b in zip(edges[:-1], edges[1:], strict=True):
+        n = max(20, int(np.ceil((3 * count + 32) * (b - a))) + 20, 64 if b - a == 1.0 else 0)
+        t, w = _gauss_legendre(n)
+        xs.append(a + 0.5 * (b - a) * (t + 1))
+        ws.append(0.5 * (b - a) * w)
+    return np.concatenate(xs), np.concatenate(ws)
+
+
+@functools.lru_cache(maxsize=64)
+def _gauss_legendre(n: int) -> tuple[FloatArray, FloatArray]:
+    t, w = np.polynomial.legendre.leggauss(n)
+    t.flags.writeable = False
+    w.flags.writeable = False
+    return t, w
