@@ -236,3 +236,35 @@ def test_static_load_on_a_free_beam_is_a_resonance_not_a_crash():
     direct = harmonic_response(Beam.uniform(), ends, 2.0, loads)
     modal = harmonic_response(Beam.uniform(), ends, 2.0, loads, method="modal", modes=240)
     np.testing.assert_allclose(modal.amplitudes(X)[0], direct.amplitudes(X)[0], atol=1e-8)
+
+
+def test_mode_acceleration_makes_a_point_load_series_converge_with_few_modes(odd_blade):
+    """The loads' static response is exact (the direct solver at omega = 0) and the series carries
+    only f_n [1/(Lambda^2 - omega^2) - 1/Lambda^2]: a point load's series converged like N^-3
+    (hundreds of modes for 1e-8); now a dozen modes meet 1e-10, against the direct solution."""
+    ends = Ends.from_restraints(left="clamped", right="free")
+    loads = HarmonicLoads.of(points=(HarmonicPoint(at=0.37, P=0.003, Q=-0.002),), P="0.1*(1 + xi)")
+    x = np.linspace(0.0, 1.0, 41)
+    omega = 0.8 * natural_frequencies(odd_blade, ends, 1).frequencies[0]
+    dw, dv = harmonic_response(odd_blade, ends, omega, loads).amplitudes(x)
+    peak = max(np.max(np.abs(dw)), np.max(np.abs(dv)))
+    modal = harmonic_response(odd_blade, ends, omega, loads, method="modal", tolerance=1e-10)
+    mw, mv = modal.amplitudes(x)
+    error = max(np.max(np.abs(mw - dw)), np.max(np.abs(mv - dv)))
+    assert modal.modes_used <= 24 and error <= 1e-10 * peak
+    assert error <= modal.truncation_estimate
+    # the same with 6 fixed modes is still good to ~1e-6: the plain series was ~1e-3 off there
+    six = harmonic_response(odd_blade, ends, omega, loads, method="modal", modes=6)
+    sw, _ = six.amplitudes(x)
+    assert np.max(np.abs(sw - dw)) <= max(1e-5 * peak, six.truncation_estimate)
+
+
+def test_without_a_static_response_the_plain_series_is_kept():
+    """Free-free ends have no static response to a load: the series stays the paper's (61)."""
+    beam = Beam.principal(B1=1.0, B2=4.0, twist=0.5)
+    ends = Ends.from_restraints(left="free", right="free")
+    loads = HarmonicLoads.of(P="0.2")
+    modal = harmonic_response(beam, ends, 3.0, loads, method="modal", modes=40)
+    w, _ = modal.amplitudes([0.0, 0.5, 1.0])
+    # a uniform load on a uniform free-free beam excites only the rigid translation: W = -P/omega^2
+    np.testing.assert_allclose(w.real, -0.2 / 9.0, rtol=1e-9)

@@ -312,6 +312,9 @@ def frequency_response(
     shape_w, shape_v = first.modes.displacements(x)
     modal = np.array([r._evaluate.modal for r in responses if isinstance(r._evaluate, _ModalEvaluator)])
     W, V = modal @ shape_w, modal @ shape_v
+    if first.static is not None:
+        sw, sv = first.static(x)
+        W, V = W + sw[None, :], V + sv[None, :]
     if first.shifting is not None:
         q = first.shifting.evaluate(x)
         W, V = W + (boundary @ q.g)[None, :], V + (boundary @ q.gbar)[None, :]
@@ -341,6 +344,8 @@ def _modal(
     else:
         count = fixed or max(12, _count_covering(beam, ends, float(np.max(omegas))) + 4)
     check = np.linspace(0.0, 1.0, 41)
+    static = _static_load_response(beam, ends, loads, tolerance)
+    static_w, static_v = static[0](check) if static is not None else (np.zeros(check.size),) * 2
     modes: Modes | None = None
     while True:
         modes = fixed if isinstance(fixed, Modes) else eigen.modes(beam, ends, count, modes)
@@ -364,19 +369,21 @@ def _modal(
             a = np.zeros(count)
         lam = modes.frequencies
         # (n_omega, n_modes) modal amplitudes of (61)–(63)
-        numerator = force[None, :] + (omegas[:, None] ** 2) * a[None, :]
         denominator = lam[None, :] ** 2 - omegas[:, None] ** 2 + 2j * zeta[None, :] * lam[None, :] * omegas[:, None]
-        modal = numerator / denominator
+        loads_part = force[None, :] / denominator
+        if static is not None:  # mode acceleration: the loads' static response is exact, the series
+            loads_part = loads_part - force[None, :] / lam[None, :] ** 2  # carries only the dynamic rest
+        modal = loads_part + (omegas[:, None] ** 2) * a[None, :] / denominator
         cw, cv = modes.displacements(check)
         # twice the last quarter's contribution: for terms decaying like n⁻⁴ (a point load) the
         # remainder of the series is about 2.3 times the last quarter's share
         quarter = max(2, count // 4)
         tail = 2 * np.max(np.abs(modal[:, -quarter:] @ cw[-quarter:]), axis=1)
         tail = np.maximum(tail, 2 * np.max(np.abs(modal[:, -quarter:] @ cv[-quarter:]), axis=1))
-        total = np.abs(modal @ cw)
+        total = np.abs(modal @ cw + static_w)
         if shifting is not None:
             qs = shifting.evaluate(check)
-            total = np.abs(modal @ cw + boundary @ qs.g)
+            total = np.abs(modal @ cw + static_w + boundary @ qs.g)
         scale = float(np.max(total)) if total.size else 0.0
         if fixed is not None or np.all(tail <= tolerance * max(scale, np.finfo(float).tiny)):
             break
@@ -388,7 +395,8 @@ def _modal(
     # the projections f̂ₙ, aₙᵢ are Gauss sums (split at the breakpoints) of shapes accurate to
     # ~1e-13: measured 1.2e-12 of the peak on a B2/B1 = 1e4, 3π-twist beam whose truncation
     # estimate was 1.7e-14, so the reported estimate has a floor of 1e-10 of the peak
-    floor = _PROJECTION_FLOOR * np.max(np.abs(modal @ cw + (0.0 if shifting is None else boundary @ qs.g)), axis=1)
+    peak = np.abs(modal @ cw + static_w + (0.0 if shifting is None else boundary @ qs.g))
+    floor = _PROJECTION_FLOOR * np.max(peak, axis=1) + (static[1] if static is not None else 0.0)
     responses = []
     for k, omega in enumerate(omegas):
         responses.append(
@@ -398,10 +406,34 @@ def _modal(
                 "modal",
                 count,
                 float(tail[k] + floor[k]),
-                _ModalEvaluator(modes, modal[k], boundary, shifting),
+                _ModalEvaluator(modes, modal[k], boundary, shifting, None if static is None else static[0]),
             )  # fmt: skip
         )
     return responses
+
+
+def _static_load_response(
+    beam: Beam, ends: Ends, loads: HarmonicLoads, tolerance: float
+) -> tuple[Callable[[FloatArray], tuple[FloatArray, FloatArray]], float] | None:
+    """The static deflection under the loads' amplitudes P̂, Q̂ and point loads, with its error
+    estimate, for the mode-acceleration form of the series; None without loads, or for ends
+    that allow a rigid motion (no static response).
+
+    With it the series' load terms are f̂ₙ [1/(Λn² − ϖ² + 2iζΛnϖ) − 1/Λn²], which fall like
+    ϖ²/Λn⁴ times the plain ones: a point load's series converged like N⁻³ and gave up past
+    500 modes.  It is the direct solver at ϖ = 0, to 1e-2 of the tolerance.
+    """
+
+    def zero(law: Law) -> bool:
+        return law.is_constant and float(law(np.zeros(1))[0]) == 0.0
+
+    if zero(loads.P) and zero(loads.Q) and not loads.points:
+        return None
+    if any(m.shape[0] for m in ends.rigid_body_motions().values()):
+        return None
+    from .transfer import harmonic_state
+
+    return harmonic_state(beam, ends, 0.0, np.zeros(8), loads, 1e-2 * tolerance)
 
 
 @dataclass(frozen=True)
@@ -410,10 +442,14 @@ class _ModalEvaluator:
     modal: ComplexArray
     boundary: FloatArray
     shifting: ShiftingFunctions | None
+    static: Callable[[FloatArray], tuple[FloatArray, FloatArray]] | None = None
 
     def __call__(self, x: FloatArray) -> tuple[ComplexArray, ComplexArray]:
         w, v = self.modes.displacements(x)
         W, V = self.modal @ w, self.modal @ v
+        if self.static is not None:
+            sw, sv = self.static(x)
+            W, V = W + sw, V + sv
         if self.shifting is not None:
             q = self.shifting.evaluate(x)
             W, V = W + self.boundary @ q.g, V + self.boundary @ q.gbar
