@@ -402,8 +402,21 @@ def _check_outputs(args: argparse.Namespace) -> None:
             raise InvalidInputError("--plot", args.plot, "plotting needs matplotlib: pip install 'pretwist[plot]'")
 
 
+#: The library's keyword spellings in messages, and the CLI's options that set the same thing.
+_CLI_SPELLING = (
+    ("pass modes= or", "pass --modes N or"),
+    ("(e.g. tolerance=1e-8, --tolerance 1e-8)", "(e.g. --tolerance 1e-8)"),
+    ("use method='galerkin'", "use --method galerkin"),
+    ("use method='modal'", "use --method modal"),
+)
+
+
 def _fail(message: str, *, status: int = EXIT_USAGE) -> int:
-    sys.stderr.write("error: " + " ".join(message.split()) + "\n")
+    """One ``error:`` line, in the CLI's spelling of options (``--modes``, not ``modes=``)."""
+    text = " ".join(message.split())
+    for library, command in _CLI_SPELLING:
+        text = text.replace(library, command)
+    sys.stderr.write("error: " + text + "\n")
     return status
 
 
