@@ -74,3 +74,41 @@ def test_beams_ends_and_modes_pickle() -> None:
             x = np.array([0.2, 0.7, 1.0])
             np.testing.assert_array_equal(back.shapes(x).W, modes.shapes(x).W)
             np.testing.assert_array_equal(back.shapes(x).shear_V, modes.shapes(x).shear_V)
+
+
+def test_results_have_to_dict_with_the_cli_json_keys() -> None:
+    """Each result serialises itself; the CLI only prints it (the keys are the JSON contract)."""
+    import json
+
+    from pretwist import shifting_functions, stiffness_matrix
+    from pretwist._cli_support import to_json
+    from pretwist.control import control
+    from pretwist.excitation import Excitation
+    from pretwist.harmonic import HarmonicLoads, harmonic_response
+    from pretwist.response import transient_response
+
+    beam, ends = fig2_blade(), Ends.from_restraints(left="clamped", right="free")
+    xi = np.array([0.5, 1.0])
+    loads = HarmonicLoads.of(F={2: 0.01})
+    results = {
+        "modes": (natural_frequencies(beam, ends, 2).to_dict(xi), {"frequencies", "error_estimate", "xi", "W", "V"}),
+        "shifting": (shifting_functions(beam, ends).to_dict(xi), {"xi", "g", "gbar"}),
+        "stiffness": (stiffness_matrix(beam).to_dict(), {"matrix", "symmetric", "dofs"}),
+        "response": (
+            transient_response(beam, ends, Excitation.of(F={2: "0.01*sin(tau)"}), [0.0, 1.0], modes=6).to_dict(xi),
+            {"xi", "tau", "W", "V"},
+        ),
+        "harmonic": (
+            harmonic_response(beam, ends, 1.0, loads).to_dict(xi),
+            {"omega", "xi", "W", "V", "method", "error_estimate"},
+        ),
+        "control": (
+            control(beam, ends, 1.0, loads, [1.0], [3, 4]).to_dict(xi),
+            {"inputs", "condition_number", "kind", "residual", "xi", "W", "V"},
+        ),
+    }
+    for name, (payload, keys) in results.items():
+        assert set(payload) == keys, name
+        assert json.loads(to_json(payload)), name
+    modes = natural_frequencies(beam, ends, 2)
+    np.testing.assert_array_equal(results["modes"][0]["W"], modes.shapes(xi).W)

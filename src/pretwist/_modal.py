@@ -110,6 +110,13 @@ class Modes:
         m = self.beam.M(x)
         return np.asarray(0.5 * ((s.W**2 + s.V**2) * m) @ w, dtype=float)
 
+    def to_dict(self, xi: ArrayLike) -> dict[str, object]:
+        """The frequencies, their estimates and W, V at ``xi``: what ``pretwist modes --json`` prints."""
+        x = _stations(xi)
+        shapes = self.shapes(x)
+        return {"frequencies": self.frequencies, "error_estimate": self.error_estimate, "xi": x,
+                "W": shapes.W, "V": shapes.V}  # fmt: skip
+
 
 def _stations(xi: ArrayLike) -> FloatArray:
     x = np.atleast_1d(np.asarray(xi, dtype=float))

@@ -131,7 +131,7 @@ def _run_shifting(args: argparse.Namespace) -> str:
     sf = shifting_functions(problem.beam, problem.require_ends())
     values = sf.evaluate(xi)
     if args.json:
-        return to_json({"xi": xi, "g": values.g, "gbar": values.gbar})
+        return to_json(sf.to_dict(xi))
     lines = [f"shifting functions (condition number {sf.condition_number:.3g}, error estimate {sf.error_estimate:.2g})"]
     header = ["xi"] + [f"g{i}" for i in range(1, 9)]
     lines += ["", format_table(header, [[x, *values.g[:, k]] for k, x in enumerate(xi)])]
@@ -162,15 +162,7 @@ def _run_modes(args: argparse.Namespace) -> str:
 
         plot_modes(modes, args.plot)
     if args.json:
-        return to_json(
-            {
-                "frequencies": modes.frequencies,
-                "error_estimate": modes.error_estimate,
-                "xi": xi,
-                "W": shapes.W,
-                "V": shapes.V,
-            }
-        )
+        return to_json(modes.to_dict(xi))
     lines = [f"natural frequencies ({modes.method}, {modes.resolution}); shapes have eps_n = 1", ""]
     lines.append(
         format_table(
@@ -221,7 +213,7 @@ def _run_response(args: argparse.Namespace) -> str:
 
         plot_response(result, args.plot)
     if args.json:
-        return to_json({"xi": xi, "tau": tau, "W": w, "V": v})
+        return to_json(result.to_dict(xi))
     lines = [
         f"transient response: {result.modes.count} modes, truncation estimate {result.truncation_estimate:.2g}, "
         f"time-integration estimate {result.integration_estimate:.2g}",
@@ -275,14 +267,8 @@ def _run_harmonic(args: argparse.Namespace) -> str:
         tolerance=tolerance, modes=modes, **_eigen_options(args),  # type: ignore[arg-type]
     )  # fmt: skip
     w, v = r.amplitudes(xi)
-    payload = {
-        "omega": omega, "xi": xi, "W": w.real, "V": v.real, "method": r.method,
-        "error_estimate": r.truncation_estimate,
-    }  # fmt: skip
-    if damped:
-        payload.update({"W_cos": w.imag, "V_cos": v.imag})
     if args.json:
-        return to_json(payload)
+        return to_json(r.to_dict(xi))
     head = (
         f"steady harmonic response at omega = {omega:g} ({r.method}, error estimate {r.truncation_estimate:.2g}); "
         "W(tau) = W sin + W_cos cos"
@@ -328,21 +314,8 @@ def _run_control(args: argparse.Namespace) -> str:
         raise InvalidInputError("--inputs", args.inputs, "input indices 1..8 separated by commas") from None
     c = control(problem.beam, ends, omega, problem.harmonic, stations, chosen, **options)
     w, v = c.amplitudes(xi)
-    payload = {
-        "inputs": {str(i): value for i, value in c.inputs.items()},
-        "condition_number": c.condition_number,
-        "kind": c.kind,
-        "residual": c.residual,
-        "xi": xi,
-        "W": w,
-        "V": v,
-    }
-    if c.kind == "minimum-norm":
-        payload["note"] = "more inputs than conditions: these are the minimum-norm inputs"
-    if c.kind == "least-squares":
-        payload["note"] = "fewer inputs than conditions: these are the least-squares inputs; see residual"
     if args.json:
-        return to_json(payload)
+        return to_json(c.to_dict(xi))
     lines = [f"control at omega = {omega:g}: {c.kind}, condition number {c.condition_number:.4g}, "
              f"residual {c.residual:.2g}"]  # fmt: skip
     lines += [f"  F^{i} = {value:.10g}" for i, value in c.inputs.items()]
@@ -354,7 +327,7 @@ def _run_stiffness(args: argparse.Namespace) -> str:
     problem = load_problem(args.problem, with_ends=False)
     k = stiffness_matrix(problem.beam)
     if args.json:
-        return to_json({"matrix": k.paper, "symmetric": k.symmetric, "dofs": list(k.dofs)})
+        return to_json(k.to_dict())
     rows_paper = ["-Qz(0)", "Mz(0)", "Qz(1)", "-Mz(1)", "-Qy(0)", "My(0)", "Qy(1)", "-My(1)"]
     lines = [f"element stiffness matrix, Eq. (57) order (error estimate {k.error_estimate:.2g})", ""]
     lines.append(format_table(["", *QUANTITY_NAMES], [[r, *k.paper[i]] for i, r in enumerate(rows_paper)]))

@@ -73,6 +73,22 @@ class Control:
             w, v = w + value * dw, v + value * dv
         return np.asarray(w.real, dtype=float), np.asarray(v.real, dtype=float)
 
+    def to_dict(self, xi: ArrayLike) -> dict[str, object]:
+        """The inputs, their conditioning and the controlled Ŵ, V̂ at ``xi``: what
+        ``pretwist control --json`` prints."""
+        x = np.atleast_1d(np.asarray(xi, dtype=float))
+        w, v = self.amplitudes(x)
+        out: dict[str, object] = {
+            "inputs": {str(i): value for i, value in self.inputs.items()},
+            "condition_number": self.condition_number, "kind": self.kind, "residual": self.residual,
+            "xi": x, "W": w, "V": v,
+        }  # fmt: skip
+        if self.kind == "minimum-norm":
+            out["note"] = "more inputs than conditions: these are the minimum-norm inputs"
+        if self.kind == "least-squares":
+            out["note"] = "fewer inputs than conditions: these are the least-squares inputs; see residual"
+        return out
+
 
 def _check_choice(stations: ArrayLike, inputs: ArrayLike) -> tuple[tuple[float, ...], tuple[int, ...]]:
     st = tuple(float(x) for x in np.atleast_1d(np.asarray(stations, dtype=float)))

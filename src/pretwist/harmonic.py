@@ -156,6 +156,17 @@ class HarmonicResponse:
         w, v = self._evaluate(x)
         return np.asarray(w, dtype=complex), np.asarray(v, dtype=complex)
 
+    def to_dict(self, xi: ArrayLike) -> dict[str, object]:
+        """Ŵ, V̂ at ``xi`` (the sine parts, and the cosine parts when damping makes them
+        non-zero), the method and the estimate: what ``pretwist harmonic --json`` prints."""
+        x = np.atleast_1d(np.asarray(xi, dtype=float))
+        w, v = self.amplitudes(x)
+        out: dict[str, object] = {"omega": self.omega, "xi": x, "W": w.real, "V": v.real, "method": self.method,
+                                  "error_estimate": self.truncation_estimate}  # fmt: skip
+        if np.any(w.imag) or np.any(v.imag):
+            out.update({"W_cos": w.imag, "V_cos": v.imag})
+        return out
+
 
 def _check_omega(omega: float) -> float:
     if isinstance(omega, bool) or not isinstance(omega, int | float | np.floating) or not math.isfinite(float(omega)):

@@ -172,6 +172,12 @@ class Transient:
         n = self.modes.count if count is None else count
         return self.projection[:, :n] @ w[:n], self.projection[:, :n] @ v[:n]
 
+    def to_dict(self, xi: ArrayLike) -> dict[str, object]:
+        """W, V at ``xi`` and every instant, (n_tau, n_xi): what ``pretwist response --json`` prints."""
+        x = _stations(xi)
+        w, v = self.displacements(x)
+        return {"xi": x, "tau": self.tau, "W": w, "V": v}
+
 
 def _stations(xi: ArrayLike) -> FloatArray:
     x = np.atleast_1d(np.asarray(xi, dtype=float))

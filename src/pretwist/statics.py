@@ -189,6 +189,12 @@ class ShiftingFunctions:
         lhs = b0 @ y[:, :, 0] + b1 @ y[:, :, 1]
         return float(np.max(np.abs(lhs - np.eye(8))))
 
+    def to_dict(self, xi: ArrayLike) -> dict[str, object]:
+        """g1..g8 and ḡ1..ḡ8 at ``xi``, (8, n_xi): what ``pretwist shifting --json`` prints."""
+        x = np.atleast_1d(np.asarray(xi, dtype=float))
+        values = self.evaluate(x)
+        return {"xi": x, "g": values.g, "gbar": values.gbar}
+
 
 def _state_basis(f: IntegralFunctions, x: FloatArray) -> FloatArray:
     """Y(ξ) with y(ξ) = Y(ξ) c for the static state; shape (8, 8, n)."""
@@ -341,6 +347,10 @@ class StiffnessMatrix:
         row = np.where(is_displacement, reference_rigidity / length**2, reference_rigidity / length)
         col = np.where(is_displacement, 1.0 / length, 1.0)
         return np.asarray(row[:, None] * self.symmetric * col[None, :], dtype=float)
+
+    def to_dict(self) -> dict[str, object]:
+        """Both orders of the matrix and the dof names: what ``pretwist stiffness --json`` prints."""
+        return {"matrix": self.paper, "symmetric": self.symmetric, "dofs": list(self.dofs)}
 
 
 def stiffness_matrix(beam: Beam) -> StiffnessMatrix:
