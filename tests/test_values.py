@@ -112,3 +112,25 @@ def test_results_have_to_dict_with_the_cli_json_keys() -> None:
         assert json.loads(to_json(payload)), name
     modes = natural_frequencies(beam, ends, 2)
     np.testing.assert_array_equal(results["modes"][0]["W"], modes.shapes(xi).W)
+
+
+def test_solver_settings_are_values_passed_as_method() -> None:
+    """GalerkinSolver() is method='galerkin' and TransferSolver() method='transfer'; they compare,
+    hash and pickle; max_unknowns is the memory option a refused solve names."""
+    from pretwist import ConvergenceError, GalerkinSolver, TransferSolver
+
+    beam, ends = fig2_blade(), Ends.from_restraints(left="clamped", right="free")
+    assert GalerkinSolver() == round_trip(GalerkinSolver()) and hash(GalerkinSolver()) == hash(GalerkinSolver())
+    assert GalerkinSolver(max_unknowns=10) != GalerkinSolver()
+    named = natural_frequencies(beam, ends, 4)
+    valued = natural_frequencies(beam, ends, 4, method=GalerkinSolver())
+    np.testing.assert_array_equal(valued.frequencies, named.frequencies)
+    transfer = natural_frequencies(beam, ends, 4, method=TransferSolver())
+    assert transfer.method == "transfer"
+    assert np.all(np.abs(transfer.frequencies - named.frequencies) <= transfer.error_estimate + named.error_estimate)
+    table = Beam.principal(B1={"xi": np.linspace(0, 1, 30), "value": np.linspace(1, 0.5, 30)}, B2=20.0, twist=0.4)
+    with pytest.raises(ConvergenceError, match="max_unknowns"):
+        natural_frequencies(table, ends, 6, method=GalerkinSolver(max_unknowns=200))
+    # start= reuses modes whatever way the method was named
+    again = natural_frequencies(beam, ends, 2, method=GalerkinSolver(), start=named)
+    np.testing.assert_array_equal(again.frequencies, named.frequencies[:2])

@@ -22,7 +22,7 @@ from .excitation import Excitation, InitialConditions, PointLoad
 from .expressions import Expression, parse_expression
 from .harmonic import HarmonicLoads, HarmonicPoint, HarmonicResponse, frequency_response, harmonic_response
 from .laws import Interpolation, Law, LawKind, as_law
-from .modes import MAX_MODES, EigenSolver, Modes, ModeShapes, natural_frequencies
+from .modes import MAX_MODES, EigenSolver, GalerkinSolver, Modes, ModeShapes, TransferSolver, natural_frequencies
 from .response import ResponseFields, Transient, transient_response
 from .statics import (
     SYMMETRIC_DOFS,
@@ -61,6 +61,8 @@ __all__ = [
     "Modes",
     "ModeShapes",
     "EigenSolver",
+    "GalerkinSolver",
+    "TransferSolver",
     "MAX_MODES",
     "natural_frequencies",
     "Excitation",

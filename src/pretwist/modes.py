@@ -62,16 +62,53 @@ from .beam import Beam
 from .ends import Ends, Plane
 from .errors import ConvergenceError, InvalidInputError
 
-__all__ = ["Modes", "ModeShapes", "EigenSolver", "natural_frequencies", "MAX_MODES", "span_quadrature"]
+__all__ = [
+    "Modes", "ModeShapes", "EigenSolver", "GalerkinSolver", "TransferSolver", "natural_frequencies", "MAX_MODES",
+    "span_quadrature",
+]  # fmt: skip
 
 FloatArray = NDArray[np.float64]
 
 
 @runtime_checkable
 class EigenSolver(Protocol):
-    """What :func:`natural_frequencies` accepts as ``method`` besides a name."""
+    """What :func:`natural_frequencies` accepts as ``method`` besides a name.
+
+    The contract a method must meet (the built-in :class:`GalerkinSolver` and
+    :class:`TransferSolver` do): return :class:`Modes` of this beam and these ends
+    with exactly ``count`` modes, frequencies ascending, rigid-body modes first as
+    exact zeros, shapes normalised to εn = 1 (Eq. 44) with the sign convention of
+    :mod:`pretwist.modes`, and an ``error_estimate`` per mode that is never below
+    the true error; meet ``tolerance`` (relative) or raise
+    :class:`~pretwist.errors.ConvergenceError`, never return a worse answer silently.
+    """
 
     def __call__(self, beam: Beam, ends: Ends, count: int, tolerance: float) -> Modes: ...
+
+
+@dataclass(frozen=True)
+class GalerkinSolver:
+    """The p-version Galerkin eigen-solver as a value (``method="galerkin"`` is ``GalerkinSolver()``).
+
+    ``max_unknowns`` caps the degrees of freedom of a sparse model (memory grows
+    linearly with them: about 3 KiB each); a solve that would need more raises
+    :class:`~pretwist.errors.ConvergenceError` saying so.
+    """
+
+    max_unknowns: int = 2_000_000
+
+    def __call__(self, beam: Beam, ends: Ends, count: int, tolerance: float) -> Modes:
+        return _galerkin_modes(beam, ends, count, tolerance, max_unknowns=self.max_unknowns)
+
+
+@dataclass(frozen=True)
+class TransferSolver:
+    """The paper's transfer-matrix eigen-solver as a value (``method="transfer"``)."""
+
+    def __call__(self, beam: Beam, ends: Ends, count: int, tolerance: float) -> Modes:
+        from .transfer import transfer_modes
+
+        return transfer_modes(beam, ends, count, tolerance)
 
 
 def natural_frequencies(
@@ -90,8 +127,9 @@ def natural_frequencies(
     count
         Number of modes, 1..:data:`MAX_MODES`.
     method
-        ``"galerkin"`` (default, fast), ``"transfer"`` (the paper's method), or
-        any :class:`EigenSolver`.
+        ``"galerkin"`` (default, fast; :class:`GalerkinSolver` with its options),
+        ``"transfer"`` (the paper's method; :class:`TransferSolver`), or any
+        :class:`EigenSolver` (the contract is in its docstring).
     tolerance
         Target relative accuracy of each Λn (absolute for Λ = 0).  The Galerkin
         solver raises its resolution until two nested resolutions agree to it,
@@ -114,22 +152,21 @@ def natural_frequencies(
         raise InvalidInputError("count", count, f"a whole number of modes from 1 to {MAX_MODES}")
     if not (isinstance(tolerance, float | int) and 0 < tolerance < 1):
         raise InvalidInputError("tolerance", tolerance, "a relative tolerance in (0, 1)")
+    if isinstance(method, str):
+        named: dict[str, EigenSolver] = {"galerkin": GalerkinSolver(), "transfer": TransferSolver()}
+        if method not in named:
+            raise InvalidInputError("method", method, "'galerkin', 'transfer' or an EigenSolver")
+        method = named[method]
     if start is not None:
         if not isinstance(start, Modes) or start.beam != beam or start.ends != ends:
             raise InvalidInputError("start", type(start).__name__, "Modes of this beam and these ends")
-        if start.count >= count and (not isinstance(method, str) or start.method == method):
+        kind = {GalerkinSolver: "galerkin", TransferSolver: "transfer"}.get(type(method))
+        if start.count >= count and start.method == kind:
             return _first_modes(start, int(count))
-        if method == "galerkin" and isinstance(start._shapes, _GalerkinShapes):
-            return _galerkin_modes(beam, ends, int(count), float(tolerance), start._shapes.disc.p)
-    if isinstance(method, str):
-        solvers: dict[str, Callable[[Beam, Ends, int, float], Modes]] = {"galerkin": _galerkin_modes}
-        if method == "transfer":
-            from .transfer import transfer_modes
-
-            solvers["transfer"] = transfer_modes
-        if method not in solvers:
-            raise InvalidInputError("method", method, "'galerkin', 'transfer' or an EigenSolver")
-        return solvers[method](beam, ends, int(count), float(tolerance))
+        if isinstance(method, GalerkinSolver) and isinstance(start._shapes, _GalerkinShapes):
+            return _galerkin_modes(
+                beam, ends, int(count), float(tolerance), start._shapes.disc.p, max_unknowns=method.max_unknowns
+            )
     return method(beam, ends, int(count), float(tolerance))
 
 
@@ -148,7 +185,9 @@ def _initial_degree(count: int, elements: int) -> int:
     return max(12, -(-(2 * count + 8) // elements) + (0 if elements == 1 else 6))
 
 
-def _galerkin_modes(beam: Beam, ends: Ends, count: int, tolerance: float, start_degree: int = 0) -> Modes:
+def _galerkin_modes(
+    beam: Beam, ends: Ends, count: int, tolerance: float, start_degree: int = 0, *, max_unknowns: int = 2_000_000
+) -> Modes:
     """The Galerkin solve; ``start_degree``, the finest degree that served fewer modes, makes
     the first convergence check use it (more modes never need less)."""
     edges = element_edges(beam.breakpoints)
@@ -164,7 +203,7 @@ def _galerkin_modes(beam: Beam, ends: Ends, count: int, tolerance: float, start_
     if elements > SPARSE_ELEMENTS:  # (dense models double their step: keep their ladder)
         p_low = max(p_low, start_degree - 2 * step)
     # dense models are held whole (size² floats); sparse ones grow linearly, so only memory caps them
-    max_size = 6000 if elements <= SPARSE_ELEMENTS else 2_000_000
+    max_size = 6000 if elements <= SPARSE_ELEMENTS else max_unknowns
     history: list[float] = []
     while True:
         # three nested degrees p_low < p_mid < p1 on one model: the two differences give the
@@ -173,9 +212,9 @@ def _galerkin_modes(beam: Beam, ends: Ends, count: int, tolerance: float, start_
         disc = Discretisation(edges, p1)
         if disc.size > max_size:
             raise ConvergenceError(
-                f"natural frequencies did not converge to {tolerance:g} with {disc.size} unknowns "
-                f"({elements} elements, p = {p1}); pass a looser tolerance (e.g. tolerance=1e-8, "
-                "--tolerance 1e-8)"
+                f"natural frequencies did not converge to {tolerance:g} within {max_size} unknowns "
+                f"({elements} elements, p = {p1} needs {disc.size}); pass a looser tolerance (e.g. tolerance=1e-8, "
+                "--tolerance 1e-8)" + ("" if elements <= SPARSE_ELEMENTS else ", or GalerkinSolver(max_unknowns=...)")
             )
         sampled = SampledBeam.of(beam, disc)
         K, M, free = assemble(sampled, ends)
@@ -205,7 +244,7 @@ def _galerkin_modes(beam: Beam, ends: Ends, count: int, tolerance: float, start_
         step = step if elements > SPARSE_ELEMENTS else 2 * step
     missed = _sturm_missed(K, M, freq1, difference)
     if missed:  # Lanczos skipped a mode (a cluster); the count is exact, so ask for enough
-        more = _galerkin_modes(beam, ends, min(count + missed + 2, MAX_MODES), tolerance, p1)
+        more = _galerkin_modes(beam, ends, min(count + missed + 2, MAX_MODES), tolerance, p1, max_unknowns=max_unknowns)
         return _first_modes(more, count)
     full = full1
     full[:n_rigid] = _rigid_coefficients(rigid, disc)

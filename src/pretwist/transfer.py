@@ -44,7 +44,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -128,6 +128,11 @@ class TransferModel:
         """Y(ξ) with y(ξ) = Y(ξ) y(a) at the collocation stations; shape (n_sub, points, 8, 8)."""
         return _fundamental(self, lam)
 
+    @cached_property
+    def pencil(self) -> tuple[FloatArray, NDArray[np.int_], FloatArray]:
+        """The λ-independent collocation pencil, formed once per model and kept on it."""
+        return _collocation_pencil(self)
+
 
 def _collocation_pencil(model: TransferModel) -> tuple[FloatArray, NDArray[np.int_], FloatArray]:
     """The collocation matrix L(λ) = L0 − λ L1 of the state equation on every sub-element.
@@ -171,20 +176,6 @@ def _collocation_pencil(model: TransferModel) -> tuple[FloatArray, NDArray[np.in
     return L0, flat, values
 
 
-_PENCIL_CACHE: dict[int, tuple[TransferModel, tuple[FloatArray, NDArray[np.int_], FloatArray]]] = {}
-
-
-def _cached_pencil(model: TransferModel) -> tuple[FloatArray, NDArray[np.int_], FloatArray]:
-    hit = _PENCIL_CACHE.get(id(model))
-    if hit is not None and hit[0] is model:
-        return hit[1]
-    pencil = _collocation_pencil(model)
-    if len(_PENCIL_CACHE) > 16:
-        _PENCIL_CACHE.clear()
-    _PENCIL_CACHE[id(model)] = (model, pencil)
-    return pencil
-
-
 def _fundamental(model: TransferModel, lam: float) -> FloatArray:
     return _collocation_solve(model, lam, None)[0]
 
@@ -197,7 +188,7 @@ def _collocation_solve(
 
     Returns Y (n_sub, points, 8, 8) and y_p (n_sub, points, 8, k), or None.
     """
-    L0, flat, values = _cached_pencil(model)
+    L0, flat, values = model.pencil
     n_sub, size, _ = L0.shape
     L = L0.copy()
     L.reshape(-1)[flat] -= lam * values
