@@ -134,3 +134,23 @@ def test_solver_settings_are_values_passed_as_method() -> None:
     # start= reuses modes whatever way the method was named
     again = natural_frequencies(beam, ends, 2, method=GalerkinSolver(), start=named)
     np.testing.assert_array_equal(again.frequencies, named.frequencies[:2])
+
+
+def test_results_are_keyword_only_with_read_only_arrays() -> None:
+    from dataclasses import fields
+
+    from pretwist import shifting_functions, stiffness_matrix
+    from pretwist.harmonic import HarmonicLoads, HarmonicResponse, harmonic_response
+    from pretwist.statics import StiffnessMatrix
+
+    beam, ends = fig2_blade(), Ends.from_restraints(left="clamped", right="free")
+    modes = natural_frequencies(beam, ends, 3)
+    harmonic = harmonic_response(beam, ends, 1.0, HarmonicLoads.of(F={2: 0.01}))
+    arrays = [modes.frequencies, modes.error_estimate, shifting_functions(beam, ends).coefficients]
+    for array in (*arrays, stiffness_matrix(beam).paper, harmonic.boundary):
+        with pytest.raises(ValueError, match="read-only"):
+            array[0] = 1.0
+    for cls in (HarmonicResponse, StiffnessMatrix, type(modes)):
+        assert all(f.kw_only for f in fields(cls)), cls.__name__
+        with pytest.raises(TypeError):
+            cls(*[None] * len(fields(cls)))

@@ -16,6 +16,7 @@ from typing import NamedTuple, Protocol
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._values import freeze_arrays
 from .beam import Beam
 from .ends import Ends
 from .errors import InvalidInputError
@@ -49,7 +50,7 @@ class _Shapes(Protocol):
     def __call__(self, xi: FloatArray, derived: bool = True) -> ModeShapes: ...
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Modes:
     """The first modes of a restrained beam.
 
@@ -83,6 +84,7 @@ class Modes:
         n = self.frequencies.shape
         assert self.frequencies.ndim == 1 and self.error_estimate.shape == n
         assert np.all(np.diff(self.frequencies) >= -1e-12 * max(1.0, float(np.max(self.frequencies))))
+        freeze_arrays(self)  # results are values: read-only arrays
 
     @property
     def count(self) -> int:

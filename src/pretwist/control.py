@@ -27,6 +27,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._values import freeze_arrays
 from .beam import Beam
 from .ends import Ends
 from .errors import InvalidInputError
@@ -38,7 +39,7 @@ FloatArray = NDArray[np.float64]
 _MAX_CONDITION = 1e10
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Control:
     """Control inputs and the controlled response.
 
@@ -64,6 +65,9 @@ class Control:
     effort: float
     uncontrolled: HarmonicResponse
     influence: tuple[HarmonicResponse, ...]
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)  # results are values: read-only arrays
 
     def amplitudes(self, xi: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """Controlled Ŵ, V̂ at ``xi`` (real parts; the method is undamped)."""

@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._values import freeze_arrays
 from .beam import Beam
 from .ends import Ends, input_index
 from .errors import ConvergenceError, InvalidInputError, ResonanceError
@@ -121,7 +122,7 @@ def _is_zero(law: Law) -> bool:
     return law.is_constant and float(law(np.array(0.0))) == 0.0
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class HarmonicResponse:
     """The steady response at one ϖ; W(τ) = Im(Ŵ e^{iϖτ}).
 
@@ -147,6 +148,9 @@ class HarmonicResponse:
     modes_used: int
     truncation_estimate: float
     _evaluate: Callable[[FloatArray], tuple[ArrayLike, ArrayLike]] = field(repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)  # results are values: read-only arrays
 
     def amplitudes(self, xi: ArrayLike) -> tuple[ComplexArray, ComplexArray]:
         """Complex amplitudes Ŵ, V̂ at ``xi``; real when undamped.  Shapes (n_xi,)."""
@@ -232,7 +236,10 @@ def harmonic_response(
         from .transfer import harmonic_state
 
         evaluate, estimate = harmonic_state(beam, ends, omega**2, boundary, loads, tolerance)
-        return HarmonicResponse(omega, boundary, "direct", 0, estimate, evaluate)
+        return HarmonicResponse(
+            omega=omega, boundary=boundary, method="direct", modes_used=0, truncation_estimate=estimate,
+            _evaluate=evaluate,
+        )  # fmt: skip
     if method != "modal":
         raise InvalidInputError("method", method, "'direct' or 'modal'")
     eigen = _Eigen(eigensolver, mode_tolerance)
@@ -412,12 +419,12 @@ def _modal(
     for k, omega in enumerate(omegas):
         responses.append(
             HarmonicResponse(
-                float(omega),
-                boundary,
-                "modal",
-                count,
-                float(tail[k] + floor[k]),
-                _ModalEvaluator(modes, modal[k], boundary, shifting, None if static is None else static[0]),
+                omega=float(omega),
+                boundary=boundary,
+                method="modal",
+                modes_used=count,
+                truncation_estimate=float(tail[k] + floor[k]),
+                _evaluate=_ModalEvaluator(modes, modal[k], boundary, shifting, None if static is None else static[0]),
             )  # fmt: skip
         )
     return responses

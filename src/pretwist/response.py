@@ -35,6 +35,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _duhamel
+from ._values import freeze_arrays
 from .beam import Beam
 from .ends import Ends
 from .errors import ConvergenceError, InvalidInputError
@@ -68,7 +69,7 @@ class ResponseFields(NamedTuple):
     shear_V: FloatArray
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Transient:
     """The transient response at the instants ``tau``.
 
@@ -113,6 +114,9 @@ class Transient:
     integration_estimate: float
     convergence: tuple[tuple[int, float], ...]
     grid_tolerance: float = 0.0  # the integration grid's relative target that met the estimate
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)  # results are values: read-only arrays
 
     def fields(self, xi: ArrayLike) -> ResponseFields:
         """W, V with slopes, moments and shears at the stations ``xi``: (n_tau, n_xi) each."""

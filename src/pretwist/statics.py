@@ -37,6 +37,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ._chebyshev import PiecewiseChebyshev, fit
+from ._values import freeze_arrays
 from .beam import Beam
 from .ends import Ends, Plane
 from .errors import StaticallySingularError
@@ -142,7 +143,7 @@ class ShiftingValues(NamedTuple):
     shear_bar: FloatArray
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class ShiftingFunctions:
     """The eight pairs of shifting functions (gi, ḡi) of a restrained beam.
 
@@ -165,6 +166,9 @@ class ShiftingFunctions:
     coefficients: FloatArray
     condition_number: float
     error_estimate: float
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)  # results are values: read-only arrays
 
     def evaluate(self, xi: ArrayLike) -> ShiftingValues:
         """All eight gi, ḡi with slopes, moments and shears at ``xi`` (1-D)."""
@@ -277,7 +281,9 @@ def shifting_functions(beam: Beam, ends: Ends, *, integrals: IntegralFunctions |
     # g = Y c: the error of c times the size of Y, plus c times the error of Y
     size = float(np.max(np.abs(y)))
     error = error * max(size, 1.0) + f.error_estimate * float(np.max(np.abs(coefficients)))
-    return ShiftingFunctions(ends, f, coefficients, cond, error)
+    return ShiftingFunctions(
+        ends=ends, integrals=f, coefficients=coefficients, condition_number=cond, error_estimate=error
+    )
 
 
 def _state_error(f: IntegralFunctions) -> FloatArray:
@@ -305,7 +311,7 @@ def _coefficient_error(coefficients: FloatArray, system: FloatArray, entry_error
     return float(np.max(propagated)) + roundoff
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class StiffnessMatrix:
     """The exact 8×8 stiffness matrix of a pretwisted nonuniform element (Eqs. 57–58).
 
@@ -335,6 +341,9 @@ class StiffnessMatrix:
     symmetric: FloatArray
     dofs: tuple[str, ...]
     error_estimate: float
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)  # results are values: read-only arrays
 
     def dimensional(self, *, length: float, reference_rigidity: float) -> FloatArray:
         """The symmetric matrix in physical units for an element of ``length`` (m) and E(0)Iyy(0) (N m²).
@@ -379,4 +388,4 @@ def stiffness_matrix(beam: Beam) -> StiffnessMatrix:
     _, b1 = clamped.boundary_matrices()
     entry_error = np.abs(b1) @ _state_error(sf.integrals)
     error = _coefficient_error(c, np.asarray(np.linalg.inv(c), dtype=float), entry_error)
-    return StiffnessMatrix(k, symmetric, SYMMETRIC_DOFS, error)
+    return StiffnessMatrix(paper=k, symmetric=symmetric, dofs=SYMMETRIC_DOFS, error_estimate=error)
