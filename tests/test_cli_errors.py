@@ -108,13 +108,13 @@ def test_many_modes_draw_a_figure_of_sane_size(problem: Path, tmp_path: Path, ca
 
 def test_messages_use_the_cli_spelling_of_options(problem: Path, monkeypatch, capsys) -> None:
     """A library message says 'pass modes= or ...'; on the command line that is '--modes N'."""
-    import pretwist.cli
+    import pretwist.problems
     from pretwist import ConvergenceError
 
     def gives_up(*args: object, **kwargs: object) -> None:
         raise ConvergenceError("the modal series did not reach 1e-06 with 500 modes; pass modes= or a looser tolerance")
 
-    monkeypatch.setattr(pretwist.cli, "transient_response", gives_up)
+    monkeypatch.setattr(pretwist.problems, "transient_response", gives_up)
     assert main(["response", str(problem), "--tau", "0:1:0.5"]) == 3
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "pass --modes N or" in err[0] and "modes=" not in err[0]

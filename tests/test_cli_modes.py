@@ -91,7 +91,7 @@ def test_a_solver_that_gives_up_exits_3_with_one_error_line(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
     """Status 3 ("not converged") is kept apart from status 2 ("your input is wrong")."""
-    import pretwist.cli
+    import pretwist.problems
     from pretwist import ConvergenceError
 
     def gives_up(*args: object, **kwargs: object) -> None:
@@ -99,14 +99,14 @@ def test_a_solver_that_gives_up_exits_3_with_one_error_line(
 
     problem = tmp_path / "p.toml"
     problem.write_text('[beam]\nByy = 1\nBzz = 1\n[ends]\nleft = "clamped"\nright = "free"\n')
-    monkeypatch.setattr(pretwist.cli, "natural_frequencies", gives_up)
+    monkeypatch.setattr(pretwist.problems, "natural_frequencies", gives_up)
     assert pretwist.cli.main(["modes", str(problem)]) == 3
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("error:") and "did not converge" in err[0]
 
 
 def test_modes_tolerance_is_passed_to_the_solver(fig2_file, monkeypatch, capsys):
-    import pretwist.cli
+    import pretwist.problems
 
     seen = {}
 
@@ -114,7 +114,7 @@ def test_modes_tolerance_is_passed_to_the_solver(fig2_file, monkeypatch, capsys)
         seen.update(kwargs)
         return natural_frequencies(*args, **kwargs)
 
-    monkeypatch.setattr(pretwist.cli, "natural_frequencies", spy)
+    monkeypatch.setattr(pretwist.problems, "natural_frequencies", spy)
     assert main(["modes", str(fig2_file), "--count", "3", "--tolerance", "1e-6", "--json"]) == 0
     assert seen["tolerance"] == 1e-6 and seen["method"] == "galerkin"
     assert len(json.loads(capsys.readouterr().out)["frequencies"]) == 3

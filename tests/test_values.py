@@ -154,3 +154,27 @@ def test_results_are_keyword_only_with_read_only_arrays() -> None:
         assert all(f.kw_only for f in fields(cls)), cls.__name__
         with pytest.raises(TypeError):
             cls(*[None] * len(fields(cls)))
+
+
+def test_typed_problems_know_their_solver_and_are_values() -> None:
+    from pretwist.excitation import Excitation
+    from pretwist.harmonic import HarmonicLoads, HarmonicPoint, harmonic_response
+    from pretwist.problems import HarmonicProblem, ModalProblem, TransientProblem
+    from pretwist.response import transient_response
+
+    beam, ends = fig2_blade(), Ends.from_restraints(left="clamped", right="free")
+    modal = ModalProblem(beam=beam, ends=ends, count=3)
+    assert round_trip(modal) == modal
+    np.testing.assert_array_equal(modal.solve().frequencies, natural_frequencies(beam, ends, 3).frequencies)
+    loads = HarmonicLoads.of(F={2: 0.01}, points=(HarmonicPoint(at=0.5, P=0.003),))
+    harmonic = HarmonicProblem(beam=beam, ends=ends, omega=1.0, loads=loads, method="modal", modes=12)
+    assert round_trip(harmonic) == harmonic
+    x = np.array([0.5, 1.0])
+    expected = harmonic_response(beam, ends, 1.0, loads, method="modal", modes=12).amplitudes(x)
+    np.testing.assert_array_equal(harmonic.solve().amplitudes(x)[0], expected[0])
+    excitation = Excitation.of(F={2: "0.01*sin(tau)"})
+    transient = TransientProblem(beam=beam, ends=ends, excitation=excitation, tau=(0.0, 0.5, 1.0), modes=8)
+    np.testing.assert_array_equal(
+        transient.solve().displacements(x)[0],
+        transient_response(beam, ends, excitation, [0.0, 0.5, 1.0], modes=8).displacements(x)[0],
+    )

@@ -23,6 +23,7 @@ from .expressions import Expression, parse_expression
 from .harmonic import HarmonicLoads, HarmonicPoint, HarmonicResponse, frequency_response, harmonic_response
 from .laws import Interpolation, Law, LawKind, as_law
 from .modes import MAX_MODES, EigenSolver, GalerkinSolver, Modes, ModeShapes, TransferSolver, natural_frequencies
+from .problems import HarmonicProblem, ModalProblem, TransientProblem
 from .response import ResponseFields, Transient, transient_response
 from .statics import (
     SYMMETRIC_DOFS,
@@ -62,6 +63,9 @@ __all__ = [
     "ModeShapes",
     "EigenSolver",
     "GalerkinSolver",
+    "HarmonicProblem",
+    "ModalProblem",
+    "TransientProblem",
     "TransferSolver",
     "MAX_MODES",
     "natural_frequencies",

@@ -22,10 +22,10 @@ from ._cli_support import check_output, format_table, parse_grid, to_json
 from .control import control, search_controls
 from .ends import QUANTITY_NAMES
 from .errors import ConvergenceError, InvalidInputError, PretwistError
-from .harmonic import frequency_response, harmonic_response
-from .modes import MAX_MODES, natural_frequencies
+from .harmonic import frequency_response
+from .modes import MAX_MODES
 from .problem import load_problem
-from .response import transient_response
+from .problems import HarmonicProblem, ModalProblem, TransientProblem
 from .statics import shifting_functions, stiffness_matrix
 
 __all__ = ["main"]
@@ -155,7 +155,9 @@ def _run_modes(args: argparse.Namespace) -> str:
     xi = parse_grid(args.xi, field="--xi", lower=0.0, upper=1.0)
     problem = load_problem(args.problem)
     tolerance = _parse_tolerance(args.tolerance)
-    modes = natural_frequencies(problem.beam, problem.require_ends(), count, method=args.method, tolerance=tolerance)
+    modes = ModalProblem(
+        beam=problem.beam, ends=problem.require_ends(), count=count, method=args.method, tolerance=tolerance
+    ).solve()
     shapes = modes.shapes(xi)
     if args.plot:
         from .plotting import plot_modes
@@ -191,17 +193,13 @@ def _run_response(args: argparse.Namespace) -> str:
     modes = None if args.modes is None else _parse_count(args.modes, field="--modes")
     tolerance = _parse_tolerance(args.tolerance)
     problem = load_problem(args.problem)
-    result = transient_response(
-        problem.beam,
-        problem.require_ends(),
-        problem.excitation,
-        tau,
-        initial=problem.initial,
-        modes=modes,
-        tolerance=tolerance,
-        damping=problem.damping,
+    damping = problem.damping
+    result = TransientProblem(
+        beam=problem.beam, ends=problem.require_ends(), excitation=problem.excitation, tau=tuple(tau.tolist()),
+        initial=problem.initial, modes=modes, tolerance=tolerance,
+        damping=_damping_value(damping),
         **_eigen_options(args),  # type: ignore[arg-type]
-    )
+    ).solve()  # fmt: skip
     w, v = result.displacements(xi)
     if args.csv:
         from ._cli_support import write_csv
@@ -222,6 +220,12 @@ def _run_response(args: argparse.Namespace) -> str:
     rows = [[t, x, w[i, j], v[i, j]] for i, t in enumerate(tau) for j, x in enumerate(xi)]
     lines.append(format_table(["tau", "xi", "W", "V"], rows))
     return "\n".join(lines)
+
+
+def _damping_value(damping: object) -> float | tuple[float, ...]:
+    """A problem file's damping as a typed problem holds it: one ratio, or one per mode."""
+    values = np.asarray(damping, dtype=float)
+    return float(values) if values.ndim == 0 else tuple(float(v) for v in values.ravel())
 
 
 def _parse_tolerance(text: str, field: str = "--tolerance") -> float:
@@ -262,10 +266,12 @@ def _run_harmonic(args: argparse.Namespace) -> str:
     omega = problem.require_omega()
     damped = np.any(np.asarray(problem.damping) != 0)
     method = "modal" if damped else args.method
-    r = harmonic_response(
-        problem.beam, ends, omega, problem.harmonic, method=method, damping=problem.damping,
+    damping = problem.damping
+    r = HarmonicProblem(
+        beam=problem.beam, ends=ends, omega=omega, loads=problem.harmonic, method=method,
+        damping=_damping_value(damping),
         tolerance=tolerance, modes=modes, **_eigen_options(args),  # type: ignore[arg-type]
-    )  # fmt: skip
+    ).solve()  # fmt: skip
     w, v = r.amplitudes(xi)
     if args.json:
         return to_json(r.to_dict(xi))

@@ -1,0 +1,93 @@
+"""Typed problems: each carries what its solver needs and knows that solver.
+
+A sweep maps ``problem -> problem.solve()``; the CLI builds one from a problem file and
+prints ``result.to_dict(...)``.  They are frozen values: they compare by their data, and
+modal and harmonic problems pickle (a transient problem pickles when its time functions
+do; expressions are compiled closures today).
+
+Examples
+--------
+>>> from pretwist.paper import fig2_blade
+>>> problem = ModalProblem(beam=fig2_blade(), ends=Ends.from_restraints(left="clamped", right="free"), count=2)
+>>> problem == ModalProblem(beam=fig2_blade(), ends=problem.ends, count=2)
+True
+>>> round(float(problem.solve().frequencies[0]), 6)
+3.998449
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._modal import Modes
+from .beam import Beam
+from .ends import Ends
+from .excitation import Excitation, InitialConditions
+from .harmonic import HarmonicLoads, HarmonicResponse, harmonic_response
+from .modes import EigenSolver, natural_frequencies
+from .response import Transient, transient_response
+
+__all__ = ["ModalProblem", "TransientProblem", "HarmonicProblem"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class ModalProblem:
+    """Natural frequencies and modes (Eqs. 38–44): :func:`~pretwist.modes.natural_frequencies`."""
+
+    beam: Beam
+    ends: Ends
+    count: int = 10
+    method: str | EigenSolver = "galerkin"
+    tolerance: float = 1e-11
+
+    def solve(self) -> Modes:
+        return natural_frequencies(self.beam, self.ends, self.count, method=self.method, tolerance=self.tolerance)
+
+
+@dataclass(frozen=True, kw_only=True)
+class TransientProblem:
+    """Forced vibration at the instants ``tau`` (Eqs. 15–49): :func:`~pretwist.response.transient_response`."""
+
+    beam: Beam
+    ends: Ends
+    excitation: Excitation
+    tau: tuple[float, ...]
+    initial: InitialConditions | None = None
+    damping: float | tuple[float, ...] = 0.0
+    modes: int | None = None
+    tolerance: float = 1e-6
+    eigensolver: str | EigenSolver = "galerkin"
+    mode_tolerance: float = 1e-11
+
+    def solve(self) -> Transient:
+        return transient_response(
+            self.beam, self.ends, self.excitation, np.array(self.tau), initial=self.initial, modes=self.modes,
+            tolerance=self.tolerance, damping=self.damping if isinstance(self.damping, float) else list(self.damping),
+            eigensolver=self.eigensolver, mode_tolerance=self.mode_tolerance,
+        )  # fmt: skip
+
+
+@dataclass(frozen=True, kw_only=True)
+class HarmonicProblem:
+    """The steady response at ϖ = ``omega`` (Eqs. 60–63): :func:`~pretwist.harmonic.harmonic_response`."""
+
+    beam: Beam
+    ends: Ends
+    omega: float
+    loads: HarmonicLoads
+    method: str = "direct"
+    damping: float | tuple[float, ...] = 0.0
+    tolerance: float = 1e-8
+    modes: int | None = None
+    eigensolver: str | EigenSolver = "galerkin"
+    mode_tolerance: float = 1e-11
+
+    def solve(self) -> HarmonicResponse:
+        return harmonic_response(
+            self.beam, self.ends, self.omega, self.loads, method=self.method,
+            damping=self.damping if isinstance(self.damping, float) else list(self.damping),
+            tolerance=self.tolerance, modes=self.modes, eigensolver=self.eigensolver,
+            mode_tolerance=self.mode_tolerance,
+        )  # fmt: skip
