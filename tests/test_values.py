@@ -178,3 +178,32 @@ def test_typed_problems_know_their_solver_and_are_values() -> None:
         transient.solve().displacements(x)[0],
         transient_response(beam, ends, excitation, [0.0, 0.5, 1.0], modes=8).displacements(x)[0],
     )
+
+
+def test_time_functions_and_transient_problems_pickle_and_compare_by_data() -> None:
+    from pretwist.excitation import Excitation
+    from pretwist.problems import TransientProblem
+    from pretwist.timefunctions import TimeFunction, as_space_time_function
+
+    series = TimeFunction.samples([0, 1, 2], [0, 1, 0])
+    assert round_trip(series) == series and series != TimeFunction.samples([0, 1, 2], [0, 1, 0.5])
+    assert round_trip(TimeFunction.expression("sin(tau)")) == TimeFunction.expression("sin(tau)")
+
+    def ramp(t: np.ndarray) -> np.ndarray:
+        return t
+
+    def other(t: np.ndarray) -> np.ndarray:
+        return 2 * t
+
+    other.__name__ = "ramp"
+    assert TimeFunction.from_callable(ramp) != TimeFunction.from_callable(other)
+    load = as_space_time_function("0.1*xi*tau", field_name="P")
+    assert round_trip(load) == load and load != as_space_time_function("0.2*xi*tau", field_name="P")
+    excitation = Excitation.of(F={2: "0.01*sin(tau)"}, P="0.1*xi*tau")
+    problem = TransientProblem(
+        beam=fig2_blade(), ends=Ends.from_restraints(left="clamped", right="free"), excitation=excitation,
+        tau=(0.0, 0.5, 1.0), modes=6,
+    )  # fmt: skip
+    back = round_trip(problem)
+    assert back == problem
+    np.testing.assert_array_equal(back.solve().displacements([1.0])[0], problem.solve().displacements([1.0])[0])

@@ -1,9 +1,8 @@
 """Typed problems: each carries what its solver needs and knows that solver.
 
 A sweep maps ``problem -> problem.solve()``; the CLI builds one from a problem file and
-prints ``result.to_dict(...)``.  They are frozen values: they compare by their data, and
-modal and harmonic problems pickle (a transient problem pickles when its time functions
-do; expressions are compiled closures today).
+prints ``result.to_dict(...)``.  They are frozen values: they compare by their data and
+pickle (laws, time functions and loads pickle by their source).
 
 Examples
 --------

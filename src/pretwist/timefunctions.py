@@ -22,6 +22,7 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -63,6 +64,9 @@ class TimeFunction:
     kind: TimeFunctionKind
     description: str
     breakpoints: tuple[float, ...] = ()
+    #: What it was made from, compared and pickled: the samples' values for a series (their
+    #: instants are the breakpoints), the callables (by identity) for a callable.
+    source: tuple[Any, ...] = field(default=(), repr=False)
     _value: _Fn = field(repr=False, compare=False)
     _first: _Fn | None = field(default=None, repr=False, compare=False)
     _second: _Fn | None = field(default=None, repr=False, compare=False)
@@ -72,6 +76,10 @@ class TimeFunction:
         with np.errstate(all="ignore"):
             v = np.asarray(self._value(t), dtype=float)
         return np.broadcast_to(v, t.shape).copy() if v.shape != t.shape else v
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        """Pickle by source: the expression text, the samples, or the callables themselves."""
+        return (_rebuild_time_function, (self.kind.value, self.description, self.breakpoints, self.source))
 
     def derivative(self, order: int, tau: ArrayLike) -> FloatArray:
         """f' (order 1) or f'' (order 2) at ``tau``.
@@ -121,6 +129,7 @@ class TimeFunction:
         return cls(
             kind=TimeFunctionKind.CALLABLE,
             description=f"<{label}>",
+            source=(value, first, second),
             _value=value,
             _first=first,
             _second=second,
@@ -161,9 +170,25 @@ class TimeFunction:
             kind=TimeFunctionKind.SAMPLES,
             description=f"series of {t.size} samples",
             breakpoints=tuple(float(x) for x in t),
+            source=tuple(float(x) for x in v),
             _value=value,
             _first=first,
         )
+
+
+def _rebuild_time_function(
+    kind: str, description: str, breakpoints: tuple[float, ...], source: tuple[Any, ...]
+) -> TimeFunction:
+    """The inverse of :meth:`TimeFunction.__reduce__`."""
+    which = TimeFunctionKind(kind)
+    if which is TimeFunctionKind.ZERO:
+        return TimeFunction.zero()
+    if which is TimeFunctionKind.EXPRESSION:
+        return TimeFunction.expression(description)
+    if which is TimeFunctionKind.SAMPLES:
+        return TimeFunction.samples(breakpoints, source)
+    value, first, second = source
+    return TimeFunction.from_callable(value, first=first, second=second, name=description[1:-1])
 
 
 def _of_tau(expr: Expression) -> _Fn:
@@ -239,7 +264,13 @@ class SpaceTimeFunction:
 
     description: str
     is_zero: bool = False
+    #: What it was made from (a number, an expression's text, or a callable by identity):
+    #: compared, and rebuilt from when unpickled.
+    source: object = field(default=0.0, repr=False)
     _value: Callable[[FloatArray, FloatArray], FloatArray] = field(repr=False, compare=False)
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (_rebuild_space_time_function, (self.source,))
 
     def __call__(self, xi: ArrayLike, tau: ArrayLike) -> FloatArray:
         x, t = np.asarray(xi, dtype=float), np.asarray(tau, dtype=float)
@@ -265,14 +296,21 @@ def as_space_time_function(value: object, *, field_name: str) -> SpaceTimeFuncti
         if v == 0.0:
             return SpaceTimeFunction.zero()
         return SpaceTimeFunction(
-            description=repr(v), _value=lambda x, t: np.full(np.broadcast_shapes(x.shape, t.shape), v)
+            description=repr(v), source=v, _value=lambda x, t: np.full(np.broadcast_shapes(x.shape, t.shape), v)
         )
     if isinstance(value, str):
         expr = parse_expression(value, variables=("xi", "tau"), field=field_name)
         if expr.is_constant and float(expr(xi=np.array(0.0), tau=np.array(0.0))) == 0.0:
             return SpaceTimeFunction.zero()
-        return SpaceTimeFunction(description=value, _value=lambda x, t: expr(xi=x, tau=t))
+        return SpaceTimeFunction(description=value, source=value, _value=lambda x, t: expr(xi=x, tau=t))
     if callable(value):
         fn = value
-        return SpaceTimeFunction(description=f"<{getattr(fn, '__name__', 'callable')}>", _value=lambda x, t: fn(x, t))
+        return SpaceTimeFunction(
+            description=f"<{getattr(fn, '__name__', 'callable')}>", source=fn, _value=lambda x, t: fn(x, t)
+        )
     raise InvalidInputError(field_name, value, "a load is a number, an expression in xi and tau, or a callable")
+
+
+def _rebuild_space_time_function(source: object) -> SpaceTimeFunction:
+    """The inverse of :meth:`SpaceTimeFunction.__reduce__`."""
+    return as_space_time_function(source, field_name="load")
