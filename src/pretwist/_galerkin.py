@@ -11,7 +11,7 @@ rigid restraint removes one degree of freedom.
 
 The weak form of (38) is::
 
-    K = ∫ [W'' V''] [[Byy, Byz], [Byz, Bzz]] [W'' V'']ᵀ dξ + Σᵢ βᵢ qᵢ²
+    K = ∫ [W'' V''] [[Byy, Byz], [Byz, Bzz]] [W'' V'']ᵀ dξ + ∫ k (W² + V²) dξ + Σᵢ βᵢ qᵢ²
     M = ∫ M(ξ) (W² + V²) dξ
 
 with qᵢ the boundary quantity i (W'(0), W(0), ...).  Integrals use
@@ -168,6 +168,7 @@ class ElementGroup:
     section: Section
     val: FloatArray
     d2: FloatArray
+    foundation: FloatArray | None = None  # k at the points, (n_e, q); None without a foundation
 
 
 @dataclass(frozen=True)
@@ -226,6 +227,7 @@ class SampledBeam:
                     section=Section(*(f.reshape(x.shape) for f in section)),
                     val=val,
                     d2=d2,
+                    foundation=beam.foundation_stiffness(x) if beam.has_foundation else None,
                 )
             )
         return cls(disc, tuple(groups))
@@ -275,6 +277,9 @@ def _element_blocks(group: ElementGroup) -> tuple[FloatArray, FloatArray, FloatA
     kyy = (d2 * (w * s.Bzz)[:, None, :]) @ d2t
     kzy = (d2 * (w * s.Byz)[:, None, :]) @ d2t
     mm = (val * (w * s.M)[:, None, :]) @ valt
+    if group.foundation is not None:  # ∫ k (W² + V²): the same in both planes
+        kk = (val * (w * group.foundation)[:, None, :]) @ valt
+        kzz, kyy = kzz + kk, kyy + kk
     return kzz, kyy, kzy, mm
 
 
@@ -404,6 +409,9 @@ def projected_matrices(sampled: SampledBeam, ends: Ends, vectors: FloatArray) ->
         stiffness += _weighted_gram(kz, w * s.Byy, kz) + _weighted_gram(ky, w * s.Bzz, ky) + coupling + coupling.T
         wm = w * s.M
         mass += _weighted_gram(vz, wm, vz) + _weighted_gram(vy, wm, vy)
+        if group.foundation is not None:
+            wk = w * group.foundation
+            stiffness += _weighted_gram(vz, wk, vz) + _weighted_gram(vy, wk, vy)
     boundary = disc.boundary_dofs()
     for i, beta in enumerate(ends.beta):
         if np.isfinite(beta) and beta > 0:

@@ -28,6 +28,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .ends import Ends, Plane
 from .errors import InvalidInputError
 from .laws import Interpolation, Law, as_law
 
@@ -80,6 +81,9 @@ class Beam:
     B2: Law | None = None
     twist: Law | None = None
     M: Law
+    #: A distributed spring k(ξ) ≥ 0 in both planes (a Winkler foundation): the operator
+    #: gains + k W and + k V, the energy ½∫ k (W² + V²) dξ.  None is k = 0.
+    foundation: Law | None = None
 
     def __post_init__(self) -> None:
         fixed = (self.Byy, self.Bzz, self.Byz)
@@ -101,6 +105,7 @@ class Beam:
         Byz: object = 0.0,
         M: object = 1.0,
         interpolation: Interpolation | str = Interpolation.LINEAR,
+        foundation: object = None,
     ) -> Beam:
         """A beam given by its fixed-frame rigidities (Eqs. 3–4).
 
@@ -113,6 +118,9 @@ class Beam:
             Bzz=as_law(Bzz, field_name="beam.Bzz", interpolation=rule),
             Byz=as_law(Byz, field_name="beam.Byz", interpolation=rule),
             M=as_law(M, field_name="beam.M", interpolation=rule),
+            foundation=None
+            if foundation is None
+            else as_law(foundation, field_name="beam.foundation", interpolation=rule),
         )
 
     @classmethod
@@ -124,6 +132,7 @@ class Beam:
         twist: object = 0.0,
         M: object = 1.0,
         interpolation: Interpolation | str = Interpolation.LINEAR,
+        foundation: object = None,
     ) -> Beam:
         """A beam given by principal rigidities B1, B2 and the pretwist angle θ (radians).
 
@@ -135,6 +144,9 @@ class Beam:
             B2=as_law(B2, field_name="beam.B2", interpolation=rule),
             twist=as_law(twist, field_name="beam.twist", interpolation=rule),
             M=as_law(M, field_name="beam.M", interpolation=rule),
+            foundation=None
+            if foundation is None
+            else as_law(foundation, field_name="beam.foundation", interpolation=rule),
         )
 
     @classmethod
@@ -150,6 +162,28 @@ class Beam:
 
     def with_mass(self, M: object) -> Beam:
         return replace(self, M=as_law(M, field_name="beam.M"))
+
+    def with_foundation(self, k: object) -> Beam:
+        """The same beam on a Winkler foundation of stiffness k(ξ) ≥ 0 (both planes)."""
+        return replace(self, foundation=as_law(k, field_name="beam.foundation"))
+
+    @property
+    def has_foundation(self) -> bool:
+        law = self.foundation
+        return law is not None and not (law.is_constant and float(law(np.zeros(1))[0]) == 0.0)
+
+    def foundation_stiffness(self, xi: ArrayLike) -> FloatArray:
+        """k(ξ) at the stations ``xi`` (zeros without a foundation)."""
+        x = np.asarray(xi, dtype=float)
+        return np.zeros_like(x) if self.foundation is None else self.foundation(x)
+
+    def rigid_body_motions(self, ends: Ends) -> dict[Plane, FloatArray]:
+        """The rigid motions a + bξ of this beam with ``ends``: those the ends allow, and none
+        on a foundation (it resists every motion)."""
+        motions = ends.rigid_body_motions()
+        if self.has_foundation:
+            return {plane: np.zeros((0, 2)) for plane in motions}
+        return motions
 
     # --- evaluation ------------------------------------------------------------------------
 
@@ -240,6 +274,7 @@ class Beam:
                 ("B2", self.B2),
                 ("twist", self.twist),
                 ("M", self.M),
+                ("foundation", self.foundation),
             )
             if law is not None
         }
@@ -270,6 +305,12 @@ class Beam:
                     f"{values[name][i]:.6g} at {_where(values[name] <= 0, x)}",
                     f"{name} must be positive everywhere on [0, 1]",
                 )
+        if "foundation" in values and np.any(values["foundation"] < 0):
+            bad = values["foundation"] < 0
+            i = int(np.argmax(bad))
+            raise InvalidInputError(
+                "beam.foundation", f"{values['foundation'][i]:.6g} at {_where(bad, x)}", "a foundation stiffness >= 0"
+            )
         for name in ("M", "Byy", "Bzz", "B1", "B2", "Byz"):
             if name in values:
                 size = np.abs(values[name])

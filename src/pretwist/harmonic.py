@@ -274,7 +274,7 @@ def _resonance_refusal(
     both sides: ϖ = Λn(1 ∓ 1e-10) is refused and Λn(1 ∓ 1e-6) is not.
     """
     if omega == 0.0:
-        if any(m.shape[0] for m in ends.rigid_body_motions().values()):
+        if any(m.shape[0] for m in beam.rigid_body_motions(ends).values()):
             raise ResonanceError(
                 "omega = 0 with ends that allow rigid-body motion (Lambda = 0): a static load has no "
                 "steady solution; restrain the beam or give omega > 0"
@@ -447,7 +447,7 @@ def _static_load_response(
 
     if zero(loads.P) and zero(loads.Q) and not loads.points:
         return None
-    if any(m.shape[0] for m in ends.rigid_body_motions().values()):
+    if any(m.shape[0] for m in beam.rigid_body_motions(ends).values()):
         return None
     from .transfer import harmonic_state
 

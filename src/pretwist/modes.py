@@ -192,7 +192,7 @@ def _galerkin_modes(
     the first convergence check use it (more modes never need less)."""
     edges = element_edges(beam.breakpoints)
     elements = edges.size - 1
-    rigid = ends.rigid_body_motions()
+    rigid = beam.rigid_body_motions(ends)
     n_rigid = sum(m.shape[0] for m in rigid.values())
     bmin, bmax, mmin, mmax = beam.rigidity_bounds
     # shift, about the first free-free elastic eigenvalue (4.730⁴ B/M): it keeps μ = 1/(λ + σ)

@@ -43,7 +43,7 @@ from .timefunctions import as_time_function
 __all__ = ["Problem", "load_problem", "parse_problem"]
 
 _SECTIONS = {"beam", "ends", "title", "excitation", "initial", "damping", "harmonic"}
-_BEAM_KEYS = {"B1", "B2", "twist", "M", "Byy", "Bzz", "Byz", "interpolation"}
+_BEAM_KEYS = {"B1", "B2", "twist", "M", "Byy", "Bzz", "Byz", "interpolation", "foundation"}
 _ENDS_KEYS = {"beta", "left", "right"}
 _EXCITATION_KEYS = {"F", "Fstar", "P", "Q", "point"}
 _POINT_KEYS = {"at", "P", "Q"}
@@ -239,11 +239,17 @@ def _parse_beam(table: Mapping[str, Any]) -> Beam:
         for key in ("B1", "B2"):
             if key not in table:
                 raise InvalidInputError(f"beam.{key}", None, "B1 and B2 are both required")
-        return Beam.principal(B1=table["B1"], B2=table["B2"], twist=table.get("twist", 0.0), M=mass, interpolation=rule)
+        return Beam.principal(
+            B1=table["B1"], B2=table["B2"], twist=table.get("twist", 0.0), M=mass, interpolation=rule,
+            foundation=table.get("foundation"),
+        )  # fmt: skip
     for key in ("Byy", "Bzz"):
         if key not in table:
             raise InvalidInputError(f"beam.{key}", None, "give Byy and Bzz (Byz defaults to 0), or B1 and B2")
-    return Beam.fixed_frame(Byy=table["Byy"], Bzz=table["Bzz"], Byz=table.get("Byz", 0.0), M=mass, interpolation=rule)
+    return Beam.fixed_frame(
+        Byy=table["Byy"], Bzz=table["Bzz"], Byz=table.get("Byz", 0.0), M=mass, interpolation=rule,
+        foundation=table.get("foundation"),
+    )  # fmt: skip
 
 
 def _parse_ends(table: Mapping[str, Any]) -> Ends:

@@ -40,7 +40,7 @@ from ._chebyshev import PiecewiseChebyshev, fit
 from ._values import freeze_arrays
 from .beam import Beam
 from .ends import Ends, Plane
-from .errors import StaticallySingularError
+from .errors import InvalidInputError, StaticallySingularError
 
 __all__ = [
     "IntegralFunctions",
@@ -219,6 +219,17 @@ def _state_basis(f: IntegralFunctions, x: FloatArray) -> FloatArray:
     return y
 
 
+def _refuse_foundation(beam: Beam) -> None:
+    """The closed forms (A9)–(A13) hold without a foundation: refuse rather than be wrong."""
+    if beam.has_foundation:
+        raise InvalidInputError(
+            "beam.foundation",
+            beam.foundation.description if beam.foundation is not None else None,
+            "no foundation for shifting functions and the stiffness matrix yet (their closed forms (A9)-(A13) "
+            "assume none); loads, initial conditions and the direct harmonic method take it",
+        )
+
+
 def check_statically_determinate(ends: Ends) -> None:
     """Raise :class:`StaticallySingularError` if ``ends`` allow a rigid-body motion."""
     problems = []
@@ -269,6 +280,7 @@ def shifting_functions(beam: Beam, ends: Ends, *, integrals: IntegralFunctions |
     >>> float(sf.g(xi)[5, 0]), 1.5 * 0.25 - 0.5 * 0.125
     (0.3125, 0.3125)
     """
+    _refuse_foundation(beam)
     check_statically_determinate(ends)
     f = integrals if integrals is not None else integral_functions(beam)
     b0, b1 = ends.boundary_matrices()

@@ -153,6 +153,9 @@ def _collocation_pencil(model: TransferModel) -> tuple[FloatArray, NDArray[np.in
     A0[..., 4, 5] = 1.0
     A0[..., 5, 2], A0[..., 5, 6] = cyz, cyy
     A0[..., 6, 7] = 1.0
+    # a foundation: Sw' = λ M W − k W, Sv' = λ M V − k V
+    k = model.beam.foundation_stiffness(xi)
+    A0[..., 3, 0], A0[..., 7, 4] = -k, -k
     h = np.diff(model.edges)
     n_sub = h.size
     eye = np.eye(8)
@@ -331,7 +334,7 @@ def transfer_roots(beam: Beam, ends: Ends, count: int) -> tuple[FloatArray, Tran
     soft springs put roots of 1e-8) until each bracket holds one root, or
     holds a cluster narrower than 1e-13 relative (an exact degeneracy).
     """
-    rigid = sum(m.shape[0] for m in ends.rigid_body_motions().values())
+    rigid = sum(m.shape[0] for m in beam.rigid_body_motions(ends).values())
     hi = _upper_bound(beam, count)
     if count_below(beam, ends, np.sqrt(hi)) < count:
         raise ConvergenceError(f"transfer-matrix count found fewer than {count} modes below the bound {hi:g}")
@@ -401,7 +404,7 @@ def transfer_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mode
     precision and the collocation is fixed; the error estimate says what was reached.
     """
     lam, model = transfer_roots(beam, ends, count)
-    rigid = sum(m.shape[0] for m in ends.rigid_body_motions().values())
+    rigid = sum(m.shape[0] for m in beam.rigid_body_motions(ends).values())
     lam, lam_error = _rayleigh_refined(model, ends, lam, rigid)
     relative = lam_error / (2 * np.maximum(lam, np.finfo(float).tiny))  # on Λ, not Λ²
     if np.any(relative[rigid:] > max(tolerance, _REFUSAL)):
@@ -471,7 +474,7 @@ def _rayleigh_ritz(model: TransferModel, ends: Ends, lam: FloatArray) -> FloatAr
     finite = [i for i, b in enumerate(ends.beta) if 0.0 < b < np.inf]
     bmin, _, _, mmax = model.beam.rigidity_bounds
     near_rigid = 5.0 * bmin / mmax  # 1% of the free-free beam's first elastic λ (≥ 500 bmin/mmax)
-    motions = ends.rigid_body_motions()
+    motions = model.beam.rigid_body_motions(ends)
     rigid = rigid_states(model, motions) if any(m.shape[0] for m in motions.values()) else np.zeros((0,))
 
     def mass_product(a: FloatArray, b: FloatArray) -> FloatArray:
@@ -515,6 +518,10 @@ def _rayleigh_ritz(model: TransferModel, ends: Ends, lam: FloatArray) -> FloatAr
             + np.einsum("isp,jsp,sp->ij", Mv, Mw, weight * cwv)
             + np.einsum("isp,jsp,sp->ij", Mv, Mv, weight * cvv)
         )
+        if model.beam.has_foundation:  # ∫ k (W² + V²)
+            wk = weight * model.beam.foundation_stiffness(xi)
+            strain += np.einsum("isp,jsp,sp->ij", states[..., 0], states[..., 0], wk)
+            strain += np.einsum("isp,jsp,sp->ij", states[..., 4], states[..., 4], wk)
         ends_q = _end_quantities(states)  # (m, 8)
         for i in finite:
             strain += ends.beta[i] * np.outer(ends_q[:, i], ends_q[:, i])
@@ -727,7 +734,7 @@ def transfer_shapes(ends: Ends, lam: FloatArray, error: FloatArray, model: Trans
     blocks: list[FloatArray] = []
     clusters: list[tuple[int, int]] = []
     if rigid:
-        blocks.append(rigid_states(model, ends.rigid_body_motions()))
+        blocks.append(rigid_states(model, model.beam.rigid_body_motions(ends)))
     freq = np.sqrt(np.maximum(lam, 0.0))
     i = rigid
     while i < lam.size:

@@ -1,0 +1,86 @@
+"""A distributed spring k(ξ) (a Winkler foundation) enters every solver through the operator:
+on a uniform beam (B = M = 1) it shifts every eigenvalue by k, Λ² = Λ0² + k, with the same
+shapes, so each solver can be checked against the closed form of the beam without it."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from pretwist import Beam, Ends, InvalidInputError, natural_frequencies, shifting_functions
+from pretwist.excitation import Excitation, InitialConditions
+from pretwist.harmonic import HarmonicLoads, HarmonicPoint, harmonic_response
+from pretwist.response import transient_response
+
+K = 37.0
+
+
+@pytest.mark.parametrize("restraints", [("hinged", "hinged"), ("clamped", "free"), ("free", "free")])
+@pytest.mark.parametrize("method", ["galerkin", "transfer"])
+def test_modes_on_a_foundation_shift_by_k(restraints: tuple[str, str], method: str) -> None:
+    """Free-free ends have no rigid modes on a foundation: their zeros become sqrt(k)."""
+    ends = Ends.from_restraints(left=restraints[0], right=restraints[1])
+    bare = natural_frequencies(Beam.uniform(), ends, 6, method=method)
+    on = natural_frequencies(Beam.uniform().with_foundation(K), ends, 6, method=method)
+    expected = np.sqrt(bare.frequencies**2 + K)
+    assert on.rigid_body_modes == 0
+    assert np.all(np.abs(on.frequencies - expected) <= on.error_estimate + bare.error_estimate + 1e-13 * expected)
+    x = np.linspace(0.0, 1.0, 9)
+    elastic = slice(bare.rigid_body_modes, 6)  # the same shapes (up to the rigid ones' basis)
+    np.testing.assert_allclose(np.abs(on.shapes(x).W[elastic]), np.abs(bare.shapes(x).W[elastic]), atol=1e-8)
+
+
+@pytest.mark.parametrize("method", ["direct", "modal"])
+def test_harmonic_response_on_a_foundation_is_the_bare_one_at_a_lower_frequency(method: str) -> None:
+    """(B W'''' + k W − ϖ² M W = P) is the bare beam at ϖ'² = ϖ² − k."""
+    ends = Ends.from_restraints(left="clamped", right="free")
+    loads = HarmonicLoads.of(P="0.1*(1 + xi)", points=(HarmonicPoint(at=0.4, P=0.01, Q=0.003),))
+    x = np.linspace(0.0, 1.0, 11)
+    omega = 9.0
+    on = harmonic_response(Beam.uniform().with_foundation(K), ends, omega, loads, method=method)
+    bare = harmonic_response(Beam.uniform(), ends, math.sqrt(omega**2 - K), loads, method=method)
+    (w1, v1), (w0, v0) = on.amplitudes(x), bare.amplitudes(x)
+    peak = max(np.max(np.abs(w0)), np.max(np.abs(v0)))
+    assert max(np.max(np.abs(w1 - w0)), np.max(np.abs(v1 - v0))) <= 1e-9 * peak
+
+
+def test_transient_free_vibration_on_a_foundation_has_the_shifted_frequency() -> None:
+    """Hinged-hinged, W0 = sin(pi xi): W = sin(pi xi) cos(sqrt(pi^4 + k) tau), the closed form."""
+    ends = Ends.from_restraints(left="hinged", right="hinged")
+    tau = np.linspace(0.0, 2.0, 41)
+    result = transient_response(
+        Beam.uniform().with_foundation(K), ends, Excitation(), tau, initial=InitialConditions.of(W0="sin(pi*xi)"),
+        modes=12, tolerance=1e-9,
+    )  # fmt: skip
+    w, v = result.displacements([0.5])
+    np.testing.assert_allclose(w[:, 0], np.cos(math.sqrt(math.pi**4 + K) * tau), atol=1e-9)
+    np.testing.assert_allclose(v, 0.0, atol=1e-12)
+
+
+def test_statics_refuse_a_foundation_rather_than_ignore_it() -> None:
+    """The closed forms (A9)-(A13) assume no foundation: shifting functions, the stiffness matrix and
+    boundary inputs say so instead of returning the bare beam's answer."""
+    beam = Beam.uniform().with_foundation(K)
+    ends = Ends.from_restraints(left="clamped", right="free")
+    with pytest.raises(InvalidInputError, match="beam.foundation"):
+        shifting_functions(beam, ends)
+    with pytest.raises(InvalidInputError, match="beam.foundation"):
+        transient_response(beam, ends, Excitation.of(F={2: "0.01*sin(tau)"}), [0.0, 1.0])
+    with pytest.raises(InvalidInputError, match="beam.foundation"):
+        Beam.uniform().with_foundation("-1 + xi")
+
+
+def test_a_problem_file_takes_a_foundation(tmp_path, capsys) -> None:
+    import json
+
+    from pretwist.cli import main
+
+    path = tmp_path / "f.toml"
+    path.write_text(
+        '[beam]\nByy = 1.0\nBzz = 1.0\nM = 1.0\nfoundation = 37.0\n[ends]\nleft = "hinged"\nright = "hinged"\n'
+    )
+    assert main(["modes", str(path), "--count", "2", "--json"]) == 0
+    frequencies = json.loads(capsys.readouterr().out)["frequencies"]
+    np.testing.assert_allclose(frequencies, [math.sqrt(math.pi**4 + K)] * 2, rtol=1e-11)
