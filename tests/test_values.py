@@ -207,3 +207,32 @@ def test_time_functions_and_transient_problems_pickle_and_compare_by_data() -> N
     back = round_trip(problem)
     assert back == problem
     np.testing.assert_array_equal(back.solve().displacements([1.0])[0], problem.solve().displacements([1.0])[0])
+
+
+def test_the_modal_layer_projections_are_orthonormality_and_the_closed_form() -> None:
+    """ModalQuadrature, the one place of the mass product (Eq. 44) and the load projection:
+    the modes of a table blade are mass-orthonormal under it, and on a uniform hinged-hinged
+    beam (Wn = sqrt(2) sin n pi xi) a unit load projects to sqrt(2) (1 - cos n pi)/(n pi)."""
+    from pretwist._modal import ModalQuadrature
+
+    x = np.linspace(0.0, 1.0, 25)
+    table = Beam.principal(
+        B1={"xi": x, "value": 1 - 0.5 * x}, B2={"xi": x, "value": 30 * (1 - 0.5 * x)}, twist={"xi": x, "value": x},
+        M={"xi": x, "value": 1 - 0.3 * x**2},
+    )  # fmt: skip
+    modes = natural_frequencies(table, Ends.from_restraints(left="clamped", right="free"), 8)
+    quadrature = ModalQuadrature.of(table, modes)
+    gram = quadrature.mass_projection(quadrature.shape_w.T, quadrature.shape_v.T)
+    np.testing.assert_allclose(gram, np.eye(8), atol=1e-11)
+    hinged = natural_frequencies(
+        Beam.fixed_frame(Byy=1.0, Bzz=2.0), Ends.from_restraints(left="hinged", right="hinged"), 6
+    )
+    q = ModalQuadrature.of(Beam.fixed_frame(Byy=1.0, Bzz=2.0), hinged)
+    ones, zeros = np.ones_like(q.points), np.zeros_like(q.points)
+    projected = q.load_projection(ones, zeros)
+    w_plane = np.max(np.abs(hinged.shapes(np.linspace(0.05, 0.95, 7)).W), axis=1) > 0.1  # the z-plane modes
+    for k in np.nonzero(w_plane)[0]:
+        order = round(float(np.sqrt(hinged.frequencies[k])) / np.pi)
+        expected = np.sqrt(2) * (1 - np.cos(order * np.pi)) / (order * np.pi)
+        assert abs(abs(projected[k]) - abs(expected)) <= 1e-12, (k, order)
+    assert np.count_nonzero(w_plane) >= 3

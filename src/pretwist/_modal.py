@@ -157,3 +157,34 @@ def _gauss_legendre(n: int) -> tuple[FloatArray, FloatArray]:
     t.flags.writeable = False
     w.flags.writeable = False
     return t, w
+
+
+@dataclass(frozen=True)
+class ModalQuadrature:
+    """The modes at the span quadrature points, and the projections every modal solver makes.
+
+    One place for the mass inner product of Eq. (44), ∫ M (Ŵₙ w + V̂ₙ v) dξ, and for the
+    load projection ∫ (Ŵₙ p + V̂ₙ q) dξ (Eqs. 45–47, 61–63): the transient and the harmonic
+    solvers project boundary inputs (through the shifting functions), loads and initial
+    conditions with it.
+    """
+
+    points: FloatArray  # (n_q,)
+    weights: FloatArray  # (n_q,)
+    mass: FloatArray  # M times the weights, (n_q,)
+    shape_w: FloatArray  # (n_modes, n_q)
+    shape_v: FloatArray
+
+    @classmethod
+    def of(cls, beam: Beam, modes: Modes) -> ModalQuadrature:
+        points, weights = span_quadrature(beam, modes.count)
+        shape_w, shape_v = modes.displacements(points)
+        return cls(points, weights, beam.M(points) * weights, shape_w, shape_v)
+
+    def mass_projection(self, w: FloatArray, v: FloatArray) -> FloatArray:
+        """∫ M (Ŵₙ w + V̂ₙ v) dξ for fields w, v at the points, (n_q, ...) → (n_modes, ...)."""
+        return np.asarray((self.shape_w * self.mass) @ w + (self.shape_v * self.mass) @ v)
+
+    def load_projection(self, p: FloatArray, q: FloatArray) -> FloatArray:
+        """∫ (Ŵₙ p + V̂ₙ q) dξ for loads p, q at the points, (n_q, ...) → (n_modes, ...)."""
+        return np.asarray((self.shape_w * self.weights) @ p + (self.shape_v * self.weights) @ q)

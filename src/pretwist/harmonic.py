@@ -28,12 +28,13 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._modal import ModalQuadrature
 from ._values import freeze_arrays
 from .beam import Beam
 from .ends import Ends, input_index
 from .errors import ConvergenceError, InvalidInputError, ResonanceError
 from .laws import Law, as_law
-from .modes import MAX_MODES, EigenSolver, Modes, natural_frequencies, span_quadrature
+from .modes import MAX_MODES, EigenSolver, Modes, natural_frequencies
 from .statics import ShiftingFunctions, check_statically_determinate, shifting_functions
 
 __all__ = ["HarmonicLoads", "HarmonicPoint", "HarmonicResponse", "harmonic_response", "frequency_response"]
@@ -373,16 +374,15 @@ def _modal(
             raise InvalidInputError("damping", np.asarray(damping).tolist(), "ratios in [0, 1), one or one per mode")
         for omega in omegas:
             _resonance_check(modes, float(omega), zeta)
-        xq, wq = span_quadrature(beam, count)  # split at the stations of a table
-        shape_w, shape_v = modes.displacements(xq)
-        force = (shape_w * wq) @ loads.P(xq) + (shape_v * wq) @ loads.Q(xq)
+        quadrature = ModalQuadrature.of(beam, modes)  # split at the stations of a table
+        xq = quadrature.points
+        force = quadrature.load_projection(loads.P(xq), loads.Q(xq))
         for p in loads.points:
             pw, pv = modes.displacements([p.at])
             force = force + pw[:, 0] * p.P + pv[:, 0] * p.Q
         if shifting is not None:
             g = shifting.evaluate(xq)
-            mass = beam.M(xq) * wq
-            a = ((shape_w * mass) @ g.g.T + (shape_v * mass) @ g.gbar.T) @ boundary  # Σᵢ aₙᵢ F̂ᵢ
+            a = quadrature.mass_projection(g.g.T, g.gbar.T) @ boundary  # Σᵢ aₙᵢ F̂ᵢ
         else:
             a = np.zeros(count)
         lam = modes.frequencies

@@ -35,12 +35,13 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _duhamel
+from ._modal import ModalQuadrature
 from ._values import freeze_arrays
 from .beam import Beam
 from .ends import Ends
 from .errors import ConvergenceError, InvalidInputError
 from .excitation import Excitation, InitialConditions
-from .modes import MAX_MODES, EigenSolver, Modes, ModeShapes, natural_frequencies, span_quadrature
+from .modes import MAX_MODES, EigenSolver, Modes, ModeShapes, natural_frequencies
 from .statics import ShiftingFunctions, check_statically_determinate, shifting_functions
 from .timefunctions import TimeFunction
 
@@ -361,13 +362,12 @@ def _solve(
     zeta = _damping(damping, count)
     freq = modes.frequencies
     rigid = freq == 0.0
-    xq, wq = span_quadrature(beam, count)
-    shape_w, shape_v = modes.displacements(xq)
-    mass = beam.M(xq) * wq
+    quadrature = ModalQuadrature.of(beam, modes)
+    xq = quadrature.points
     # aₙᵢ = ∫ M (Ŵₙ gᵢ + V̂ₙ ḡᵢ) dξ  (Eq. 63 without ϖ²)
     if shifting is not None:
         g = shifting.evaluate(xq)
-        a = (shape_w * mass) @ g.g.T + (shape_v * mass) @ g.gbar.T  # (n_modes, 8)
+        a = quadrature.mass_projection(g.g.T, g.gbar.T)  # (n_modes, 8)
     else:
         a = np.zeros((count, 8))
     boundary = excitation.boundary(ends)
@@ -390,10 +390,10 @@ def _solve(
     def load_projection(s: FloatArray) -> FloatArray:
         """fₙ(s): distributed and point loads projected on the modes; (n_modes, n_s)."""
         out = np.zeros((count, s.size))
-        if not excitation.P.is_zero:
-            out += (shape_w * wq) @ excitation.P(xq[:, None], s[None, :])
-        if not excitation.Q.is_zero:
-            out += (shape_v * wq) @ excitation.Q(xq[:, None], s[None, :])
+        if not (excitation.P.is_zero and excitation.Q.is_zero):
+            out += quadrature.load_projection(
+                excitation.P(xq[:, None], s[None, :]), excitation.Q(xq[:, None], s[None, :])
+            )
         for k, p in enumerate(excitation.points):
             if not p.P.is_zero:
                 out += point_w[k][:, None] * p.P(s)[None, :]
@@ -409,8 +409,8 @@ def _solve(
     base = np.linspace(0.0, end, 201)  # a floor of 200 intervals; refine_grid splits where needed
     samples = np.array([b for b in excitation.breakpoints() if 0.0 < b < end])
     grid = np.unique(np.concatenate([[0.0], t, base, samples]))
-    u0 = (shape_w * mass) @ initial.W0(xq) + (shape_v * mass) @ initial.V0(xq)
-    v0 = (shape_w * mass) @ initial.W0_rate(xq) + (shape_v * mass) @ initial.V0_rate(xq)
+    u0 = quadrature.mass_projection(initial.W0(xq), initial.V0(xq))
+    v0 = quadrature.mass_projection(initial.W0_rate(xq), initial.V0_rate(xq))
     U = np.zeros((count, t.size))
     Ur = np.zeros((count, t.size))
     integration = np.zeros(count)
