@@ -84,3 +84,34 @@ def test_a_problem_file_takes_a_foundation(tmp_path, capsys) -> None:
     assert main(["modes", str(path), "--count", "2", "--json"]) == 0
     frequencies = json.loads(capsys.readouterr().out)["frequencies"]
     np.testing.assert_allclose(frequencies, [math.sqrt(math.pi**4 + K)] * 2, rtol=1e-11)
+
+
+@pytest.mark.parametrize(
+    "ends",
+    [Ends.from_betas([1e8, 1e-8, 3.0, math.inf, 0, 0, 0, 0]), Ends.from_restraints(left="clamped", right="free")],
+    ids=["springs 1e-8..1e8, free tip", "clamped-free"],
+)
+def test_a_tabled_foundation_with_a_kink_on_an_adversarial_beam_two_methods_agree(ends: Ends) -> None:
+    """B2/B1 = 1e4, three turns of twist, a foundation table with a kink at 0.3.  The foundation's
+    stations were not element edges: Galerkin integrated across the kink (4e-7 off, estimate 3e-12)
+    and the transfer method refused.  Galerkin and transfer share no code: they agree within both
+    estimates, and the direct and modal harmonic responses within the modal estimate."""
+    beam = Beam.principal(
+        B1="0.5*(1 - 0.4*xi)", B2="5000*(1 - 0.4*xi)", twist="3*pi*xi", M="1 - 0.5*xi",
+        foundation={"xi": [0, 0.3, 1], "value": [2, 0.5, 0.1]},
+    )  # fmt: skip
+    assert 0.3 in beam.breakpoints
+    galerkin = natural_frequencies(beam, ends, 4)
+    transfer = natural_frequencies(beam, ends, 4, method="transfer")
+    assert np.all(
+        np.abs(galerkin.frequencies - transfer.frequencies) <= galerkin.error_estimate + transfer.error_estimate
+    )
+    loads = HarmonicLoads.of(P="0.1", points=(HarmonicPoint(at=0.6, P=0.01, Q=0.005),))
+    omega = 0.5 * float(galerkin.frequencies[0])
+    x = np.linspace(0.0, 1.0, 21)
+    direct = harmonic_response(beam, ends, omega, loads)
+    modal = harmonic_response(beam, ends, omega, loads, method="modal")
+    (dw, dv), (mw, mv) = direct.amplitudes(x), modal.amplitudes(x)
+    assert (
+        max(np.max(np.abs(mw - dw)), np.max(np.abs(mv - dv))) <= modal.truncation_estimate + direct.truncation_estimate
+    )

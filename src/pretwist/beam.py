@@ -222,7 +222,7 @@ class Beam:
     @cached_property
     def breakpoints(self) -> tuple[float, ...]:
         """Interior points where some law is only piecewise smooth (table stations)."""
-        laws = (self.Byy, self.Bzz, self.Byz, self.B1, self.B2, self.twist, self.M)
+        laws = (self.Byy, self.Bzz, self.Byz, self.B1, self.B2, self.twist, self.M, self.foundation)
         points = sorted({p for law in laws if law is not None for p in law.breakpoints})
         return tuple(points)
 
@@ -237,7 +237,7 @@ class Beam:
         from ._chebyshev import fit
 
         def coefficients(x: FloatArray) -> FloatArray:
-            return np.stack([*self.compliance(x), self.M(x)])
+            return np.stack([*self.compliance(x), self.M(x), self.foundation_stiffness(x)])
 
         series = fit(coefficients, breakpoints=self.breakpoints, tolerance=1e-13, max_points=33, max_panels=4096)
         return tuple(float(e) for e in series.edges)
