@@ -27,7 +27,6 @@ os.environ["OMP_NUM_THREADS"] = "1"
 
 import argparse  # noqa: E402
 import json  # noqa: E402
-import math  # noqa: E402
 import subprocess  # noqa: E402
 import sys  # noqa: E402
 from pathlib import Path  # noqa: E402
@@ -38,6 +37,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 sys.path.insert(0, str(HERE.parent / "tests"))
 from _fe_sparse import cantilever_frequencies  # noqa: E402
+from _pybmodes import cantilever_solver  # noqa: E402
 from _timing import cpu_median  # noqa: E402
 from nrel_blade import dimensionless, nrel_columns, resampled  # noqa: E402
 from pretwist import Beam, Ends, natural_frequencies, shifting_functions  # noqa: E402
@@ -59,34 +59,12 @@ def max_rel_error(values: np.ndarray, reference: np.ndarray) -> float:
 
 
 def pybmodes_case(table: dict[str, np.ndarray], elements: int, reference: np.ndarray) -> dict[str, float] | None:
-    """The NREL blade in pybmodes, SI, uniform mesh of ``elements``; flap and edge bending only
-    (torsion and axial made very stiff, rotary inertia negligible)."""
-    try:
-        from pybmodes.io.bmi import BMIFile, ScalingFactors, TipMassProps
-        from pybmodes.io.sec_props import SectionProperties
-        from pybmodes.models._pipeline import run_fem
-    except ImportError:
+    """The NREL blade in pybmodes, SI, on a uniform mesh of ``elements``."""
+    solve = cantilever_solver(
+        table["xi"], table["twist_deg"], table["mass"], table["flap"], table["edge"], LENGTH, elements, COUNT
+    )
+    if solve is None:
         return None
-    x = table["xi"]
-    tiny = 1e-9 * np.ones_like(x)
-    big = 1e4 * np.maximum(table["flap"], table["edge"])
-    sp = SectionProperties(
-        title="nrel", n_secs=x.size, span_loc=x, str_tw=table["twist_deg"], tw_iner=table["twist_deg"],
-        mass_den=table["mass"], flp_iner=tiny, edge_iner=tiny, flp_stff=table["flap"], edge_stff=table["edge"],
-        tor_stff=big, axial_stff=1e6 * big, cg_offst=0 * x, sc_offst=0 * x, tc_offst=0 * x,
-    )  # fmt: skip
-    bmi = BMIFile(
-        title="nrel", echo=False, beam_type=1, rot_rpm=0.0, rpm_mult=1.0, radius=LENGTH, hub_rad=0.0,
-        precone=0.0, bl_thp=0.0, hub_conn=1, n_modes_print=COUNT, tab_delim=False, mid_node_tw=False,
-        tip_mass=TipMassProps(0, 0, 0, 0, 0, 0, 0, 0, 0), id_mat=1, sec_props_file="",
-        scaling=ScalingFactors(), n_elements=elements, el_loc=np.linspace(0.0, 1.0, elements + 1),
-    )  # fmt: skip
-    scale = LENGTH**2 * math.sqrt(table["mass"][0] / table["flap"][0])
-
-    def solve() -> np.ndarray:
-        result = run_fem(bmi, n_modes=COUNT + 4, sp=sp)
-        return np.sort(2 * math.pi * np.asarray(result.frequencies) * scale)[:COUNT]
-
     values = solve()
     return {"elements": elements, "seconds": cpu_median(solve, 7), "max_rel_error": max_rel_error(values, reference)}
 

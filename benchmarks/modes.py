@@ -16,7 +16,6 @@ os.environ["OPENBLAS_NUM_THREADS"] = "1"  # one BLAS thread for every method (be
 
 import argparse
 import json
-import math
 import sys
 from pathlib import Path
 
@@ -24,6 +23,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _fe_hermite import cantilever_frequencies  # noqa: E402
+from _pybmodes import cantilever_solver  # noqa: E402
 from _timing import cpu_median  # noqa: E402
 from pretwist import Beam, Ends, natural_frequencies  # noqa: E402
 from pretwist.paper import fig2_blade  # noqa: E402
@@ -41,40 +41,16 @@ def max_rel_error(values: np.ndarray, reference: np.ndarray) -> float:
 
 def pybmodes_case(elements: int, reference: np.ndarray) -> dict[str, float] | None:
     """The same blade in pybmodes (SI units: L = 10 m, EI0 = 1e6 N m^2, rho A0 = 100 kg/m)."""
-    try:
-        from pybmodes.io.bmi import BMIFile, ScalingFactors, TipMassProps
-        from pybmodes.io.sec_props import SectionProperties
-        from pybmodes.models._pipeline import run_fem
-    except ImportError:
-        return None
-    length, ei0, ra0 = 10.0, 1.0e6, 100.0
+    ei0, ra0 = 1.0e6, 100.0
     x = np.linspace(0.0, 1.0, 4 * elements + 1)
-    b1, b2, m = ei0 * (1 - 0.1 * x), ei0 * 100 * (1 - 0.1 * x) ** 3, ra0 * (1 - 0.1 * x)
-    tiny = 1e-9 * np.ones_like(x)
-    sp = SectionProperties(
-        title="fig2", n_secs=x.size, span_loc=x, str_tw=np.degrees(np.pi * x), tw_iner=np.degrees(np.pi * x),
-        mass_den=m, flp_iner=tiny, edge_iner=tiny, flp_stff=b1, edge_stff=b2, tor_stff=1e4 * b2,
-        axial_stff=1e6 * b2, cg_offst=0 * x, sc_offst=0 * x, tc_offst=0 * x,
-    )  # fmt: skip
-    bmi = BMIFile(
-        title="fig2", echo=False, beam_type=1, rot_rpm=0.0, rpm_mult=1.0, radius=length, hub_rad=0.0,
-        precone=0.0, bl_thp=0.0, hub_conn=1, n_modes_print=COUNT, tab_delim=False, mid_node_tw=False,
-        tip_mass=TipMassProps(0, 0, 0, 0, 0, 0, 0, 0, 0), id_mat=1, sec_props_file="",
-        scaling=ScalingFactors(), n_elements=elements, el_loc=np.linspace(0.0, 1.0, elements + 1),
-    )  # fmt: skip
-
-    def solve() -> np.ndarray:
-        result = run_fem(bmi, n_modes=COUNT + 4, sp=sp)
-        omega = 2 * math.pi * np.asarray(result.frequencies)
-        return omega * length**2 * math.sqrt(ra0 / ei0)
-
-    freq = solve()
-    bending = np.sort(freq)[:COUNT]
-    return {
-        "elements": elements,
-        "seconds": cpu_median(solve, 15),
-        "max_rel_error": max_rel_error(bending, reference),
-    }
+    b2 = ei0 * 100 * (1 - 0.1 * x) ** 3
+    solve = cantilever_solver(
+        x, np.degrees(np.pi * x), ra0 * (1 - 0.1 * x), ei0 * (1 - 0.1 * x), b2, 10.0, elements, COUNT, axial=1e6 * b2
+    )
+    if solve is None:
+        return None
+    bending = solve()
+    return {"elements": elements, "seconds": cpu_median(solve, 15), "max_rel_error": max_rel_error(bending, reference)}
 
 
 def main() -> dict[str, object]:

@@ -118,9 +118,7 @@ class Beam:
             Bzz=as_law(Bzz, field_name="beam.Bzz", interpolation=rule),
             Byz=as_law(Byz, field_name="beam.Byz", interpolation=rule),
             M=as_law(M, field_name="beam.M", interpolation=rule),
-            foundation=None
-            if foundation is None
-            else as_law(foundation, field_name="beam.foundation", interpolation=rule),
+            foundation=_optional_foundation(foundation, rule),
         )
 
     @classmethod
@@ -144,9 +142,7 @@ class Beam:
             B2=as_law(B2, field_name="beam.B2", interpolation=rule),
             twist=as_law(twist, field_name="beam.twist", interpolation=rule),
             M=as_law(M, field_name="beam.M", interpolation=rule),
-            foundation=None
-            if foundation is None
-            else as_law(foundation, field_name="beam.foundation", interpolation=rule),
+            foundation=_optional_foundation(foundation, rule),
         )
 
     @classmethod
@@ -169,8 +165,7 @@ class Beam:
 
     @property
     def has_foundation(self) -> bool:
-        law = self.foundation
-        return law is not None and not (law.is_constant and float(law(np.zeros(1))[0]) == 0.0)
+        return self.foundation is not None and not self.foundation.is_zero
 
     def foundation_stiffness(self, xi: ArrayLike) -> FloatArray:
         """k(ξ) at the stations ``xi`` (zeros without a foundation)."""
@@ -335,6 +330,11 @@ class Beam:
                     f"{values['Byz'][i]:.6g} at {_where(bad, x)} (Byy*Bzz - Byz**2 = {det[i]:.6g})",
                     "the rigidity matrix must be positive definite: Byy*Bzz - Byz**2 > 0 on [0, 1]",
                 )
+
+
+def _optional_foundation(value: object, rule: Interpolation) -> Law | None:
+    """The foundation law of a constructor (None stays None: no foundation)."""
+    return None if value is None else as_law(value, field_name="beam.foundation", interpolation=rule)
 
 
 def _where(bad: NDArray[np.bool_], x: FloatArray) -> str:

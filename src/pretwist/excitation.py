@@ -140,4 +140,4 @@ class InitialConditions:
     @property
     def is_zero(self) -> bool:
         laws = (self.W0, self.V0, self.W0_rate, self.V0_rate)
-        return all(law.is_constant and float(law(np.array(0.0))) == 0.0 for law in laws)
+        return all(law.is_zero for law in laws)

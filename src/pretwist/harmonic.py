@@ -116,11 +116,7 @@ class HarmonicLoads:
 
     @property
     def has_distributed(self) -> bool:
-        return not (_is_zero(self.P) and _is_zero(self.Q))
-
-
-def _is_zero(law: Law) -> bool:
-    return law.is_constant and float(law(np.array(0.0))) == 0.0
+        return not (self.P.is_zero and self.Q.is_zero)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -441,11 +437,7 @@ def _static_load_response(
     ϖ²/Λn⁴ times the plain ones: a point load's series converged like N⁻³ and gave up past
     500 modes.  It is the direct solver at ϖ = 0, to 1e-2 of the tolerance.
     """
-
-    def zero(law: Law) -> bool:
-        return law.is_constant and float(law(np.zeros(1))[0]) == 0.0
-
-    if zero(loads.P) and zero(loads.Q) and not loads.points:
+    if not loads.has_distributed and not loads.points:
         return None
     if any(m.shape[0] for m in beam.rigid_body_motions(ends).values()):
         return None

@@ -119,6 +119,11 @@ class Law:
     def is_constant(self) -> bool:
         return self.kind is LawKind.CONSTANT
 
+    @property
+    def is_zero(self) -> bool:
+        """The constant 0 (a law that only evaluates to zeros is not recognised)."""
+        return self.is_constant and float(self(np.zeros(1))[0]) == 0.0
+
     @classmethod
     def constant(cls, value: float) -> Law:
         v = float(value)
