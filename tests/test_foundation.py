@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from pretwist import Beam, Ends, InvalidInputError, natural_frequencies, shifting_functions
+from pretwist import Beam, Ends, InvalidInputError, natural_frequencies
 from pretwist.excitation import Excitation, InitialConditions
 from pretwist.harmonic import HarmonicLoads, HarmonicPoint, harmonic_response
 from pretwist.response import transient_response
@@ -59,15 +59,9 @@ def test_transient_free_vibration_on_a_foundation_has_the_shifted_frequency() ->
     np.testing.assert_allclose(v, 0.0, atol=1e-12)
 
 
-def test_statics_refuse_a_foundation_rather_than_ignore_it() -> None:
-    """The closed forms (A9)-(A13) assume no foundation: shifting functions, the stiffness matrix and
-    boundary inputs say so instead of returning the bare beam's answer."""
-    beam = Beam.uniform().with_foundation(K)
-    ends = Ends.from_restraints(left="clamped", right="free")
-    with pytest.raises(InvalidInputError, match="beam.foundation"):
-        shifting_functions(beam, ends)
-    with pytest.raises(InvalidInputError, match="beam.foundation"):
-        transient_response(beam, ends, Excitation.of(F={2: "0.01*sin(tau)"}), [0.0, 1.0])
+def test_a_negative_foundation_is_refused_by_name() -> None:
+    """Shifting functions and boundary inputs on a foundation take the general static path
+    (tests/test_operator.py checks them against the closed form); a negative k is refused."""
     with pytest.raises(InvalidInputError, match="beam.foundation"):
         Beam.uniform().with_foundation("-1 + xi")
 

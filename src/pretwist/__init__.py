@@ -27,6 +27,7 @@ from .problems import HarmonicProblem, ModalProblem, TransientProblem
 from .response import ResponseFields, Transient, transient_response
 from .statics import (
     SYMMETRIC_DOFS,
+    GeneralShiftingFunctions,
     IntegralFunctions,
     ShiftingFunctions,
     ShiftingValues,
@@ -52,6 +53,7 @@ __all__ = [
     "Expression",
     "parse_expression",
     "IntegralFunctions",
+    "GeneralShiftingFunctions",
     "ShiftingFunctions",
     "ShiftingValues",
     "StiffnessMatrix",

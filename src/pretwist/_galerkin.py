@@ -9,13 +9,15 @@ degrees of freedom, so each spring βi of Eqs. (29)–(36) adds to one diagonal
 entry (a stiff spring stays a componentwise-local perturbation) and each
 rigid restraint removes one degree of freedom.
 
-The weak form of (38) is::
+The weak form of (38) is the operator's (:mod:`pretwist.operator`)::
 
-    K = ∫ [W'' V''] [[Byy, Byz], [Byz, Bzz]] [W'' V'']ᵀ dξ + ∫ k (W² + V²) dξ + Σᵢ βᵢ qᵢ²
+    K = ∫ [W'' V''] B [W'' V'']ᵀ + T (W'² + V'²) + kW W² + kV V² dξ + Σᵢ βᵢ qᵢ²
     M = ∫ M(ξ) (W² + V²) dξ
 
-with qᵢ the boundary quantity i (W'(0), W(0), ...).  Integrals use
-Gauss–Legendre quadrature on each element.
+with qᵢ the boundary quantity i (W'(0), W(0), ...).  Its terms are taken from
+:func:`~pretwist.operator.stiffness_terms` and :func:`~pretwist.operator.mass_terms`,
+so a term added there enters here.  Integrals use Gauss–Legendre quadrature on
+each element.
 """
 
 from __future__ import annotations
@@ -27,8 +29,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .beam import Beam, Section
+from .beam import Beam
 from .ends import Ends
+from .operator import BeamOperator, Coefficients, mass_terms, stiffness_terms
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int_]
@@ -144,14 +147,13 @@ def grid_basis(p: int, h: float, t: tuple[float, ...]) -> tuple[FloatArray, Floa
     return arrays
 
 
-def _scaling_powers(p: int) -> tuple[FloatArray, FloatArray]:
+def _scaling_powers(p: int) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Powers of the element length h that scale :func:`local_basis` at h = 1 to any h.
 
-    Values: H(W) ∝ 1, H(W') ∝ h, bubbles ∝ h^1.5; curvatures: h⁻², h⁻¹, h^-0.5.
+    Values: H(W) ∝ 1, H(W') ∝ h, bubbles ∝ h^1.5; slopes one power lower, curvatures two.
     """
     val = np.array([0.0, 1.0, 0.0, 1.0] + [1.5] * (p - 3))
-    d2 = np.array([-2.0, -1.0, -2.0, -1.0] + [-0.5] * (p - 3))
-    return val, d2
+    return val, val - 1.0, val - 2.0
 
 
 @dataclass(frozen=True)
@@ -159,16 +161,21 @@ class ElementGroup:
     """Elements that share one quadrature rule in the local coordinate t.
 
     ``elements`` (n_e,), ``weights`` (n_e, q) (Gauss weights times the Jacobian),
-    ``section`` fields (n_e, q), and the local functions there: ``val`` and
-    ``d2`` (n_e, p + 1, q), values and ξ-curvatures.
+    the operator's ``coefficients`` (n_e, q), and the local functions there:
+    ``val``, ``d1`` and ``d2`` (n_e, p + 1, q), values, ξ-slopes and ξ-curvatures.
     """
 
     elements: IntArray
     weights: FloatArray
-    section: Section
+    coefficients: Coefficients
     val: FloatArray
+    d1: FloatArray
     d2: FloatArray
-    foundation: FloatArray | None = None  # k at the points, (n_e, q); None without a foundation
+
+    def basis(self, field: str) -> tuple[int, FloatArray]:
+        """The plane (0: W, 1: V) and local functions of an operator field (``"W''"``, ...)."""
+        order = field.count("'")
+        return (0 if field[0] == "W" else 1), (self.val, self.d1, self.d2)[order]
 
 
 @dataclass(frozen=True)
@@ -196,7 +203,8 @@ class SampledBeam:
         first = np.searchsorted(breaks, a + 1e-14, side="right")
         last = np.searchsorted(breaks, edges[1:] - 1e-14, side="left")
         pieces = np.maximum(last - first, 0) + 1
-        val_pow, d2_pow = _scaling_powers(disc.p)
+        val_pow, d1_pow, d2_pow = _scaling_powers(disc.p)
+        operator = BeamOperator.of(beam)
         groups = []
         for count in np.unique(pieces):
             elements = np.nonzero(pieces == count)[0]
@@ -215,19 +223,19 @@ class SampledBeam:
                 local_w = (0.5 * width * w).reshape(elements.size, -1)
             he = h[elements][:, None]
             x = a[elements][:, None] + 0.5 * he * (local_t + 1)
-            ref_val, _, ref_d2 = local_basis(local_t.ravel(), disc.p, 1.0)
+            ref_val, ref_d1, ref_d2 = local_basis(local_t.ravel(), disc.p, 1.0)
             shape = (disc.p + 1, elements.size, local_t.shape[1])
             val = ref_val.reshape(shape).transpose(1, 0, 2) * (he**val_pow)[:, :, None]
+            d1 = ref_d1.reshape(shape).transpose(1, 0, 2) * (he**d1_pow)[:, :, None]
             d2 = ref_d2.reshape(shape).transpose(1, 0, 2) * (he**d2_pow)[:, :, None]
-            section = beam.section(x.ravel())
             groups.append(
                 ElementGroup(
                     elements=elements,
                     weights=0.5 * he * local_w,
-                    section=Section(*(f.reshape(x.shape) for f in section)),
+                    coefficients=operator.at(x),
                     val=val,
+                    d1=d1,
                     d2=d2,
-                    foundation=beam.foundation_stiffness(x) if beam.has_foundation else None,
                 )
             )
         return cls(disc, tuple(groups))
@@ -269,18 +277,20 @@ def span_key(disc: Discretisation) -> FloatArray:
     return key
 
 
-def _element_blocks(group: ElementGroup) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-    """kzz, kyy, kzy and the plane mass matrix of every element of ``group``; (n_e, p + 1, p + 1)."""
-    s, w, d2, val = group.section, group.weights, group.d2, group.val
-    d2t, valt = d2.transpose(0, 2, 1), val.transpose(0, 2, 1)
-    kzz = (d2 * (w * s.Byy)[:, None, :]) @ d2t
-    kyy = (d2 * (w * s.Bzz)[:, None, :]) @ d2t
-    kzy = (d2 * (w * s.Byz)[:, None, :]) @ d2t
-    mm = (val * (w * s.M)[:, None, :]) @ valt
-    if group.foundation is not None:  # ∫ k (W² + V²): the same in both planes
-        kk = (val * (w * group.foundation)[:, None, :]) @ valt
-        kzz, kyy = kzz + kk, kyy + kk
-    return kzz, kyy, kzy, mm
+def _element_blocks(group: ElementGroup) -> tuple[FloatArray, FloatArray]:
+    """Stiffness and mass matrices of every element of ``group``, planes (W, V) in blocks;
+    (n_e, 2(p + 1), 2(p + 1)), summed over the operator's terms."""
+    n_e, nb, _ = group.val.shape
+
+    def blocks(terms: tuple[tuple[FloatArray, str, str], ...]) -> FloatArray:
+        out = np.zeros((n_e, 2, nb, 2, nb))
+        for coefficient, a, b in terms:
+            (pa, fa), (pb, fb) = group.basis(a), group.basis(b)
+            out[:, pa, :, pb, :] += (fa * (group.weights * coefficient)[:, None, :]) @ fb.transpose(0, 2, 1)
+        return out.reshape(n_e, 2 * nb, 2 * nb)
+
+    c = group.coefficients
+    return blocks(stiffness_terms(c)), blocks(mass_terms(c))
 
 
 def assemble(sampled: SampledBeam, ends: Ends) -> tuple[Matrix, Matrix, IntArray]:
@@ -310,11 +320,8 @@ def assemble(sampled: SampledBeam, ends: Ends) -> tuple[Matrix, Matrix, IntArray
     position[free] = np.arange(free.size)
     blocks = []
     for group in sampled.groups:
-        kzz, kyy, kzy, mm = _element_blocks(group)
+        block_k, block_m = _element_blocks(group)
         index = np.concatenate([disc.element_dofs(0)[group.elements], disc.element_dofs(1)[group.elements]], axis=1)
-        zero = np.zeros_like(mm)
-        block_k = np.block([[kzz, kzy], [kzy.transpose(0, 2, 1), kyy]])
-        block_m = np.block([[mm, zero], [zero, mm]])
         blocks.append((group.elements, position[index], block_k, block_m))
     springs = [(int(position[boundary[i]]), float(beta)) for i, beta in enumerate(ends.beta) if np.isfinite(beta)]
     if sparse:
@@ -387,8 +394,8 @@ def _weighted_gram(a: FloatArray, weight: FloatArray, b: FloatArray) -> FloatArr
 def projected_matrices(sampled: SampledBeam, ends: Ends, vectors: FloatArray) -> tuple[FloatArray, FloatArray]:
     """Xᵀ K X and Xᵀ M X for the rows X of ``vectors`` (n, size), with energies summed by quadrature.
 
-    The projected stiffness (G X)ᵀ B (G X) + Σ β qqᵀ is summed from the
-    curvatures G X at the quadrature points instead of forming Xᵀ K X with the
+    The projected stiffness (G X)ᵀ B (G X) + … + Σ β qqᵀ is summed from the
+    fields G X (curvatures, slopes, values) at the quadrature points instead of forming Xᵀ K X with the
     rounded matrix K.  That avoids the ε‖K‖ absolute floor: a near-rigid mode of
     soft springs keeps full relative accuracy (its exact spring energy
     dominates an O(β²) bending energy).  Shapes (n, n).
@@ -397,21 +404,20 @@ def projected_matrices(sampled: SampledBeam, ends: Ends, vectors: FloatArray) ->
     n = vectors.shape[0]
     stiffness = np.zeros((n, n))
     mass = np.zeros((n, n))
-    dz, dy = disc.element_dofs(0), disc.element_dofs(1)
+    dofs = (disc.element_dofs(0), disc.element_dofs(1))
     for group in sampled.groups:
-        s, w = group.section, group.weights
         # element coefficients (n_e, n, p + 1) times the basis (n_e, p + 1, q): fields at the points
-        cz = vectors[:, dz[group.elements]].transpose(1, 0, 2)
-        cy = vectors[:, dy[group.elements]].transpose(1, 0, 2)
-        kz, ky = cz @ group.d2, cy @ group.d2
-        vz, vy = cz @ group.val, cy @ group.val
-        coupling = _weighted_gram(kz, w * s.Byz, ky)
-        stiffness += _weighted_gram(kz, w * s.Byy, kz) + _weighted_gram(ky, w * s.Bzz, ky) + coupling + coupling.T
-        wm = w * s.M
-        mass += _weighted_gram(vz, wm, vz) + _weighted_gram(vy, wm, vy)
-        if group.foundation is not None:
-            wk = w * group.foundation
-            stiffness += _weighted_gram(vz, wk, vz) + _weighted_gram(vy, wk, vy)
+        coefficients = [vectors[:, d[group.elements]].transpose(1, 0, 2) for d in dofs]
+        c, w = group.coefficients, group.weights
+        strain, kinetic = stiffness_terms(c), mass_terms(c)
+        fields = {}
+        for name in {name for _, a, b in (*strain, *kinetic) for name in (a, b)}:
+            plane, basis = group.basis(name)
+            fields[name] = coefficients[plane] @ basis
+        for coefficient, a, b in strain:
+            stiffness += _weighted_gram(fields[a], w * coefficient, fields[b])
+        for coefficient, a, b in kinetic:
+            mass += _weighted_gram(fields[a], w * coefficient, fields[b])
     boundary = disc.boundary_dofs()
     for i, beta in enumerate(ends.beta):
         if np.isfinite(beta) and beta > 0:

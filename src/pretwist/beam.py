@@ -84,6 +84,9 @@ class Beam:
     #: A distributed spring k(ξ) ≥ 0 in both planes (a Winkler foundation): the operator
     #: gains + k W and + k V, the energy ½∫ k (W² + V²) dξ.  None is k = 0.
     foundation: Law | None = None
+    #: An axial tension T(ξ) ≥ 0, in units of E(0)Iyy(0)/L²: the operator gains −(T W')' and
+    #: −(T V')', the energy ½∫ T (W'² + V'²) dξ, and the shears become Mw' − T W'.  None is T = 0.
+    tension: Law | None = None
 
     def __post_init__(self) -> None:
         fixed = (self.Byy, self.Bzz, self.Byz)
@@ -106,6 +109,7 @@ class Beam:
         M: object = 1.0,
         interpolation: Interpolation | str = Interpolation.LINEAR,
         foundation: object = None,
+        tension: object = None,
     ) -> Beam:
         """A beam given by its fixed-frame rigidities (Eqs. 3–4).
 
@@ -118,7 +122,8 @@ class Beam:
             Bzz=as_law(Bzz, field_name="beam.Bzz", interpolation=rule),
             Byz=as_law(Byz, field_name="beam.Byz", interpolation=rule),
             M=as_law(M, field_name="beam.M", interpolation=rule),
-            foundation=_optional_foundation(foundation, rule),
+            foundation=_optional_law(foundation, "beam.foundation", rule),
+            tension=_optional_law(tension, "beam.tension", rule),
         )
 
     @classmethod
@@ -131,6 +136,7 @@ class Beam:
         M: object = 1.0,
         interpolation: Interpolation | str = Interpolation.LINEAR,
         foundation: object = None,
+        tension: object = None,
     ) -> Beam:
         """A beam given by principal rigidities B1, B2 and the pretwist angle θ (radians).
 
@@ -142,7 +148,8 @@ class Beam:
             B2=as_law(B2, field_name="beam.B2", interpolation=rule),
             twist=as_law(twist, field_name="beam.twist", interpolation=rule),
             M=as_law(M, field_name="beam.M", interpolation=rule),
-            foundation=_optional_foundation(foundation, rule),
+            foundation=_optional_law(foundation, "beam.foundation", rule),
+            tension=_optional_law(tension, "beam.tension", rule),
         )
 
     @classmethod
@@ -163,6 +170,19 @@ class Beam:
         """The same beam on a Winkler foundation of stiffness k(ξ) ≥ 0 (both planes)."""
         return replace(self, foundation=as_law(k, field_name="beam.foundation"))
 
+    def with_tension(self, T: object) -> Beam:
+        """The same beam under an axial tension T(ξ) ≥ 0 (units of E(0)Iyy(0)/L²)."""
+        return replace(self, tension=as_law(T, field_name="beam.tension"))
+
+    @property
+    def has_tension(self) -> bool:
+        return self.tension is not None and not self.tension.is_zero
+
+    def tension_force(self, xi: ArrayLike) -> FloatArray:
+        """T(ξ) at the stations ``xi`` (zeros without a tension)."""
+        x = np.asarray(xi, dtype=float)
+        return np.zeros_like(x) if self.tension is None else self.tension(x)
+
     @property
     def has_foundation(self) -> bool:
         return self.foundation is not None and not self.foundation.is_zero
@@ -173,11 +193,14 @@ class Beam:
         return np.zeros_like(x) if self.foundation is None else self.foundation(x)
 
     def rigid_body_motions(self, ends: Ends) -> dict[Plane, FloatArray]:
-        """The rigid motions a + bξ of this beam with ``ends``: those the ends allow, and none
-        on a foundation (it resists every motion)."""
+        """The rigid motions a + bξ of this beam with ``ends``: those the ends allow, none on a
+        foundation (it resists every motion), and only translations under a tension (it
+        resists every rotation: its energy ½∫ T b² dξ is positive)."""
         motions = ends.rigid_body_motions()
         if self.has_foundation:
             return {plane: np.zeros((0, 2)) for plane in motions}
+        if self.has_tension:
+            return {plane: _translations(basis) for plane, basis in motions.items()}
         return motions
 
     # --- evaluation ------------------------------------------------------------------------
@@ -217,7 +240,7 @@ class Beam:
     @cached_property
     def breakpoints(self) -> tuple[float, ...]:
         """Interior points where some law is only piecewise smooth (table stations)."""
-        laws = (self.Byy, self.Bzz, self.Byz, self.B1, self.B2, self.twist, self.M, self.foundation)
+        laws = (self.Byy, self.Bzz, self.Byz, self.B1, self.B2, self.twist, self.M, self.foundation, self.tension)
         points = sorted({p for law in laws if law is not None for p in law.breakpoints})
         return tuple(points)
 
@@ -232,7 +255,7 @@ class Beam:
         from ._chebyshev import fit
 
         def coefficients(x: FloatArray) -> FloatArray:
-            return np.stack([*self.compliance(x), self.M(x), self.foundation_stiffness(x)])
+            return np.stack([*self.compliance(x), self.M(x), self.foundation_stiffness(x), self.tension_force(x)])
 
         series = fit(coefficients, breakpoints=self.breakpoints, tolerance=1e-13, max_points=33, max_panels=4096)
         return tuple(float(e) for e in series.edges)
@@ -270,6 +293,7 @@ class Beam:
                 ("twist", self.twist),
                 ("M", self.M),
                 ("foundation", self.foundation),
+                ("tension", self.tension),
             )
             if law is not None
         }
@@ -300,12 +324,19 @@ class Beam:
                     f"{values[name][i]:.6g} at {_where(values[name] <= 0, x)}",
                     f"{name} must be positive everywhere on [0, 1]",
                 )
-        if "foundation" in values and np.any(values["foundation"] < 0):
-            bad = values["foundation"] < 0
-            i = int(np.argmax(bad))
-            raise InvalidInputError(
-                "beam.foundation", f"{values['foundation'][i]:.6g} at {_where(bad, x)}", "a foundation stiffness >= 0"
-            )
+        for name, allowed in (("foundation", "a foundation stiffness"), ("tension", "an axial tension")):
+            if name in values and np.any(values[name] < 0):
+                bad = values[name] < 0
+                i = int(np.argmax(bad))
+                raise InvalidInputError(
+                    f"beam.{name}", f"{values[name][i]:.6g} at {_where(bad, x)}", f"{allowed} >= 0 on [0, 1]"
+                )
+            if name in values and np.any(values[name] > _MAX_DIMENSIONLESS):
+                bad = values[name] > _MAX_DIMENSIONLESS
+                i = int(np.argmax(bad))
+                raise InvalidInputError(
+                    f"beam.{name}", f"{values[name][i]:.6g} at {_where(bad, x)}", f"{allowed} <= {_MAX_DIMENSIONLESS:g}"
+                )
         for name in ("M", "Byy", "Bzz", "B1", "B2", "Byz"):
             if name in values:
                 size = np.abs(values[name])
@@ -332,9 +363,18 @@ class Beam:
                 )
 
 
-def _optional_foundation(value: object, rule: Interpolation) -> Law | None:
-    """The foundation law of a constructor (None stays None: no foundation)."""
-    return None if value is None else as_law(value, field_name="beam.foundation", interpolation=rule)
+def _optional_law(value: object, field_name: str, rule: Interpolation) -> Law | None:
+    """An optional law of a constructor (None stays None: no foundation, no tension)."""
+    return None if value is None else as_law(value, field_name=field_name, interpolation=rule)
+
+
+def _translations(basis: FloatArray) -> FloatArray:
+    """The motions a + bξ in the span of ``basis`` (rows (a, b)) with b = 0: (0 or 1, 2)."""
+    if basis.shape[0] == 2:
+        return np.array([[1.0, 0.0]])
+    if basis.shape[0] == 1 and abs(basis[0, 1]) <= 1e-12 * abs(basis[0, 0]):
+        return np.array([[1.0, 0.0]])
+    return np.zeros((0, 2))
 
 
 def _where(bad: NDArray[np.bool_], x: FloatArray) -> str:

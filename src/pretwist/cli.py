@@ -132,7 +132,8 @@ def _run_shifting(args: argparse.Namespace) -> str:
     values = sf.evaluate(xi)
     if args.json:
         return to_json(sf.to_dict(xi))
-    lines = [f"shifting functions (condition number {sf.condition_number:.3g}, error estimate {sf.error_estimate:.2g})"]
+    condition = "" if sf.condition_number is None else f"condition number {sf.condition_number:.3g}, "
+    lines = [f"shifting functions ({condition}error estimate {sf.error_estimate:.2g})"]
     header = ["xi"] + [f"g{i}" for i in range(1, 9)]
     lines += ["", format_table(header, [[x, *values.g[:, k]] for k, x in enumerate(xi)])]
     header = ["xi"] + [f"gbar{i}" for i in range(1, 9)]

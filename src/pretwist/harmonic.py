@@ -35,7 +35,7 @@ from .ends import Ends, input_index
 from .errors import ConvergenceError, InvalidInputError, ResonanceError
 from .laws import Law, as_law
 from .modes import MAX_MODES, EigenSolver, Modes, natural_frequencies
-from .statics import ShiftingFunctions, check_statically_determinate, shifting_functions
+from .statics import Shifting, check_statically_determinate, shifting_functions
 
 __all__ = ["HarmonicLoads", "HarmonicPoint", "HarmonicResponse", "harmonic_response", "frequency_response"]
 
@@ -224,7 +224,7 @@ def harmonic_response(
     omega = _check_omega(omega)
     boundary = loads.boundary_amplitudes(ends)
     if np.any(boundary != 0):
-        check_statically_determinate(ends)
+        check_statically_determinate(ends, beam)
     zeta_in = np.asarray(damping, dtype=float)
     if method == "direct":
         if np.any(zeta_in != 0):
@@ -315,7 +315,7 @@ def frequency_response(
         raise InvalidInputError("omega", w.tolist()[:8], "finite excitation frequencies >= 0")
     boundary = loads.boundary_amplitudes(ends)
     if np.any(boundary != 0):
-        check_statically_determinate(ends)
+        check_statically_determinate(ends, beam)
     eigen = _Eigen(eigensolver, mode_tolerance)
     responses = _modal(beam, ends, w, loads, boundary, damping, tolerance, modes, eigen, band=True)
     x = np.atleast_1d(np.asarray(xi, dtype=float))
@@ -451,7 +451,7 @@ class _ModalEvaluator:
     modes: Modes
     modal: ComplexArray
     boundary: FloatArray
-    shifting: ShiftingFunctions | None
+    shifting: Shifting | None
     static: Callable[[FloatArray], tuple[FloatArray, FloatArray]] | None = None
 
     def __call__(self, x: FloatArray) -> tuple[ComplexArray, ComplexArray]:

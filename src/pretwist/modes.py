@@ -61,6 +61,8 @@ from ._modal import (
 from .beam import Beam
 from .ends import Ends, Plane
 from .errors import ConvergenceError, InvalidInputError
+from .operator import BeamOperator, shears
+from .operator import moments as operator_moments
 
 __all__ = [
     "Modes", "ModeShapes", "EigenSolver", "GalerkinSolver", "TransferSolver", "natural_frequencies", "MAX_MODES",
@@ -666,16 +668,18 @@ class _GalerkinShapes:
             out["slope_W"][:, mask] = cz @ d1
             out["slope_V"][:, mask] = cy @ d1
             if derived:
-                for name, values in zip(
-                    ("moment_W", "moment_V", "shear_W", "shear_V"), self._moments(e, t, cz, cy), strict=True
-                ):
-                    out[name][:, mask] = values
+                mw, mv, dmw, dmv = self._moments(e, t, cz, cy)
+                out["moment_W"][:, mask], out["moment_V"][:, mask] = mw, mv
+                # Sw = Mw' − T W', the operator's shear
+                out["shear_W"][:, mask], out["shear_V"][:, mask] = shears(
+                    self.beam.tension_force(xi[mask]), dmw, dmv, out["slope_W"][:, mask], out["slope_V"][:, mask]
+                )
         return ModeShapes(**out)
 
     def _moments(
         self, e: int, t: FloatArray, cz: FloatArray, cy: FloatArray
     ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-        """Moments at ``t``, and shears as derivatives of the moments' Chebyshev interpolants.
+        """Moments at ``t``, and their slopes Mw', Mv' as derivatives of the moments' Chebyshev interpolants.
 
         The moment Byy Ŵ'' + Byz V̂'' is smooth on an element, so its
         interpolant at p + 24 first-kind Chebyshev points is spectrally
@@ -685,10 +689,9 @@ class _GalerkinShapes:
         h = b - a
         n = self.disc.p + 24
         nodes = np.cos(np.pi * (np.arange(n) + 0.5) / n)
-        s = self.beam.section(a + 0.5 * h * (nodes + 1))
+        c = BeamOperator.of(self.beam).at(a + 0.5 * h * (nodes + 1))
         _, _, d2 = local_basis(nodes, self.disc.p, h)
-        wpp, vpp = cz @ d2, cy @ d2
-        moments = np.concatenate([s.Byy * wpp + s.Byz * vpp, s.Bzz * vpp + s.Byz * wpp])  # (2 n_modes, n)
+        moments = np.concatenate(operator_moments(c, cz @ d2, cy @ d2))  # (2 n_modes, n)
         import scipy.fft  # here, not at import: it is most of pretwist's import time
 
         coef = scipy.fft.dct(moments, type=2, axis=1) / n

@@ -43,7 +43,7 @@ from .timefunctions import as_time_function
 __all__ = ["Problem", "load_problem", "parse_problem"]
 
 _SECTIONS = {"beam", "ends", "title", "excitation", "initial", "damping", "harmonic"}
-_BEAM_KEYS = {"B1", "B2", "twist", "M", "Byy", "Bzz", "Byz", "interpolation", "foundation"}
+_BEAM_KEYS = {"B1", "B2", "twist", "M", "Byy", "Bzz", "Byz", "interpolation", "foundation", "tension"}
 _ENDS_KEYS = {"beta", "left", "right"}
 _EXCITATION_KEYS = {"F", "Fstar", "P", "Q", "point"}
 _POINT_KEYS = {"at", "P", "Q"}
@@ -242,6 +242,7 @@ def _parse_beam(table: Mapping[str, Any]) -> Beam:
         return Beam.principal(
             B1=table["B1"], B2=table["B2"], twist=table.get("twist", 0.0), M=mass, interpolation=rule,
             foundation=table.get("foundation"),
+            tension=table.get("tension"),
         )  # fmt: skip
     for key in ("Byy", "Bzz"):
         if key not in table:
@@ -249,6 +250,7 @@ def _parse_beam(table: Mapping[str, Any]) -> Beam:
     return Beam.fixed_frame(
         Byy=table["Byy"], Bzz=table["Bzz"], Byz=table.get("Byz", 0.0), M=mass, interpolation=rule,
         foundation=table.get("foundation"),
+        tension=table.get("tension"),
     )  # fmt: skip
 
 

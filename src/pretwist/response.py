@@ -42,7 +42,7 @@ from .ends import Ends
 from .errors import ConvergenceError, InvalidInputError
 from .excitation import Excitation, InitialConditions
 from .modes import MAX_MODES, EigenSolver, Modes, ModeShapes, natural_frequencies
-from .statics import ShiftingFunctions, check_statically_determinate, shifting_functions
+from .statics import Shifting, check_statically_determinate, shifting_functions
 from .timefunctions import TimeFunction
 
 __all__ = ["Transient", "ResponseFields", "transient_response"]
@@ -104,7 +104,7 @@ class Transient:
     ends: Ends
     tau: FloatArray
     modes: Modes
-    shifting: ShiftingFunctions | None
+    shifting: Shifting | None
     modal: FloatArray
     projection: FloatArray
     projection_rate: FloatArray
@@ -283,7 +283,7 @@ def transient_response(
         raise InvalidInputError("tolerance", tolerance, "a relative tolerance in (0, 1)")
     shifting = None
     if excitation.has_boundary_inputs:
-        check_statically_determinate(ends)  # the shifting functions must exist
+        check_statically_determinate(ends, beam)  # the shifting functions must exist
         shifting = shifting_functions(beam, ends)
     if isinstance(modes, Modes):
         _check_modes_match(modes, beam, ends)
@@ -349,7 +349,7 @@ def _solve(
     initial: InitialConditions,
     t: FloatArray,
     modes: Modes,
-    shifting: ShiftingFunctions | None,
+    shifting: Shifting | None,
     tolerance: float,
     damping: float | ArrayLike,
     history: tuple[tuple[int, float], ...],

@@ -30,7 +30,8 @@ piecewise between their stations.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numpy as np
@@ -40,10 +41,14 @@ from ._chebyshev import PiecewiseChebyshev, fit
 from ._values import freeze_arrays
 from .beam import Beam
 from .ends import Ends, Plane
-from .errors import InvalidInputError, StaticallySingularError
+from .errors import StaticallySingularError
+from .operator import BeamOperator
+from .transfer import static_states
 
 __all__ = [
     "IntegralFunctions",
+    "GeneralShiftingFunctions",
+    "Shifting",
     "ShiftingFunctions",
     "ShiftingValues",
     "StiffnessMatrix",
@@ -129,7 +134,7 @@ class ShiftingValues(NamedTuple):
     """gi, ḡi and their derived quantities at stations; every field has shape (8, n_xi).
 
     ``moment`` is Mw = Byy g'' + Byz ḡ'' (= −Mz,i of A2) and ``shear`` is
-    Sw = Mw' (= −Qz,i of A1); ``moment_bar``/``shear_bar`` are Mv (= −My,i) and
+    Sw = Mw' − T g' (= −Qz,i of A1 when T = 0); ``moment_bar``/``shear_bar`` are Mv (= −My,i) and
     Sv (= −Qy,i) of (A3)–(A4).
     """
 
@@ -143,8 +148,39 @@ class ShiftingValues(NamedTuple):
     shear_bar: FloatArray
 
 
+class _ShiftingMethods:
+    """What both kinds of shifting functions offer, from their :meth:`evaluate`."""
+
+    ends: Ends
+
+    def evaluate(self, xi: ArrayLike) -> ShiftingValues:
+        raise NotImplementedError
+
+    def g(self, xi: ArrayLike) -> FloatArray:
+        """g1..g8 at ``xi``; shape (8, n_xi)."""
+        return self.evaluate(xi).g
+
+    def gbar(self, xi: ArrayLike) -> FloatArray:
+        """ḡ1..ḡ8 at ``xi``; shape (8, n_xi)."""
+        return self.evaluate(xi).gbar
+
+    def boundary_residual(self) -> float:
+        """Max |B0 y(0) + B1 y(1) − I| over the conditions (18)–(25); ~1e-15 when solved."""
+        b0, b1 = self.ends.boundary_matrices()
+        values = self.evaluate(np.array([0.0, 1.0]))
+        y = np.stack(values)  # (8 state, 8 i, 2)
+        lhs = b0 @ y[:, :, 0] + b1 @ y[:, :, 1]
+        return float(np.max(np.abs(lhs - np.eye(8))))
+
+    def to_dict(self, xi: ArrayLike) -> dict[str, object]:
+        """g1..g8 and ḡ1..ḡ8 at ``xi``, (8, n_xi): what ``pretwist shifting --json`` prints."""
+        x = np.atleast_1d(np.asarray(xi, dtype=float))
+        values = self.evaluate(x)
+        return {"xi": x, "g": values.g, "gbar": values.gbar}
+
+
 @dataclass(frozen=True, kw_only=True)
-class ShiftingFunctions:
+class ShiftingFunctions(_ShiftingMethods):
     """The eight pairs of shifting functions (gi, ḡi) of a restrained beam.
 
     Attributes
@@ -177,28 +213,6 @@ class ShiftingFunctions:
         s = np.einsum("sjn,ji->sin", y, self.coefficients)
         return ShiftingValues(s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7])
 
-    def g(self, xi: ArrayLike) -> FloatArray:
-        """g1..g8 at ``xi``; shape (8, n_xi)."""
-        return self.evaluate(xi).g
-
-    def gbar(self, xi: ArrayLike) -> FloatArray:
-        """ḡ1..ḡ8 at ``xi``; shape (8, n_xi)."""
-        return self.evaluate(xi).gbar
-
-    def boundary_residual(self) -> float:
-        """Max |B0 y(0) + B1 y(1) − I| over the conditions (18)–(25); ~1e-15 when solved."""
-        b0, b1 = self.ends.boundary_matrices()
-        values = self.evaluate(np.array([0.0, 1.0]))
-        y = np.stack(values)  # (8 state, 8 i, 2)
-        lhs = b0 @ y[:, :, 0] + b1 @ y[:, :, 1]
-        return float(np.max(np.abs(lhs - np.eye(8))))
-
-    def to_dict(self, xi: ArrayLike) -> dict[str, object]:
-        """g1..g8 and ḡ1..ḡ8 at ``xi``, (8, n_xi): what ``pretwist shifting --json`` prints."""
-        x = np.atleast_1d(np.asarray(xi, dtype=float))
-        values = self.evaluate(x)
-        return {"xi": x, "g": values.g, "gbar": values.gbar}
-
 
 def _state_basis(f: IntegralFunctions, x: FloatArray) -> FloatArray:
     """Y(ξ) with y(ξ) = Y(ξ) c for the static state; shape (8, 8, n)."""
@@ -219,21 +233,57 @@ def _state_basis(f: IntegralFunctions, x: FloatArray) -> FloatArray:
     return y
 
 
-def _refuse_foundation(beam: Beam) -> None:
-    """The closed forms (A9)–(A13) hold without a foundation: refuse rather than be wrong."""
-    if beam.has_foundation:
-        raise InvalidInputError(
-            "beam.foundation",
-            beam.foundation.description if beam.foundation is not None else None,
-            "no foundation for shifting functions and the stiffness matrix yet (their closed forms (A9)-(A13) "
-            "assume none); loads, initial conditions and the direct harmonic method take it",
-        )
+@dataclass(frozen=True, kw_only=True)
+class GeneralShiftingFunctions(_ShiftingMethods):
+    """The eight pairs of shifting functions of a beam whose operator has a tension or springs.
+
+    The closed forms (A1)–(A13) integrate Sw' = 0 and Mw' = Sw, which hold only for
+    T = 0 and k = 0.  These solve the operator's static state equation (Sw' = kW W,
+    Mw' = Sw + T W', :mod:`pretwist.operator`) with the boundary conditions
+    (18)–(25) by the general boundary-value path,
+    :func:`pretwist.transfer.static_states`.  Same interface as
+    :class:`ShiftingFunctions`; ``shear`` is Sw = Mw' − T W'.
+
+    Attributes
+    ----------
+    ends
+        The end restraints the functions satisfy.
+    error_estimate
+        Estimated max-norm error of any gi, ḡi on [0, 1].
+    end_error
+        Estimated errors of the end states of each gi: (8 i, 8 state, 2 ends).
+    """
+
+    ends: Ends
+    states: Callable[[FloatArray], FloatArray] = field(repr=False, compare=False)
+    error_estimate: float
+    end_error: FloatArray = field(repr=False, compare=False)
+
+    condition_number = None  # no 8×8 boundary system: the boundary rows are part of the shooting solve
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)
+
+    def evaluate(self, xi: ArrayLike) -> ShiftingValues:
+        """All eight gi, ḡi with slopes, moments and shears at ``xi`` (1-D)."""
+        x = np.atleast_1d(np.asarray(xi, dtype=float))
+        s = np.swapaxes(self.states(x), 0, 1)  # (8 state, 8 i, n)
+        return ShiftingValues(*s)
 
 
-def check_statically_determinate(ends: Ends) -> None:
-    """Raise :class:`StaticallySingularError` if ``ends`` allow a rigid-body motion."""
+#: Shifting functions by either path.
+Shifting = ShiftingFunctions | GeneralShiftingFunctions
+
+#: Relative tolerance of the general static path (its round-off floor is about 1e-13).
+STATIC_TOLERANCE = 1e-11
+
+
+def check_statically_determinate(ends: Ends, beam: Beam | None = None) -> None:
+    """Raise :class:`StaticallySingularError` if ``ends`` allow a rigid-body motion (of
+    ``beam``, when given: a foundation resists every one, a tension every rotation)."""
     problems = []
-    for plane, motions in ends.rigid_body_motions().items():
+    motions_of = ends.rigid_body_motions() if beam is None else beam.rigid_body_motions(ends)
+    for plane, motions in motions_of.items():
         if motions.shape[0] == 0:
             continue
         label = (
@@ -262,8 +312,14 @@ def _describe_motions(motions: FloatArray) -> str:
     return f"rotation about {where} is unrestrained; add a rotational spring or a second translational one"
 
 
-def shifting_functions(beam: Beam, ends: Ends, *, integrals: IntegralFunctions | None = None) -> ShiftingFunctions:
+def shifting_functions(
+    beam: Beam, ends: Ends, *, integrals: IntegralFunctions | None = None, general: bool = False
+) -> Shifting:
     """Solve Eqs. (16)–(25) for the eight shifting functions of ``beam`` with ``ends``.
+
+    For the operator of Eqs. (3)–(4) (no tension, no springs) they come from the closed
+    forms (A1)–(A9) (:class:`ShiftingFunctions`); with a tension or a foundation, or with
+    ``general=True``, from the general boundary-value path (:class:`GeneralShiftingFunctions`).
 
     Raises
     ------
@@ -280,8 +336,12 @@ def shifting_functions(beam: Beam, ends: Ends, *, integrals: IntegralFunctions |
     >>> float(sf.g(xi)[5, 0]), 1.5 * 0.25 - 0.5 * 0.125
     (0.3125, 0.3125)
     """
-    _refuse_foundation(beam)
-    check_statically_determinate(ends)
+    check_statically_determinate(ends, beam)
+    if general or not BeamOperator.of(beam).is_classical:
+        states, estimate, end_error = static_states(beam, ends, np.eye(8), STATIC_TOLERANCE)
+        return GeneralShiftingFunctions(
+            ends=ends, states=states, error_estimate=float(np.max(estimate)), end_error=end_error
+        )
     f = integrals if integrals is not None else integral_functions(beam)
     b0, b1 = ends.boundary_matrices()
     y = _state_basis(f, np.array([0.0, 1.0]))
@@ -374,11 +434,14 @@ class StiffnessMatrix:
         return {"matrix": self.paper, "symmetric": self.symmetric, "dofs": list(self.dofs)}
 
 
-def stiffness_matrix(beam: Beam) -> StiffnessMatrix:
+def stiffness_matrix(beam: Beam, *, general: bool = False) -> StiffnessMatrix:
     """The exact element stiffness matrix of ``beam`` (Eqs. 57–58).
 
     It is built from the clamped–clamped shifting functions (case 3 of the
-    Appendix): column i holds the end forces for a unit displacement i.
+    Appendix): column i holds the end forces for a unit displacement i.  With a
+    tension or a foundation (or ``general=True``) they come from the general
+    boundary-value path, and the matrix includes the geometric stiffness of T and
+    the foundation's.
 
     Examples
     --------
@@ -390,14 +453,27 @@ def stiffness_matrix(beam: Beam) -> StiffnessMatrix:
            [  6.,   2.,  -6.,   4.]])
     """
     clamped = Ends.from_restraints(left="clamped", right="clamped")
-    sf = shifting_functions(beam, clamped)
-    c = sf.coefficients
-    k = np.empty((8, 8))
-    k[0], k[1], k[2], k[3] = c[0], -c[1], -c[0], c[0] + c[1]  # Eq. (58), z plane
-    k[4], k[5], k[6], k[7] = c[2], -c[3], -c[2], c[2] + c[3]  # Eq. (58), y plane
+    sf = shifting_functions(beam, clamped, general=general)
+    k = _end_forces(sf)
     symmetric = k[:, _SYMMETRIC_FROM_PAPER]
-    # the entries are the coefficients c themselves
-    _, b1 = clamped.boundary_matrices()
-    entry_error = np.abs(b1) @ _state_error(sf.integrals)
-    error = _coefficient_error(c, np.asarray(np.linalg.inv(c), dtype=float), entry_error)
+    if isinstance(sf, ShiftingFunctions):
+        # the entries are the coefficients c themselves
+        c = sf.coefficients
+        _, b1 = clamped.boundary_matrices()
+        entry_error = np.abs(b1) @ _state_error(sf.integrals)
+        error = _coefficient_error(c, np.asarray(np.linalg.inv(c), dtype=float), entry_error)
+    else:
+        error = float(np.max(sf.end_error[:, [2, 3, 6, 7], :]))  # the moments and shears
     return StiffnessMatrix(paper=k, symmetric=symmetric, dofs=SYMMETRIC_DOFS, error_estimate=error)
+
+
+def _end_forces(sf: Shifting) -> FloatArray:
+    """Eq. (58) from the end states of the clamped–clamped shifting functions: column i
+    holds (Sw(0), −Mw(0), −Sw(1), Mw(1), Sv(0), −Mv(0), −Sv(1), Mv(1)) of gi, ḡi.
+
+    For T = 0 these are c1, −c2, −c1, c1 + c2 (and c3, c4 in y) of (A1)–(A4)."""
+    v = sf.evaluate(np.array([0.0, 1.0]))
+    return np.stack(
+        [v.shear[:, 0], -v.moment[:, 0], -v.shear[:, 1], v.moment[:, 1],
+         v.shear_bar[:, 0], -v.moment_bar[:, 0], -v.shear_bar[:, 1], v.moment_bar[:, 1]]
+    )  # fmt: skip

@@ -56,6 +56,7 @@ from ._modal import _SIGN_GRID, Modes, ModeShapes, _same_frequency, _Shapes
 from .beam import Beam
 from .ends import Ends, Plane
 from .errors import ConvergenceError
+from .operator import STATE_INDEX, BeamOperator, mass_terms, state_matrix, stiffness_terms
 
 if TYPE_CHECKING:
     from .harmonic import HarmonicLoads
@@ -145,17 +146,7 @@ def _collocation_pencil(model: TransferModel) -> tuple[FloatArray, NDArray[np.in
     n = model.points
     _, D, _ = _chebyshev(n)
     xi = model.stations()
-    czz, cyz, cyy = model.beam.compliance(xi)
-    A0 = np.zeros(xi.shape + (8, 8))
-    A0[..., 0, 1] = 1.0
-    A0[..., 1, 2], A0[..., 1, 6] = czz, cyz
-    A0[..., 2, 3] = 1.0
-    A0[..., 4, 5] = 1.0
-    A0[..., 5, 2], A0[..., 5, 6] = cyz, cyy
-    A0[..., 6, 7] = 1.0
-    # a foundation: Sw' = λ M W − k W, Sv' = λ M V − k V
-    k = model.beam.foundation_stiffness(xi)
-    A0[..., 3, 0], A0[..., 7, 4] = -k, -k
+    A0, mass = state_matrix(BeamOperator.of(model.beam).at(xi))  # the strong form, written once
     h = np.diff(model.edges)
     n_sub = h.size
     eye = np.eye(8)
@@ -165,7 +156,7 @@ def _collocation_pencil(model: TransferModel) -> tuple[FloatArray, NDArray[np.in
     L[:, 0] = 0.0
     L[:, 0, :, 0, :] = eye
     # λ-dependent entries: row (j, 3) col (j, 0) and row (j, 7) col (j, 4), for j ≥ 1
-    m = model.beam.M(xi)[:, 1:]  # (n_sub, n-1)
+    m = mass[:, 1:]  # (n_sub, n-1)
     e, j = np.meshgrid(np.arange(n_sub), np.arange(1, n), indexing="ij")
     size = 8 * n
     rows = np.concatenate([(j * 8 + 3).ravel(), (j * 8 + 7).ravel()])
@@ -289,10 +280,12 @@ def model_for(beam: Beam, lam_max: float, points: int = _COLLOCATION) -> Transfe
 
     Comparison with the uniform beam (Rayleigh quotient) gives, for a
     sub-element of length h, Λcc ≥ β1²/h² · √(bmin/mmax); we ask for
-    Λcc ≥ MARGIN · √lam_max.  Sub-elements never straddle a breakpoint.
+    Λcc ≥ MARGIN · √lam_max.  They are also no longer than 4 decay lengths of a tension's
+    or a spring's boundary layer (:attr:`BeamOperator.boundary_layer`), which the collocation
+    resolves to rounding.  Sub-elements never straddle a breakpoint.
     """
     bmin, _, _, mmax = beam.rigidity_bounds
-    h_max = 0.5
+    h_max = min(0.5, 4.0 * BeamOperator.of(beam).boundary_layer)
     if lam_max > 0:
         h_max = min(h_max, _BETA1_CC * (bmin / mmax) ** 0.25 / np.sqrt(_MARGIN * np.sqrt(lam_max)))
     panels = sorted({0.0, 1.0, *beam.breakpoints, *beam.coefficient_panels})
@@ -467,10 +460,14 @@ def _rayleigh_ritz(model: TransferModel, ends: Ends, lam: FloatArray) -> FloatAr
     """Rayleigh–Ritz values of the null states at ``lam`` (ascending, > 0), group by group."""
     out = lam.copy()
     xi = model.stations()
-    cww, cwv, cvv = model.beam.compliance(xi)
     weight = quadrature_weights(model)
-    m_xi = model.beam.M(xi)
-    mass = weight * m_xi
+    coefficients = BeamOperator.of(model.beam).at(xi)
+    m_xi = coefficients.M
+    # the energies of the operator (its weak form in the state's fields), summed by quadrature
+    strain_terms = [
+        (weight * c, STATE_INDEX[a], STATE_INDEX[b]) for c, a, b in stiffness_terms(coefficients, bending="moment")
+    ]
+    kinetic_terms = [(weight * c, STATE_INDEX[a], STATE_INDEX[b]) for c, a, b in mass_terms(coefficients)]
     finite = [i for i, b in enumerate(ends.beta) if 0.0 < b < np.inf]
     bmin, _, _, mmax = model.beam.rigidity_bounds
     near_rigid = 5.0 * bmin / mmax  # 1% of the free-free beam's first elastic λ (≥ 500 bmin/mmax)
@@ -479,11 +476,7 @@ def _rayleigh_ritz(model: TransferModel, ends: Ends, lam: FloatArray) -> FloatAr
 
     def mass_product(a: FloatArray, b: FloatArray) -> FloatArray:
         """∫ M (Wₐ W_b + Vₐ V_b) dξ of states (m, n_sub, points, 8); (m_a, m_b) (Eq. 44)."""
-        return np.asarray(
-            np.einsum("isp,jsp,sp->ij", a[..., 0], b[..., 0], mass)
-            + np.einsum("isp,jsp,sp->ij", a[..., 4], b[..., 4], mass),
-            dtype=float,
-        )
+        return _energy_gram(kinetic_terms, a, b)
 
     if rigid.shape[0]:
         rigid_inverse_gram = np.linalg.inv(mass_product(rigid, rigid))
@@ -511,17 +504,7 @@ def _rayleigh_ritz(model: TransferModel, ends: Ends, lam: FloatArray) -> FloatAr
             states = _shooting_solve(model, ends, shift, forcing, np.zeros((8, stop - start)))
             orthonormal = np.linalg.inv(np.linalg.cholesky(mass_product(states, states)))
             states = np.einsum("ij,jspk->ispk", orthonormal, states)
-        Mw, Mv = states[..., 2], states[..., 6]
-        strain = (
-            np.einsum("isp,jsp,sp->ij", Mw, Mw, weight * cww)
-            + np.einsum("isp,jsp,sp->ij", Mw, Mv, weight * cwv)
-            + np.einsum("isp,jsp,sp->ij", Mv, Mw, weight * cwv)
-            + np.einsum("isp,jsp,sp->ij", Mv, Mv, weight * cvv)
-        )
-        if model.beam.has_foundation:  # ∫ k (W² + V²)
-            wk = weight * model.beam.foundation_stiffness(xi)
-            strain += np.einsum("isp,jsp,sp->ij", states[..., 0], states[..., 0], wk)
-            strain += np.einsum("isp,jsp,sp->ij", states[..., 4], states[..., 4], wk)
+        strain = _energy_gram(strain_terms, states, states)
         ends_q = _end_quantities(states)  # (m, 8)
         for i in finite:
             strain += ends.beta[i] * np.outer(ends_q[:, i], ends_q[:, i])
@@ -531,6 +514,14 @@ def _rayleigh_ritz(model: TransferModel, ends: Ends, lam: FloatArray) -> FloatAr
         else:
             out[start:stop] = np.sort(scipy.linalg.eigh(strain, kinetic, eigvals_only=True))
         start = stop
+    return out
+
+
+def _energy_gram(terms: Sequence[tuple[FloatArray, int, int]], a: FloatArray, b: FloatArray) -> FloatArray:
+    """Σ over the terms (weight, i, j) of Σ weight yₐ[i] y_b[j] for states (m, n_sub, points, 8)."""
+    out = np.zeros((a.shape[0], b.shape[0]))
+    for weight, i, j in terms:
+        out += np.einsum("isp,jsp,sp->ij", a[..., i], b[..., j], weight)
     return out
 
 
@@ -636,25 +627,74 @@ def harmonic_state(
             rhs_boundary[7] += g2[7] * p.Q
         else:
             interior.append(p)
-    edges = np.unique(np.concatenate([model_for(beam, max(lam, 1.0)).edges, [p.at for p in interior]]))
-    check = np.linspace(0.0, 1.0, 201)
+    edges = np.concatenate([model_for(beam, max(lam, 1.0)).edges, [p.at for p in interior]])
     jumps = [(p.at, p.P, p.Q) for p in interior]
+    states, estimate, _ = _converged_states(beam, ends, lam, rhs_boundary[:, None], loads, jumps, tolerance, edges)
+
+    def evaluate(x: FloatArray) -> tuple[FloatArray, FloatArray]:
+        values = states(x)
+        return values[0, 0], values[0, 4]
+
+    return evaluate, float(estimate[0])
+
+
+def static_states(
+    beam: Beam, ends: Ends, rhs_boundary: FloatArray, tolerance: float
+) -> tuple[Callable[[FloatArray], FloatArray], FloatArray, FloatArray]:
+    """The static states for k sets of boundary values, by the general boundary-value path.
+
+    Solves the operator's state equation at λ = 0 (:func:`pretwist.operator.state_matrix`,
+    with its tension and springs) with B0 y(0) + B1 y(1) = F̂ for each column of
+    ``rhs_boundary`` (8, k), by the multiple shooting of :func:`harmonic_state`, refined
+    until two collocation degrees agree to ``tolerance`` of each column's peak.
+    Returns a function ξ ↦ states (k, 8, n_xi), the max-norm error estimate of each
+    column's W and V (k,), and error estimates of the end states (k, 8, 2).
+    """
+    edges = model_for(beam, 1.0).edges
+    advice = "the laws, tension or springs vary too fast for the static solver"
+    return _converged_states(beam, ends, 0.0, rhs_boundary, None, [], tolerance, edges, advice)
+
+
+def _converged_states(
+    beam: Beam,
+    ends: Ends,
+    lam: float,
+    rhs_boundary: FloatArray,
+    loads: HarmonicLoads | None,
+    jumps: Sequence[tuple[float, float, float]],
+    tolerance: float,
+    edges: FloatArray,
+    advice: str = "use method='modal' or a looser tolerance",
+) -> tuple[Callable[[FloatArray], FloatArray], FloatArray, FloatArray]:
+    """Multiple shooting at two collocation degrees, halving every sub-element until they agree.
+
+    If the two differ by more than ``tolerance`` times a column's peak |W|, |V| on a
+    check grid, every sub-element is halved (at most :data:`_HARMONIC_PASSES` times).
+    The finer solution is returned, with that difference plus a round-off floor of
+    1024 ε times the peak as each column's estimate; the same for every component of
+    the end states y(0), y(1) (k, 8, 2).
+    """
+    edges = np.unique(edges)
+    check = np.linspace(0.0, 1.0, 201)
     for _ in range(_HARMONIC_PASSES):
         coarse = _harmonic_solve(TransferModel(beam, edges, _COLLOCATION), ends, lam, rhs_boundary, loads, jumps)
         fine = _harmonic_solve(TransferModel(beam, edges, _CHECK_COLLOCATION), ends, lam, rhs_boundary, loads, jumps)
-        wc, vc = coarse(check)
-        wf, vf = fine(check)
-        peak = max(float(np.max(np.abs(wf))), float(np.max(np.abs(vf))), np.finfo(float).tiny)
-        difference = max(float(np.max(np.abs(wc - wf))), float(np.max(np.abs(vc - vf))))
+        yc, yf = coarse(check)[:, [0, 4]], fine(check)[:, [0, 4]]  # (k, 2, n)
+        peak = np.maximum(np.max(np.abs(yf), axis=(1, 2)), np.finfo(float).tiny)
+        difference = np.max(np.abs(yc - yf), axis=(1, 2))
         # the floor: at round-off level the two solutions are two draws of the same noise, and the
         # sweep (benchmarks/adversarial.py) found errors up to 1.0 times their difference there
         estimate = difference + 1024 * _EPS * peak
-        if estimate <= tolerance * peak:
-            return fine, estimate
+        if np.all(estimate <= tolerance * peak):
+            ends_coarse, ends_fine = coarse(np.array([0.0, 1.0])), fine(np.array([0.0, 1.0]))
+            floor = 1024 * _EPS * np.max(np.abs(ends_fine), axis=(1, 2))[:, None, None]
+            end_error = np.abs(ends_coarse - ends_fine) + floor
+            return fine, estimate, end_error
         edges = np.unique(np.concatenate([edges, 0.5 * (edges[:-1] + edges[1:])]))
+    worst = float(np.max(estimate / peak))
     raise ConvergenceError(
-        f"the direct harmonic solution did not reach {tolerance:g} relative with {edges.size - 1} "
-        f"sub-elements (estimate {estimate / peak:.3g}); use method='modal' or a looser tolerance"
+        f"the direct boundary-value solution did not reach {tolerance:g} relative with {edges.size - 1} "
+        f"sub-elements (estimate {worst:.3g}); {advice}"
     )
 
 
@@ -663,19 +703,21 @@ def _harmonic_solve(
     ends: Ends,
     lam: float,
     rhs_boundary: FloatArray,
-    loads: HarmonicLoads,
+    loads: HarmonicLoads | None,
     jumps: Sequence[tuple[float, float, float]],
-) -> Callable[[FloatArray], tuple[FloatArray, FloatArray]]:
-    """One multiple-shooting solve of :func:`harmonic_state` on ``model``."""
+) -> Callable[[FloatArray], FloatArray]:
+    """One multiple-shooting solve of :func:`harmonic_state` on ``model``, for the columns of
+    ``rhs_boundary`` (8, k) under the same loads; returns ξ ↦ states (k, 8, n_xi)."""
     xi = model.stations()
-    forcing = np.zeros(xi.shape + (8, 1))
-    forcing[..., 3, 0] = loads.P(xi)
-    forcing[..., 7, 0] = loads.Q(xi)
-    states = _shooting_solve(model, ends, lam, forcing, rhs_boundary[:, None], jumps)[0]  # (n_sub, points, 8)
+    columns = rhs_boundary.shape[1]
+    forcing = np.zeros(xi.shape + (8, columns))
+    if loads is not None:
+        forcing[..., 3, :] = loads.P(xi)[..., None]
+        forcing[..., 7, :] = loads.Q(xi)[..., None]
+    states = _shooting_solve(model, ends, lam, forcing, rhs_boundary, jumps)  # (k, n_sub, points, 8)
 
-    def evaluate(x: FloatArray) -> tuple[FloatArray, FloatArray]:
-        values = interpolate(model, np.moveaxis(states[..., [0, 4]], -1, 0), x)
-        return values[0], values[1]
+    def evaluate(x: FloatArray) -> FloatArray:
+        return interpolate(model, np.moveaxis(states, -1, 1), x)
 
     return evaluate
 

@@ -1,0 +1,195 @@
+"""The beam operator, written once: its coefficients, its energies, its state equation.
+
+Every solver of pretwist discretises the same operator (Eqs. 3–4 with the terms
+that rotation and foundations add)::
+
+    (Byy W'' + Byz V'')'' − (T W')' + kW W + M Ẅ = P
+    (Bzz V'' + Byz W'')'' − (T V')' + kV V + M V̈ = Q
+
+with the rigidity matrix B(ξ) = [[Byy, Byz], [Byz, Bzz]], the mass M(ξ), an axial
+tension T(ξ) ≥ 0 and a distributed spring k(ξ) ≥ 0 in each plane (a Winkler
+foundation, or the spin softening of a rotating blade with the opposite sign).
+This module states it as small functions of ξ, and the two forms the solvers
+need come from here:
+
+* **the weak form** (the energies, for the Galerkin and Rayleigh–Ritz solvers):
+  :func:`stiffness_terms` and :func:`mass_terms`, lists of bilinear terms
+  (coefficient, field, field) that a solver sums with its own quadrature::
+
+      2U = ∫ [W'' V''] B [W'' V'']ᵀ + T (W'² + V'²) + kW W² + kV V² dξ + Σ βᵢ qᵢ²
+      2T = ∫ M (Ẇ² + V̇²) dξ
+
+* **the strong form** (the first-order state equation, for the transfer and
+  direct solvers): :func:`state_matrix`, for y = (W, W', Mw, Sw, V, V', Mv, Sv)
+  of :data:`~pretwist.ends.STATE_NAMES`::
+
+      W'' = Czz Mw + Cyz Mv,   Mw' = Sw + T W',   Sw' = λ M W − kW W
+
+  and the twins in y (C = B⁻¹, λ = Λ²).  The shear is **Sw = Mw' − T W'**
+  (:func:`shears`), the force conjugate to W at an end, so the boundary rows
+  (5)–(12) of :meth:`~pretwist.ends.Ends.boundary_matrices`, which act on the
+  state, carry the tension without change.
+
+Adding a term here changes every solver at once: the Winkler foundation
+(``beam.foundation``) and the tension (``beam.tension``) enter only through
+:class:`Coefficients`.  The closed forms (A9)–(A13) of :mod:`pretwist.statics`
+hold for T = 0 and k = 0 (:attr:`BeamOperator.is_classical`); otherwise the
+static solutions come from the general boundary-value path of
+:func:`pretwist.transfer.static_states`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property, lru_cache
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .beam import Beam
+
+__all__ = ["BeamOperator", "Coefficients", "stiffness_terms", "mass_terms", "state_matrix", "shears"]
+
+FloatArray = NDArray[np.float64]
+
+#: Field names of the bilinear terms: values, slopes and curvatures in each plane.
+FIELDS: tuple[str, ...] = ("W", "V", "W'", "V'", "W''", "V''")
+
+
+class Coefficients(NamedTuple):
+    """The operator's coefficient functions at an array of stations (each of its shape).
+
+    ``Czz, Cyz, Cyy`` is B⁻¹, formed as :meth:`Beam.compliance` forms it (exact to
+    rounding for principal beams however stiff B2/B1 is).
+    """
+
+    Byy: FloatArray
+    Bzz: FloatArray
+    Byz: FloatArray
+    Czz: FloatArray
+    Cyz: FloatArray
+    Cyy: FloatArray
+    M: FloatArray
+    T: FloatArray
+    kW: FloatArray
+    kV: FloatArray
+
+
+@dataclass(frozen=True)
+class BeamOperator:
+    """The operator of a beam: its coefficient functions and what they imply."""
+
+    beam: Beam
+
+    @staticmethod
+    def of(beam: Beam) -> BeamOperator:
+        """The operator of ``beam``, one per beam value (its derived scales are kept on it)."""
+        return _operator_of(beam)
+
+    def at(self, xi: ArrayLike) -> Coefficients:
+        """All coefficients at the stations ``xi`` (any shape)."""
+        x = np.asarray(xi, dtype=float)
+        section = self.beam.section(x)
+        czz, cyz, cyy = self.beam.compliance(x)
+        k = self.beam.foundation_stiffness(x)
+        return Coefficients(
+            Byy=section.Byy, Bzz=section.Bzz, Byz=section.Byz, Czz=czz, Cyz=cyz, Cyy=cyy,
+            M=section.M, T=self.beam.tension_force(x), kW=k, kV=k,
+        )  # fmt: skip
+
+    @property
+    def has_tension(self) -> bool:
+        return self.beam.has_tension
+
+    @property
+    def has_springs(self) -> bool:
+        return self.beam.has_foundation
+
+    @property
+    def is_classical(self) -> bool:
+        """T = 0 and k = 0: the operator of Eqs. (3)–(4), for which (A9)–(A13) are exact."""
+        return not (self.has_tension or self.has_springs)
+
+    @cached_property
+    def boundary_layer(self) -> float:
+        """The shortest length on which a static solution varies, ≤ 1: √(Bmin/Tmax) for a
+        tension and (Bmin/kmax)^(1/4) for a spring (the decay lengths of their boundary
+        layers); 1 without either.  Collocation solvers cut their sub-elements against it."""
+        bmin, _, _, _ = self.beam.rigidity_bounds
+        x = np.linspace(0.0, 1.0, 2001)
+        c = self.at(np.unique(np.concatenate([x, self.beam.breakpoints])))
+        scale = 1.0
+        tmax = float(np.max(c.T))
+        kmax = float(max(np.max(c.kW), np.max(c.kV)))
+        if tmax > 0:
+            scale = min(scale, float(np.sqrt(bmin / tmax)))
+        if kmax > 0:
+            scale = min(scale, float((bmin / kmax) ** 0.25))
+        return scale
+
+
+@lru_cache(maxsize=32)
+def _operator_of(beam: Beam) -> BeamOperator:
+    return BeamOperator(beam)
+
+
+def stiffness_terms(c: Coefficients, *, bending: str = "curvature") -> tuple[tuple[FloatArray, str, str], ...]:
+    """The bilinear terms (coefficient, field a, field b) of 2U, the strain energy.
+
+    ``bending="curvature"`` gives the bending energy as [W'' V''] B [W'' V'']ᵀ, in the
+    curvatures (for displacement-based solvers); ``bending="moment"`` gives the same
+    energy as [Mw Mv] B⁻¹ [Mw Mv]ᵀ in the moments of the state (its complementary form,
+    for the state-based solvers; fields ``"Mw"``, ``"Mv"``).  The tension and spring
+    terms follow in both cases; terms whose coefficient is zero everywhere are left out.
+    """
+    if bending == "curvature":
+        terms: list[tuple[FloatArray, str, str]] = [
+            (c.Byy, "W''", "W''"), (c.Byz, "W''", "V''"), (c.Byz, "V''", "W''"), (c.Bzz, "V''", "V''"),
+        ]  # fmt: skip
+    elif bending == "moment":
+        terms = [(c.Czz, "Mw", "Mw"), (c.Cyz, "Mw", "Mv"), (c.Cyz, "Mv", "Mw"), (c.Cyy, "Mv", "Mv")]
+    else:
+        raise ValueError(f"bending = {bending!r}: 'curvature' or 'moment'")
+    for coefficient, a, b in ((c.T, "W'", "W'"), (c.T, "V'", "V'"), (c.kW, "W", "W"), (c.kV, "V", "V")):
+        if np.any(coefficient != 0):
+            terms.append((coefficient, a, b))
+    return tuple(terms)
+
+
+def mass_terms(c: Coefficients) -> tuple[tuple[FloatArray, str, str], ...]:
+    """The bilinear terms of 2T/λ, the kinetic energy: ∫ M (W² + V²) dξ (Eq. 44's product)."""
+    return ((c.M, "W", "W"), (c.M, "V", "V"))
+
+
+#: Row and column in the state y of each field of :func:`stiffness_terms` with ``bending="moment"``.
+STATE_INDEX = {"W": 0, "W'": 1, "Mw": 2, "Sw": 3, "V": 4, "V'": 5, "Mv": 6, "Sv": 7}
+
+
+def state_matrix(c: Coefficients) -> tuple[FloatArray, FloatArray]:
+    """The state equation y' = (A0 + λ A1) y; returns A0 (…, 8, 8) and the mass M (…) of A1.
+
+    A1 has only the two entries A1[3, 0] = A1[7, 4] = M (Sw' and Sv' gain λ M W, λ M V).
+    """
+    A0 = np.zeros(c.M.shape + (8, 8))
+    A0[..., 0, 1] = 1.0
+    A0[..., 1, 2], A0[..., 1, 6] = c.Czz, c.Cyz  # W'' = Czz Mw + Cyz Mv
+    A0[..., 2, 3], A0[..., 2, 1] = 1.0, c.T  # Mw' = Sw + T W'
+    A0[..., 3, 0] = -c.kW  # Sw' = λ M W − kW W
+    A0[..., 4, 5] = 1.0
+    A0[..., 5, 2], A0[..., 5, 6] = c.Cyz, c.Cyy  # V'' = Cyz Mw + Cyy Mv
+    A0[..., 6, 7], A0[..., 6, 5] = 1.0, c.T  # Mv' = Sv + T V'
+    A0[..., 7, 4] = -c.kV  # Sv' = λ M V − kV V
+    return A0, c.M
+
+
+def moments(c: Coefficients, curvature_W: FloatArray, curvature_V: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Mw = Byy W'' + Byz V'' and Mv = Bzz V'' + Byz W'' (= −Mz, −My of A2, A4)."""
+    return c.Byy * curvature_W + c.Byz * curvature_V, c.Bzz * curvature_V + c.Byz * curvature_W
+
+
+def shears(
+    T: FloatArray, moment_slope_W: FloatArray, moment_slope_V: FloatArray, slope_W: FloatArray, slope_V: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """Sw = Mw' − T W' and Sv = Mv' − T V': the end forces conjugate to W and V."""
+    return moment_slope_W - T * slope_W, moment_slope_V - T * slope_V
