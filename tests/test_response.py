@@ -418,3 +418,44 @@ def test_computed_modes_are_reused_and_must_belong_to_the_beam(odd_blade):
         transient_response(odd_blade, ends, excitation, [0.5], modes=other)
     with pytest.raises(InvalidInputError, match="modes"):
         harmonic_response(odd_blade, ends, 1.3, loads, method="modal", modes=other)
+
+
+@pytest.mark.parametrize("zeta", [0.0, 0.02])
+def test_mode_acceleration_makes_a_point_load_transient_converge_with_few_modes(zeta: float) -> None:
+    """A point load P0 τ² at ξ0 = 0.35 on a hinged-hinged beam, B = 3, M = 2.  Each modal coordinate
+    has the closed form qₙ = fₙ (τ²/λₙ + bₙ τ + cₙ) + e^{−ζωₙτ}(c1 cos ω_d τ + c2 sin ω_d τ) with
+    fₙ = P0 φₙ(ξ0), φₙ = √(2/M) sin nπξ, and the τ²/λₙ part sums to P0 τ² G(ξ, ξ0), the simply
+    supported beam's cubic Green's function; the rest falls like n⁻⁸ (4000 terms).  The plain series
+    converges like N⁻³ in its static part (hundreds of modes for 1e-8); with the static response
+    carried exactly (mode acceleration), 24 modes or fewer meet 1e-8 of the peak, within the estimate."""
+    b, m, p0, at = 3.0, 2.0, 0.7, 0.35
+    beam = Beam.fixed_frame(Byy=b, Bzz=b, M=m)
+    ends = Ends.from_restraints(left="hinged", right="hinged")
+    tau = np.linspace(0.05, 2.0, 14)
+    x = np.linspace(0.0, 1.0, 21)
+    excitation = Excitation.of(points=(PointLoad(at=at, P=as_time_function(f"{p0}*tau**2", field_name="P")),))
+    result = transient_response(beam, ends, excitation, tau, tolerance=1e-8, damping=zeta)
+    assert result.modes.count <= 24
+    green = np.where(x <= at, (1 - at) * x * (1 - (1 - at) ** 2 - x**2), at * (1 - x) * (1 - at**2 - (1 - x) ** 2)) / (
+        6 * b
+    )
+    n = np.arange(1, 4001)[:, None]
+    f = p0 * np.sqrt(2 / m) * np.sin(n * np.pi * at)
+    phi = np.sqrt(2 / m) * np.sin(n * np.pi * x[None, :])
+    lam = b * (n * np.pi) ** 4 / m
+    omega = np.sqrt(lam)
+    wd = omega * np.sqrt(1 - zeta**2)
+    # particular solution f (τ²/λ + B τ + C) of q'' + 2ζω q' + λ q = f τ², and the homogeneous rest
+    bn = -4 * zeta * omega / lam**2
+    cn = (-2 / lam - 2 * zeta * omega * bn) / lam
+    c1 = -cn
+    c2 = (zeta * omega * c1 - bn) / wd
+    t = tau[None, :]
+    rest = bn * t + cn + np.exp(-zeta * omega * t) * (c1 * np.cos(wd * t) + c2 * np.sin(wd * t))  # (n, tau)
+    exact = p0 * tau[:, None] ** 2 * green[None, :] + (f * rest).T @ phi
+    w, v = result.displacements(x)
+    peak = float(np.max(np.abs(exact)))
+    error = float(np.max(np.abs(w - exact)))
+    assert error <= 1e-8 * peak
+    assert error <= result.truncation_estimate + result.integration_estimate + 1e-14
+    np.testing.assert_allclose(v, 0.0, atol=1e-14)

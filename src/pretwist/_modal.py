@@ -132,16 +132,17 @@ def _same_frequency(a: float, b: float, error_a: float, error_b: float) -> bool:
     return abs(b - a) <= max(1e-9 * a, 10 * (error_a + error_b))
 
 
-def span_quadrature(beam: Beam, count: int) -> tuple[FloatArray, FloatArray]:
-    """Gauss–Legendre nodes and weights on [0, 1], split at the beam's breakpoints, for the
-    modal projections (mass products, loads, initial conditions) of ``count`` modes.
+def span_quadrature(beam: Beam, count: int, stations: tuple[float, ...] = ()) -> tuple[FloatArray, FloatArray]:
+    """Gauss–Legendre nodes and weights on [0, 1], split at the beam's breakpoints and at
+    ``stations`` (point loads: their static responses have a kink there), for the modal
+    projections (mass products, loads, initial conditions) of ``count`` modes.
 
     Each piece of length h gets 3·count·h + 52 points (at least 20): mode n has
     about n/2 half-waves over the span, so a piece needs points in proportion to
     its share of them (on one piece, [0, 1], this is the former rule, 3·count + 32
     with a floor of 64; a 49-station table no longer gets that on each of its 48).
     """
-    edges = np.array([0.0, *beam.breakpoints, 1.0])
+    edges = np.unique(np.array([0.0, *beam.breakpoints, *stations, 1.0], dtype=float))
     xs, ws = [], []
     for a, b in zip(edges[:-1], edges[1:], strict=True):
         n = max(20, int(np.ceil((3 * count + 32) * (b - a))) + 20, 64 if b - a == 1.0 else 0)
@@ -176,8 +177,9 @@ class ModalQuadrature:
     shape_v: FloatArray
 
     @classmethod
-    def of(cls, beam: Beam, modes: Modes) -> ModalQuadrature:
-        points, weights = span_quadrature(beam, modes.count)
+    def of(cls, beam: Beam, modes: Modes, stations: tuple[float, ...] = ()) -> ModalQuadrature:
+        """The quadrature of :func:`span_quadrature`, split also at ``stations``."""
+        points, weights = span_quadrature(beam, modes.count, stations)
         shape_w, shape_v = modes.displacements(points)
         return cls(points, weights, beam.M(points) * weights, shape_w, shape_v)
 

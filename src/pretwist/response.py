@@ -28,7 +28,8 @@ comparison.  Sampled inputs are never differentiated.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numpy as np
@@ -42,7 +43,7 @@ from .ends import Ends
 from .errors import ConvergenceError, InvalidInputError
 from .excitation import Excitation, InitialConditions
 from .modes import MAX_MODES, EigenSolver, Modes, ModeShapes, natural_frequencies
-from .statics import Shifting, check_statically_determinate, shifting_functions
+from .statics import STATIC_TOLERANCE, Shifting, ShiftingValues, check_statically_determinate, shifting_functions
 from .timefunctions import TimeFunction
 
 __all__ = ["Transient", "ResponseFields", "transient_response"]
@@ -50,6 +51,8 @@ __all__ = ["Transient", "ResponseFields", "transient_response"]
 FloatArray = NDArray[np.float64]
 
 _MAX_INSTANTS = 2_000_000
+#: Relative tolerance of the static point-load responses of the mode-acceleration form.
+_STATIC_TOLERANCE = STATIC_TOLERANCE
 _REFINEMENT_PASSES = 16  # halvings of the integration grid before the solver gives up
 
 
@@ -71,6 +74,42 @@ class ResponseFields(NamedTuple):
 
 
 @dataclass(frozen=True, kw_only=True)
+class QuasiStatic:
+    """The static shapes of the inputs that the response carries exactly: the shifting
+    functions gᵢ, ḡᵢ of the boundary inputs (columns 1–8, zero without them) and, for the
+    mode-acceleration form, the static responses to each point load in z and in y
+    (columns 9, 10 for the first point, and so on).
+
+    Mindlin–Goodman's change of variable (15) applied to the point loads: with Gₖ the
+    static deflection under a unit load at ξₖ, W = Σ Lₖ(τ) Gₖ + w̄, and since
+    ∫ M Ŵₙ Gₖ = Ŵₙ(ξₖ)/Λₙ² the modal coordinates Uₙ are unchanged; only the
+    reconstruction W = Σ F̄ᵢ gᵢ + Σ Lₖ Gₖ + Σₙ (Uₙ − Σ aₙⱼ inputⱼ) Ŵₙ changes.  The
+    series then carries only the dynamic rest, which falls like Λₙ⁻⁴ times the
+    plain terms (a point load's plain series converges like N⁻³).
+    """
+
+    shifting: Shifting | None
+    points: Callable[[FloatArray], FloatArray] | None = field(default=None, compare=False, repr=False)
+    point_count: int = 0
+    error_estimate: float = 0.0
+
+    @property
+    def columns(self) -> int:
+        return 8 + 2 * self.point_count
+
+    def evaluate(self, xi: ArrayLike) -> ShiftingValues:
+        x = np.atleast_1d(np.asarray(xi, dtype=float))
+        parts = []
+        if self.shifting is not None:
+            parts.append(np.stack(self.shifting.evaluate(x)))  # (8 state, 8, n)
+        else:
+            parts.append(np.zeros((8, 8, x.size)))
+        if self.points is not None:
+            parts.append(np.swapaxes(self.points(x), 0, 1))  # (8 state, 2K, n)
+        return ShiftingValues(*np.concatenate(parts, axis=1))
+
+
+@dataclass(frozen=True, kw_only=True)
 class Transient:
     """The transient response at the instants ``tau``.
 
@@ -83,12 +122,17 @@ class Transient:
     modal
         Tₙ(τ) of Eq. (45), shape (n_tau, n_modes).
     inputs
-        F̄ᵢ(τ) for the driven inputs, shape (n_tau, 8) (zero columns for the others).
+        F̄ᵢ(τ) for the driven inputs, then the point loads Pₖ(τ), Qₖ(τ) of the
+        mode-acceleration form; shape (n_tau, ``quasi_static_shapes.columns``)
+        (zero columns for the inputs not driven).
     projection, projection_rate
         Uₙ(τ) and Uₙ'(τ), the modal projection of the total displacement and
         its rate, (n_tau, n_modes).
     participation
-        aₙᵢ = ∫ M (Ŵₙ gᵢ + V̂ₙ ḡᵢ) dξ, shape (n_modes, 8).
+        aₙᵢ = ∫ M (Ŵₙ gᵢ + V̂ₙ ḡᵢ) dξ, and the same of the point loads' static
+        responses, shape (n_modes, ``quasi_static_shapes.columns``).
+    quasi_static_shapes
+        The shapes of the inputs carried exactly (:class:`QuasiStatic`).
     truncation_estimate
         Estimated max-norm error of W, V from truncating the modal series: twice
         the largest contribution, over a 41-point check grid and all instants, of
@@ -105,6 +149,7 @@ class Transient:
     tau: FloatArray
     modes: Modes
     shifting: Shifting | None
+    quasi_static_shapes: QuasiStatic
     modal: FloatArray
     projection: FloatArray
     projection_rate: FloatArray
@@ -124,8 +169,8 @@ class Transient:
         x = _stations(xi)
         s = self.modes.shapes(x)
         total = [self.modal @ getattr(s, name) for name in ModeShapes._fields]
-        if self.shifting is not None:
-            q = self.shifting.evaluate(x)
+        if self._has_quasi_static:
+            q = self.quasi_static_shapes.evaluate(x)
             quasi = [q.g, q.gbar, q.slope, q.slope_bar, q.moment, q.moment_bar, q.shear, q.shear_bar]
             total = [t + self.inputs @ part for t, part in zip(total, quasi, strict=True)]
         return ResponseFields(*total)
@@ -135,20 +180,24 @@ class Transient:
         x = _stations(xi)
         w, v = self.modes.displacements(x)
         w, v = self.modal @ w, self.modal @ v
-        if self.shifting is not None:
-            q = self.shifting.evaluate(x)
+        if self._has_quasi_static:
+            q = self.quasi_static_shapes.evaluate(x)
             w, v = w + self.inputs @ q.g, v + self.inputs @ q.gbar
         return w, v
+
+    @property
+    def _has_quasi_static(self) -> bool:
+        return self.shifting is not None or self.quasi_static_shapes.point_count > 0
 
     def velocities(self, xi: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """Ẇ, V̇ at the stations ``xi``: (n_tau, n_xi) each.
 
-        Ẇ = Σ F̄ᵢ' gᵢ + Σ (Uₙ' − Σ aₙᵢ F̄ᵢ') Ŵₙ, so it needs F̄ᵢ': exact for
-        expressions, the interpolant's slope for a series, and the given
-        derivative for a callable.
+        Ẇ = Σ F̄ᵢ' gᵢ + Σ (Uₙ' − Σ aₙᵢ F̄ᵢ') Ŵₙ (the point loads' static responses
+        among the gᵢ), so it needs F̄ᵢ': exact for expressions, the interpolant's
+        slope for a series, and the given derivative for a callable.
         """
         x = _stations(xi)
-        rate = np.zeros((self.tau.size, 8))
+        rate = np.zeros((self.tau.size, self.quasi_static_shapes.columns))
         for i, g1, f, g2, fstar in self.input_functions:
             if f is not None:
                 rate[:, i - 1] += g1 * f.derivative(1, self.tau)
@@ -157,18 +206,19 @@ class Transient:
         w, v = self.modes.displacements(x)
         modal_rate = self.projection_rate - rate @ self.participation.T
         wd, vd = modal_rate @ w, modal_rate @ v
-        if self.shifting is not None:
-            q = self.shifting.evaluate(x)
+        if self._has_quasi_static:
+            q = self.quasi_static_shapes.evaluate(x)
             wd, vd = wd + rate @ q.g, vd + rate @ q.gbar
         return wd, vd
 
     def quasi_static(self, xi: ArrayLike) -> tuple[FloatArray, FloatArray]:
-        """The shifting-function part Σ F̄ᵢ gᵢ, Σ F̄ᵢ ḡᵢ of W, V: (n_tau, n_xi) each."""
+        """The quasi-static part Σ F̄ᵢ gᵢ, Σ F̄ᵢ ḡᵢ of W, V (with the point loads' static
+        responses in the mode-acceleration form): (n_tau, n_xi) each."""
         x = _stations(xi)
-        if self.shifting is None:
+        if not self._has_quasi_static:
             zero = np.zeros((self.tau.size, x.size))
             return zero, zero.copy()
-        q = self.shifting.evaluate(x)
+        q = self.quasi_static_shapes.evaluate(x)
         return self.inputs @ q.g, self.inputs @ q.gbar
 
     def plain_modal(self, xi: ArrayLike, count: int | None = None) -> tuple[FloatArray, FloatArray]:
@@ -285,9 +335,10 @@ def transient_response(
     if excitation.has_boundary_inputs:
         check_statically_determinate(ends, beam)  # the shifting functions must exist
         shifting = shifting_functions(beam, ends)
+    quasi = _quasi_static(beam, ends, excitation, shifting)
     if isinstance(modes, Modes):
         _check_modes_match(modes, beam, ends)
-        return _solve(beam, ends, excitation, initial, t, modes, shifting, tolerance, damping, ())
+        return _solve(beam, ends, excitation, initial, t, modes, quasi, tolerance, damping, ())
 
     def computed(count: int, start: Modes | None = None) -> Modes:
         return natural_frequencies(beam, ends, count, method=eigensolver, tolerance=mode_tolerance, start=start)
@@ -295,14 +346,14 @@ def transient_response(
     if modes is not None:
         if isinstance(modes, bool) or not isinstance(modes, int | np.integer) or not 1 <= modes <= MAX_MODES:
             raise InvalidInputError("modes", modes, f"a whole number of modes from 1 to {MAX_MODES}")
-        return _solve(beam, ends, excitation, initial, t, computed(int(modes)), shifting, tolerance, damping, ())
+        return _solve(beam, ends, excitation, initial, t, computed(int(modes)), quasi, tolerance, damping, ())
     history: list[tuple[int, float]] = []
     count = 12
     grid: float | None = None  # the grid target the last count needed: the next starts there
     last: Modes | None = None
     while True:
         last = computed(count, last)
-        result = _solve(beam, ends, excitation, initial, t, last, shifting, tolerance, damping, tuple(history), grid)
+        result = _solve(beam, ends, excitation, initial, t, last, quasi, tolerance, damping, tuple(history), grid)
         grid = result.grid_tolerance
         history.append((count, result.truncation_estimate))
         scale = _response_scale(result)
@@ -314,6 +365,20 @@ def transient_response(
                 f"(estimate {result.truncation_estimate:.3g} of {scale:.3g}); pass modes= or a looser tolerance"
             )
         count = _next_count(history, tolerance * max(scale, np.finfo(float).tiny))
+
+
+def _quasi_static(beam: Beam, ends: Ends, excitation: Excitation, shifting: Shifting | None) -> QuasiStatic:
+    """The shifting functions and, unless the beam can move rigidly (no static response),
+    the static responses to unit point loads in z and y at each point load's station."""
+    if not excitation.points or any(m.shape[0] for m in beam.rigid_body_motions(ends).values()):
+        return QuasiStatic(shifting=shifting)
+    from .transfer import static_point_states
+
+    units = [(p.at, 1.0, 0.0) if plane == 0 else (p.at, 0.0, 1.0) for p in excitation.points for plane in (0, 1)]
+    states, estimate = static_point_states(beam, ends, units, _STATIC_TOLERANCE)
+    return QuasiStatic(
+        shifting=shifting, points=states, point_count=len(excitation.points), error_estimate=float(np.max(estimate))
+    )
 
 
 def _next_count(history: list[tuple[int, float]], target: float) -> int:
@@ -349,7 +414,7 @@ def _solve(
     initial: InitialConditions,
     t: FloatArray,
     modes: Modes,
-    shifting: Shifting | None,
+    quasi: QuasiStatic,
     tolerance: float,
     damping: float | ArrayLike,
     history: tuple[tuple[int, float], ...],
@@ -362,25 +427,34 @@ def _solve(
     zeta = _damping(damping, count)
     freq = modes.frequencies
     rigid = freq == 0.0
-    quadrature = ModalQuadrature.of(beam, modes)
+    # split at the point loads too: their static responses have a kink in the third derivative there
+    quadrature = ModalQuadrature.of(beam, modes, tuple(p.at for p in excitation.points))
     xq = quadrature.points
-    # aₙᵢ = ∫ M (Ŵₙ gᵢ + V̂ₙ ḡᵢ) dξ  (Eq. 63 without ϖ²)
-    if shifting is not None:
-        g = shifting.evaluate(xq)
-        a = quadrature.mass_projection(g.g.T, g.gbar.T)  # (n_modes, 8)
+    # aₙᵢ = ∫ M (Ŵₙ gᵢ + V̂ₙ ḡᵢ) dξ  (Eq. 63 without ϖ²), and the same of the point loads' statics
+    shifting = quasi.shifting
+    columns = quasi.columns
+    if shifting is not None or quasi.point_count:
+        g = quasi.evaluate(xq)
+        a = quadrature.mass_projection(g.g.T, g.gbar.T)  # (n_modes, columns)
     else:
-        a = np.zeros((count, 8))
+        a = np.zeros((count, columns))
     boundary = excitation.boundary(ends)
+    specs = [(i, *spec) for i, spec in boundary.items()]
+    if quasi.point_count:  # the point loads as inputs of their static shapes, columns 9, 10, ...
+        for k, p in enumerate(excitation.points):
+            specs += [(9 + 2 * k, 1.0, p.P, 0.0, None), (10 + 2 * k, 1.0, p.Q, 0.0, None)]
 
     def inputs(s: FloatArray) -> FloatArray:
-        """F̄ᵢ(s) of Eq. (13); (8, n_s)."""
-        out = np.zeros((8, s.size))
-        for i, (g1, f, g2, fstar) in boundary.items():
+        """F̄ᵢ(s) of Eq. (13), then the point loads; (columns, n_s)."""
+        out = np.zeros((columns, s.size))
+        for i, g1, f, g2, fstar in specs:
             if f is not None:
                 out[i - 1] += g1 * f(s)
             if fstar is not None:
                 out[i - 1] += g2 * fstar(s)
         return out
+
+    a_boundary = a[:, :8]  # the damping of (46) acts on w̄: only the boundary inputs' terms carry it
 
     lam = -zeta * freq + 1j * freq * np.sqrt(1 - zeta**2)
     kappa = freq**2 + 2 * zeta * freq * lam  # coefficient of aF̄ in the complex forcing
@@ -402,7 +476,7 @@ def _solve(
         return out
 
     def forcing(s: FloatArray) -> NDArray[np.complex128]:
-        return np.asarray(load_projection(s) + (kappa[:, None] * (a @ inputs(s))), dtype=complex)
+        return np.asarray(load_projection(s) + (kappa[:, None] * (a_boundary @ inputs(s)[:8])), dtype=complex)
 
     # integration grid: the output instants, every sample of a series, and a fine base grid
     end = float(t[-1])
@@ -442,7 +516,7 @@ def _solve(
         u0[:, None] + v0[:, None] * t[None, :],
         u0[:, None] * cos + (v0 + zeta * freq * u0)[:, None] * h,
     )
-    fbar0 = a @ inputs(np.zeros(1))[:, 0]
+    fbar0 = a_boundary @ inputs(np.zeros(1))[:8, 0]
     U = U + homogeneous - (2 * zeta * freq * fbar0)[:, None] * h
     fbar = inputs(t)  # (8, n_tau)
     # rates: U_h', h' and the damping share of Im G
@@ -452,7 +526,8 @@ def _solve(
         h_rate = np.where(rigid[:, None], 1.0, cos - ratio[:, None] * sin)
         stiff = np.where(rigid, 0.0, (zeta * freq * v0 + freq**2 * u0) / np.where(rigid, 1.0, wd))
     homogeneous_rate = np.where(rigid[:, None], v0[:, None], v0[:, None] * cos - stiff[:, None] * sin)
-    Ur = Ur + homogeneous_rate - (2 * zeta * freq * fbar0)[:, None] * h_rate + (2 * zeta * freq)[:, None] * (a @ fbar)
+    Ur = Ur + homogeneous_rate - (2 * zeta * freq * fbar0)[:, None] * h_rate
+    Ur = Ur + (2 * zeta * freq)[:, None] * (a_boundary @ fbar[:8])
     T = U - a @ fbar
     modal = T.T
     # error estimates on the check grid
@@ -464,10 +539,12 @@ def _solve(
     # twice the last quarter's contribution: the remainder of a series whose terms fall like
     # n⁻⁴ is about 2.3 times the last quarter's share
     truncation = 2 * float(max(np.max(np.abs(tail_w)), np.max(np.abs(tail_v))))
+    if quasi.point_count:  # the static responses' own error, times the loads
+        truncation += quasi.error_estimate * float(np.sum(np.max(np.abs(fbar[8:]), axis=1)))
     integration_estimate = float(np.sum(integration * peak))
     total_w, total_v = modal @ check_w, modal @ check_v
-    if shifting is not None:
-        q = shifting.evaluate(_CHECK)
+    if shifting is not None or quasi.point_count:
+        q = quasi.evaluate(_CHECK)
         total_w, total_v = total_w + fbar.T @ q.g, total_v + fbar.T @ q.gbar
     scale = max(float(np.max(np.abs(total_w))), float(np.max(np.abs(total_v))))
     wanted = 1e-2 * tolerance * max(scale, np.finfo(float).tiny)
@@ -477,7 +554,7 @@ def _solve(
             # at least 100x: below the grid floor (200 intervals and the instants) a small step
             # leaves the grid as it is, and the solve is repeated for nothing
             tighter = max(current * min(wanted / (4 * integration_estimate), 1e-2), 1e-15)
-            return _solve(beam, ends, excitation, initial, t, modes, shifting, tolerance, damping, history, tighter)
+            return _solve(beam, ends, excitation, initial, t, modes, quasi, tolerance, damping, history, tighter)
         raise ConvergenceError(
             f"the time integration reached {integration_estimate:.3g} (of a response of {scale:.3g}), "
             f"above the target {1e-2 * tolerance:g} relative, after {_REFINEMENT_PASSES} halvings of "
@@ -489,11 +566,12 @@ def _solve(
         tau=t,
         modes=modes,
         shifting=shifting,
+        quasi_static_shapes=quasi,
         modal=modal,
         projection=U.T,
         projection_rate=Ur.T,
         inputs=fbar.T,
-        input_functions=tuple((i, *spec) for i, spec in boundary.items()),
+        input_functions=tuple(specs),
         participation=a,
         truncation_estimate=truncation,
         integration_estimate=integration_estimate,

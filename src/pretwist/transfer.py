@@ -615,20 +615,8 @@ def harmonic_state(
     times the peak as its estimate.
     Returns a function ξ ↦ (Ŵ, V̂) and the estimate of its max-norm error.
     """
-    rhs_boundary = np.asarray(boundary, dtype=float).copy()
-    g2 = ends.gamma2
-    interior = []
-    for p in loads.points:
-        if p.at == 0.0:  # a load at an end is the end force F*: F̄ gains γ2 times it
-            rhs_boundary[1] += g2[1] * p.P
-            rhs_boundary[3] += g2[3] * p.Q
-        elif p.at == 1.0:
-            rhs_boundary[5] += g2[5] * p.P
-            rhs_boundary[7] += g2[7] * p.Q
-        else:
-            interior.append(p)
-    edges = np.concatenate([model_for(beam, max(lam, 1.0)).edges, [p.at for p in interior]])
-    jumps = [(p.at, p.P, p.Q) for p in interior]
+    rhs_boundary, jumps = _point_loads(ends, boundary, [(p.at, p.P, p.Q) for p in loads.points])
+    edges = np.concatenate([model_for(beam, max(lam, 1.0)).edges, [at for at, _, _ in jumps]])
     states, estimate, _ = _converged_states(beam, ends, lam, rhs_boundary[:, None], loads, jumps, tolerance, edges)
 
     def evaluate(x: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -636,6 +624,48 @@ def harmonic_state(
         return values[0, 0], values[0, 4]
 
     return evaluate, float(estimate[0])
+
+
+def _point_loads(
+    ends: Ends, boundary: FloatArray, points: Sequence[tuple[float, float, float]]
+) -> tuple[FloatArray, list[tuple[float, float, float]]]:
+    """Point loads (at, P, Q) as boundary values and shear jumps: a load at an end is the end
+    force F*, so F̄ gains γ2 times it (Eq. 13); the others are jumps of Sw, Sv at ``at``."""
+    rhs_boundary = np.asarray(boundary, dtype=float).copy()
+    g2 = ends.gamma2
+    jumps = []
+    for at, p_w, q_v in points:
+        if at in (0.0, 1.0):
+            w, v = (1, 3) if at == 0.0 else (5, 7)
+            rhs_boundary[w] += g2[w] * p_w
+            rhs_boundary[v] += g2[v] * q_v
+        else:
+            jumps.append((at, p_w, q_v))
+    return rhs_boundary, jumps
+
+
+def static_point_states(
+    beam: Beam, ends: Ends, points: Sequence[tuple[float, float, float]], tolerance: float
+) -> tuple[Callable[[FloatArray], FloatArray], FloatArray]:
+    """The static states under each point load (at, P, Q) alone, by the general path of
+    :func:`static_states` with the load's shear jump (or end force).
+
+    Returns a function ξ ↦ states (k, 8, n_xi) for the k loads, and each one's max-norm
+    error estimate of W and V (k,).
+    """
+    solutions = []
+    for point in points:
+        rhs_boundary, jumps = _point_loads(ends, np.zeros(8), [point])
+        edges = np.concatenate([model_for(beam, 1.0).edges, [at for at, _, _ in jumps]])
+        advice = "the laws, tension or springs vary too fast for the static solver"
+        solutions.append(
+            _converged_states(beam, ends, 0.0, rhs_boundary[:, None], None, jumps, tolerance, edges, advice)[:2]
+        )
+
+    def evaluate(x: FloatArray) -> FloatArray:
+        return np.concatenate([states(x) for states, _ in solutions], axis=0)
+
+    return evaluate, np.concatenate([estimate for _, estimate in solutions])
 
 
 def static_states(
