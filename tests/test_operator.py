@@ -208,3 +208,20 @@ def test_negative_tension_is_refused_by_name() -> None:
 
     with pytest.raises(InvalidInputError, match=r"beam.tension.*>= 0"):
         Beam.uniform().with_tension("-1 + 0.5*xi")
+
+
+def test_a_problem_file_takes_a_tension(tmp_path, capsys) -> None:
+    import json
+
+    from pretwist.cli import main
+
+    path = tmp_path / "t.toml"
+    path.write_text(
+        f'[beam]\nByy = {B}\nBzz = {B}\nM = {M}\ntension = {T}\n[ends]\nleft = "hinged"\nright = "hinged"\n'
+    )
+    assert main(["modes", str(path), "--count", "2", "--json"]) == 0
+    frequencies = json.loads(capsys.readouterr().out)["frequencies"]
+    np.testing.assert_allclose(frequencies, [math.sqrt((B * math.pi**4 + T * math.pi**2) / M)] * 2, rtol=1e-11)
+    path.write_text(f'[beam]\nByy = {B}\nBzz = {B}\ntension = "-1"\n[ends]\nleft = "hinged"\nright = "hinged"\n')
+    assert main(["modes", str(path), "--count", "2"]) == 2
+    assert capsys.readouterr().err.startswith("error: beam.tension")

@@ -224,6 +224,9 @@ def test_the_modal_layer_projections_are_orthonormality_and_the_closed_form() ->
     quadrature = ModalQuadrature.of(table, modes)
     gram = quadrature.mass_projection(quadrature.shape_w.T, quadrature.shape_v.T)
     np.testing.assert_allclose(gram, np.eye(8), atol=1e-11)
+    transfer = natural_frequencies(table, Ends.from_restraints(left="clamped", right="free"), 8, method="transfer")
+    np.testing.assert_allclose(modes.norms(), 1.0, atol=1e-11)  # eps_n of Eq. (44), by the same layer
+    np.testing.assert_allclose(transfer.norms(), 1.0, atol=1e-9)  # normalised by the operator's own product
     hinged = natural_frequencies(
         Beam.fixed_frame(Byy=1.0, Bzz=2.0), Ends.from_restraints(left="hinged", right="hinged"), 6
     )

@@ -32,8 +32,9 @@ _SIGN_GRID = np.linspace(0.0, 1.0, 101)
 class ModeShapes(NamedTuple):
     """Mode shapes and their derived quantities; each field has shape (n_modes, n_xi).
 
-    ``moment_W`` is Mw = Byy Ŵ'' + Byz V̂'' (= −Mz), ``shear_W`` is Mw'; the
-    ``_V`` fields are Mv = Bzz V̂'' + Byz Ŵ'' and Mv'.
+    ``moment_W`` is Mw = Byy Ŵ'' + Byz V̂'' (= −Mz), ``shear_W`` is Sw = Mw' − T Ŵ'
+    (the operator's shear, :func:`pretwist.operator.shears`); the ``_V`` fields are
+    Mv = Bzz V̂'' + Byz Ŵ'' and Mv' − T V̂'.
     """
 
     W: FloatArray
@@ -104,13 +105,11 @@ class Modes:
         s = self._shapes(_stations(xi), derived=False)
         return s.W, s.V
 
-    def norms(self, points: int = 400) -> FloatArray:
-        """εn = ∫ M (Ŵn² + V̂n²) dξ by Gauss–Legendre quadrature (1 after normalisation)."""
-        t, w = np.polynomial.legendre.leggauss(points)
-        x = 0.5 * (t + 1)
-        s = self.shapes(x)
-        m = self.beam.M(x)
-        return np.asarray(0.5 * ((s.W**2 + s.V**2) * m) @ w, dtype=float)
+    def norms(self) -> FloatArray:
+        """εn = ∫ M (Ŵn² + V̂n²) dξ (Eq. 44; 1 after normalisation), by the modal layer's
+        quadrature (:class:`ModalQuadrature`, split at the beam's breakpoints)."""
+        q = ModalQuadrature.of(self.beam, self)
+        return np.asarray(np.sum(q.shape_w**2 * q.mass + q.shape_v**2 * q.mass, axis=1), dtype=float)
 
     def to_dict(self, xi: ArrayLike) -> dict[str, object]:
         """The frequencies, their estimates and W, V at ``xi``: what ``pretwist modes --json`` prints."""

@@ -818,23 +818,25 @@ def transfer_shapes(ends: Ends, lam: FloatArray, error: FloatArray, model: Trans
             clusters.append((i, j))
         i = j
     states = np.concatenate(blocks, axis=0)  # (n, n_sub, points, 8)
-    weight = quadrature_weights(model) * model.beam.M(model.stations())
-    w, v = states[..., 0], states[..., 4]
+    # the mass product of the operator (Eq. 44), at the collocation stations
+    kinetic = [(quadrature_weights(model) * c, STATE_INDEX[a], STATE_INDEX[b])
+               for c, a, b in mass_terms(BeamOperator.of(model.beam).at(model.stations()))]  # fmt: skip
 
-    def gram(a: FloatArray, b: FloatArray) -> FloatArray:
-        return np.asarray(np.einsum("isp,jsp,sp->ij", a, b, weight), dtype=float)
+    def mass_gram(block: FloatArray) -> FloatArray:
+        return _energy_gram(kinetic, block, block)
+
+    def share_w(block: FloatArray) -> FloatArray:  # ∫ M Wₐ W_b: the W plane's share
+        return _energy_gram([t for t in kinetic if t[1] == 0], block, block)
 
     # mass-orthonormalise: rigid motions among themselves, each cluster among itself, scale the rest
     groups = ([(0, rigid)] if rigid else []) + clusters
     grouped = {k for a, b in groups for k in range(a, b)}
     groups += [(k, k + 1) for k in range(lam.size) if k not in grouped]
     for a, b in groups:
-        g = gram(w[a:b], w[a:b]) + gram(v[a:b], v[a:b])
-        chol = np.linalg.cholesky(g)
+        chol = np.linalg.cholesky(mass_gram(states[a:b]))
         states[a:b] = np.einsum("ij,j...->i...", np.linalg.inv(chol), states[a:b])
-        w, v = states[..., 0], states[..., 4]
     for a, b in clusters:
-        share = gram(w[a:b], w[a:b])
+        share = share_w(states[a:b])
         _, rotation = np.linalg.eigh(share)
         states[a:b] = np.einsum("ji,j...->i...", rotation[:, ::-1], states[a:b])
     shapes = _TransferShapes(model, states)
