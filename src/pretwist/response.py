@@ -30,7 +30,6 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -56,21 +55,11 @@ _STATIC_TOLERANCE = STATIC_TOLERANCE
 _REFINEMENT_PASSES = 16  # halvings of the integration grid before the solver gives up
 
 
-class ResponseFields(NamedTuple):
-    """Response on a (τ, ξ) grid; every field has shape (n_tau, n_xi).
+class ResponseFields(ModeShapes):
+    """Response on a (τ, ξ) grid: the fields of :class:`~pretwist.modes.ModeShapes` (one
+    definition of what a field is), each of shape (n_tau, n_xi) here."""
 
-    Moments and shears follow the modes' convention: Mw = Byy W'' + Byz V''
-    and Sw = Mw' (and the y twins).
-    """
-
-    W: FloatArray
-    V: FloatArray
-    slope_W: FloatArray
-    slope_V: FloatArray
-    moment_W: FloatArray
-    moment_V: FloatArray
-    shear_W: FloatArray
-    shear_V: FloatArray
+    __slots__ = ()
 
 
 @dataclass(frozen=True, kw_only=True)
