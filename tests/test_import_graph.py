@@ -63,3 +63,17 @@ def test_the_import_graph_has_no_cycle() -> None:
     for node in sorted(graph):
         if node not in state:
             walk(node)
+
+
+def test_import_pretwist_leaves_the_heavy_scipy_modules_unloaded() -> None:
+    """The import-time ratio is measured in benchmarks/import_time.py; this is its cause, checked
+    without timing: scipy.optimize, scipy.fft, scipy.sparse and the plotting and table extras are
+    imported where they are used, never by `import pretwist` (statics importing the transfer
+    module at the top once pulled in scipy.optimize and doubled the import time)."""
+    import subprocess
+    import sys
+
+    heavy = "('scipy.optimize', 'scipy.fft', 'scipy.sparse', 'matplotlib', 'pyarrow')"
+    code = f"import sys, pretwist; print(sorted(m for m in {heavy} if m in sys.modules))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"

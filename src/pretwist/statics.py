@@ -43,7 +43,6 @@ from .beam import Beam
 from .ends import Ends, Plane
 from .errors import StaticallySingularError
 from .operator import BeamOperator
-from .transfer import static_states
 
 __all__ = [
     "IntegralFunctions",
@@ -338,6 +337,8 @@ def shifting_functions(
     """
     check_statically_determinate(ends, beam)
     if general or not BeamOperator.of(beam).is_classical:
+        from .transfer import static_states  # here: the collocation solvers import scipy.optimize
+
         states, estimate, end_error = static_states(beam, ends, np.eye(8), STATIC_TOLERANCE)
         return GeneralShiftingFunctions(
             ends=ends, states=states, error_estimate=float(np.max(estimate)), end_error=end_error
