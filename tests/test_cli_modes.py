@@ -33,7 +33,12 @@ def test_modes_json_contract(capsys, fig2_file):
     out, err = capsys.readouterr()
     assert code == 0 and err == ""
     data = json.loads(out)
-    assert set(data) == {"frequencies", "error_estimate", "xi", "W", "V"}
+    # Modes.to_dict, and modal_report: labels and flap fractions, and a cantilever's ElastoDyn polynomials
+    assert set(data) == {"frequencies", "error_estimate", "xi", "W", "V", "labels", "flap_fraction", "elastodyn"}
+    # a half turn of twist: mode 1's kinetic energy lies mostly off the local flapwise direction
+    fractions = np.array(data["flap_fraction"])
+    assert data["labels"][0] == "edge 1" and fractions[0] < 0.5 and np.all((fractions >= 0) & (fractions <= 1))
+    assert set(data["elastodyn"]) >= {"BldFl1Sh", "BldFl2Sh", "BldEdgSh", "residual"}
     assert data["xi"] == [0.0, 0.5, 1.0]
     assert np.shape(data["W"]) == (4, 3) and np.shape(data["V"]) == (4, 3)
     beam = fig2_blade()

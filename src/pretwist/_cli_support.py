@@ -133,16 +133,18 @@ def check_output(path: str | Path, field: str = "output") -> Path:
 
 
 def format_table(header: Sequence[str], rows: Sequence[Sequence[float | str]], *, width: int = 13) -> str:
-    """Right-aligned columns; floats in %.6e-style short form."""
+    """Right-aligned columns separated by two spaces; floats in %.6e-style short form.
+
+    Each column is as wide as its widest cell, so a negative number never runs into the
+    previous column (``3.786496e-02-4.145506e-03`` was the old output).
+    """
 
     def cell(v: float | str) -> str:
-        if isinstance(v, str):
-            return v.rjust(width)
-        return f"{v: .{width - 7}e}".rjust(width)
+        return v if isinstance(v, str) else f"{v:.{max(width - 7, 1)}e}"
 
-    lines = ["".join(h.rjust(width) for h in header)]
-    lines += ["".join(cell(v) for v in row) for row in rows]
-    return "\n".join(lines)
+    table = [list(header)] + [[cell(v) for v in row] for row in rows]
+    widths = [max(len(r[j]) for r in table if j < len(r)) for j in range(len(header))]
+    return "\n".join("  ".join(c.rjust(w) for c, w in zip(r, widths, strict=False)) for r in table)
 
 
 def write_csv(path: str | Path, tau: FloatArray, xi: FloatArray, columns: dict[str, FloatArray]) -> None:

@@ -13,20 +13,24 @@ import argparse
 import os
 import sys
 from collections.abc import Sequence
-from typing import NoReturn
+from pathlib import Path
+from typing import Any, NoReturn
 
 import numpy as np
 
 from . import __version__
-from ._cli_support import check_output, format_table, parse_grid, to_json
+from ._cli_support import check_output, format_table, parse_grid, to_json, write_atomically
+from .beam import Beam
 from .control import control, search_controls
-from .ends import QUANTITY_NAMES
+from .ends import QUANTITY_NAMES, Ends
 from .errors import ConvergenceError, InvalidInputError, PretwistError
 from .harmonic import frequency_response
-from .modes import MAX_MODES
+from .identification import flap_fractions, modal_report, mode_labels
+from .modes import MAX_MODES, Modes, natural_frequencies
 from .problem import load_problem
 from .problems import HarmonicProblem, ModalProblem, TransientProblem
 from .statics import shifting_functions, stiffness_matrix
+from .units import Scaling
 
 __all__ = ["main"]
 
@@ -54,14 +58,29 @@ def _build_parser() -> argparse.ArgumentParser:
     p.set_defaults(run=_run_shifting)
 
     p = sub.add_parser("modes", help="natural frequencies and mode shapes (Eqs. 38-44)")
-    p.add_argument("problem")
+    p.add_argument("problem", nargs="?", help="a problem file (or give --elastodyn, or --blade with --length)")
+    p.add_argument(
+        "--elastodyn", metavar="MAIN.dat", help="an OpenFAST ElastoDyn main file and the blade file it names"
+    )
+    p.add_argument("--blade", metavar="BLADE.dat", help="an ElastoDyn blade file alone (with --length)")
+    p.add_argument("--length", help="the blade length in metres (with --blade)")
+    p.add_argument("--no-twist", action="store_true", help="drop the structural twist (ElastoDyn practice)")
     p.add_argument("--count", default="6", help=f"number of modes, 1..{MAX_MODES} (default 6)")
     p.add_argument("--xi", default="0:1:0.1", help="stations: a list 0,0.5,1 or a range start:stop:step")
     p.add_argument("--method", default="galerkin", choices=["galerkin", "transfer"], help="eigen-solver")
     p.add_argument("--tolerance", default="1e-11", help="relative accuracy of each frequency (default 1e-11)")
     p.add_argument("--plot", metavar="PNG", help="draw W and V of each mode to this PNG file")
+    p.add_argument("--csv", metavar="CSV", help="write the shapes (span position, W, V, slopes) of every mode")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=_run_modes)
+
+    p = sub.add_parser("elastodyn", help="ElastoDyn mode-shape polynomials of a blade file, written into a copy")
+    p.add_argument("blade", metavar="BLADE.dat", help="an ElastoDyn blade file")
+    p.add_argument("--length", required=True, help="the blade length in metres (TipRad - HubRad)")
+    p.add_argument("--out", required=True, metavar="NEW.dat", help="the copy, with the three blocks replaced")
+    p.add_argument("--no-twist", action="store_true", help="drop the structural twist (ElastoDyn practice)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=_run_elastodyn)
 
     p = sub.add_parser("response", help="forced vibration under time-dependent boundary conditions (Eqs. 15-49)")
     p.add_argument("problem")
@@ -151,38 +170,131 @@ def _parse_count(text: str, *, field: str = "--count") -> int:
     return count
 
 
+def _modal_source(args: argparse.Namespace) -> tuple[Beam, Ends, Scaling | None, str]:
+    """The beam, ends and SI scaling of ``modes``: a problem file, an ElastoDyn main file, or
+    a blade file with its length (clamped at the root, free at the tip)."""
+    given = [name for name in ("problem", "elastodyn", "blade") if getattr(args, name)]
+    if len(given) != 1:
+        raise InvalidInputError(
+            "modes",
+            " and ".join(given) or "nothing",
+            "one of a problem file, --elastodyn MAIN.dat or --blade BLADE.dat",
+        )
+    cantilever = Ends.from_restraints(left="clamped", right="free")
+    if args.problem:
+        if args.length or args.no_twist:
+            raise InvalidInputError(
+                "--length" if args.length else "--no-twist", True, "only with --blade or --elastodyn"
+            )
+        problem = load_problem(args.problem)
+        return problem.beam, problem.require_ends(), problem.scaling, args.problem
+    from .elastodyn import blade_beam, read_blade_file, read_main_file
+
+    if args.elastodyn:
+        if args.length:
+            raise InvalidInputError("--length", args.length, "not with --elastodyn (its length is TipRad - HubRad)")
+        main = read_main_file(args.elastodyn)
+        beam, scaling = blade_beam(read_blade_file(main.blade_file), main.length, twist=not args.no_twist)
+        return beam, cantilever, scaling, main.blade_file
+    if not args.length:
+        raise InvalidInputError("--length", None, "the blade length in metres, with --blade")
+    length = _parse_positive(args.length, "--length")
+    beam, scaling = blade_beam(read_blade_file(args.blade), length, twist=not args.no_twist)
+    return beam, cantilever, scaling, args.blade
+
+
+def _parse_positive(text: str, field: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise InvalidInputError(field, text, "a positive number") from None
+    if not (0 < value < float("inf")):
+        raise InvalidInputError(field, text, "a positive, finite number")
+    return value
+
+
 def _run_modes(args: argparse.Namespace) -> str:
     count = _parse_count(args.count)
     xi = parse_grid(args.xi, field="--xi", lower=0.0, upper=1.0)
-    problem = load_problem(args.problem)
+    beam, ends, scaling, _ = _modal_source(args)
     tolerance = _parse_tolerance(args.tolerance)
-    modes = ModalProblem(
-        beam=problem.beam, ends=problem.require_ends(), count=count, method=args.method, tolerance=tolerance
-    ).solve()
+    modes = ModalProblem(beam=beam, ends=ends, count=count, method=args.method, tolerance=tolerance).solve()
     shapes = modes.shapes(xi)
+    report: dict[str, Any] = modal_report(modes, scaling)
+    if args.csv:
+        write_mode_csv(args.csv, modes, scaling)
     if args.plot:
         from .plotting import plot_modes
 
-        plot_modes(modes, args.plot)
+        plot_modes(modes, args.plot, scaling=scaling)
     if args.json:
-        return to_json(modes.to_dict(xi))
+        return to_json({**modes.to_dict(xi), **report})
     lines = [f"natural frequencies ({modes.method}, {modes.resolution}); shapes have eps_n = 1", ""]
-    lines.append(
-        format_table(
-            ["mode", "Lambda", "error est.", "Lambda^2"],
-            [
-                [str(k + 1), f, e, f * f]
-                for k, (f, e) in enumerate(zip(modes.frequencies, modes.error_estimate, strict=True))
-            ],
-            width=16,
-        )
-    )
+    header = ["mode", "label", "flap frac.", "Lambda", "error est."] + (["f (Hz)"] if scaling else [])
+    rows: list[list[float | str]] = []
     for k in range(count):
+        row: list[float | str] = [str(k + 1), report["labels"][k], float(report["flap_fraction"][k])]
+        row += [float(modes.frequencies[k]), float(modes.error_estimate[k])]
+        if scaling:
+            row.append(float(report["frequencies_hz"][k]))
+        rows.append(row)
+    lines.append(format_table(header, rows, width=14))
+    polynomials = report.get("elastodyn")
+    if isinstance(polynomials, dict):
+        lines += ["", "ElastoDyn mode-shape polynomials (x^2..x^6, sum 1; residual = max deviation)"]
+        for block in ("BldFl1Sh", "BldFl2Sh", "BldEdgSh"):
+            numbers = "  ".join(f"{c: .7e}" for c in polynomials[block])
+            lines.append(f"  {block}: {numbers}   residual {polynomials['residual'][block]:.2e}")
+    for k in range(count):
+        position = "x (m)" if scaling else "xi"
+        at = scaling.length * xi if scaling else xi
         lines += [
             "",
-            f"mode {k + 1}",
-            format_table(["xi", "W", "V"], [[x, shapes.W[k, j], shapes.V[k, j]] for j, x in enumerate(xi)]),
+            f"mode {k + 1} ({report['labels'][k]})",
+            format_table([position, "W", "V"], [[x, shapes.W[k, j], shapes.V[k, j]] for j, x in enumerate(at)]),
         ]
+    return "\n".join(lines)
+
+
+def write_mode_csv(path: str | Path, modes: Modes, scaling: Scaling | None, points: int = 101) -> None:
+    """The shapes of every mode on ``points`` stations: mode, label, span position (ξ, and x in
+    metres for an SI problem), W, V and their slopes, one row per (mode, station), atomically."""
+    xi = np.linspace(0.0, 1.0, points)
+    shapes = modes.shapes(xi)
+    labels = mode_labels(flap_fractions(modes))
+
+    def write(tmp: Path) -> None:
+        with tmp.open("w", encoding="utf-8", newline="") as handle:
+            head = ["mode", "label", "xi"] + (["x_m"] if scaling is not None else [])
+            handle.write(",".join([*head, "W", "V", "slope_W", "slope_V"]) + "\n")
+            for k in range(modes.count):
+                for j, x in enumerate(xi):
+                    row = [str(k + 1), labels[k], repr(float(x))]
+                    if scaling is not None:
+                        row.append(repr(float(scaling.length * x)))
+                    row += [repr(float(f[k, j])) for f in (shapes.W, shapes.V, shapes.slope_W, shapes.slope_V)]
+                    handle.write(",".join(row) + "\n")
+
+    write_atomically(path, write)
+
+
+def _run_elastodyn(args: argparse.Namespace) -> str:
+    from .elastodyn import blade_beam, read_blade_file, write_polynomials
+    from .identification import elastodyn_polynomials, modes_for_polynomials
+
+    check_output(args.out, "--out")
+    length = _parse_positive(args.length, "--length")
+    blade = read_blade_file(args.blade)
+    beam, _ = blade_beam(blade, length, twist=not args.no_twist)
+    cantilever = Ends.from_restraints(left="clamped", right="free")
+    polynomials = elastodyn_polynomials(modes_for_polynomials(natural_frequencies(beam, cantilever, 6)))
+    write_polynomials(blade, {k: polynomials[k] for k in ("BldFl1Sh", "BldFl2Sh", "BldEdgSh")}, args.out)  # type: ignore[misc]
+    if args.json:
+        return to_json({"elastodyn": polynomials, "out": args.out})
+    lines = [f"wrote {args.out}: the three mode-shape blocks of {args.blade} replaced"]
+    for block in ("BldFl1Sh", "BldFl2Sh", "BldEdgSh"):
+        numbers = "  ".join(f"{c: .7e}" for c in polynomials[block])  # type: ignore[attr-defined]
+        lines.append(f"  {block}: {numbers}   residual {polynomials['residual'][block]:.2e}")  # type: ignore[index]
     return "\n".join(lines)
 
 
@@ -371,7 +483,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 def _check_outputs(args: argparse.Namespace) -> None:
     """Every output path is checked before anything is solved or written, so a bad second
     output (``--csv ok.csv --plot nodir/x.png``) leaves no first file behind."""
-    for option in ("csv", "plot"):
+    for option in ("csv", "plot", "out"):
         value = getattr(args, option, None)
         if value:
             check_output(value, f"--{option}")

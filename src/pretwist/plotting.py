@@ -15,6 +15,7 @@ from ._cli_support import write_atomically
 from .errors import InvalidInputError
 from .modes import Modes
 from .response import Transient
+from .units import Scaling
 
 __all__ = ["plot_modes", "plot_response", "plot_frf", "plot_fig2", "plot_fig3"]
 
@@ -43,11 +44,16 @@ def _save(figure: Any, path: str | Path) -> None:
 _MAX_PANELS = 24
 
 
-def plot_modes(modes: Modes, path: str | Path, *, points: int = 201) -> None:
-    """W (solid) and V (dashed) of every mode against ξ, one panel per mode."""
+def plot_modes(modes: Modes, path: str | Path, *, points: int = 201, scaling: Scaling | None = None) -> None:
+    """W (solid) and V (dashed) of every mode against ξ, one panel per mode; with an SI
+    ``scaling``, against x in metres, with the frequencies in Hz and the flap/edge labels."""
+    from .identification import flap_fractions, mode_labels
+
     plt = _pyplot()
     xi = np.linspace(0.0, 1.0, points)
     shapes = modes.shapes(xi)
+    labels = mode_labels(flap_fractions(modes))
+    position = xi if scaling is None else scaling.length * xi
     n = min(modes.count, _MAX_PANELS)  # a figure of sane size: the first 24 modes
     cols = min(n, 3 if n <= 9 else 4)
     rows = -(-n // cols)
@@ -56,14 +62,18 @@ def plot_modes(modes: Modes, path: str | Path, *, points: int = 201) -> None:
         if k >= n:
             ax.set_visible(False)
             continue
-        ax.plot(xi, shapes.W[k], "-", color="C0", label="W (z)")
-        ax.plot(xi, shapes.V[k], "--", color="C3", label="V (y)")
+        ax.plot(position, shapes.W[k], "-", color="C0", label="W (z, flapwise)")
+        ax.plot(position, shapes.V[k], "--", color="C3", label="V (y, edgewise)")
         ax.axhline(0.0, color="0.7", lw=0.6)
-        ax.set_title(f"mode {k + 1}: Λ = {modes.frequencies[k]:.6g}", fontsize=9)
+        if scaling is None:
+            ax.set_title(f"mode {k + 1} ({labels[k]}): Λ = {modes.frequencies[k]:.6g}", fontsize=9)
+        else:
+            hz = float(scaling.hertz(modes.frequencies[k]))
+            ax.set_title(f"mode {k + 1} ({labels[k]}): {hz:.5g} Hz", fontsize=9)
         if k % cols == 0:
             ax.set_ylabel("amplitude (εn = 1)")
         if k >= n - cols:
-            ax.set_xlabel("ξ")
+            ax.set_xlabel("ξ" if scaling is None else "x (m)")
     axes.flat[0].legend(fontsize=8)
     shown = f"first {n} of {modes.count} modes, " if n < modes.count else ""
     figure.suptitle(f"mode shapes ({shown}{modes.method}, {modes.resolution})", fontsize=10)

@@ -39,6 +39,7 @@ from .errors import InvalidInputError
 from .excitation import Excitation, InitialConditions, PointLoad
 from .harmonic import HarmonicLoads, HarmonicPoint
 from .timefunctions import as_time_function
+from .units import Scaling
 
 __all__ = ["Problem", "load_problem", "parse_problem"]
 
@@ -68,6 +69,8 @@ class Problem:
     damping: float | tuple[float, ...] = 0.0
     omega: float | None = None
     harmonic: HarmonicLoads = field(default_factory=HarmonicLoads)
+    #: The SI scaling of a problem given in SI units (None for a dimensionless one).
+    scaling: Scaling | None = None
 
     def require_omega(self) -> float:
         if self.omega is None:
@@ -126,7 +129,10 @@ def parse_problem(data: Mapping[str, Any], *, with_ends: bool = True, base: Path
     _check_keys(data, _SECTIONS, "problem", "a top-level table")
     if "beam" not in data:
         raise InvalidInputError("beam", None, "a problem needs a [beam] table")
-    beam = _parse_beam(_table(data["beam"], "beam"))
+    beam_table = _table(data["beam"], "beam")
+    if "units" in beam_table:
+        return _parse_si_problem(data, beam_table, with_ends=with_ends, base=base)
+    beam = _parse_beam(beam_table)
     ends = None
     if with_ends and "ends" in data:
         ends = _parse_ends(_table(data["ends"], "ends"))
@@ -141,6 +147,31 @@ def parse_problem(data: Mapping[str, Any], *, with_ends: bool = True, base: Path
         beam=beam, ends=ends, title=title, excitation=excitation, initial=initial, damping=damping,
         omega=omega, harmonic=harmonic,
     )  # fmt: skip
+
+
+def _parse_si_problem(
+    data: Mapping[str, Any], beam_table: Mapping[str, Any], *, with_ends: bool, base: Path | None
+) -> Problem:
+    """A problem whose ``[beam]`` says ``units = "SI"`` (see :mod:`pretwist._si`)."""
+    from ._si import parse_si_beam, parse_si_ends
+
+    units = beam_table["units"]
+    if units != "SI":
+        raise InvalidInputError("beam.units", units, '"SI" (or leave units out for the dimensionless form)')
+    for section in ("excitation", "harmonic", "initial", "damping"):
+        if section in data:
+            raise InvalidInputError(
+                section, "in an SI problem", "SI problem files take [beam] and [ends] (modes, in Hz); loads, inputs "
+                "and initial conditions are given in a dimensionless problem file (the scaling is in the README)",
+            )  # fmt: skip
+    beam, scaling = parse_si_beam(beam_table, base)
+    ends = None
+    if with_ends and "ends" in data:
+        ends = parse_si_ends(_table(data["ends"], "ends"), scaling, _spring, _parse_ends)
+    title = data.get("title", "")
+    if not isinstance(title, str):
+        raise InvalidInputError("title", title, "a string")
+    return Problem(beam=beam, ends=ends, title=title, scaling=scaling)
 
 
 def _parse_harmonic(table: Mapping[str, Any]) -> tuple[float | None, HarmonicLoads]:

@@ -1,0 +1,321 @@
+"""SI problem files: ``[beam] units = "SI"`` with laws in the span coordinate x [m].
+
+The laws are converted to the paper's dimensionless form by :class:`~pretwist.units.Scaling`
+(reference: the flapwise rigidity and the mass per length at the root):
+
+* ``EI1``, ``EI2`` [N m²] (flapwise and edgewise), or ``E`` [Pa] with ``I1``, ``I2`` [m⁴];
+* ``mass`` [kg/m], or ``rho`` [kg/m³] with ``area`` [m²];
+* ``twist`` [rad] or ``twist_deg`` [deg];
+* ``table = "blade.csv"``: a CSV with a header naming span position and properties, with
+  units in brackets (``x [m]``, ``EI1 [N m^2]``, ``twist [deg]``) or in ``[beam.units]``.
+
+Each law is a number, an expression in ``x`` (whitelisted, never evaluated as code), or a
+table ``{ x = [...], value = [...] }``.  An expression in x becomes the expression in ξ
+``(text with x → (xi*L)) / reference``, so it keeps comparing and pickling by its text.
+End springs are in N/m and N m/rad: ``beta = [...]`` or by name, ``root.flap_rotation``,
+``tip.edge_translation``, ... (flap is W, the z plane; edge is V, the y plane).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import tokenize
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .beam import Beam
+from .ends import Ends
+from .errors import InvalidInputError
+from .expressions import parse_expression
+from .units import Scaling
+
+FloatArray = np.ndarray
+
+SI_BEAM_KEYS = {
+    "units", "length", "EI1", "EI2", "E", "I1", "I2", "mass", "rho", "area", "twist", "twist_deg",
+    "table", "interpolation",
+}  # fmt: skip
+
+#: Span-position column names of a CSV table, with what they measure.
+_SPAN_COLUMNS = {"x": "length", "span": "length", "r": "length", "xi": "fraction", "BlFract": "fraction"}
+#: Property column names and the quantity each is.
+_PROPERTY_COLUMNS = {
+    "EI1": "EI1", "flap_stiffness": "EI1", "FlpStff": "EI1",
+    "EI2": "EI2", "edge_stiffness": "EI2", "EdgStff": "EI2",
+    "mass": "mass", "BMassDen": "mass",
+    "twist": "twist", "StrcTwst": "twist",
+}  # fmt: skip
+#: Units each quantity may be given in, and the factor to SI.
+_UNITS: dict[str, dict[str, float]] = {
+    "length": {"m": 1.0, "mm": 1e-3, "cm": 1e-2},
+    "fraction": {"-": 1.0, "": 1.0},
+    "EI1": {"N m^2": 1.0, "Nm^2": 1.0, "N*m^2": 1.0, "N m2": 1.0, "kN m^2": 1e3, "MN m^2": 1e6, "GN m^2": 1e9},
+    "mass": {"kg/m": 1.0, "g/m": 1e-3, "t/m": 1e3},
+    "twist": {"rad": 1.0, "deg": math.pi / 180},
+}
+_UNITS["EI2"] = _UNITS["EI1"]
+_DEFAULT_UNITS = {"length": "m", "fraction": "-", "EI1": "N m^2", "EI2": "N m^2", "mass": "kg/m", "twist": "rad"}
+_DEGREES = "twist in radians, |twist| <= 2 pi (these look like degrees: give twist_deg, or [deg] in the header)"
+_SPRINGS = {
+    "root.flap_rotation": 1, "root.flap_translation": 2, "root.edge_rotation": 3, "root.edge_translation": 4,
+    "tip.flap_rotation": 5, "tip.flap_translation": 6, "tip.edge_rotation": 7, "tip.edge_translation": 8,
+}  # fmt: skip
+
+
+def _positive(value: Any, field: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float) or not (0 < float(value) < math.inf):
+        raise InvalidInputError(field, value, "a positive, finite number (SI units)")
+    return float(value)
+
+
+def _in_xi(text: str, length: float, divide: float, field: str) -> str:
+    """The expression ``text`` in x [m] as an expression in ξ, divided by ``divide``."""
+    parse_expression(text, variables=("x",), field=field)  # the whitelist, in x
+    try:
+        tokens = list(tokenize.generate_tokens(io.StringIO(text).readline))
+    except (tokenize.TokenError, SyntaxError):
+        raise InvalidInputError(field, text, "an expression in x") from None
+    parts = [f"(xi*{length!r})" if t.type == tokenize.NAME and t.string == "x" else t.string for t in tokens]
+    return f"({' '.join(p for p in parts if p.strip())})/{divide!r}"
+
+
+class _Law:
+    """One SI law before scaling: a number, an expression in x, or stations and values."""
+
+    def __init__(self, value: Any, field: str, length: float, unit: float = 1.0) -> None:
+        self.field, self.length = field, length
+        if isinstance(value, bool):
+            raise InvalidInputError(field, value, "a number, an expression in x, or a table {x = [...], value = [...]}")
+        if isinstance(value, int | float):
+            self.kind, self.constant = "constant", float(value) * unit
+        elif isinstance(value, str):
+            self.kind, self.text, self.unit = "expression", value, unit
+            self.expression = parse_expression(value, variables=("x",), field=field)
+        elif isinstance(value, Mapping):
+            keys = set(value)
+            if keys - {"x", "value", "interpolation"} or not {"x", "value"} <= keys:
+                raise InvalidInputError(field, dict(value), "a table {x = [...], value = [...]} in metres")
+            x = np.asarray(value["x"], dtype=float)
+            if x.ndim != 1 or x.size < 2 or np.any(np.diff(x) <= 0) or abs(x[0]) > 1e-12 * length:
+                raise InvalidInputError(f"{field}.x", value["x"], "stations in metres, from 0, increasing")
+            if abs(x[-1] - length) > 1e-9 * length:
+                raise InvalidInputError(f"{field}.x", value["x"], f"stations that end at the length, {length:g} m")
+            self.kind, self.x = "table", x
+            self.values = np.asarray(value["value"], dtype=float) * unit
+            self.interpolation = value.get("interpolation")
+            if self.values.shape != x.shape:
+                raise InvalidInputError(f"{field}.value", value["value"], f"{x.size} values, one per station")
+        else:
+            raise InvalidInputError(field, value, "a number, an expression in x, or a table {x = [...], value = [...]}")
+
+    def at_root(self) -> float:
+        if self.kind == "constant":
+            return self.constant
+        if self.kind == "expression":
+            return float(self.expression(x=np.array([0.0]))[0]) * self.unit
+        return float(self.values[0])
+
+    def scaled(self, divide: float) -> object:
+        """The law in ξ, divided by ``divide``: what :meth:`Beam.principal` takes."""
+        if self.kind == "constant":
+            return self.constant / divide
+        if self.kind == "expression":
+            return _in_xi(self.text, self.length, divide / self.unit, self.field)
+        table: dict[str, Any] = {"xi": self.x / self.length, "value": self.values / divide}
+        table["xi"][-1] = 1.0
+        if self.interpolation is not None:
+            table["interpolation"] = self.interpolation
+        return table
+
+
+def _product(a: _Law, b: _Law, field: str) -> _Law:
+    """E·I or ρ·A as one law (numbers or tables at the same stations; expressions multiply)."""
+    if a.kind == "constant" and b.kind == "constant":
+        return _Law(a.constant * b.constant, field, a.length)
+    if a.kind == "table" and b.kind == "table" and np.array_equal(a.x, b.x):
+        return _Law({"x": a.x, "value": a.values * b.values}, field, a.length)
+    texts = [str(f.constant) if f.kind == "constant" else f"({f.text})*{f.unit!r}" for f in (a, b) if f.kind != "table"]
+    if len(texts) == 2:
+        return _Law(f"{texts[0]}*{texts[1]}", field, a.length)
+    raise InvalidInputError(
+        field, "a table times another law", "give the product as one law, or both as tables at the same x"
+    )
+
+
+def parse_si_beam(table: Mapping[str, Any], base: Path | None) -> tuple[Beam, Scaling]:
+    """The beam and scaling of an SI ``[beam]`` table (see the module docstring)."""
+    unknown = set(table) - SI_BEAM_KEYS - {"units_of"}
+    if unknown:
+        key = sorted(unknown)[0]
+        raise InvalidInputError(
+            f"beam.{key}", table[key], f"unknown key; an SI beam law is one of {', '.join(sorted(SI_BEAM_KEYS))}"
+        )
+    if "length" not in table:
+        raise InvalidInputError("beam.length", None, 'an SI beam needs its length in metres (units = "SI")')
+    length = _positive(table["length"], "beam.length")
+    laws: dict[str, _Law] = {}
+    if "table" in table:
+        laws.update(_csv_laws(table["table"], length, base, table.get("units_of", {})))
+    for name in ("EI1", "EI2", "mass"):
+        if name in table:
+            laws[name] = _Law(table[name], f"beam.{name}", length)
+    if "E" in table:
+        for name in ("I1", "I2"):
+            if name not in table:
+                raise InvalidInputError(f"beam.{name}", None, "E needs both I1 and I2 (m^4)")
+        e = _Law(table["E"], "beam.E", length)
+        laws["EI1"] = _product(e, _Law(table["I1"], "beam.I1", length), "beam.EI1")
+        laws["EI2"] = _product(e, _Law(table["I2"], "beam.I2", length), "beam.EI2")
+    if "rho" in table:
+        if "area" not in table:
+            raise InvalidInputError("beam.area", None, "rho needs the section area (m^2)")
+        laws["mass"] = _product(
+            _Law(table["rho"], "beam.rho", length), _Law(table["area"], "beam.area", length), "beam.mass"
+        )
+    if "twist" in table and "twist_deg" in table:
+        raise InvalidInputError("beam.twist", table["twist"], "give twist (rad) or twist_deg (deg), not both")
+    if "twist" in table:
+        laws["twist"] = _Law(table["twist"], "beam.twist", length)
+    if "twist_deg" in table:
+        laws["twist"] = _Law(table["twist_deg"], "beam.twist_deg", length, unit=math.pi / 180)
+    for name, what in (
+        ("EI1", "EI1 (N m^2), or E and I1"),
+        ("EI2", "EI2 (N m^2), or E and I2"),
+        ("mass", "mass (kg/m), or rho and area"),
+    ):
+        if name not in laws:
+            raise InvalidInputError(f"beam.{name}", None, f"an SI beam needs {what}")
+    twist = laws.get("twist")
+    if twist is not None and twist.kind == "table" and np.max(np.abs(twist.values)) > 2 * math.pi:
+        raise InvalidInputError(
+            twist.field,
+            float(np.max(np.abs(twist.values))),
+            "twist in radians, |twist| <= 2 pi (these look like degrees: give twist_deg)",
+        )
+    rigidity, mass = laws["EI1"].at_root(), laws["mass"].at_root()
+    if not (rigidity > 0 and mass > 0):
+        raise InvalidInputError(
+            "beam.EI1" if rigidity <= 0 else "beam.mass", min(rigidity, mass), "positive at the root (the reference)"
+        )
+    scaling = Scaling(length=length, rigidity=rigidity, mass=mass)
+    beam = Beam.principal(
+        B1=laws["EI1"].scaled(rigidity), B2=laws["EI2"].scaled(rigidity),
+        twist=twist.scaled(1.0) if twist is not None else 0.0, M=laws["mass"].scaled(mass),
+        interpolation=table.get("interpolation", "linear"),
+    )  # fmt: skip
+    if twist is not None and twist.kind != "table":
+        theta = np.abs(beam.twist(np.linspace(0, 1, 201))) if beam.twist is not None else np.zeros(1)
+        if np.max(theta) > 2 * math.pi:
+            raise InvalidInputError(
+                twist.field,
+                float(np.max(theta)),
+                "twist in radians, |twist| <= 2 pi (these look like degrees: give twist_deg)",
+            )
+    return beam, scaling
+
+
+def _csv_laws(name: Any, length: float, base: Path | None, units_of: Any) -> dict[str, _Law]:
+    """The laws of a CSV table: a header row of names (units in brackets), then numbers."""
+    if not isinstance(name, str):
+        raise InvalidInputError("beam.table", name, "the name of a CSV file")
+    if not isinstance(units_of, Mapping):
+        raise InvalidInputError("beam.units_of", units_of, 'a table of column units: { twist = "deg" }')
+    path = (base / name) if base is not None and not Path(name).is_absolute() else Path(name)
+    if not path.is_file():
+        raise InvalidInputError("beam.table", name, f"an existing CSV file ({path} is missing)")
+    if path.stat().st_size > 16 * 1024 * 1024:
+        raise InvalidInputError("beam.table", name, "a CSV of at most 16 MiB")
+    text = path.read_text(encoding="utf-8", errors="replace")
+    rows = [r for r in csv.reader(io.StringIO(text)) if r and any(c.strip() for c in r)]
+    if len(rows) < 3:
+        raise InvalidInputError(f"{path}:1", len(rows), "a header row and at least two stations")
+    columns: list[tuple[str, str, float]] = []  # (quantity, name, factor)
+    span = None
+    for j, cell in enumerate(rows[0]):
+        label, _, unit = cell.strip().partition("[")
+        label, unit = label.strip(), unit.rstrip("]").strip()
+        quantity = _SPAN_COLUMNS.get(label) or _PROPERTY_COLUMNS.get(label)
+        if quantity is None:
+            raise InvalidInputError(
+                f"{path}:1", cell, f"a known column name ({', '.join([*_SPAN_COLUMNS, *_PROPERTY_COLUMNS])})"
+            )
+        unit = unit or str(units_of.get(label, _DEFAULT_UNITS[quantity]))
+        factors = _UNITS[quantity]
+        if unit not in factors:
+            raise InvalidInputError(f"{path}:1", cell, f"a unit of {quantity}: {', '.join(u for u in factors if u)}")
+        if label in _SPAN_COLUMNS:
+            span = j
+        columns.append((quantity, label, factors[unit]))
+    if span is None:
+        raise InvalidInputError(f"{path}:1", ",".join(rows[0]), "a span column: x [m] or xi / BlFract (fraction)")
+    data = np.empty((len(rows) - 1, len(columns)))
+    for i, row in enumerate(rows[1:], start=2):
+        if len(row) != len(columns):
+            raise InvalidInputError(f"{path}:{i}", ",".join(row), f"{len(columns)} values, one per column")
+        for j, cell in enumerate(row):
+            try:
+                data[i - 2, j] = float(cell)
+            except ValueError:
+                raise InvalidInputError(f"{path}:{i}", cell, f"a number in column {columns[j][1]}") from None
+    quantity, _, factor = columns[span]
+    x = data[:, span] * (length if quantity == "fraction" else factor)
+    bad = np.nonzero(np.diff(x) <= 0)[0]
+    if bad.size:
+        raise InvalidInputError(
+            f"{path}:{int(bad[0]) + 3}", float(data[bad[0] + 1, span]), "span positions must increase strictly"
+        )
+    laws = {}
+    for j, (quantity, label, factor) in enumerate(columns):
+        if j == span:
+            continue
+        values = data[:, j] * factor
+        if quantity != "twist" and np.any(values <= 0):
+            i = int(np.argmax(values <= 0))
+            raise InvalidInputError(f"{path}:{i + 2}", float(data[i, j]), f"{label}: a positive value")
+        laws[quantity] = _Law({"x": x, "value": values}, f"{path}:{label}", length)
+    return laws
+
+
+def parse_si_ends(table: Mapping[str, Any], scaling: Scaling, spring: Any, restraints: Any) -> Ends:
+    """The ends of an SI problem: restraints as usual, and springs in N/m (translation) and
+    N m/rad (rotation), as ``beta = [...]`` or by name (``root.flap_rotation = 1e9``).
+    ``spring`` and ``restraints`` are the dimensionless reader's parsers of one spring value
+    and of left/right restraints."""
+    named = {k: v for k, v in table.items() if k in ("root", "tip")}
+    rest = {k: v for k, v in table.items() if k not in ("root", "tip")}
+    if "beta" in rest:
+        values = rest["beta"]
+        if not isinstance(values, list) or len(values) != 8:
+            raise InvalidInputError(
+                "ends.beta", values, "eight springs: N m/rad for i = 1, 3, 5, 7 and N/m for 2, 4, 6, 8"
+            )
+        beta = [_si_spring(v, i, f"ends.beta[{i}]", scaling, spring) for i, v in enumerate(values, start=1)]
+        ends = Ends(beta=tuple(beta))
+    elif "left" in rest or "right" in rest:
+        ends = restraints(rest)  # the dimensionless reader's left/right (restraints have no units)
+    else:
+        ends = Ends.from_restraints(left="clamped", right="free") if named else None  # type: ignore[assignment]
+        if ends is None:
+            raise InvalidInputError("ends", dict(table), "beta = [...], left/right, or springs by name")
+    for end, springs in named.items():
+        if not isinstance(springs, Mapping):
+            raise InvalidInputError(f"ends.{end}", springs, "a table of springs: { flap_rotation = 1e9 }")
+        for key, value in springs.items():
+            name = f"{end}.{key}"
+            if name not in _SPRINGS:
+                raise InvalidInputError(f"ends.{name}", value, f"a spring name: {', '.join(_SPRINGS)}")
+            i = _SPRINGS[name]
+            ends = ends.with_spring(i, _si_spring(value, i, f"ends.{name}", scaling, spring))
+    return ends
+
+
+def _si_spring(value: Any, i: int, field: str, scaling: Scaling, spring: Any) -> float:
+    k = float(spring(value, field))
+    if math.isinf(k):
+        return k
+    return scaling.rotational_spring(k) if i % 2 == 1 else scaling.translational_spring(k)

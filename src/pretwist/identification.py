@@ -1,0 +1,117 @@
+"""Mode identification (flap or edge) and ElastoDyn mode-shape polynomials.
+
+A mode's **flap fraction** is the share of its kinetic energy in the flapwise principal
+direction, taken along the span::
+
+    φ_flap = ∫ M u₁² dξ / ∫ M (Ŵ² + V̂²) dξ,     u₁ = Ŵ cos θ − V̂ sin θ
+
+where u₁ is the displacement along the principal direction of B1 (the flapwise rigidity)
+at the local twist θ(ξ): with B = R diag(B1, B2) Rᵀ, R = [[cos θ, sin θ], [−sin θ, cos θ]]
+(the convention of :class:`~pretwist.beam.Beam`), the bending energy is
+B1 (cos θ W'' − sin θ V'')² + B2 (sin θ W'' + cos θ V'')².  A beam given in the fixed frame
+has θ = 0, so u₁ = Ŵ.  A mode is ``flap`` when φ_flap ≥ 1/2 and ``edge`` otherwise, and
+modes are numbered within each family: ``flap 1``, ``edge 1``, ``flap 2``, …  On an
+untwisted blade the planes decouple and φ_flap is exactly 0 or 1.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ._modal import ModalQuadrature, Modes
+from .elastodyn import POLYNOMIAL_BLOCKS, mode_polynomial
+from .ends import Ends
+from .errors import InvalidInputError
+from .units import Scaling
+
+__all__ = ["flap_fractions", "mode_labels", "elastodyn_polynomials", "modal_report", "modes_for_polynomials"]
+
+FloatArray = NDArray[np.float64]
+
+
+def flap_fractions(modes: Modes) -> FloatArray:
+    """φ_flap of each mode, in [0, 1]; shape (count,)."""
+    q = ModalQuadrature.of(modes.beam, modes)
+    twist = modes.beam.twist
+    theta = twist(q.points) if twist is not None else np.zeros_like(q.points)
+    flap = q.shape_w * np.cos(theta) - q.shape_v * np.sin(theta)
+    total = np.sum((q.shape_w**2 + q.shape_v**2) * q.mass, axis=1)
+    return np.asarray(np.clip(np.sum(flap**2 * q.mass, axis=1) / total, 0.0, 1.0), dtype=float)
+
+
+def mode_labels(fractions: FloatArray) -> list[str]:
+    """``flap k`` or ``edge k`` for each mode, numbered within each family."""
+    counts = {"flap": 0, "edge": 0}
+    labels = []
+    for fraction in fractions:
+        family = "flap" if fraction >= 0.5 else "edge"
+        counts[family] += 1
+        labels.append(f"{family} {counts[family]}")
+    return labels
+
+
+#: Stations of the polynomial fit: the span fraction at 101 points, as BModes tabulates.
+FIT_STATIONS = np.linspace(0.0, 1.0, 101)
+
+
+def elastodyn_polynomials(modes: Modes) -> dict[str, object]:
+    """BldFl1Sh, BldFl2Sh and BldEdgSh of a cantilevered blade's modes, and each fit's residual.
+
+    The first two flap modes are fitted on their flapwise displacement Ŵ (out of the rotor
+    plane, in the root's frame) and the first edge mode on V̂ (in plane), each normalised to
+    1 at the tip, by :func:`~pretwist.elastodyn.mode_polynomial` on :data:`FIT_STATIONS`.
+    Raises InvalidInputError unless the ends are clamped at ξ = 0 and free at ξ = 1 and the
+    modes include two flap modes and one edge mode.
+    """
+    if modes.ends != Ends.from_restraints(left="clamped", right="free"):
+        allowed = "ElastoDyn mode shapes are of a blade clamped at the root, free at the tip"
+        raise InvalidInputError("ends", modes.ends.describe(), allowed)
+    labels = mode_labels(flap_fractions(modes))
+    wanted = {"BldFl1Sh": ("flap 1", "W"), "BldFl2Sh": ("flap 2", "W"), "BldEdgSh": ("edge 1", "V")}
+    shapes = modes.shapes(FIT_STATIONS)
+    out: dict[str, object] = {}
+    residual: dict[str, float] = {}
+    for block in POLYNOMIAL_BLOCKS:
+        label, component = wanted[block]
+        if label not in labels:
+            raise InvalidInputError("--count", modes.count, f"enough modes to include {label} ({', '.join(labels)})")
+        k = labels.index(label)
+        values = shapes.W[k] if component == "W" else shapes.V[k]
+        coefficients, residual[block] = mode_polynomial(FIT_STATIONS, values)
+        out[block] = coefficients
+    out["residual"] = residual
+    out["fitted"] = {"BldFl1Sh": "W (flapwise)", "BldFl2Sh": "W (flapwise)", "BldEdgSh": "V (edgewise)"}
+    return out
+
+
+def modes_for_polynomials(modes: Modes) -> Modes:
+    """``modes``, or more of the same beam's modes, enough to hold flap 1, flap 2 and edge 1."""
+    from .modes import natural_frequencies
+
+    current = modes
+    while True:
+        labels = mode_labels(flap_fractions(current))
+        if {"flap 1", "flap 2", "edge 1"} <= set(labels):
+            return current
+        if current.count >= 48:
+            raise InvalidInputError(
+                "modes", current.count, "a blade whose first 48 modes hold two flap and one edge mode"
+            )
+        current = natural_frequencies(current.beam, current.ends, 2 * current.count, start=current)
+
+
+def modal_report(modes: Modes, scaling: Scaling | None) -> dict[str, Any]:
+    """Labels, flap fractions, frequencies in Hz (with an SI ``scaling``) and, for a blade
+    clamped at the root and free at the tip, the ElastoDyn polynomials: what ``pretwist
+    modes --json`` adds to :meth:`Modes.to_dict`."""
+    fractions = flap_fractions(modes)
+    report: dict[str, Any] = {"labels": mode_labels(fractions), "flap_fraction": fractions}
+    if scaling is not None:
+        report["frequencies_hz"] = scaling.hertz(modes.frequencies)
+        report["scaling"] = scaling.to_dict()
+    if modes.ends == Ends.from_restraints(left="clamped", right="free"):
+        report["elastodyn"] = elastodyn_polynomials(modes_for_polynomials(modes))
+    return report
