@@ -39,7 +39,7 @@ sys.path.insert(0, str(HERE.parent / "tests"))
 from _fe_sparse import cantilever_frequencies  # noqa: E402
 from _pybmodes import cantilever_solver  # noqa: E402
 from _timing import cpu_median  # noqa: E402
-from nrel_blade import dimensionless, nrel_columns, resampled  # noqa: E402
+from nrel_blade import DATA, dimensionless, nrel_columns, resampled  # noqa: E402
 from pretwist import Beam, Ends, natural_frequencies, shifting_functions  # noqa: E402
 from shooting_reference import refine_roots  # noqa: E402
 
@@ -56,6 +56,38 @@ def beam_of(d: dict[str, np.ndarray]) -> Beam:
 
 def max_rel_error(values: np.ndarray, reference: np.ndarray) -> float:
     return float(np.max(np.abs(np.asarray(values)[: reference.size] - reference) / reference))
+
+
+def no_twist_hz(table: dict[str, np.ndarray]) -> dict[str, object]:
+    """The NREL blade read from its ElastoDyn main file with --no-twist, in Hz, against pybmodes
+    on the same untwisted blade (40, 80, 160 elements): both tools' times, the digits on which
+    they agree and the digits pybmodes itself converges to (80 against 160 elements)."""
+    from pretwist.elastodyn import blade_beam, read_blade_file, read_main_file
+
+    main_file = read_main_file(DATA.parent / "NRELOffshrBsline5MW_Onshore_ElastoDyn.dat")
+    beam, scale = blade_beam(read_blade_file(main_file.blade_file), main_file.length, twist=False)
+    modes = natural_frequencies(beam, CANTILEVER, COUNT)
+    twisted, _ = blade_beam(read_blade_file(main_file.blade_file), main_file.length)
+    with_twist = scale.hertz(natural_frequencies(twisted, CANTILEVER, COUNT).frequencies)
+    hz = scale.hertz(modes.frequencies)
+    out: dict[str, object] = {
+        "pretwist_hz": hz.tolist(),
+        "pretwist_seconds": cpu_median(lambda: natural_frequencies(beam, CANTILEVER, COUNT), 11),
+        "twist_changes_frequencies_by": (with_twist / hz - 1).tolist(),
+    }
+    peer = {}
+    for elements in (40, 80, 160):
+        solve = cantilever_solver(
+            table["xi"], 0 * table["twist_deg"], table["mass"], table["flap"], table["edge"], LENGTH, elements, COUNT
+        )
+        if solve is None:
+            return out
+        peer[elements] = (scale.hertz(solve()), cpu_median(solve, 5))
+    finest = peer[160][0]
+    out["pybmodes"] = [{"elements": e, "hz": v.tolist(), "seconds": t} for e, (v, t) in peer.items()]
+    out["digits_pretwist_agrees_with_pybmodes_160"] = float(-np.log10(np.max(np.abs(finest / hz - 1))))
+    out["digits_pybmodes_converges_to_80_vs_160"] = float(-np.log10(np.max(np.abs(peer[80][0] / finest - 1))))
+    return out
 
 
 def pybmodes_case(table: dict[str, np.ndarray], elements: int, reference: np.ndarray) -> dict[str, float] | None:
@@ -161,6 +193,7 @@ def main() -> dict[str, object]:
         "scaling": scaling((10, 20, 50, 100, 200, 500, 1000)),
         "shifting_functions": statics,
         "root_motion_transient": transient(beam),
+        "elastodyn_no_twist": no_twist_hz(table),
     }
 
 

@@ -81,3 +81,16 @@ def test_every_example_problem_file_loads_and_runs(path: Path, capsys) -> None:
     for command in commands:
         assert main(command) == 0, command
         assert json.loads(capsys.readouterr().out)
+
+
+def test_nrel_elastodyn():
+    """The NREL 5-MW blade from its ElastoDyn files: the first flap and edge frequencies are the
+    ones the blade is known for (0.68 and 1.09 Hz, in agreement with pybmodes to its 3 digits in
+    benchmarks/blades.py), and the twist moves them by under 1%."""
+    numbers = load("nrel_elastodyn").main()
+    assert numbers["length_m"] == 61.5
+    assert numbers["twisted_labels"][:3] == ["flap 1", "edge 1", "flap 2"]
+    flap, edge = numbers["untwisted_hz"][0], numbers["untwisted_hz"][1]
+    assert flap == pytest.approx(0.67703155, rel=1e-7) and edge == pytest.approx(1.08996394, rel=1e-7)
+    assert abs(numbers["twisted_hz"][0] / flap - 1) < 0.01
+    assert abs(sum(numbers["polynomials"]["BldFl1Sh"]) - 1) < 1e-12

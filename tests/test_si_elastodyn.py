@@ -268,3 +268,43 @@ def test_a_main_file_naming_a_missing_blade_file_and_radians_that_look_like_degr
     )
     status, _, err = _run(["modes", str(problem)], capsys)
     assert status == 2 and "look like degrees" in err and "blade.csv" in err
+
+
+def test_si_springs_by_name_are_scaled_by_the_reference_rigidity_and_length(tmp_path, capsys) -> None:
+    """A root rotational spring k = 3e4 N m/rad and a translational one 2e6 N/m on a 2 m beam of
+    EI1(0) = 4.2e4 N m²: β = k L/EI = 1.428..., β = k L³/EI = 380.95...; the SI file by name, the SI
+    file by beta list, and the dimensionless beam with those β give the same frequencies."""
+    ei, length = 210e9 * 2e-7, 2.0
+    beam = '[beam]\nunits = "SI"\nlength = 2.0\nEI1 = 4.2e4\nEI2 = 1.68e5\nmass = 15.7\n'
+    named = tmp_path / "named.toml"
+    named.write_text(
+        beam + '[ends]\nleft = "clamped"\nright = "free"\n[ends.root]\nflap_rotation = 3e4\nflap_translation = 2e6\n'
+    )
+    listed = tmp_path / "listed.toml"
+    listed.write_text(beam + '[ends]\nbeta = [3e4, 2e6, "inf", "inf", 0, 0, 0, 0]\n')
+    results = []
+    for path in (named, listed):
+        status, out, _ = _run(["modes", str(path), "--count", "4", "--json", "--xi", "0,1"], capsys)
+        assert status == 0
+        results.append(json.loads(out)["frequencies"])
+    betas = [3e4 * length / ei, 2e6 * length**3 / ei, math.inf, math.inf, 0, 0, 0, 0]
+    reference = natural_frequencies(Beam.principal(B1=1.0, B2=4.0, M=1.0), Ends.from_betas(betas), 4)
+    np.testing.assert_allclose(results[0], reference.frequencies, rtol=1e-11)
+    np.testing.assert_allclose(results[1], reference.frequencies, rtol=1e-11)
+
+
+def test_modes_csv_and_aligned_text(tmp_path, capsys) -> None:
+    """--csv writes every mode's shape on 101 stations with x in metres; text columns never run
+    together (a negative number used to touch the previous column)."""
+    csv = tmp_path / "shapes.csv"
+    status, out, _ = _run(
+        ["modes", "--blade", str(DATA), "--length", "61.5", "--count", "3", "--csv", str(csv)], capsys
+    )
+    assert status == 0
+    lines = csv.read_text().splitlines()
+    assert lines[0] == "mode,label,xi,x_m,W,V,slope_W,slope_V" and len(lines) == 1 + 3 * 101
+    last = lines[101].split(",")
+    assert last[:2] == ["1", "flap 1"] and float(last[3]) == pytest.approx(61.5)
+    for line in out.splitlines():
+        assert not __import__("re").search(r"\d-\d", line.replace("e-", "e_")), line
+    assert "f (Hz)" in out and "flap 1" in out
