@@ -308,3 +308,46 @@ def test_modes_csv_and_aligned_text(tmp_path, capsys) -> None:
     for line in out.splitlines():
         assert not __import__("re").search(r"\d-\d", line.replace("e-", "e_")), line
     assert "f (Hz)" in out and "flap 1" in out
+
+
+SI_BEAM = '[beam]\nunits = "SI"\nlength = 2.0\nEI1 = 4.2e4\nEI2 = 1.68e5\nmass = 15.7\n'
+
+
+def test_an_si_harmonic_tip_force_is_the_closed_form_in_metres(tmp_path, capsys) -> None:
+    """100 N at the tip of the 2 m cantilever at 3 Hz: w(L) = F/(EI b³)(sin bL cosh bL − cos bL sinh bL)
+    /(1 + cos bL cosh bL), b⁴ = m ω²/EI; the CLI answers in metres, with the station in metres."""
+    path = tmp_path / "h.toml"
+    path.write_text(
+        SI_BEAM + '[ends]\nleft = "clamped"\nright = "free"\n[harmonic]\nfrequency_hz = 3.0\n'
+        "[[harmonic.point]]\nat = 2.0\nP = 100.0\n"
+    )
+    status, out, _ = _run(["harmonic", str(path), "--xi", "0.5,1", "--json"], capsys)
+    assert status == 0
+    result = json.loads(out)
+    ei, m, length, force, omega = 4.2e4, 15.7, 2.0, 100.0, 2 * math.pi * 3.0
+    bl = (m * omega**2 / ei) ** 0.25 * length
+    tip = (
+        force
+        * length**3
+        / (ei * bl**3)
+        * (math.sin(bl) * math.cosh(bl) - math.cos(bl) * math.sinh(bl))
+        / (1 + math.cos(bl) * math.cosh(bl))
+    )
+    assert result["x"] == [1.0, 2.0] and result["frequency_hz"] == pytest.approx(3.0, rel=1e-14)
+    assert result["W"][1] == pytest.approx(tip, rel=1e-10)
+
+
+def test_an_si_transient_free_vibration_is_the_closed_form_in_seconds_and_metres(tmp_path, capsys) -> None:
+    """Hinged-hinged, W0 = 0.01 sin(πx/L) m: w = 0.01 sin(πx/L) cos(ω1 t), ω1 = (π/L)² √(EI/m);
+    --tau is in seconds and the answer in metres."""
+    path = tmp_path / "t.toml"
+    path.write_text(SI_BEAM + '[ends]\nleft = "hinged"\nright = "hinged"\n[initial]\nW0 = "0.01*sin(pi*x/2.0)"\n')
+    status, out, _ = _run(
+        ["response", str(path), "--xi", "0.5", "--tau", "0:0.2:0.01", "--json", "--modes", "8"], capsys
+    )
+    assert status == 0
+    result = json.loads(out)
+    t = np.array(result["t"])
+    omega = (math.pi / 2.0) ** 2 * math.sqrt(4.2e4 / 15.7)
+    np.testing.assert_allclose(np.array(result["W"])[:, 0], 0.01 * np.cos(omega * t), atol=1e-10)
+    assert result["x"] == [1.0] and t[-1] == pytest.approx(0.2)

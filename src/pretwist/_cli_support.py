@@ -147,15 +147,19 @@ def format_table(header: Sequence[str], rows: Sequence[Sequence[float | str]], *
     return "\n".join("  ".join(c.rjust(w) for c, w in zip(r, widths, strict=False)) for r in table)
 
 
-def write_csv(path: str | Path, tau: FloatArray, xi: FloatArray, columns: dict[str, FloatArray]) -> None:
-    """A tidy table, one row per (tau, xi), written atomically; each column is (n_tau, n_xi)."""
-    names = list(columns)
+def write_csv(
+    path: str | Path, tau: FloatArray, xi: FloatArray, columns: dict[str, FloatArray],
+    names: tuple[str, str] = ("tau", "xi"),
+) -> None:  # fmt: skip
+    """A tidy table, one row per (tau, xi), written atomically; each column is (n_tau, n_xi).
+    ``names`` head the two grid columns (``t_s``, ``x_m`` for an SI problem)."""
+    fields = list(columns)
 
     def write(tmp: Path) -> None:
         with tmp.open("w", encoding="utf-8", newline="") as handle:
-            handle.write(",".join(["tau", "xi", *names]) + "\n")
+            handle.write(",".join([*names, *fields]) + "\n")
             tt, xx = np.meshgrid(tau, xi, indexing="ij")
-            table = np.column_stack([tt.ravel(), xx.ravel(), *(columns[n].ravel() for n in names)])
+            table = np.column_stack([tt.ravel(), xx.ravel(), *(columns[n].ravel() for n in fields)])
             np.savetxt(handle, table, delimiter=",", fmt="%.17g")
 
     write_atomically(path, write)

@@ -319,3 +319,132 @@ def _si_spring(value: Any, i: int, field: str, scaling: Scaling, spring: Any) ->
     if math.isinf(k):
         return k
     return scaling.rotational_spring(k) if i % 2 == 1 else scaling.translational_spring(k)
+
+
+# --- loads, inputs, initial conditions and the harmonic frequency in SI --------------------------
+
+_SI_EXCITATION_KEYS = {"F", "Fstar", "P", "Q", "point"}
+_SI_HARMONIC_KEYS = {"omega", "frequency_hz", "F", "Fstar", "P", "Q", "point"}
+_SI_INITIAL_KEYS = {"W0", "V0", "W0_rate", "V0_rate"}
+
+
+def _rewrite(value: Any, field: str, scaling: Scaling, factor: float, variables: tuple[str, ...]) -> Any:
+    """An SI value (number, expression in x and t, or series {t = [...], value = [...]}) as the
+    dimensionless one times ``factor``: x → ξL, t → τ t_ref."""
+    if isinstance(value, bool):
+        raise InvalidInputError(field, value, "a number, an expression, or a series")
+    if isinstance(value, int | float):
+        return float(value) * factor
+    if isinstance(value, str):
+        parse_expression(value, variables=variables, field=field)  # the whitelist, in SI variables
+        names = {"x": f"(xi*{scaling.length!r})", "t": f"(tau*{scaling.time!r})"}
+        tokens = list(tokenize.generate_tokens(io.StringIO(value).readline))
+        parts = [names.get(t.string, t.string) if t.type == tokenize.NAME else t.string for t in tokens]
+        return f"({' '.join(p for p in parts if p.strip())})*{factor!r}"
+    if isinstance(value, Mapping) and set(value) == {"t", "value"} and "t" in variables:
+        t = np.asarray(value["t"], dtype=float)
+        return {
+            "tau": (t / scaling.time).tolist(),
+            "value": (np.asarray(value["value"], dtype=float) * factor).tolist(),
+        }
+    raise InvalidInputError(
+        field, value, "in SI: a number, an expression in x and t (s), or {t = [...], value = [...]}"
+    )
+
+
+def _input_factor(kind: str, i: int, scaling: Scaling) -> float:
+    """F_i: a slope (rad, i odd) or a displacement (m, i even); F*_i: a moment (N m) or a shear (N)."""
+    if kind == "F":
+        return 1.0 if i % 2 == 1 else 1.0 / scaling.length
+    return float(scaling.moment(1.0)) if i % 2 == 1 else float(scaling.force(1.0))
+
+
+def _loads(table: Mapping[str, Any], section: str, scaling: Scaling, variables: tuple[str, ...]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for kind in ("F", "Fstar"):
+        if kind in table:
+            inputs = table[kind]
+            if not isinstance(inputs, Mapping):
+                raise InvalidInputError(f"{section}.{kind}", inputs, "a table of inputs: { 6 = 0.01 }")
+            converted = {}
+            for key, value in inputs.items():
+                try:
+                    i = int(key)
+                except ValueError:
+                    raise InvalidInputError(f"{section}.{kind}.{key}", value, "an input index 1..8") from None
+                field = f"{section}.{kind}.{key}"
+                converted[key] = _rewrite(value, field, scaling, _input_factor(kind, i, scaling), variables)
+            out[kind] = converted
+    distributed = float(scaling.distributed_load(1.0))
+    for name in ("P", "Q"):
+        if name in table:
+            out[name] = _rewrite(table[name], f"{section}.{name}", scaling, distributed, ("x", *variables[1:]))
+    if "point" in table:
+        points = table["point"]
+        if not isinstance(points, list):
+            raise InvalidInputError(f"{section}.point", points, f"an array of tables [[{section}.point]]")
+        converted_points = []
+        for k, point in enumerate(points, start=1):
+            where = f"{section}.point[{k}]"
+            if not isinstance(point, Mapping):
+                raise InvalidInputError(where, point, "a point load table")
+            p = dict(point)
+            if "at" in p:
+                at = _positive(p["at"], f"{where}.at") if p["at"] != 0 else 0.0
+                if at > scaling.length * (1 + 1e-12):
+                    raise InvalidInputError(f"{where}.at", p["at"], f"a station in metres, 0 to {scaling.length:g}")
+                p["at"] = min(at / scaling.length, 1.0)
+            for name in ("P", "Q"):
+                if name in p:
+                    p[name] = _rewrite(p[name], f"{where}.{name}", scaling, float(scaling.force(1.0)), variables[1:])
+            converted_points.append(p)
+        out["point"] = converted_points
+    return out
+
+
+def si_sections(data: Mapping[str, Any], scaling: Scaling) -> dict[str, Any]:
+    """[excitation], [harmonic] and [initial] of an SI problem, translated to the dimensionless
+    tables that the problem reader validates: inputs in m, rad, N and N m, loads in N/m and N,
+    stations in m, time in s (expressions in t), ``omega`` in rad/s or ``frequency_hz``."""
+    out: dict[str, Any] = {}
+    if "excitation" in data:
+        table = data["excitation"]
+        if not isinstance(table, Mapping):
+            raise InvalidInputError("excitation", table, "a TOML table")
+        _known(table, _SI_EXCITATION_KEYS, "excitation")
+        out["excitation"] = _loads(table, "excitation", scaling, ("x", "t"))
+    if "harmonic" in data:
+        table = data["harmonic"]
+        if not isinstance(table, Mapping):
+            raise InvalidInputError("harmonic", table, "a TOML table")
+        _known(table, _SI_HARMONIC_KEYS, "harmonic")
+        converted = _loads(table, "harmonic", scaling, ("x",))
+        if "omega" in table and "frequency_hz" in table:
+            raise InvalidInputError("harmonic.omega", table["omega"], "give omega (rad/s) or frequency_hz, not both")
+        if "omega" in table or "frequency_hz" in table:
+            key = "omega" if "omega" in table else "frequency_hz"
+            value = table[key]
+            if isinstance(value, bool) or not isinstance(value, int | float) or not value >= 0:
+                raise InvalidInputError(f"harmonic.{key}", value, "an excitation frequency >= 0")
+            omega = float(value) * (2 * math.pi if key == "frequency_hz" else 1.0)
+            converted["omega"] = omega * scaling.time
+        out["harmonic"] = converted
+    if "initial" in data:
+        table = data["initial"]
+        if not isinstance(table, Mapping):
+            raise InvalidInputError("initial", table, "a TOML table")
+        _known(table, _SI_INITIAL_KEYS, "initial")
+        initial = {}
+        for name, value in table.items():
+            factor = scaling.time / scaling.length if name.endswith("_rate") else 1.0 / scaling.length
+            initial[name] = _rewrite(value, f"initial.{name}", scaling, factor, ("x",))
+        out["initial"] = initial
+    return out
+
+
+def _known(table: Mapping[str, Any], allowed: set[str], where: str) -> None:
+    for key in table:
+        if key not in allowed:
+            raise InvalidInputError(
+                f"{where}.{key}", table[key], f"unknown key; in SI one of {', '.join(sorted(allowed))}"
+            )

@@ -306,6 +306,10 @@ def _run_response(args: argparse.Namespace) -> str:
     modes = None if args.modes is None else _parse_count(args.modes, field="--modes")
     tolerance = _parse_tolerance(args.tolerance)
     problem = load_problem(args.problem)
+    scaling = problem.scaling
+    seconds = tau
+    if scaling is not None:  # an SI problem: --tau is in seconds
+        tau = scaling.tau(seconds)
     damping = problem.damping
     result = TransientProblem(
         beam=problem.beam, ends=problem.require_ends(), excitation=problem.excitation, tau=tuple(tau.tolist()),
@@ -314,24 +318,31 @@ def _run_response(args: argparse.Namespace) -> str:
         **_eigen_options(args),  # type: ignore[arg-type]
     ).solve()  # fmt: skip
     w, v = result.displacements(xi)
+    qw, qv = result.quasi_static(xi)
+    # an SI problem answers in seconds and metres
+    unit = 1.0 if scaling is None else scaling.length
     if args.csv:
         from ._cli_support import write_csv
 
-        qw, qv = result.quasi_static(xi)
-        write_csv(args.csv, tau, xi, {"W": w, "V": v, "W_quasi_static": qw, "V_quasi_static": qv})
+        columns = {"W": w * unit, "V": v * unit, "W_quasi_static": qw * unit, "V_quasi_static": qv * unit}
+        write_csv(args.csv, seconds, xi * unit, columns, names=("tau", "xi") if scaling is None else ("t_s", "x_m"))
     if args.plot:
         from .plotting import plot_response
 
         plot_response(result, args.plot)
     if args.json:
-        return to_json(result.to_dict(xi))
+        payload = result.to_dict(xi)
+        if scaling is not None:
+            payload.update({"t": seconds, "x": xi * unit, "W": w * unit, "V": v * unit, "units": "SI (s, m)"})
+        return to_json(payload)
     lines = [
         f"transient response: {result.modes.count} modes, truncation estimate {result.truncation_estimate:.2g}, "
         f"time-integration estimate {result.integration_estimate:.2g}",
         "",
     ]
-    rows = [[t, x, w[i, j], v[i, j]] for i, t in enumerate(tau) for j, x in enumerate(xi)]
-    lines.append(format_table(["tau", "xi", "W", "V"], rows))
+    rows = [[t, x * unit, w[i, j] * unit, v[i, j] * unit] for i, t in enumerate(seconds) for j, x in enumerate(xi)]
+    header = ["tau", "xi", "W", "V"] if scaling is None else ["t (s)", "x (m)", "W (m)", "V (m)"]
+    lines.append(format_table(header, rows))
     return "\n".join(lines)
 
 
@@ -357,8 +368,13 @@ def _run_harmonic(args: argparse.Namespace) -> str:
     tolerance = _parse_tolerance(args.tolerance)
     problem = load_problem(args.problem)
     ends = problem.require_ends()
+    scaling = problem.scaling
+    unit = 1.0 if scaling is None else scaling.length
     if args.band:
         band = parse_grid(args.band, field="--band", lower=0.0, upper=None)
+        hertz = band
+        if scaling is not None:  # an SI problem: --band is in Hz
+            band = 2 * np.pi * band * scaling.time
         w, v = frequency_response(
             problem.beam, ends, band, problem.harmonic, xi, damping=problem.damping, tolerance=tolerance, modes=modes,
             **_eigen_options(args),  # type: ignore[arg-type]
@@ -367,9 +383,11 @@ def _run_harmonic(args: argparse.Namespace) -> str:
             from .plotting import plot_frf
 
             plot_frf(band, xi, w, v, args.plot)
-        payload: dict[str, object] = {"omega": band, "xi": xi, "W": w.real, "V": v.real}
+        payload: dict[str, object] = {"omega": band, "xi": xi, "W": w.real * unit, "V": v.real * unit}
         if np.any(w.imag) or np.any(v.imag):
-            payload.update({"W_cos": w.imag, "V_cos": v.imag})
+            payload.update({"W_cos": w.imag * unit, "V_cos": v.imag * unit})
+        if scaling is not None:
+            payload.update({"frequency_hz": hertz, "x": xi * unit, "units": "SI (Hz, m)"})
         if args.json:
             return to_json(payload)
         rows = [[o, x, abs(w[i, j]), abs(v[i, j])] for i, o in enumerate(band) for j, x in enumerate(xi)]
@@ -387,13 +405,20 @@ def _run_harmonic(args: argparse.Namespace) -> str:
     ).solve()  # fmt: skip
     w, v = r.amplitudes(xi)
     if args.json:
-        return to_json(r.to_dict(xi))
+        payload = r.to_dict(xi)
+        if scaling is not None:
+            payload.update({"x": xi * unit, "W": w.real * unit, "V": v.real * unit, "units": "SI (m)"})
+            if np.any(w.imag) or np.any(v.imag):
+                payload.update({"W_cos": w.imag * unit, "V_cos": v.imag * unit})
+            payload["frequency_hz"] = omega / (2 * np.pi * scaling.time)
+        return to_json(payload)
     head = (
         f"steady harmonic response at omega = {omega:g} ({r.method}, error estimate {r.truncation_estimate:.2g}); "
         "W(tau) = W sin + W_cos cos"
     )
-    rows = [[x, w[j].real, v[j].real] for j, x in enumerate(xi)]
-    return head + "\n\n" + format_table(["xi", "W", "V"], rows)
+    rows = [[x * unit, w[j].real * unit, v[j].real * unit] for j, x in enumerate(xi)]
+    header = ["xi", "W", "V"] if scaling is None else ["x (m)", "W (m)", "V (m)"]
+    return head + "\n\n" + format_table(header, rows)
 
 
 def _run_control(args: argparse.Namespace) -> str:

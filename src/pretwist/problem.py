@@ -153,17 +153,11 @@ def _parse_si_problem(
     data: Mapping[str, Any], beam_table: Mapping[str, Any], *, with_ends: bool, base: Path | None
 ) -> Problem:
     """A problem whose ``[beam]`` says ``units = "SI"`` (see :mod:`pretwist._si`)."""
-    from ._si import parse_si_beam, parse_si_ends
+    from ._si import parse_si_beam, parse_si_ends, si_sections
 
     units = beam_table["units"]
     if units != "SI":
         raise InvalidInputError("beam.units", units, '"SI" (or leave units out for the dimensionless form)')
-    for section in ("excitation", "harmonic", "initial", "damping"):
-        if section in data:
-            raise InvalidInputError(
-                section, "in an SI problem", "SI problem files take [beam] and [ends] (modes, in Hz); loads, inputs "
-                "and initial conditions are given in a dimensionless problem file (the scaling is in the README)",
-            )  # fmt: skip
     beam, scaling = parse_si_beam(beam_table, base)
     ends = None
     if with_ends and "ends" in data:
@@ -171,7 +165,17 @@ def _parse_si_problem(
     title = data.get("title", "")
     if not isinstance(title, str):
         raise InvalidInputError("title", title, "a string")
-    return Problem(beam=beam, ends=ends, title=title, scaling=scaling)
+    # loads, inputs and initial conditions in SI, translated to the dimensionless tables and
+    # validated by the same readers as a dimensionless file
+    translated = si_sections(data, scaling)
+    excitation = _parse_excitation(_table(translated.get("excitation", {}), "excitation"), base)
+    initial = _parse_initial(_table(translated.get("initial", {}), "initial"))
+    damping = _parse_damping(_table(data.get("damping", {}), "damping"))
+    omega, harmonic = _parse_harmonic(_table(translated.get("harmonic", {}), "harmonic"))
+    return Problem(
+        beam=beam, ends=ends, title=title, excitation=excitation, initial=initial, damping=damping,
+        omega=omega, harmonic=harmonic, scaling=scaling,
+    )  # fmt: skip
 
 
 def _parse_harmonic(table: Mapping[str, Any]) -> tuple[float | None, HarmonicLoads]:
