@@ -351,3 +351,21 @@ def test_an_si_transient_free_vibration_is_the_closed_form_in_seconds_and_metres
     omega = (math.pi / 2.0) ** 2 * math.sqrt(4.2e4 / 15.7)
     np.testing.assert_allclose(np.array(result["W"])[:, 0], 0.01 * np.cos(omega * t), atol=1e-10)
     assert result["x"] == [1.0] and t[-1] == pytest.approx(0.2)
+
+
+def test_a_blade_file_with_a_pitch_axis_column_reads_the_same(tmp_path) -> None:
+    """Columns are read by their header names: a PitchAxis column between BlFract and StrcTwst
+    (as newer ElastoDyn files have) changes nothing."""
+    lines = _blade_lines()
+    header = next(k for k, line in enumerate(lines) if "BlFract" in line.split())
+    lines[header] = lines[header].replace("BlFract", "BlFract      PitchAxis", 1)
+    lines[header + 1] = lines[header + 1].replace("(-)", "(-)      (-)", 1)
+    for k in range(header + 2, header + 2 + 49):
+        first, rest = lines[k].split(maxsplit=1)
+        lines[k] = f" {first}  0.25  {rest}"
+    path = tmp_path / "pitch.dat"
+    path.write_text("".join(lines))
+    with_axis, plain = read_blade_file(path), read_blade_file(DATA)
+    np.testing.assert_array_equal(with_axis.flap, plain.flap)
+    np.testing.assert_array_equal(with_axis.twist_deg, plain.twist_deg)
+    np.testing.assert_array_equal(with_axis.mass, plain.mass)

@@ -329,7 +329,7 @@ def _run_response(args: argparse.Namespace) -> str:
     if args.plot:
         from .plotting import plot_response
 
-        plot_response(result, args.plot)
+        plot_response(result, args.plot, scaling=scaling)
     if args.json:
         payload = result.to_dict(xi)
         if scaling is not None:
@@ -382,7 +382,7 @@ def _run_harmonic(args: argparse.Namespace) -> str:
         if args.plot:
             from .plotting import plot_frf
 
-            plot_frf(band, xi, w, v, args.plot)
+            plot_frf(band, xi, w, v, args.plot, scaling=scaling)
         payload: dict[str, object] = {"omega": band, "xi": xi, "W": w.real * unit, "V": v.real * unit}
         if np.any(w.imag) or np.any(v.imag):
             payload.update({"W_cos": w.imag * unit, "V_cos": v.imag * unit})
@@ -390,8 +390,13 @@ def _run_harmonic(args: argparse.Namespace) -> str:
             payload.update({"frequency_hz": hertz, "x": xi * unit, "units": "SI (Hz, m)"})
         if args.json:
             return to_json(payload)
-        rows = [[o, x, abs(w[i, j]), abs(v[i, j])] for i, o in enumerate(band) for j, x in enumerate(xi)]
-        return format_table(["omega", "xi", "|W|", "|V|"], rows)
+        rows = [
+            [o, x * unit, unit * abs(w[i, j]), unit * abs(v[i, j])]
+            for i, o in enumerate(hertz)
+            for j, x in enumerate(xi)
+        ]
+        header = ["omega", "xi", "|W|", "|V|"] if scaling is None else ["f (Hz)", "x (m)", "|W| (m)", "|V| (m)"]
+        return format_table(header, rows)
     if args.plot:
         raise InvalidInputError("--plot", args.plot, "harmonic plots draw a frequency response: give --band too")
     omega = problem.require_omega()

@@ -81,27 +81,35 @@ def plot_modes(modes: Modes, path: str | Path, *, points: int = 201, scaling: Sc
     _save(figure, path)
 
 
-def plot_response(result: Transient, path: str | Path, *, stations: int = 101) -> None:
-    """W and V over (ξ, τ) as two colour maps, with the tip histories below."""
+def plot_response(result: Transient, path: str | Path, *, stations: int = 101, scaling: Scaling | None = None) -> None:
+    """W and V over (ξ, τ) as two colour maps, with the tip histories below; with an SI
+    ``scaling``, over x in metres and t in seconds, displacements in metres."""
     plt = _pyplot()
     xi = np.linspace(0.0, 1.0, stations)
     w, v = result.displacements(xi)
     qw, qv = result.quasi_static(xi)
+    unit = 1.0 if scaling is None else scaling.length
+    position = xi * unit
+    time = result.tau if scaling is None else scaling.seconds(result.tau)
+    w, v, qw, qv = w * unit, v * unit, qw * unit, qv * unit
+    x_label, t_label = ("ξ", "τ") if scaling is None else ("x (m)", "t (s)")
+    suffix = "" if scaling is None else " (m)"
     figure, axes = plt.subplots(2, 2, figsize=(10, 6.5), gridspec_kw={"height_ratios": [3, 2]})
     for ax, field, name in ((axes[0, 0], w, "W (z)"), (axes[0, 1], v, "V (y)")):
         limit = float(np.max(np.abs(field))) or 1.0
-        image = ax.pcolormesh(xi, result.tau, field, shading="auto", cmap="RdBu_r", vmin=-limit, vmax=limit)
+        image = ax.pcolormesh(position, time, field, shading="auto", cmap="RdBu_r", vmin=-limit, vmax=limit)
         figure.colorbar(image, ax=ax)
-        ax.set_xlabel("ξ")
-        ax.set_ylabel("τ")
-        ax.set_title(name)
+        ax.set_xlabel(x_label)
+        ax.set_ylabel(t_label)
+        ax.set_title(name + suffix)
     for ax, field, quasi, name in ((axes[1, 0], w, qw, "W"), (axes[1, 1], v, qv, "V")):
         # the station where the dynamic part (total minus quasi-static) is largest
         k = int(np.argmax(np.max(np.abs(field - quasi), axis=0)))
-        ax.plot(result.tau, field[:, k], label="total")
-        ax.plot(result.tau, quasi[:, k], "--", label="quasi-static (shifting functions)")
-        ax.set_xlabel("τ")
-        ax.set_title(f"{name}(ξ = {xi[k]:.2f}, τ)", fontsize=9)
+        ax.plot(time, field[:, k], label="total")
+        ax.plot(time, quasi[:, k], "--", label="quasi-static (shifting functions)")
+        ax.set_xlabel(t_label)
+        where = f"ξ = {xi[k]:.2f}" if scaling is None else f"x = {position[k]:.3g} m"
+        ax.set_title(f"{name}({where}){suffix}", fontsize=9)
         ax.legend(fontsize=8)
     figure.suptitle(
         f"transient response, {result.modes.count} modes (truncation estimate {result.truncation_estimate:.1e})",
@@ -111,14 +119,21 @@ def plot_response(result: Transient, path: str | Path, *, stations: int = 101) -
     _save(figure, path)
 
 
-def plot_frf(omega: np.ndarray, xi: np.ndarray, w: np.ndarray, v: np.ndarray, path: str | Path) -> None:
-    """|W| and |V| against ϖ at the last station (log scale)."""
+def plot_frf(
+    omega: np.ndarray, xi: np.ndarray, w: np.ndarray, v: np.ndarray, path: str | Path, *, scaling: Scaling | None = None
+) -> None:
+    """|W| and |V| against ϖ at the last station (log scale); with an SI ``scaling``, against
+    the frequency in Hz, with the amplitudes in metres at x in metres."""
     plt = _pyplot()
     figure, ax = plt.subplots(figsize=(7, 4))
-    ax.semilogy(omega, np.abs(w[:, -1]) + 1e-300, label=f"|W(ξ = {xi[-1]:g})|")
-    ax.semilogy(omega, np.abs(v[:, -1]) + 1e-300, "--", label=f"|V(ξ = {xi[-1]:g})|")
-    ax.set_xlabel("ϖ")
-    ax.set_ylabel("amplitude")
+    if scaling is None:
+        x, unit, where = omega, 1.0, f"ξ = {xi[-1]:g}"
+    else:
+        x, unit, where = omega / (2 * np.pi * scaling.time), scaling.length, f"x = {scaling.length * xi[-1]:g} m"
+    ax.semilogy(x, unit * np.abs(w[:, -1]) + 1e-300, label=f"|W({where})|")
+    ax.semilogy(x, unit * np.abs(v[:, -1]) + 1e-300, "--", label=f"|V({where})|")
+    ax.set_xlabel("ϖ" if scaling is None else "frequency (Hz)")
+    ax.set_ylabel("amplitude" if scaling is None else "amplitude (m)")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
     figure.tight_layout()
