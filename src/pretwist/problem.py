@@ -125,56 +125,40 @@ def _read_bounded(path: Path) -> bytes:
 
 
 def parse_problem(data: Mapping[str, Any], *, with_ends: bool = True, base: Path | None = None) -> Problem:
-    """Validate a problem given as a mapping (the parsed TOML)."""
+    """Validate a problem given as a mapping (the parsed TOML).
+
+    A ``[beam]`` with ``units = "SI"`` is read by :mod:`pretwist._si`, and its loads, inputs
+    and initial conditions are translated to the dimensionless tables, then validated by the
+    same readers as a dimensionless file's.
+    """
     _check_keys(data, _SECTIONS, "problem", "a top-level table")
     if "beam" not in data:
         raise InvalidInputError("beam", None, "a problem needs a [beam] table")
     beam_table = _table(data["beam"], "beam")
+    title = data.get("title", "")
+    if not isinstance(title, str):
+        raise InvalidInputError("title", title, "a string")
+    scaling = None
+    sections: Mapping[str, Any] = data
     if "units" in beam_table:
-        return _parse_si_problem(data, beam_table, with_ends=with_ends, base=base)
-    beam = _parse_beam(beam_table)
-    ends = None
-    if with_ends and "ends" in data:
-        ends = _parse_ends(_table(data["ends"], "ends"))
-    title = data.get("title", "")
-    if not isinstance(title, str):
-        raise InvalidInputError("title", title, "a string")
-    excitation = _parse_excitation(_table(data.get("excitation", {}), "excitation"), base)
-    initial = _parse_initial(_table(data.get("initial", {}), "initial"))
+        from ._si import parse_si_beam, parse_si_ends, si_sections
+
+        if beam_table["units"] != "SI":
+            raise InvalidInputError("beam.units", beam_table["units"], '"SI" (or no units: the dimensionless form)')
+        beam, scaling = parse_si_beam(beam_table, base)
+        given = with_ends and "ends" in data
+        ends = parse_si_ends(_table(data["ends"], "ends"), scaling, _spring, _parse_ends) if given else None
+        sections = si_sections(data, scaling)
+    else:
+        beam = _parse_beam(beam_table)
+        ends = _parse_ends(_table(data["ends"], "ends")) if with_ends and "ends" in data else None
+    excitation = _parse_excitation(_table(sections.get("excitation", {}), "excitation"), base)
+    initial = _parse_initial(_table(sections.get("initial", {}), "initial"))
     damping = _parse_damping(_table(data.get("damping", {}), "damping"))
-    omega, harmonic = _parse_harmonic(_table(data.get("harmonic", {}), "harmonic"))
+    omega, harmonic = _parse_harmonic(_table(sections.get("harmonic", {}), "harmonic"))
     return Problem(
-        beam=beam, ends=ends, title=title, excitation=excitation, initial=initial, damping=damping,
-        omega=omega, harmonic=harmonic,
-    )  # fmt: skip
-
-
-def _parse_si_problem(
-    data: Mapping[str, Any], beam_table: Mapping[str, Any], *, with_ends: bool, base: Path | None
-) -> Problem:
-    """A problem whose ``[beam]`` says ``units = "SI"`` (see :mod:`pretwist._si`)."""
-    from ._si import parse_si_beam, parse_si_ends, si_sections
-
-    units = beam_table["units"]
-    if units != "SI":
-        raise InvalidInputError("beam.units", units, '"SI" (or leave units out for the dimensionless form)')
-    beam, scaling = parse_si_beam(beam_table, base)
-    ends = None
-    if with_ends and "ends" in data:
-        ends = parse_si_ends(_table(data["ends"], "ends"), scaling, _spring, _parse_ends)
-    title = data.get("title", "")
-    if not isinstance(title, str):
-        raise InvalidInputError("title", title, "a string")
-    # loads, inputs and initial conditions in SI, translated to the dimensionless tables and
-    # validated by the same readers as a dimensionless file
-    translated = si_sections(data, scaling)
-    excitation = _parse_excitation(_table(translated.get("excitation", {}), "excitation"), base)
-    initial = _parse_initial(_table(translated.get("initial", {}), "initial"))
-    damping = _parse_damping(_table(data.get("damping", {}), "damping"))
-    omega, harmonic = _parse_harmonic(_table(translated.get("harmonic", {}), "harmonic"))
-    return Problem(
-        beam=beam, ends=ends, title=title, excitation=excitation, initial=initial, damping=damping,
-        omega=omega, harmonic=harmonic, scaling=scaling,
+        beam=beam, ends=ends, title=title, excitation=excitation, initial=initial,
+        damping=damping, omega=omega, harmonic=harmonic, scaling=scaling,
     )  # fmt: skip
 
 
