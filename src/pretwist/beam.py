@@ -31,6 +31,7 @@ from numpy.typing import ArrayLike, NDArray
 from .ends import Ends, Plane
 from .errors import InvalidInputError
 from .laws import Interpolation, Law, as_law
+from .rotation import Rotation
 
 __all__ = ["Beam", "Section"]
 
@@ -87,6 +88,9 @@ class Beam:
     #: An axial tension T(ξ) ≥ 0, in units of E(0)Iyy(0)/L²: the operator gains −(T W')' and
     #: −(T V')', the energy ½∫ T (W'² + V'²) dξ, and the shears become Mw' − T W'.  None is T = 0.
     tension: Law | None = None
+    #: The rotation (speed η, hub radius δ, precone βp) the beam turns at: its centrifugal tension
+    #: and spin softening enter the operator (:mod:`pretwist.rotation`).  None is at rest.
+    rotation: Rotation | None = None
 
     def __post_init__(self) -> None:
         fixed = (self.Byy, self.Bzz, self.Byz)
@@ -176,7 +180,15 @@ class Beam:
 
     @property
     def has_tension(self) -> bool:
-        return self.tension is not None and not self.tension.is_zero
+        return (self.tension is not None and not self.tension.is_zero) or self.is_rotating
+
+    def rotating(self, speed: float, *, hub_radius: float = 0.0, precone: float = 0.0) -> Beam:
+        """The same beam turning at η = ``speed`` with hub radius δ and precone βp (radians)."""
+        return replace(self, rotation=Rotation(speed=speed, hub_radius=hub_radius, precone=precone))
+
+    @property
+    def is_rotating(self) -> bool:
+        return self.rotation is not None and not self.rotation.is_zero
 
     def tension_force(self, xi: ArrayLike) -> FloatArray:
         """T(ξ) at the stations ``xi`` (zeros without a tension)."""
@@ -197,6 +209,23 @@ class Beam:
         foundation (it resists every motion), and only translations under a tension (it
         resists every rotation: its energy ½∫ T b² dξ is positive)."""
         motions = ends.rigid_body_motions()
+        if self.is_rotating:
+            translating = [p for p, basis in motions.items() if _translations(basis).shape[0]]
+            if translating:
+                raise InvalidInputError(
+                    "ends", ends.describe(), "a rotating beam must be held at the root: these ends let it translate "
+                    f"rigidly in {', '.join(p.name for p in translating)}",
+                )  # fmt: skip
+            # the tension resists every rigid rotation, but for a rotor without hub radius or
+            # precone a lag (in-plane, V) rotation about the root costs exactly what the spin
+            # softening returns (∫ T b² = η² ∫ M ξ² b²): a zero-frequency mode, as rigid as any
+            out = {plane: np.zeros((0, 2)) for plane in motions}
+            assert self.rotation is not None
+            if self.rotation.hub_radius == 0.0 and self.rotation.precone == 0.0:
+                basis = motions[Plane.Y]
+                if basis.shape[0] == 2 or (basis.shape[0] == 1 and abs(basis[0, 0]) <= 1e-12 * abs(basis[0, 1])):
+                    out[Plane.Y] = np.array([[0.0, 1.0]])
+            return out
         if self.has_foundation:
             return {plane: np.zeros((0, 2)) for plane in motions}
         if self.has_tension:

@@ -13,6 +13,7 @@ import argparse
 import os
 import sys
 from collections.abc import Sequence
+from dataclasses import replace
 from pathlib import Path
 from typing import Any, NoReturn
 
@@ -73,6 +74,18 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--csv", metavar="CSV", help="write the shapes (span position, W, V, slopes) of every mode")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=_run_modes)
+
+    p = sub.add_parser("campbell", help="Campbell diagram: frequencies against rotor speed, modes tracked")
+    p.add_argument("problem", help="a problem file; [rotation] gives hub_radius and precone (the speed is swept)")
+    p.add_argument(
+        "--speeds", required=True, help="rotor speeds: eta, or rpm for an SI problem (list or start:stop:step)"
+    )
+    p.add_argument("--count", default="6", help="number of tracked modes (default 6)")
+    p.add_argument("--method", default="galerkin", choices=["galerkin", "transfer"], help="eigen-solver")
+    p.add_argument("--plot", metavar="PNG", help="draw the tracked modes and the 1P-6P lines")
+    p.add_argument("--csv", metavar="CSV", help="write speed, mode, label and frequency rows")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=_run_campbell)
 
     p = sub.add_parser("elastodyn", help="ElastoDyn mode-shape polynomials of a blade file, written into a copy")
     p.add_argument("blade", metavar="BLADE.dat", help="an ElastoDyn blade file")
@@ -274,6 +287,55 @@ def write_mode_csv(path: str | Path, modes: Modes, scaling: Scaling | None, poin
                         row.append(repr(float(scaling.length * x)))
                     row += [repr(float(f[k, j])) for f in (shapes.W, shapes.V, shapes.slope_W, shapes.slope_V)]
                     handle.write(",".join(row) + "\n")
+
+    write_atomically(path, write)
+
+
+def _run_campbell(args: argparse.Namespace) -> str:
+    from .campbell import campbell_diagram
+
+    problem = load_problem(args.problem)
+    count = _parse_count(args.count)
+    speeds = parse_grid(args.speeds, field="--speeds", lower=0.0, upper=None)
+    if speeds.size > 1 and np.any(np.diff(speeds) <= 0):
+        raise InvalidInputError("--speeds", args.speeds, "speeds must increase strictly")
+    scaling = problem.scaling
+    # SI: rpm in, Hz out; otherwise eta in, Lambda out
+    eta = speeds * 2 * np.pi / 60 * scaling.time if scaling is not None else speeds
+    rotation = problem.beam.rotation
+    beam = replace(problem.beam, rotation=None)
+    diagram = campbell_diagram(
+        beam, problem.require_ends(), eta, count, method=args.method,
+        hub_radius=rotation.hub_radius if rotation else 0.0, precone=rotation.precone if rotation else 0.0,
+    )  # fmt: skip
+    frequencies = diagram.frequencies if scaling is None else scaling.hertz(diagram.frequencies)
+    if args.csv:
+        write_campbell_csv(args.csv, speeds, frequencies, diagram.labels, scaling is not None)
+    if args.plot:
+        from .plotting import plot_campbell
+
+        plot_campbell(speeds, frequencies, diagram.labels, args.plot, si=scaling is not None)
+    if args.json:
+        payload = {**diagram.to_dict(), "speeds": speeds, "frequencies": frequencies}
+        if scaling is not None:
+            payload.update({"units": "SI (rpm, Hz)", "eta": eta, "Lambda": diagram.frequencies})
+        return to_json(payload)
+    unit = ("rpm", "Hz") if scaling is not None else ("eta", "Lambda")
+    header = [unit[0], *[f"{label} ({unit[1]})" for label in diagram.labels]]
+    rows = [[float(s), *map(float, f)] for s, f in zip(speeds, frequencies, strict=True)]
+    lines = [f"Campbell diagram: {count} tracked modes, smallest MAC between neighbours {diagram.min_mac:.3f}"]
+    return "\n".join([*lines, "", format_table(header, rows, width=14)])
+
+
+def write_campbell_csv(path: str, speeds: np.ndarray, frequencies: np.ndarray, labels: Sequence[str], si: bool) -> None:
+    """One row per (speed, tracked mode), atomically."""
+
+    def write(tmp: Path) -> None:
+        with tmp.open("w", encoding="utf-8", newline="") as handle:
+            handle.write(("rpm,mode,label,frequency_hz" if si else "eta,mode,label,Lambda") + "\n")
+            for s, row in zip(speeds, frequencies, strict=True):
+                for j, f in enumerate(row):
+                    handle.write(f"{float(s)!r},{j + 1},{labels[j]},{float(f)!r}\n")
 
     write_atomically(path, write)
 

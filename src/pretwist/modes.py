@@ -672,7 +672,11 @@ class _GalerkinShapes:
                 out["moment_W"][:, mask], out["moment_V"][:, mask] = mw, mv
                 # Sw = Mw' − T W', the operator's shear
                 out["shear_W"][:, mask], out["shear_V"][:, mask] = shears(
-                    self.beam.tension_force(xi[mask]), dmw, dmv, out["slope_W"][:, mask], out["slope_V"][:, mask]
+                    BeamOperator.of(self.beam).at(xi[mask]).T,
+                    dmw,
+                    dmv,
+                    out["slope_W"][:, mask],
+                    out["slope_V"][:, mask],
                 )
         return ModeShapes(**out)
 

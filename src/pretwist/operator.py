@@ -40,6 +40,7 @@ static solutions come from the general boundary-value path of
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
 from typing import NamedTuple
@@ -52,6 +53,8 @@ from .beam import Beam
 __all__ = ["BeamOperator", "Coefficients", "stiffness_terms", "mass_terms", "state_matrix", "shears"]
 
 FloatArray = NDArray[np.float64]
+
+_TENSION_POINTS = 48  # Gauss points of the centrifugal tension on each piece (M smooth there)
 
 #: Field names of the bilinear terms: values, slopes and curvatures in each plane.
 FIELDS: tuple[str, ...] = ("W", "V", "W'", "V'", "W''", "V''")
@@ -93,10 +96,43 @@ class BeamOperator:
         section = self.beam.section(x)
         czz, cyz, cyy = self.beam.compliance(x)
         k = self.beam.foundation_stiffness(x)
+        tension = self.beam.tension_force(x)
+        kW, kV = k, k
+        rotation = self.beam.rotation
+        if rotation is not None and not rotation.is_zero:
+            # centrifugal tension, and spin softening: −η² M V in plane, −η² M sin²βp W out of it
+            eta2, sin2 = rotation.speed**2, math.sin(rotation.precone) ** 2
+            tension = tension + self.centrifugal_tension(x)
+            kW, kV = k - eta2 * sin2 * section.M, k - eta2 * section.M
         return Coefficients(
             Byy=section.Byy, Bzz=section.Bzz, Byz=section.Byz, Czz=czz, Cyz=cyz, Cyy=cyy,
-            M=section.M, T=self.beam.tension_force(x), kW=k, kV=k,
+            M=section.M, T=tension, kW=kW, kV=kV,
         )  # fmt: skip
+
+    def centrifugal_tension(self, xi: ArrayLike) -> FloatArray:
+        """T(ξ) = η² ∫ξ¹ M(s) (δ + s cos βp) cos βp ds of the rotation (zero at rest).
+
+        Gauss–Legendre on [ξ, b] inside the panel of ξ (between the beam's breakpoints, where M
+        is smooth) plus the panels' exact sums beyond it: rounding-level for smooth M."""
+        x = np.asarray(xi, dtype=float)
+        rotation = self.beam.rotation
+        if rotation is None or rotation.is_zero:
+            return np.zeros_like(x)
+        c, delta = math.cos(rotation.precone), rotation.hub_radius
+        t, w = np.polynomial.legendre.leggauss(_TENSION_POINTS)
+
+        def integral(a: FloatArray, b: FloatArray) -> FloatArray:
+            s = 0.5 * (a + b)[..., None] + 0.5 * (b - a)[..., None] * t
+            integrand = self.beam.M(s) * (delta + s * c) * c
+            return np.asarray(0.5 * (b - a) * (integrand @ w), dtype=float)
+
+        edges = np.array([0.0, *self.beam.breakpoints, 1.0])
+        panels = integral(edges[:-1], edges[1:])
+        beyond = np.concatenate([np.cumsum(panels[::-1])[::-1], [0.0]])  # ∫ from edge j to 1
+        flat = x.ravel()
+        j = np.clip(np.searchsorted(edges, flat, side="right") - 1, 0, edges.size - 2)
+        out = integral(flat, edges[j + 1]) + beyond[j + 1]
+        return np.asarray(rotation.speed**2 * out.reshape(x.shape), dtype=float)
 
     @property
     def has_tension(self) -> bool:
@@ -104,7 +140,7 @@ class BeamOperator:
 
     @property
     def has_springs(self) -> bool:
-        return self.beam.has_foundation
+        return self.beam.has_foundation or self.beam.is_rotating
 
     @property
     def is_classical(self) -> bool:
@@ -121,7 +157,7 @@ class BeamOperator:
         c = self.at(np.unique(np.concatenate([x, self.beam.breakpoints])))
         scale = 1.0
         tmax = float(np.max(c.T))
-        kmax = float(max(np.max(c.kW), np.max(c.kV)))
+        kmax = float(max(np.max(np.abs(c.kW)), np.max(np.abs(c.kV))))
         if tmax > 0:
             scale = min(scale, float(np.sqrt(bmin / tmax)))
         if kmax > 0:

@@ -119,6 +119,35 @@ def plot_response(result: Transient, path: str | Path, *, stations: int = 101, s
     _save(figure, path)
 
 
+def plot_campbell(
+    speeds: np.ndarray, frequencies: np.ndarray, labels: tuple[str, ...] | list[str], path: str | Path, *, si: bool
+) -> None:
+    """The tracked modes against rotor speed, with the 1P…6P excitation lines (Hz against rpm
+    for SI problems, Λ against η otherwise)."""
+    plt = _pyplot()
+    figure, ax = plt.subplots(figsize=(7.5, 5))
+    for j, label in enumerate(labels):
+        style = "-" if label.startswith("flap") else "--"
+        ax.plot(speeds, frequencies[:, j], style, marker=".", ms=3, label=label)
+    top = float(np.max(frequencies)) * 1.05
+    one_per_rev = speeds / 60.0 if si else speeds  # 1P: rpm/60 Hz, or Λ = η (both rad per τ)
+    for n in range(1, 7):
+        line = n * one_per_rev
+        ax.plot(speeds, line, ":", color="0.55", lw=0.8)
+        inside = np.nonzero(line <= top)[0]
+        if inside.size:
+            k = inside[-1]
+            ax.annotate(f"{n}P", (speeds[k], line[k]), fontsize=7, color="0.4")
+    ax.set_ylim(0.0, top)
+    ax.set_xlabel("rotor speed (rpm)" if si else "η")
+    ax.set_ylabel("frequency (Hz)" if si else "Λ")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8, ncol=2)
+    ax.set_title("Campbell diagram (tracked by MAC)", fontsize=10)
+    figure.tight_layout()
+    _save(figure, path)
+
+
 def plot_frf(
     omega: np.ndarray, xi: np.ndarray, w: np.ndarray, v: np.ndarray, path: str | Path, *, scaling: Scaling | None = None
 ) -> None:

@@ -38,12 +38,14 @@ from .ends import Ends, Restraint
 from .errors import InvalidInputError
 from .excitation import Excitation, InitialConditions, PointLoad
 from .harmonic import HarmonicLoads, HarmonicPoint
+from .rotation import Rotation
 from .timefunctions import as_time_function
 from .units import Scaling
 
 __all__ = ["Problem", "load_problem", "parse_problem"]
 
-_SECTIONS = {"beam", "ends", "title", "excitation", "initial", "damping", "harmonic"}
+_SECTIONS = {"beam", "ends", "title", "excitation", "initial", "damping", "harmonic", "rotation"}
+_ROTATION_KEYS = {"speed", "rpm", "hub_radius", "precone", "precone_deg"}
 _BEAM_KEYS = {"B1", "B2", "twist", "M", "Byy", "Bzz", "Byz", "interpolation", "foundation", "tension"}
 _ENDS_KEYS = {"beta", "left", "right"}
 _EXCITATION_KEYS = {"F", "Fstar", "P", "Q", "point"}
@@ -152,6 +154,9 @@ def parse_problem(data: Mapping[str, Any], *, with_ends: bool = True, base: Path
     else:
         beam = _parse_beam(beam_table)
         ends = _parse_ends(_table(data["ends"], "ends")) if with_ends and "ends" in data else None
+    rotation = _parse_rotation(_table(data.get("rotation", {}), "rotation"), scaling)
+    if rotation is not None:
+        beam = beam.rotating(rotation.speed, hub_radius=rotation.hub_radius, precone=rotation.precone)
     excitation = _parse_excitation(_table(sections.get("excitation", {}), "excitation"), base)
     initial = _parse_initial(_table(sections.get("initial", {}), "initial"))
     damping = _parse_damping(_table(data.get("damping", {}), "damping"))
@@ -160,6 +165,39 @@ def parse_problem(data: Mapping[str, Any], *, with_ends: bool = True, base: Path
         beam=beam, ends=ends, title=title, excitation=excitation, initial=initial,
         damping=damping, omega=omega, harmonic=harmonic, scaling=scaling,
     )  # fmt: skip
+
+
+def _parse_rotation(table: Mapping[str, Any], scaling: Scaling | None) -> Rotation | None:
+    """[rotation]: ``speed`` η (dimensionless; in SI ``speed`` in rad/s or ``rpm``), ``hub_radius``
+    δ (over L; in SI in metres), ``precone`` (radians) or ``precone_deg``."""
+    if not table:
+        return None
+    _check_keys(table, _ROTATION_KEYS, "rotation", "a rotation setting")
+    if "rpm" in table and scaling is None:
+        raise InvalidInputError("rotation.rpm", table["rpm"], "rpm needs an SI problem; give the dimensionless speed")
+    if "rpm" in table and "speed" in table:
+        raise InvalidInputError("rotation.rpm", table["rpm"], "give speed or rpm, not both")
+    if "precone" in table and "precone_deg" in table:
+        raise InvalidInputError("rotation.precone", table["precone"], "give precone (rad) or precone_deg, not both")
+    values = {}
+    for key in ("speed", "rpm", "hub_radius", "precone", "precone_deg"):
+        if key in table:
+            v = table[key]
+            if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(float(v)):
+                raise InvalidInputError(f"rotation.{key}", v, "a finite number")
+            values[key] = float(v)
+    speed = values.get("speed", 0.0)
+    hub = values.get("hub_radius", 0.0)
+    if scaling is not None:  # SI: rad/s or rpm, and metres
+        omega = values["rpm"] * 2 * math.pi / 60 if "rpm" in values else speed
+        speed = omega * scaling.time
+        hub = hub / scaling.length
+    for key, value in (("rpm" if "rpm" in values else "speed", values.get("rpm", values.get("speed", 0.0))),
+                       ("hub_radius", values.get("hub_radius", 0.0))):  # fmt: skip
+        if value < 0:
+            raise InvalidInputError(f"rotation.{key}", value, "a rotor speed and a hub radius are >= 0")
+    precone = math.radians(values["precone_deg"]) if "precone_deg" in values else values.get("precone", 0.0)
+    return Rotation(speed=speed, hub_radius=hub, precone=precone)
 
 
 def _parse_harmonic(table: Mapping[str, Any]) -> tuple[float | None, HarmonicLoads]:

@@ -1,0 +1,186 @@
+"""Rotating beams (issue 12): centrifugal tension, spin softening, hub radius and precone in the
+operator, and Campbell diagrams with modes tracked by MAC."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+import scipy.optimize
+
+from pretwist import Beam, Ends, natural_frequencies
+from pretwist.campbell import campbell_diagram
+from pretwist.cli import main
+from pretwist.paper import fig2_blade
+
+CANTILEVER = Ends.from_restraints(left="clamped", right="free")
+UNIFORM = Beam.fixed_frame(Byy=1.0, Bzz=1.0)
+
+#: Wright et al. (1982), as reproduced by Bir (2009, NREL/CP-500-45067, Table 1): flap frequencies
+#: of a uniform rotating cantilever, hub radius 0, against the speed η, to the printed digits.
+WRIGHT = {
+    1: (3.6816, 22.1810), 2: (4.1373, 22.6149), 3: (4.7973, 23.3203), 4: (5.5850, 24.2733),
+    5: (6.4495, 25.4461), 6: (7.3604, 26.8091), 12: (13.1702, 37.6031),
+}  # fmt: skip
+
+
+def _frobenius_flap(eta: float, hub: float, count: int, terms: int = 160) -> list[float]:
+    """Independent: W = Σ aₖ ξᵏ solves W'''' − (T W')' = λ W with T = η² (δ(1 − ξ) + (1 − ξ²)/2),
+    clamped (a0 = a1 = 0); the roots λ of the free tip's 2×2 determinant (W''(1) = 0,
+    W'''(1) − T(1) W'(1) = 0, T(1) = 0) by brentq on a scan."""
+    c0, c1, c2 = eta**2 * (hub + 0.5), -(eta**2) * hub, -(eta**2) / 2
+
+    def series(lam: float, a2: float, a3: float) -> np.ndarray:
+        a = np.zeros(terms + 4)
+        a[2], a[3] = a2, a3
+        for k in range(terms):
+            # ξᵏ of T W'' + T' W' + λ W, T = c0 + c1 ξ + c2 ξ², T' = c1 + 2 c2 ξ
+            rhs = c0 * (k + 2) * (k + 1) * a[k + 2] + c1 * (k + 1) * k * a[k + 1]
+            rhs += c2 * k * (k - 1) * a[k] if k >= 1 else 0.0
+            rhs += c1 * (k + 1) * a[k + 1] + 2 * c2 * k * a[k] + lam * a[k]
+            a[k + 4] = rhs / ((k + 4) * (k + 3) * (k + 2) * (k + 1))
+        return a
+
+    def tip(a: np.ndarray) -> tuple[float, float]:
+        k = np.arange(a.size)
+        w2 = np.sum(k * (k - 1) * a)
+        w3 = np.sum(k * (k - 1) * (k - 2) * a)
+        return float(w2), float(w3)
+
+    def determinant(lam: float) -> float:
+        m2, s2 = tip(series(lam, 1.0, 0.0))
+        m3, s3 = tip(series(lam, 0.0, 1.0))
+        return m2 * s3 - m3 * s2
+
+    grid = np.linspace(1.0, 2000.0, 4000)
+    values = [determinant(g) for g in grid]
+    roots = []
+    for a, b, fa, fb in zip(grid[:-1], grid[1:], values[:-1], values[1:], strict=True):
+        if fa * fb < 0:
+            roots.append(math.sqrt(scipy.optimize.brentq(determinant, a, b, xtol=1e-14, rtol=1e-15)))
+            if len(roots) == count:
+                break
+    return roots
+
+
+@pytest.mark.parametrize("method", ["galerkin", "transfer"])
+def test_uniform_rotating_cantilever_flap_frequencies_are_wright_s_table(method: str) -> None:
+    """To the printed digits, and to 1e-9 against the Frobenius series (no shared code)."""
+    for eta, printed in WRIGHT.items():
+        modes = natural_frequencies(UNIFORM.rotating(float(eta)), CANTILEVER, 4, method=method)
+        shapes = modes.shapes(np.linspace(0, 1, 11))
+        flap = [f for f, w in zip(modes.frequencies, shapes.W, strict=True) if np.max(np.abs(w)) > 0.1][:2]
+        np.testing.assert_array_equal(np.round(flap, 4), printed)
+        np.testing.assert_allclose(flap, _frobenius_flap(float(eta), 0.0, 2), rtol=1e-9)
+
+
+@pytest.mark.parametrize("hub", [0.5, 2.0])
+def test_hub_radius_against_the_frobenius_series(hub: float) -> None:
+    """Several hub radii, η = 4: Galerkin, transfer and the series agree to 1e-9."""
+    beam = UNIFORM.rotating(4.0, hub_radius=hub)
+    reference = _frobenius_flap(4.0, hub, 2)
+    for method in ("galerkin", "transfer"):
+        modes = natural_frequencies(beam, CANTILEVER, 4, method=method)
+        flap = [
+            f
+            for f, w in zip(modes.frequencies, modes.shapes(np.linspace(0, 1, 11)).W, strict=True)
+            if np.max(np.abs(w)) > 0.1
+        ]
+        np.testing.assert_allclose(flap[:2], reference, rtol=1e-9)
+
+
+def test_a_hinged_root_has_its_first_flap_frequency_at_the_rotor_speed() -> None:
+    """A rigid flap rotation about the hinge is balanced by the centrifugal moment: Λ = η exactly."""
+    hinged = Ends.from_restraints(left="hinged", right="free")
+    for eta in (1.0, 3.0, 7.5):
+        for method in ("galerkin", "transfer"):
+            modes = natural_frequencies(UNIFORM.rotating(eta), hinged, 4, method=method)
+            shapes = modes.shapes(np.linspace(0, 1, 11))
+            flap = [f for f, w in zip(modes.frequencies, shapes.W, strict=True) if np.max(np.abs(w)) > 0.1]
+            assert flap[0] == pytest.approx(eta, rel=1e-10)
+
+
+def test_the_in_plane_identity_lag_squared_is_flap_squared_minus_eta_squared() -> None:
+    for eta in (2.0, 6.0):
+        for method in ("galerkin", "transfer"):
+            modes = natural_frequencies(UNIFORM.rotating(eta), CANTILEVER, 6, method=method)
+            shapes = modes.shapes(np.linspace(0, 1, 11))
+            is_flap = np.max(np.abs(shapes.W), axis=1) > 0.1
+            flap, lag = modes.frequencies[is_flap][:3], modes.frequencies[~is_flap][:3]
+            np.testing.assert_allclose(lag**2, flap**2 - eta**2, rtol=1e-10)
+
+
+def test_rotating_pretwisted_beams_two_methods_agree() -> None:
+    """The Fig. 2 blade at η = 5, hub radius 0.2, precone 0.1 rad: Galerkin and transfer to 1e-9."""
+    beam = fig2_blade().rotating(5.0, hub_radius=0.2, precone=0.1)
+    galerkin = natural_frequencies(beam, CANTILEVER, 6)
+    transfer = natural_frequencies(beam, CANTILEVER, 6, method="transfer")
+    np.testing.assert_allclose(galerkin.frequencies, transfer.frequencies, rtol=1e-9)
+    assert np.all(galerkin.frequencies[:2] > natural_frequencies(fig2_blade(), CANTILEVER, 2).frequencies)
+
+
+def test_precone_limits() -> None:
+    """βp = 0 is the flat rotor; βp = 90° with δ = 0 has no tension and spin softening in both
+    planes: Λ² = Λ0² − η² for every mode of the uniform beam."""
+    flat = natural_frequencies(UNIFORM.rotating(3.0), CANTILEVER, 4)
+    zero = natural_frequencies(UNIFORM.rotating(3.0, precone=0.0), CANTILEVER, 4)
+    np.testing.assert_array_equal(flat.frequencies, zero.frequencies)
+    upright = natural_frequencies(UNIFORM.rotating(3.0, precone=math.pi / 2), CANTILEVER, 4)
+    rest = natural_frequencies(UNIFORM, CANTILEVER, 4)
+    np.testing.assert_allclose(upright.frequencies**2, rest.frequencies**2 - 9.0, rtol=1e-11)
+
+
+def test_campbell_untwisted_crossing_keeps_its_labels() -> None:
+    """B2/B1 = 10, untwisted: flap 1 rises through edge 1 near η = 11; column 0 stays the flap mode
+    (flap fraction 1 at every speed) and column 1 the edge mode, through the crossing."""
+    beam = Beam.principal(B1=1.0, B2=10.0)
+    speeds = np.arange(0.0, 12.5, 0.5)
+    diagram = campbell_diagram(beam, CANTILEVER, speeds, 4)
+    assert diagram.labels[:2] == ("flap 1", "edge 1")
+    assert np.all(diagram.flap_fraction[:, 0] > 1 - 1e-9) and np.all(diagram.flap_fraction[:, 1] < 1e-9)
+    crossed = diagram.frequencies[:, 0] > diagram.frequencies[:, 1]
+    assert not crossed[0] and crossed[-1]  # they do cross
+    # the flap plane has B1 = 1: its track is the uniform cantilever's, Wright's 13.1702 at η = 12
+    assert round(float(diagram.frequencies[-1, 0]), 4) == WRIGHT[12][0]
+
+
+def test_campbell_pretwisted_veering_is_continuous() -> None:
+    """The same blade pretwisted by 45° veers: every track is continuous (no jump beyond what the
+    local step allows, 3 Δη, and every neighbouring MAC above 0.9)."""
+    beam = Beam.principal(B1=1.0, B2=10.0, twist="pi/4*xi")
+    speeds = np.arange(0.0, 12.5, 0.5)
+    diagram = campbell_diagram(beam, CANTILEVER, speeds, 4)
+    assert diagram.min_mac >= 0.9
+    assert np.all(np.abs(np.diff(diagram.frequencies, axis=0)) <= 3 * 0.5)
+    sorted_gap = np.min(np.abs(diagram.frequencies[:, 0] - diagram.frequencies[:, 1]))
+    assert sorted_gap > 0.3  # a veering: the two never meet
+
+
+def test_campbell_cli_json_contract_and_bad_input(tmp_path, capsys) -> None:
+    path = tmp_path / "r.toml"
+    path.write_text(
+        '[beam]\nByy = 1.0\nBzz = 10.0\n[ends]\nleft = "clamped"\nright = "free"\n[rotation]\nhub_radius = 0.1\n'
+    )
+    assert main(["campbell", str(path), "--speeds", "0:4:1", "--count", "3", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["speeds"] == [0.0, 1.0, 2.0, 3.0, 4.0] and np.shape(data["frequencies"]) == (5, 3)
+    assert data["labels"] == ["flap 1", "edge 1", "flap 2"]
+    reference = natural_frequencies(Beam.fixed_frame(Byy=1.0, Bzz=10.0).rotating(4.0, hub_radius=0.1), CANTILEVER, 3)
+    np.testing.assert_allclose(sorted(data["frequencies"][-1]), reference.frequencies, rtol=1e-12)
+    for argv, field in (
+        (["--speeds=-1:2:1"], "--speeds"),
+        (["--speeds", "5:1:1"], "--speeds"),
+    ):
+        assert main(["campbell", str(path), *argv]) == 2
+        err = capsys.readouterr().err
+        assert err.startswith(f"error: {field}") and err.count("\n") == 1
+    path.write_text(
+        '[beam]\nByy = 1.0\nBzz = 10.0\n[ends]\nleft = "clamped"\nright = "free"\n[rotation]\nhub_radius = -0.1\n'
+    )
+    assert main(["campbell", str(path), "--speeds", "0:4:1"]) == 2
+    assert capsys.readouterr().err.startswith("error: rotation.hub_radius")
+    path.write_text('[beam]\nByy = 1.0\nBzz = 1.0\n[ends]\nleft = "free"\nright = "free"\n[rotation]\nspeed = 2.0\n')
+    assert main(["modes", str(path)]) == 2
+    assert "held at the root" in capsys.readouterr().err
