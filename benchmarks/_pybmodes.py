@@ -15,11 +15,12 @@ import numpy as np
 def cantilever_solver(
     span: np.ndarray, twist_deg: np.ndarray, mass: np.ndarray, flap: np.ndarray, edge: np.ndarray,
     length: float, elements: int, count: int, axial: np.ndarray | None = None,
+    rpm: float = 0.0, hub_radius: float = 0.0, precone_deg: float = 0.0,
 ) -> Callable[[], np.ndarray] | None:  # fmt: skip
     """A function returning the ``count`` lowest Λ = ω L² √(ρA(0)/EI(0)) of the SI blade given at the
     stations ``span`` (fractions of ``length``), on ``elements`` elements; None without pybmodes.
     Torsion is 1e4 times the larger bending stiffness, and the axial stiffness (``axial``) 1e6
-    times that unless given."""
+    times that unless given.  ``rpm``, ``hub_radius`` (m) and ``precone_deg`` set the rotation."""
     try:
         from pybmodes.io.bmi import BMIFile, ScalingFactors, TipMassProps
         from pybmodes.io.sec_props import SectionProperties
@@ -35,8 +36,9 @@ def cantilever_solver(
         cg_offst=0 * span, sc_offst=0 * span, tc_offst=0 * span,
     )  # fmt: skip
     bmi = BMIFile(
-        title="blade", echo=False, beam_type=1, rot_rpm=0.0, rpm_mult=1.0, radius=length, hub_rad=0.0,
-        precone=0.0, bl_thp=0.0, hub_conn=1, n_modes_print=count, tab_delim=False, mid_node_tw=False,
+        title="blade", echo=False, beam_type=1, rot_rpm=rpm, rpm_mult=1.0, radius=length + hub_radius,
+        hub_rad=hub_radius, precone=precone_deg, bl_thp=0.0, hub_conn=1, n_modes_print=count, tab_delim=False,
+        mid_node_tw=False,
         tip_mass=TipMassProps(0, 0, 0, 0, 0, 0, 0, 0, 0), id_mat=1, sec_props_file="",
         scaling=ScalingFactors(), n_elements=elements, el_loc=np.linspace(0.0, 1.0, elements + 1),
     )  # fmt: skip
