@@ -26,11 +26,15 @@ WRIGHT = {
 }  # fmt: skip
 
 
-def _frobenius_flap(eta: float, hub: float, count: int, terms: int = 160) -> list[float]:
-    """Independent: W = Σ aₖ ξᵏ solves W'''' − (T W')' = λ W with T = η² (δ(1 − ξ) + (1 − ξ²)/2),
-    clamped (a0 = a1 = 0); the roots λ of the free tip's 2×2 determinant (W''(1) = 0,
-    W'''(1) − T(1) W'(1) = 0, T(1) = 0) by brentq on a scan."""
-    c0, c1, c2 = eta**2 * (hub + 0.5), -(eta**2) * hub, -(eta**2) / 2
+def _frobenius_flap(
+    eta: float, hub: float, count: int, terms: int = 160, mu: float = 0.0, j: float = 0.0
+) -> list[float]:
+    """Independent: W = Σ aₖ ξᵏ solves W'''' − (T W')' = λ W with T = η² (δ(1 − ξ) + (1 − ξ²)/2)
+    + μ η² (δ + 1) (a tip mass μ pulls on the whole span), clamped (a0 = a1 = 0); the roots λ of
+    the tip's 2×2 determinant by brentq on a scan.  The tip conditions are the natural ones of the
+    energy with ½ μ Ẇ(1)² + ½ j Ẇ'(1)²: W''(1) = λ j W'(1), W'''(1) − T(1) W'(1) = −λ μ W(1)."""
+    c0, c1, c2 = eta**2 * (hub + 0.5) + mu * eta**2 * (hub + 1), -(eta**2) * hub, -(eta**2) / 2
+    t1 = c0 + c1 + c2
 
     def series(lam: float, a2: float, a3: float) -> np.ndarray:
         a = np.zeros(terms + 4)
@@ -43,15 +47,16 @@ def _frobenius_flap(eta: float, hub: float, count: int, terms: int = 160) -> lis
             a[k + 4] = rhs / ((k + 4) * (k + 3) * (k + 2) * (k + 1))
         return a
 
-    def tip(a: np.ndarray) -> tuple[float, float]:
+    def tip(a: np.ndarray, lam: float) -> tuple[float, float]:
         k = np.arange(a.size)
+        w, w1 = np.sum(a), np.sum(k * a)
         w2 = np.sum(k * (k - 1) * a)
         w3 = np.sum(k * (k - 1) * (k - 2) * a)
-        return float(w2), float(w3)
+        return float(w2 - lam * j * w1), float(w3 - t1 * w1 + lam * mu * w)
 
     def determinant(lam: float) -> float:
-        m2, s2 = tip(series(lam, 1.0, 0.0))
-        m3, s3 = tip(series(lam, 0.0, 1.0))
+        m2, s2 = tip(series(lam, 1.0, 0.0), lam)
+        m3, s3 = tip(series(lam, 0.0, 1.0), lam)
         return m2 * s3 - m3 * s2
 
     grid = np.linspace(1.0, 2000.0, 4000)
@@ -184,3 +189,68 @@ def test_campbell_cli_json_contract_and_bad_input(tmp_path, capsys) -> None:
     path.write_text('[beam]\nByy = 1.0\nBzz = 1.0\n[ends]\nleft = "free"\nright = "free"\n[rotation]\nspeed = 2.0\n')
     assert main(["modes", str(path)]) == 2
     assert "held at the root" in capsys.readouterr().err
+
+
+def _tip_mass_frequencies(mu: float, j: float, count: int) -> list[float]:
+    """Independent, non-rotating uniform cantilever (B = M = 1) with a tip mass μ and rotary inertia j:
+    W = A cos βξ + B sin βξ + C cosh βξ + D sinh βξ, λ = β⁴, with W(0) = W'(0) = 0,
+    W''(1) = λ j W'(1) and W'''(1) = −λ μ W(1); the Λ = β² at the roots of the 4×4 determinant."""
+
+    def determinant(beta: float) -> float:
+        lam = beta**4
+        c, s, ch, sh = math.cos(beta), math.sin(beta), math.cosh(beta), math.sinh(beta)
+        rows = [
+            [1, 0, 1, 0],
+            [0, beta, 0, beta],
+            [-(beta**2) * c + lam * j * beta * s, -(beta**2) * s - lam * j * beta * c,
+             beta**2 * ch - lam * j * beta * sh, beta**2 * sh - lam * j * beta * ch],
+            [beta**3 * s + lam * mu * c, -(beta**3) * c + lam * mu * s,
+             beta**3 * sh + lam * mu * ch, beta**3 * ch + lam * mu * sh],
+        ]  # fmt: skip
+        return float(np.linalg.det(np.array(rows)) / ch**2)
+
+    grid = np.linspace(0.3, 15.0, 3000)
+    values = [determinant(g) for g in grid]
+    roots = [
+        scipy.optimize.brentq(determinant, a, b, xtol=1e-15) ** 2
+        for a, b, fa, fb in zip(grid[:-1], grid[1:], values[:-1], values[1:], strict=True)
+        if fa * fb < 0
+    ]
+    return roots[:count]
+
+
+@pytest.mark.parametrize(("mu", "j"), [(0.5, 0.0), (0.3, 0.02)])
+def test_a_tip_mass_at_rest_is_the_closed_form_frequency_equation(mu: float, j: float) -> None:
+    """Galerkin against the tip-mass frequency equation (the 4×4 determinant); εn = 1 with the end terms."""
+    beam = UNIFORM.with_end_mass(1.0, mu, inertia=j)
+    modes = natural_frequencies(beam, CANTILEVER, 6)
+    reference = _tip_mass_frequencies(mu, j, 3)
+    np.testing.assert_allclose(modes.frequencies[::2], reference, rtol=1e-10)
+    np.testing.assert_allclose(modes.norms(), 1.0, atol=1e-10)
+
+
+def test_a_rotating_tip_mass_pulls_on_the_span_against_the_frobenius_series() -> None:
+    """η = 4, hub radius 0.5, tip mass 0.4 with rotary inertia 0.01: its centrifugal tension
+    μ η² (δ + 1) enters T along the whole span; flap frequencies against the series to 1e-9."""
+    beam = UNIFORM.with_end_mass(1.0, 0.4, inertia=0.01).rotating(4.0, hub_radius=0.5)
+    modes = natural_frequencies(beam, CANTILEVER, 6)
+    is_flap = np.max(np.abs(modes.shapes(np.linspace(0, 1, 11)).W), axis=1) > 0.1
+    reference = _frobenius_flap(4.0, 0.5, 2, mu=0.4, j=0.01)
+    np.testing.assert_allclose(modes.frequencies[is_flap][:2], reference, rtol=1e-9)
+
+
+def test_end_masses_in_problem_files_and_where_they_are_not_taken_yet(tmp_path, capsys) -> None:
+    path = tmp_path / "m.toml"
+    beam = '[beam]\nByy = 1.0\nBzz = 1.0\n[ends]\nleft = "clamped"\nright = "free"\n'
+    path.write_text(beam + "[[ends.mass]]\nat = 1\nmass = 0.5\n")
+    assert main(["modes", str(path), "--count", "2", "--json", "--xi", "0,1"]) == 0
+    frequencies = json.loads(capsys.readouterr().out)["frequencies"]
+    np.testing.assert_allclose(frequencies, [_tip_mass_frequencies(0.5, 0.0, 1)[0]] * 2, rtol=1e-10)
+    for entry, field in (("at = 0.5\nmass = 0.5", "ends.mass[1].at"), ("at = 1\nmass = -0.5", "ends.mass[1].mass")):
+        path.write_text(beam + f"[[ends.mass]]\n{entry}\n")
+        assert main(["modes", str(path)]) == 2
+        err = capsys.readouterr().err
+        assert err.startswith(f"error: {field}") and err.count("\n") == 1
+    path.write_text(beam + "[[ends.mass]]\nat = 1\nmass = 0.5\n")
+    assert main(["modes", str(path), "--method", "transfer"]) == 2
+    assert "end masses" in capsys.readouterr().err

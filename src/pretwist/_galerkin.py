@@ -22,7 +22,7 @@ each element.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Any
 
@@ -191,6 +191,9 @@ class SampledBeam:
 
     disc: Discretisation
     groups: tuple[ElementGroup, ...]
+    #: point stiffness and mass on the boundary quantities i = 1..8 (end masses, their spin softening)
+    end_stiffness: FloatArray = field(default_factory=lambda: np.zeros(8))
+    end_mass: FloatArray = field(default_factory=lambda: np.zeros(8))
 
     @classmethod
     def of(cls, beam: Beam, disc: Discretisation) -> SampledBeam:
@@ -238,7 +241,8 @@ class SampledBeam:
                     d2=d2,
                 )
             )
-        return cls(disc, tuple(groups))
+        end_stiffness, end_mass = operator.end_terms()
+        return cls(disc, tuple(groups), end_stiffness, end_mass)
 
 
 _EXTRA_POINTS = 12  # Gauss points per element beyond the degree p (more only adds round-off: measured)
@@ -323,7 +327,12 @@ def assemble(sampled: SampledBeam, ends: Ends) -> tuple[Matrix, Matrix, IntArray
         block_k, block_m = _element_blocks(group)
         index = np.concatenate([disc.element_dofs(0)[group.elements], disc.element_dofs(1)[group.elements]], axis=1)
         blocks.append((group.elements, position[index], block_k, block_m))
-    springs = [(int(position[boundary[i]]), float(beta)) for i, beta in enumerate(ends.beta) if np.isfinite(beta)]
+    # the end springs, and the end masses with their spin softening, on the boundary quantities
+    springs = [
+        (int(position[boundary[i]]), float(beta) + float(sampled.end_stiffness[i]), float(sampled.end_mass[i]))
+        for i, beta in enumerate(ends.beta)
+        if np.isfinite(beta)
+    ]
     if sparse:
         return (*_banded_csc(blocks, springs, free.size), free)
     K = np.zeros((free.size, free.size))
@@ -334,13 +343,14 @@ def assemble(sampled: SampledBeam, ends: Ends) -> tuple[Matrix, Matrix, IntArray
         kept = (r >= 0) & (c >= 0)
         np.add.at(K, (r[kept], c[kept]), block_k[kept])
         np.add.at(M, (r[kept], c[kept]), block_m[kept])
-    for at_spring, beta in springs:
+    for at_spring, beta, point_mass in springs:
         K[at_spring, at_spring] += beta
+        M[at_spring, at_spring] += point_mass
     return K, M, free
 
 
 def _banded_csc(
-    blocks: list[tuple[IntArray, IntArray, FloatArray, FloatArray]], springs: list[tuple[int, float]], size: int
+    blocks: list[tuple[IntArray, IntArray, FloatArray, FloatArray]], springs: list[tuple[int, float, float]], size: int
 ) -> tuple[Matrix, Matrix]:
     """K and M as CSC matrices, summed into band storage first.
 
@@ -365,11 +375,11 @@ def _banded_csc(
         flat.append(np.where(valid, (r - c + width) * columns + c, size).ravel())
         k_values.append(block_k.ravel())
         m_values.append(block_m.ravel())
-    for at_spring, beta in springs:
+    for at_spring, beta, point_mass in springs:
         if at_spring >= 0:
             flat.append(np.array([width * columns + at_spring]))
             k_values.append(np.array([beta]))
-            m_values.append(np.array([0.0]))
+            m_values.append(np.array([point_mass]))
     index = np.concatenate(flat)
     length = (2 * width + 1) * columns
     K = np.bincount(index, np.concatenate(k_values), minlength=length).reshape(2 * width + 1, columns)[:, :size]
@@ -420,7 +430,11 @@ def projected_matrices(sampled: SampledBeam, ends: Ends, vectors: FloatArray) ->
             mass += _weighted_gram(fields[a], w * coefficient, fields[b])
     boundary = disc.boundary_dofs()
     for i, beta in enumerate(ends.beta):
-        if np.isfinite(beta) and beta > 0:
+        if np.isfinite(beta):
             qi = vectors[:, boundary[i]]
-            stiffness += beta * np.outer(qi, qi)
+            point = (beta if beta > 0 else 0.0) + float(sampled.end_stiffness[i])
+            if point:
+                stiffness += point * np.outer(qi, qi)
+            if sampled.end_mass[i]:
+                mass += float(sampled.end_mass[i]) * np.outer(qi, qi)
     return stiffness, mass

@@ -109,7 +109,8 @@ class Modes:
         """εn = ∫ M (Ŵn² + V̂n²) dξ (Eq. 44; 1 after normalisation), by the modal layer's
         quadrature (:class:`ModalQuadrature`, split at the beam's breakpoints)."""
         q = ModalQuadrature.of(self.beam, self)
-        return np.asarray(np.sum(q.shape_w**2 * q.mass + q.shape_v**2 * q.mass, axis=1), dtype=float)
+        span = np.sum(q.shape_w**2 * q.mass + q.shape_v**2 * q.mass, axis=1)
+        return np.asarray(span + np.diag(end_mass_gram(self, self)), dtype=float)
 
     def to_dict(self, xi: ArrayLike) -> dict[str, object]:
         """The frequencies, their estimates and W, V at ``xi``: what ``pretwist modes --json`` prints."""
@@ -117,6 +118,22 @@ class Modes:
         shapes = self.shapes(x)
         return {"frequencies": self.frequencies, "error_estimate": self.error_estimate, "xi": x,
                 "W": shapes.W, "V": shapes.V}  # fmt: skip
+
+
+def end_quantities(modes: Modes) -> FloatArray:
+    """The boundary quantities i = 1..8 (W'(0), W(0), V'(0), V(0), W'(1), ...) of every mode; (n, 8)."""
+    s = modes._shapes(np.array([0.0, 1.0]), derived=False)
+    left = [s.slope_W[:, 0], s.W[:, 0], s.slope_V[:, 0], s.V[:, 0]]
+    right = [s.slope_W[:, 1], s.W[:, 1], s.slope_V[:, 1], s.V[:, 1]]
+    return np.stack(left + right, axis=1)
+
+
+def end_mass_gram(a: Modes, b: Modes) -> FloatArray:
+    """Σᵢ mᵢ qᵢ(a) qᵢ(b): the end masses' share of the mass product (Eq. 44 with end terms); (n_a, n_b)."""
+    mass = a.beam.end_mass_matrix()
+    if not np.any(mass):
+        return np.zeros((a.count, b.count))
+    return np.asarray((end_quantities(a) * mass) @ end_quantities(b).T, dtype=float)
 
 
 def _stations(xi: ArrayLike) -> FloatArray:

@@ -31,7 +31,7 @@ from numpy.typing import ArrayLike, NDArray
 from .ends import Ends, Plane
 from .errors import InvalidInputError
 from .laws import Interpolation, Law, as_law
-from .rotation import Rotation
+from .rotation import EndMass, Rotation
 
 __all__ = ["Beam", "Section"]
 
@@ -91,6 +91,8 @@ class Beam:
     #: The rotation (speed η, hub radius δ, precone βp) the beam turns at: its centrifugal tension
     #: and spin softening enter the operator (:mod:`pretwist.rotation`).  None is at rest.
     rotation: Rotation | None = None
+    #: Concentrated masses and rotary inertias at the ends (:class:`~pretwist.rotation.EndMass`).
+    end_masses: tuple[EndMass, ...] = ()
 
     def __post_init__(self) -> None:
         fixed = (self.Byy, self.Bzz, self.Byz)
@@ -185,6 +187,35 @@ class Beam:
     def rotating(self, speed: float, *, hub_radius: float = 0.0, precone: float = 0.0) -> Beam:
         """The same beam turning at η = ``speed`` with hub radius δ and precone βp (radians)."""
         return replace(self, rotation=Rotation(speed=speed, hub_radius=hub_radius, precone=precone))
+
+    def with_end_mass(self, at: float, mass: float = 0.0, *, inertia: float = 0.0, inertia_W: float | None = None,
+                      inertia_V: float | None = None) -> Beam:  # fmt: skip
+        """The same beam with a concentrated mass μ and rotary inertia j (both planes, or each) at ``at``."""
+        extra = EndMass(
+            at=at, mass=mass, inertia_W=inertia if inertia_W is None else inertia_W,
+            inertia_V=inertia if inertia_V is None else inertia_V,
+        )  # fmt: skip
+        return replace(self, end_masses=(*self.end_masses, extra))
+
+    @property
+    def has_end_masses(self) -> bool:
+        return any(m.mass or m.inertia_W or m.inertia_V for m in self.end_masses)
+
+    def refuse_end_masses(self, what: str) -> None:
+        """Raise InvalidInputError if this beam has end masses and ``what`` does not take them yet."""
+        if self.has_end_masses:
+            raise InvalidInputError(
+                "ends.mass", f"{len(self.end_masses)} end mass(es)",
+                f"{what} does not take end masses yet; the Galerkin modes and Campbell diagrams do",
+            )  # fmt: skip
+
+    def end_mass_matrix(self) -> FloatArray:
+        """The end masses on the boundary quantities i = 1..8 (W'(0), W(0), ..., V(1)); (8,)."""
+        out = np.zeros(8)
+        for m in self.end_masses:
+            for i, value in m.quantities():
+                out[i - 1] += value
+        return out
 
     @property
     def is_rotating(self) -> bool:

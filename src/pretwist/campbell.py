@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._modal import ModalQuadrature, Modes
+from ._modal import ModalQuadrature, Modes, end_mass_gram
 from ._values import freeze_arrays
 from .beam import Beam
 from .ends import Ends
@@ -85,9 +85,9 @@ def _mac(a: Modes, b: Modes) -> FloatArray:
     """MAC between every mode of ``a`` (rows) and of ``b`` (columns), by the modal layer's mass product."""
     q = ModalQuadrature.of(a.beam, a)
     wb, vb = b.displacements(q.points)
-    cross = (q.shape_w * q.mass) @ wb.T + (q.shape_v * q.mass) @ vb.T
-    na = np.sum((q.shape_w**2 + q.shape_v**2) * q.mass, axis=1)
-    nb = np.sum((wb**2 + vb**2) * q.mass, axis=1)
+    cross = (q.shape_w * q.mass) @ wb.T + (q.shape_v * q.mass) @ vb.T + end_mass_gram(a, b)
+    na = np.sum((q.shape_w**2 + q.shape_v**2) * q.mass, axis=1) + np.diag(end_mass_gram(a, a))
+    nb = np.sum((wb**2 + vb**2) * q.mass, axis=1) + np.diag(end_mass_gram(b, b))
     return np.asarray(cross**2 / np.outer(na, nb), dtype=float)
 
 

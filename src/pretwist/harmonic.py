@@ -348,6 +348,7 @@ def _modal(
     eigen: _Eigen,
     band: bool = False,
 ) -> list[HarmonicResponse]:
+    beam.refuse_end_masses("the harmonic response")
     shifting = shifting_functions(beam, ends) if np.any(boundary != 0) else None
     if isinstance(fixed, Modes):
         if fixed.beam != beam or fixed.ends != ends:

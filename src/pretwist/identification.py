@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ._modal import ModalQuadrature, Modes
+from ._modal import ModalQuadrature, Modes, end_quantities
 from .elastodyn import POLYNOMIAL_BLOCKS, mode_polynomial
 from .ends import Ends
 from .errors import InvalidInputError
@@ -39,7 +39,16 @@ def flap_fractions(modes: Modes) -> FloatArray:
     theta = twist(q.points) if twist is not None else np.zeros_like(q.points)
     flap = q.shape_w * np.cos(theta) - q.shape_v * np.sin(theta)
     total = np.sum((q.shape_w**2 + q.shape_v**2) * q.mass, axis=1)
-    return np.asarray(np.clip(np.sum(flap**2 * q.mass, axis=1) / total, 0.0, 1.0), dtype=float)
+    flap_energy = np.sum(flap**2 * q.mass, axis=1)
+    if modes.beam.has_end_masses:  # an end mass's translation counts by direction; its rotary inertia in the total
+        ends = end_quantities(modes)
+        mass = modes.beam.end_mass_matrix()
+        total = total + ends**2 @ mass
+        for w, v, at in ((1, 3, 0.0), (5, 7, 1.0)):
+            angle = float(twist(np.array([at]))[0]) if twist is not None else 0.0
+            u = ends[:, w] * np.cos(angle) - ends[:, v] * np.sin(angle)
+            flap_energy = flap_energy + mass[w] * u**2
+    return np.asarray(np.clip(flap_energy / total, 0.0, 1.0), dtype=float)
 
 
 def mode_labels(fractions: FloatArray) -> list[str]:

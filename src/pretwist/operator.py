@@ -110,7 +110,7 @@ class BeamOperator:
         )  # fmt: skip
 
     def centrifugal_tension(self, xi: ArrayLike) -> FloatArray:
-        """T(ξ) = η² ∫ξ¹ M(s) (δ + s cos βp) cos βp ds of the rotation (zero at rest).
+        """T(ξ) = η² ∫ξ¹ M(s) (δ + s cos βp) cos βp ds + η² μ (δ + cos βp) cos βp (a tip mass μ).
 
         Gauss–Legendre on [ξ, b] inside the panel of ξ (between the beam's breakpoints, where M
         is smooth) plus the panels' exact sums beyond it: rounding-level for smooth M."""
@@ -128,10 +128,12 @@ class BeamOperator:
 
         edges = np.array([0.0, *self.beam.breakpoints, 1.0])
         panels = integral(edges[:-1], edges[1:])
+
         beyond = np.concatenate([np.cumsum(panels[::-1])[::-1], [0.0]])  # ∫ from edge j to 1
         flat = x.ravel()
         j = np.clip(np.searchsorted(edges, flat, side="right") - 1, 0, edges.size - 2)
-        out = integral(flat, edges[j + 1]) + beyond[j + 1]
+        tip = sum(m.mass for m in self.beam.end_masses if m.at == 1)  # a tip mass pulls on the whole span
+        out = integral(flat, edges[j + 1]) + beyond[j + 1] + tip * (delta + c) * c
         return np.asarray(rotation.speed**2 * out.reshape(x.shape), dtype=float)
 
     @property
@@ -163,6 +165,20 @@ class BeamOperator:
         if kmax > 0:
             scale = min(scale, float((bmin / kmax) ** 0.25))
         return scale
+
+    def end_terms(self) -> tuple[FloatArray, FloatArray]:
+        """Point terms on the boundary quantities i = 1..8: stiffness (the spin softening of the
+        end masses, −η² μ on V and −η² μ sin²βp on W) and mass (μ, j); two arrays of shape (8,)."""
+        mass = self.beam.end_mass_matrix()
+        stiffness = np.zeros(8)
+        rotation = self.beam.rotation
+        if rotation is not None and not rotation.is_zero:
+            eta2, sin2 = rotation.speed**2, math.sin(rotation.precone) ** 2
+            for i in (2, 6):  # W(0), W(1)
+                stiffness[i - 1] = -eta2 * sin2 * mass[i - 1]
+            for i in (4, 8):  # V(0), V(1)
+                stiffness[i - 1] = -eta2 * mass[i - 1]
+        return stiffness, mass
 
 
 @lru_cache(maxsize=32)

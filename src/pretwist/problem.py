@@ -29,7 +29,7 @@ from __future__ import annotations
 import math
 import tomllib
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -38,7 +38,7 @@ from .ends import Ends, Restraint
 from .errors import InvalidInputError
 from .excitation import Excitation, InitialConditions, PointLoad
 from .harmonic import HarmonicLoads, HarmonicPoint
-from .rotation import Rotation
+from .rotation import EndMass, Rotation
 from .timefunctions import as_time_function
 from .units import Scaling
 
@@ -149,11 +149,16 @@ def parse_problem(data: Mapping[str, Any], *, with_ends: bool = True, base: Path
             raise InvalidInputError("beam.units", beam_table["units"], '"SI" (or no units: the dimensionless form)')
         beam, scaling = parse_si_beam(beam_table, base)
         given = with_ends and "ends" in data
-        ends = parse_si_ends(_table(data["ends"], "ends"), scaling, _spring, _parse_ends) if given else None
+        ends_table = {k: v for k, v in _table(data["ends"], "ends").items() if k != "mass"} if given else {}
+        ends = parse_si_ends(ends_table, scaling, _spring, _parse_ends) if given else None
         sections = si_sections(data, scaling)
     else:
         beam = _parse_beam(beam_table)
-        ends = _parse_ends(_table(data["ends"], "ends")) if with_ends and "ends" in data else None
+        given = with_ends and "ends" in data
+        ends = _parse_ends({k: v for k, v in _table(data["ends"], "ends").items() if k != "mass"}) if given else None
+    if "ends" in data:
+        for mass in _parse_end_masses(_table(data["ends"], "ends"), scaling):
+            beam = replace(beam, end_masses=(*beam.end_masses, mass))
     rotation = _parse_rotation(_table(data.get("rotation", {}), "rotation"), scaling)
     if rotation is not None:
         beam = beam.rotating(rotation.speed, hub_radius=rotation.hub_radius, precone=rotation.precone)
@@ -165,6 +170,50 @@ def parse_problem(data: Mapping[str, Any], *, with_ends: bool = True, base: Path
         beam=beam, ends=ends, title=title, excitation=excitation, initial=initial,
         damping=damping, omega=omega, harmonic=harmonic, scaling=scaling,
     )  # fmt: skip
+
+
+_MASS_KEYS = {"at", "mass", "inertia", "inertia_W", "inertia_V"}
+
+
+def _parse_end_masses(table: Mapping[str, Any], scaling: Scaling | None) -> list[EndMass]:
+    """[[ends.mass]]: ``at`` (0 or 1; in SI, 0 or the length in metres), ``mass`` μ = m/(ρA(0)L)
+    and ``inertia`` j = J/(ρA(0)L³) for both planes, or ``inertia_W`` and ``inertia_V``; in SI,
+    kg and kg m²."""
+    raw = table.get("mass", [])
+    if not isinstance(raw, list):
+        raise InvalidInputError("ends.mass", raw, "an array of tables [[ends.mass]]")
+    out = []
+    for k, entry in enumerate(raw, start=1):
+        where = f"ends.mass[{k}]"
+        entry = _table(entry, where)
+        _check_keys(entry, _MASS_KEYS, where, "an end mass")
+        if "inertia" in entry and ("inertia_W" in entry or "inertia_V" in entry):
+            raise InvalidInputError(f"{where}.inertia", entry["inertia"], "give inertia, or inertia_W and inertia_V")
+        at = entry.get("at")
+        if at is None:
+            raise InvalidInputError(f"{where}.at", None, "an end mass needs its end: at = 0 or 1")
+        if scaling is not None and isinstance(at, int | float) and not isinstance(at, bool):
+            at = at / scaling.length if at != 0 else 0.0
+            at = 1.0 if abs(at - 1.0) < 1e-12 else at
+        mass_scale = 1.0 if scaling is None else scaling.mass * scaling.length
+        inertia_scale = 1.0 if scaling is None else scaling.mass * scaling.length**3
+        values = {}
+        for key in ("mass", "inertia", "inertia_W", "inertia_V"):
+            v = entry.get(key, 0.0)
+            if isinstance(v, bool) or not isinstance(v, int | float):
+                raise InvalidInputError(f"{where}.{key}", v, "a number >= 0")
+            values[key] = float(v)
+        try:
+            out.append(
+                EndMass(
+                    at=at, mass=values["mass"] / mass_scale,
+                    inertia_W=(values["inertia"] or values["inertia_W"]) / inertia_scale,
+                    inertia_V=(values["inertia"] or values["inertia_V"]) / inertia_scale,
+                )
+            )  # fmt: skip
+        except InvalidInputError as exc:
+            raise InvalidInputError(f"{where}.{exc.field.split('.')[-1]}", exc.value, exc.allowed) from None
+    return out
 
 
 def _parse_rotation(table: Mapping[str, Any], scaling: Scaling | None) -> Rotation | None:

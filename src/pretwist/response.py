@@ -316,6 +316,7 @@ def transient_response(
     array([0.01, 0.09, 0.25])
     """
     t = _instants(tau)
+    beam.refuse_end_masses("transient_response")
     initial = initial or InitialConditions()
     excitation.check_against(ends)
     if not (isinstance(tolerance, float | int) and 0 < tolerance < 1):

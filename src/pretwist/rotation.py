@@ -42,3 +42,30 @@ class Rotation:
     @property
     def is_zero(self) -> bool:
         return self.speed == 0.0
+
+
+@dataclass(frozen=True, kw_only=True)
+class EndMass:
+    """A concentrated mass at an end: μ = m/(ρA(0)L) and rotary inertias j = J/(ρA(0)L³) about
+    the axes of W' and V'.  It enters the boundary equations (shear against μ Ẅ, moment against
+    j Ẅ'), the mass product (μ Wm Wn + j W'm W'n end terms) and, when rotating, the centrifugal
+    tension (μ η² (δ + cos βp) cos βp for a mass at the tip) and spin softening (−η² μ in plane,
+    −η² μ sin²βp out of it)."""
+
+    at: float
+    mass: float = 0.0
+    inertia_W: float = 0.0
+    inertia_V: float = 0.0
+
+    def __post_init__(self) -> None:
+        if isinstance(self.at, bool) or self.at not in (0, 1, 0.0, 1.0):
+            raise InvalidInputError("ends.mass.at", self.at, "an end: 0 (root) or 1 (tip)")
+        for name in ("mass", "inertia_W", "inertia_V"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int | float) or not (0 <= value < math.inf):
+                raise InvalidInputError(f"ends.mass.{name}", value, "a finite number >= 0")
+
+    def quantities(self) -> tuple[tuple[int, float], ...]:
+        """(paper index i of the boundary quantity, its mass): W'·j_W, W·μ, V'·j_V, V·μ at this end."""
+        base = 0 if self.at == 0 else 4
+        return ((base + 1, self.inertia_W), (base + 2, self.mass), (base + 3, self.inertia_V), (base + 4, self.mass))

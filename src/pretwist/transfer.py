@@ -396,6 +396,7 @@ def transfer_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mode
     ``tolerance`` is not a resolution knob here: roots are closed to machine
     precision and the collocation is fixed; the error estimate says what was reached.
     """
+    beam.refuse_end_masses("the transfer method")
     lam, model = transfer_roots(beam, ends, count)
     rigid = sum(m.shape[0] for m in beam.rigid_body_motions(ends).values())
     lam, lam_error = _rayleigh_refined(model, ends, lam, rigid)
@@ -615,6 +616,7 @@ def harmonic_state(
     times the peak as its estimate.
     Returns a function ξ ↦ (Ŵ, V̂) and the estimate of its max-norm error.
     """
+    beam.refuse_end_masses("the direct boundary-value solver")
     rhs_boundary, jumps = _point_loads(ends, boundary, [(p.at, p.P, p.Q) for p in loads.points])
     edges = np.concatenate([model_for(beam, max(lam, 1.0)).edges, [at for at, _, _ in jumps]])
     states, estimate, _ = _converged_states(beam, ends, lam, rhs_boundary[:, None], loads, jumps, tolerance, edges)
@@ -680,6 +682,7 @@ def static_states(
     Returns a function ξ ↦ states (k, 8, n_xi), the max-norm error estimate of each
     column's W and V (k,), and error estimates of the end states (k, 8, 2).
     """
+    beam.refuse_end_masses("the direct boundary-value solver")
     edges = model_for(beam, 1.0).edges
     advice = "the laws, tension or springs vary too fast for the static solver"
     return _converged_states(beam, ends, 0.0, rhs_boundary, None, [], tolerance, edges, advice)
