@@ -221,22 +221,41 @@ def _tip_mass_frequencies(mu: float, j: float, count: int) -> list[float]:
 
 @pytest.mark.parametrize(("mu", "j"), [(0.5, 0.0), (0.3, 0.02)])
 def test_a_tip_mass_at_rest_is_the_closed_form_frequency_equation(mu: float, j: float) -> None:
-    """Galerkin against the tip-mass frequency equation (the 4×4 determinant); εn = 1 with the end terms."""
+    """Galerkin and transfer against the tip-mass frequency equation (the 4×4 determinant); εn = 1
+    with the end terms."""
     beam = UNIFORM.with_end_mass(1.0, mu, inertia=j)
-    modes = natural_frequencies(beam, CANTILEVER, 6)
     reference = _tip_mass_frequencies(mu, j, 3)
-    np.testing.assert_allclose(modes.frequencies[::2], reference, rtol=1e-10)
-    np.testing.assert_allclose(modes.norms(), 1.0, atol=1e-10)
+    for method in ("galerkin", "transfer"):
+        modes = natural_frequencies(beam, CANTILEVER, 6, method=method)
+        np.testing.assert_allclose(modes.frequencies[::2], reference, rtol=1e-10)
+        assert np.all(
+            np.abs(modes.frequencies[::2] - reference) <= modes.error_estimate[::2] + 1e-14 * modes.frequencies[::2]
+        )
+        np.testing.assert_allclose(modes.norms(), 1.0, atol=1e-10)
 
 
 def test_a_rotating_tip_mass_pulls_on_the_span_against_the_frobenius_series() -> None:
     """η = 4, hub radius 0.5, tip mass 0.4 with rotary inertia 0.01: its centrifugal tension
     μ η² (δ + 1) enters T along the whole span; flap frequencies against the series to 1e-9."""
     beam = UNIFORM.with_end_mass(1.0, 0.4, inertia=0.01).rotating(4.0, hub_radius=0.5)
-    modes = natural_frequencies(beam, CANTILEVER, 6)
-    is_flap = np.max(np.abs(modes.shapes(np.linspace(0, 1, 11)).W), axis=1) > 0.1
     reference = _frobenius_flap(4.0, 0.5, 2, mu=0.4, j=0.01)
-    np.testing.assert_allclose(modes.frequencies[is_flap][:2], reference, rtol=1e-9)
+    for method in ("galerkin", "transfer"):
+        modes = natural_frequencies(beam, CANTILEVER, 6, method=method)
+        is_flap = np.max(np.abs(modes.shapes(np.linspace(0, 1, 11)).W), axis=1) > 0.1
+        np.testing.assert_allclose(modes.frequencies[is_flap][:2], reference, rtol=1e-9)
+
+
+def test_a_rotating_pretwisted_beam_with_a_tip_mass_two_methods_agree() -> None:
+    """B2/B1 = 10, 45° of twist, η = 3, δ = 0.1, βp = 0.2, tip mass 0.2 with j_W = 0.01: the end
+    masses' spin softening and tension in both solvers; they agree within their estimates."""
+    beam = Beam.principal(B1=1.0, B2=10.0, twist="pi/4*xi").with_end_mass(1.0, 0.2, inertia_W=0.01)
+    beam = beam.rotating(3.0, hub_radius=0.1, precone=0.2)
+    galerkin = natural_frequencies(beam, CANTILEVER, 6)
+    transfer = natural_frequencies(beam, CANTILEVER, 6, method="transfer")
+    difference = np.abs(galerkin.frequencies - transfer.frequencies)
+    assert np.all(difference <= galerkin.error_estimate + transfer.error_estimate)
+    assert np.all(difference <= 1e-9 * galerkin.frequencies)
+    np.testing.assert_allclose(transfer.norms(), 1.0, atol=1e-10)
 
 
 def test_end_masses_in_problem_files_and_where_they_are_not_taken_yet(tmp_path, capsys) -> None:
@@ -251,6 +270,8 @@ def test_end_masses_in_problem_files_and_where_they_are_not_taken_yet(tmp_path, 
         assert main(["modes", str(path)]) == 2
         err = capsys.readouterr().err
         assert err.startswith(f"error: {field}") and err.count("\n") == 1
-    path.write_text(beam + "[[ends.mass]]\nat = 1\nmass = 0.5\n")
-    assert main(["modes", str(path), "--method", "transfer"]) == 2
+    path.write_text(
+        beam + "[[ends.mass]]\nat = 1\nmass = 0.5\n[harmonic]\nomega = 1.0\n[[harmonic.point]]\nat = 1\nP = 1.0\n"
+    )
+    assert main(["harmonic", str(path)]) == 2
     assert "end masses" in capsys.readouterr().err

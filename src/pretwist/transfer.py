@@ -75,6 +75,8 @@ _REFUSAL = 1e-9  # a transfer root whose relative estimate (on Λ) exceeds this 
 _ROUNDOFF = 2e-11  # relative floor of a transfer root's error estimate (see _rayleigh_refined)
 # displacement and conjugate-force rows of the state, per end (see module docstring)
 _DISPLACEMENT = np.array([0, 1, 4, 5])
+# state index of each boundary quantity i = 1..8: W'(0), W(0), V'(0), V(0), then the same at ξ = 1
+_QUANTITY_STATE = (1, 0, 5, 4, 1, 0, 5, 4)
 
 
 @lru_cache(maxsize=8)
@@ -225,7 +227,7 @@ def _global_stiffness(model: TransferModel, ends: Ends, lam: float) -> FloatArra
     keeps the inertia (Sylvester) and the monotone eigenvalue branches, and makes
     the branch that crosses zero far less sensitive to round-off.
     """
-    K, _ = _assembled(model.fundamental(lam), ends, model.elements + 1)
+    K, _ = _assembled(model.fundamental(lam), ends, model.elements + 1, _end_point_terms(model.beam, lam))
     scale = _static_scale(model, ends)
     return np.asarray(K * scale[:, None] * scale[None, :], dtype=float)
 
@@ -247,13 +249,25 @@ def _static_scale(model: TransferModel, ends: Ends) -> FloatArray:
     return scale
 
 
+def _end_point_terms(beam: Beam, lam: float) -> FloatArray | None:
+    """k − λ m on the boundary quantities of the beam's end masses (None without them)."""
+    if not beam.end_masses:
+        return None
+    stiffness, mass = BeamOperator.of(beam).end_terms()
+    return np.asarray(stiffness - lam * mass, dtype=float)
+
+
 def _assembled_keep(ends: Ends, n_nodes: int) -> NDArray[np.bool_]:
     keep = np.ones(4 * n_nodes, dtype=bool)
     keep[_boundary_dofs(n_nodes)[list(ends.rigid)]] = False
     return keep
 
 
-def _assembled(Y: FloatArray, ends: Ends, n_nodes: int) -> tuple[FloatArray, NDArray[np.bool_]]:
+def _assembled(
+    Y: FloatArray, ends: Ends, n_nodes: int, point: FloatArray | None = None
+) -> tuple[FloatArray, NDArray[np.bool_]]:
+    """The global dynamic stiffness with the end springs and ``point`` terms (8,) on the boundary
+    quantities (an end mass's k − λm), rigid dofs removed."""
     k = _element_stiffness(Y[:, -1])
     K = np.zeros((4 * n_nodes, 4 * n_nodes))
     for e in range(n_nodes - 1):
@@ -265,7 +279,7 @@ def _assembled(Y: FloatArray, ends: Ends, n_nodes: int) -> tuple[FloatArray, NDA
         if np.isinf(beta):
             keep[dofs[i]] = False
         else:
-            K[dofs[i], dofs[i]] += beta
+            K[dofs[i], dofs[i]] += beta + (0.0 if point is None else point[i])
     return K[np.ix_(keep, keep)], keep
 
 
@@ -396,7 +410,6 @@ def transfer_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mode
     ``tolerance`` is not a resolution knob here: roots are closed to machine
     precision and the collocation is fixed; the error estimate says what was reached.
     """
-    beam.refuse_end_masses("the transfer method")
     lam, model = transfer_roots(beam, ends, count)
     rigid = sum(m.shape[0] for m in beam.rigid_body_motions(ends).values())
     lam, lam_error = _rayleigh_refined(model, ends, lam, rigid)
@@ -475,9 +488,14 @@ def _rayleigh_ritz(model: TransferModel, ends: Ends, lam: FloatArray) -> FloatAr
     motions = model.beam.rigid_body_motions(ends)
     rigid = rigid_states(model, motions) if any(m.shape[0] for m in motions.values()) else np.zeros((0,))
 
+    end_stiffness, end_mass = BeamOperator.of(model.beam).end_terms()
+
     def mass_product(a: FloatArray, b: FloatArray) -> FloatArray:
-        """∫ M (Wₐ W_b + Vₐ V_b) dξ of states (m, n_sub, points, 8); (m_a, m_b) (Eq. 44)."""
-        return _energy_gram(kinetic_terms, a, b)
+        """∫ M (Wₐ W_b + Vₐ V_b) dξ + Σ mᵢ qᵢ(a) qᵢ(b) of states (m, n_sub, points, 8); (m_a, m_b) (Eq. 44)."""
+        out = _energy_gram(kinetic_terms, a, b)
+        if np.any(end_mass):
+            out = out + (_end_quantities(a) * end_mass) @ _end_quantities(b).T
+        return out
 
     if rigid.shape[0]:
         rigid_inverse_gram = np.linalg.inv(mass_product(rigid, rigid))
@@ -502,13 +520,17 @@ def _rayleigh_ritz(model: TransferModel, ends: Ends, lam: FloatArray) -> FloatAr
             forcing = np.zeros(xi.shape + (8, stop - start))
             forcing[..., 3, :] = np.moveaxis(states[..., 0] * m_xi, 0, -1)
             forcing[..., 7, :] = np.moveaxis(states[..., 4] * m_xi, 0, -1)
-            states = _shooting_solve(model, ends, shift, forcing, np.zeros((8, stop - start)))
+            # an end mass's share of M y₀ is an end force mᵢ qᵢ(y₀), seen through its spring (Eq. 13)
+            end_forces = (ends.gamma2 * end_mass)[:, None] * _end_quantities(states).T
+            states = _shooting_solve(model, ends, shift, forcing, end_forces, point=end_stiffness - shift * end_mass)
             orthonormal = np.linalg.inv(np.linalg.cholesky(mass_product(states, states)))
             states = np.einsum("ij,jspk->ispk", orthonormal, states)
         strain = _energy_gram(strain_terms, states, states)
         ends_q = _end_quantities(states)  # (m, 8)
         for i in finite:
             strain += ends.beta[i] * np.outer(ends_q[:, i], ends_q[:, i])
+        if np.any(end_stiffness):  # the end masses' spin softening
+            strain += (ends_q * end_stiffness) @ ends_q.T
         kinetic = mass_product(states, states)
         if stop - start == 1:
             out[start] = strain[0, 0] / kinetic[0, 0]
@@ -537,7 +559,7 @@ def null_states(model: TransferModel, ends: Ends, lam: float, multiplicity: int)
     """States y at the collocation stations of the modes at ``lam``; (m, n_sub, points, 8)."""
     Y = model.fundamental(lam)
     n_nodes = model.elements + 1
-    reduced, keep = _assembled(Y, ends, n_nodes)
+    reduced, keep = _assembled(Y, ends, n_nodes, _end_point_terms(model.beam, lam))
     # null vectors of the scaled S K S (balanced, so "smallest eigenvalue" means "null"), d = S u
     scale = _static_scale(model, ends)
     w, v = np.linalg.eigh(reduced * scale[:, None] * scale[None, :])
@@ -762,6 +784,7 @@ def _shooting_solve(
     forcing: FloatArray,
     rhs_boundary: FloatArray,
     jumps: Sequence[tuple[float, float, float]] = (),
+    point: FloatArray | None = None,
 ) -> FloatArray:
     """Solve y' = A(ξ; λ) y + f with B0 y(0) + B1 y(1) = F̂ by multiple shooting, for k columns.
 
@@ -790,6 +813,11 @@ def _shooting_solve(
                     b[8 * k + 3] += p_w
                     b[8 * k + 7] += q_v
     b0, b1 = ends.boundary_matrices()
+    if point is not None:  # a point stiffness on quantity i joins its spring: γ1 q + γ2 k q − γ2 force
+        b0, b1 = b0.copy(), b1.copy()
+        g2 = ends.gamma2
+        for i, state in enumerate(_QUANTITY_STATE):
+            (b0 if i < 4 else b1)[i, state] += g2[i] * point[i]
     rows = slice(8 * n, 8 * n + 8)
     A[rows, 0:8] = b0
     A[rows, 8 * n : 8 * n + 8] = b1
@@ -825,8 +853,11 @@ def transfer_shapes(ends: Ends, lam: FloatArray, error: FloatArray, model: Trans
     kinetic = [(quadrature_weights(model) * c, STATE_INDEX[a], STATE_INDEX[b])
                for c, a, b in mass_terms(BeamOperator.of(model.beam).at(model.stations()))]  # fmt: skip
 
-    def mass_gram(block: FloatArray) -> FloatArray:
-        return _energy_gram(kinetic, block, block)
+    _, end_mass = BeamOperator.of(model.beam).end_terms()
+
+    def mass_gram(block: FloatArray) -> FloatArray:  # with the end masses' terms (Eq. 44 with them)
+        q = _end_quantities(block)
+        return _energy_gram(kinetic, block, block) + (q * end_mass) @ q.T
 
     def share_w(block: FloatArray) -> FloatArray:  # ∫ M Wₐ W_b: the W plane's share
         return _energy_gram([t for t in kinetic if t[1] == 0], block, block)
