@@ -39,8 +39,42 @@ def shape_at(x: float, elements: int) -> tuple[np.ndarray, np.ndarray]:
     return np.array([0, 1, 4, 5]) + 4 * e, n[:, 0]
 
 
-def solve(beam, betas, tau, *, F=None, Fstar=None, points=(), P=None, Q=None, elements=40, xi=(0.5, 1.0)):
-    """W, V at stations ``xi`` and instants ``tau``; F, Fstar: {i: (f, f', f'')} callables of t."""
+def _rotating_terms(K, M, elements, tension, spin_w, spin_v, tip_mass):
+    """Add a geometric stiffness ∫ T N' N'ᵀ (both planes), springs ∫ k N Nᵀ per plane (spin
+    softening is a negative k) and a tip mass, written here from the Hermite cubics' slopes."""
+    gt, gw = np.polynomial.legendre.leggauss(8)
+    h = 1.0 / elements
+    j = 2 / h
+    n, _ = _hermite(gt, h)
+    d1 = np.stack([j * (3 * gt**2 - 3) / 4, (3 * gt**2 - 2 * gt - 1) / 4, -j * (3 * gt**2 - 3) / 4,
+                   (3 * gt**2 + 2 * gt - 1) / 4])  # fmt: skip
+    for e in range(elements):
+        x = e * h + 0.5 * h * (gt + 1)
+        w = 0.5 * h * gw
+        iz = np.array([0, 1, 4, 5]) + 4 * e
+        iy = iz + 2
+        if tension is not None:
+            kg = (d1 * w * tension(x)) @ d1.T
+            K[np.ix_(iz, iz)] += kg
+            K[np.ix_(iy, iy)] += kg
+        if spin_w is not None:
+            K[np.ix_(iz, iz)] += (n * w * spin_w(x)) @ n.T
+        if spin_v is not None:
+            K[np.ix_(iy, iy)] += (n * w * spin_v(x)) @ n.T
+    if tip_mass:
+        last = 4 * elements
+        M[last, last] += tip_mass
+        M[last + 2, last + 2] += tip_mass
+
+
+def solve(
+    beam, betas, tau, *, F=None, Fstar=None, points=(), P=None, Q=None, elements=40, xi=(0.5, 1.0),
+    tension=None, spin_w=None, spin_v=None, tip_mass=0.0, tip_spin=(0.0, 0.0),
+):  # fmt: skip
+    """W, V at stations ``xi`` and instants ``tau``; F, Fstar: {i: (f, f', f'')} callables of t.
+
+    ``tension``, ``spin_w``, ``spin_v`` are functions of ξ (a rotating beam), ``tip_mass`` a
+    concentrated mass at ξ = 1 and ``tip_spin`` its point springs on W(1), V(1)."""
     F = F or {}
     Fstar = Fstar or {}
 
@@ -49,6 +83,10 @@ def solve(beam, betas, tau, *, F=None, Fstar=None, points=(), P=None, Q=None, el
         return s.Byy, s.Bzz, s.Byz, s.M
 
     K, M = matrices(section, elements)
+    _rotating_terms(K, M, elements, tension, spin_w, spin_v, tip_mass)
+    last = 4 * elements
+    K[last, last] += tip_spin[0]
+    K[last + 2, last + 2] += tip_spin[1]
     size = K.shape[0]
     prescribed = {}
     force_terms = []  # (dof, callable)

@@ -275,3 +275,57 @@ def test_end_masses_in_problem_files_and_where_they_are_not_taken_yet(tmp_path, 
     )
     assert main(["harmonic", str(path)]) == 2
     assert "end masses" in capsys.readouterr().err
+
+
+def test_a_rotating_root_motion_transient_agrees_with_finite_elements() -> None:
+    """A uniform cantilever at η = 3, hub radius 0.2, precone 0.15, whose clamped root moves as
+    W(0) = 0.01 (1 − cos 2τ) and V(0) = 0.005 (1 − cos 3τ) (starting at rest, as the FE model's
+    prescribed dofs assume): pretwist's shifting functions (the general
+    static path with tension and spin softening) and modes against a Hermite FE model written in
+    the test's reference module (geometric stiffness, spin springs; 40 elements, complete modal
+    basis, exact steps), which shares no code with pretwist."""
+    from fe_reference import solve as fe_solve
+    from pretwist.excitation import Excitation
+    from pretwist.response import transient_response
+
+    eta, hub, cone = 3.0, 0.2, 0.15
+    beam = UNIFORM.rotating(eta, hub_radius=hub, precone=cone)
+    excitation = Excitation.of(F={2: "0.01*(1 - cos(2*tau))", 4: "0.005*(1 - cos(3*tau))"})
+    tau = np.linspace(0.0, 3.0, 13)
+    result = transient_response(beam, CANTILEVER, excitation, tau, tolerance=1e-6)
+    stations = (0.4, 1.0)
+    w, v = result.displacements(stations)
+    c = math.cos(cone)
+
+    def tension(x):  # η² ∫ξ¹ (δ + s cos βp) cos βp ds for M = 1
+        return eta**2 * c * (hub * (1 - x) + c * (1 - x**2) / 2)
+
+    fe_w, fe_v = fe_solve(
+        beam, CANTILEVER.beta, tau, elements=40, xi=stations,
+        F={2: (lambda t: 0.01 * (1 - np.cos(2 * t)), lambda t: 0.02 * np.sin(2 * t), lambda t: 0.04 * np.cos(2 * t)),
+           4: (lambda t: 0.005 * (1 - np.cos(3 * t)), lambda t: 0.015 * np.sin(3 * t),
+               lambda t: 0.045 * np.cos(3 * t))},
+        tension=tension, spin_w=lambda x: -(eta**2) * math.sin(cone) ** 2 + 0 * x,
+        spin_v=lambda x: -(eta**2) + 0 * x,
+    )  # fmt: skip
+    scale = max(np.max(np.abs(fe_w)), np.max(np.abs(fe_v)))
+    assert scale > 1e-3
+    assert np.max(np.abs(w - fe_w)) < 1e-5 * scale and np.max(np.abs(v - fe_v)) < 1e-5 * scale
+
+
+def test_a_rotating_harmonic_root_motion_direct_and_modal_agree() -> None:
+    """The Fig. 2 blade at η = 4, hub radius 0.1, precone 0.1, root displacement amplitudes in both
+    planes at ϖ = 0.6 Λ1: the direct solver (collocation of the strong form) and the modal series
+    (Galerkin modes of the weak form, with the general static path's shifting functions)."""
+    from pretwist.harmonic import HarmonicLoads, harmonic_response
+
+    beam = fig2_blade().rotating(4.0, hub_radius=0.1, precone=0.1)
+    loads = HarmonicLoads.of(F={2: 0.01, 4: 0.004})
+    omega = 0.6 * float(natural_frequencies(beam, CANTILEVER, 1).frequencies[0])
+    x = np.linspace(0.0, 1.0, 11)
+    direct = harmonic_response(beam, CANTILEVER, omega, loads)
+    modal = harmonic_response(beam, CANTILEVER, omega, loads, method="modal")
+    (dw, dv), (mw, mv) = direct.amplitudes(x), modal.amplitudes(x)
+    difference = max(np.max(np.abs(mw - dw)), np.max(np.abs(mv - dv)))
+    assert difference <= modal.truncation_estimate + direct.truncation_estimate
+    assert difference <= 1e-7 * np.max(np.abs(dw))
