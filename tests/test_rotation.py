@@ -258,7 +258,7 @@ def test_a_rotating_pretwisted_beam_with_a_tip_mass_two_methods_agree() -> None:
     np.testing.assert_allclose(transfer.norms(), 1.0, atol=1e-10)
 
 
-def test_end_masses_in_problem_files_and_where_they_are_not_taken_yet(tmp_path, capsys) -> None:
+def test_end_masses_in_problem_files_and_what_is_refused(tmp_path, capsys) -> None:
     path = tmp_path / "m.toml"
     beam = '[beam]\nByy = 1.0\nBzz = 1.0\n[ends]\nleft = "clamped"\nright = "free"\n'
     path.write_text(beam + "[[ends.mass]]\nat = 1\nmass = 0.5\n")
@@ -270,11 +270,9 @@ def test_end_masses_in_problem_files_and_where_they_are_not_taken_yet(tmp_path, 
         assert main(["modes", str(path)]) == 2
         err = capsys.readouterr().err
         assert err.startswith(f"error: {field}") and err.count("\n") == 1
-    path.write_text(
-        beam + "[[ends.mass]]\nat = 1\nmass = 0.5\n[harmonic]\nomega = 1.0\n[[harmonic.point]]\nat = 1\nP = 1.0\n"
-    )
-    assert main(["harmonic", str(path)]) == 2
-    assert "end masses" in capsys.readouterr().err
+    path.write_text(beam + '[[ends.mass]]\nat = 1\nmass = 0.5\ninertia = 0.01\n[initial]\nW0 = "0.01*xi**2"\n')
+    assert main(["response", str(path), "--tau", "0:1:0.5"]) == 2
+    assert "rotary" in capsys.readouterr().err
 
 
 def test_a_rotating_root_motion_transient_agrees_with_finite_elements() -> None:
@@ -322,6 +320,61 @@ def test_a_rotating_harmonic_root_motion_direct_and_modal_agree() -> None:
     beam = fig2_blade().rotating(4.0, hub_radius=0.1, precone=0.1)
     loads = HarmonicLoads.of(F={2: 0.01, 4: 0.004})
     omega = 0.6 * float(natural_frequencies(beam, CANTILEVER, 1).frequencies[0])
+    x = np.linspace(0.0, 1.0, 11)
+    direct = harmonic_response(beam, CANTILEVER, omega, loads)
+    modal = harmonic_response(beam, CANTILEVER, omega, loads, method="modal")
+    (dw, dv), (mw, mv) = direct.amplitudes(x), modal.amplitudes(x)
+    difference = max(np.max(np.abs(mw - dw)), np.max(np.abs(mv - dv)))
+    assert difference <= modal.truncation_estimate + direct.truncation_estimate
+    assert difference <= 1e-7 * np.max(np.abs(dw))
+
+
+@pytest.mark.parametrize("eta", [0.0, 3.0])
+def test_a_root_motion_transient_with_a_tip_mass_agrees_with_finite_elements(eta: float) -> None:
+    """A tip mass μ = 0.3 on the uniform cantilever, at rest and at η = 3 (δ = 0.2, βp = 0.15),
+    root displacements in both planes starting at rest: the shifting functions, the modes and the
+    participations aₙᵢ with the end terms μ Ŵn(1) gᵢ(1), against the FE model with the same tip
+    mass, its spin springs and its tension μη²(δ + cos βp) cos βp along the span."""
+    from fe_reference import solve as fe_solve
+    from pretwist.excitation import Excitation
+    from pretwist.response import transient_response
+
+    mu, hub, cone = 0.3, 0.2, 0.15
+    beam = UNIFORM.with_end_mass(1.0, mu)
+    if eta:
+        beam = beam.rotating(eta, hub_radius=hub, precone=cone)
+    excitation = Excitation.of(F={2: "0.01*(1 - cos(2*tau))", 4: "0.005*(1 - cos(3*tau))"})
+    tau = np.linspace(0.0, 3.0, 13)
+    result = transient_response(beam, CANTILEVER, excitation, tau, tolerance=1e-6)
+    stations = (0.4, 1.0)
+    w, v = result.displacements(stations)
+    c, s2 = math.cos(cone), math.sin(cone) ** 2
+
+    def tension(x):
+        return eta**2 * c * (hub * (1 - x) + c * (1 - x**2) / 2 + mu * (hub + c))
+
+    fe_w, fe_v = fe_solve(
+        beam, CANTILEVER.beta, tau, elements=40, xi=stations, tip_mass=mu,
+        F={2: (lambda t: 0.01 * (1 - np.cos(2 * t)), lambda t: 0.02 * np.sin(2 * t), lambda t: 0.04 * np.cos(2 * t)),
+           4: (lambda t: 0.005 * (1 - np.cos(3 * t)), lambda t: 0.015 * np.sin(3 * t),
+               lambda t: 0.045 * np.cos(3 * t))},
+        tension=tension if eta else None, spin_w=(lambda x: -(eta**2) * s2 + 0 * x) if eta else None,
+        spin_v=(lambda x: -(eta**2) + 0 * x) if eta else None, tip_spin=(-(eta**2) * s2 * mu, -(eta**2) * mu),
+    )  # fmt: skip
+    scale = max(np.max(np.abs(fe_w)), np.max(np.abs(fe_v)))
+    assert scale > 1e-3
+    assert np.max(np.abs(w - fe_w)) < 1e-5 * scale and np.max(np.abs(v - fe_v)) < 1e-5 * scale
+
+
+def test_a_harmonic_response_with_an_end_mass_direct_and_modal_agree() -> None:
+    """A tip mass with rotary inertias on the rotating Fig. 2 blade, a tip force and a root motion:
+    the direct solver (the end mass's −ϖ²m in its boundary rows) and the modal series (its end
+    terms in the mass product) agree within the modal estimate."""
+    from pretwist.harmonic import HarmonicLoads, HarmonicPoint, harmonic_response
+
+    beam = fig2_blade().with_end_mass(1.0, 0.2, inertia_W=0.005, inertia_V=0.002).rotating(3.0, hub_radius=0.1)
+    loads = HarmonicLoads.of(F={2: 0.01}, points=(HarmonicPoint(at=1.0, P=0.02, Q=0.01),))
+    omega = 0.7 * float(natural_frequencies(beam, CANTILEVER, 1).frequencies[0])
     x = np.linspace(0.0, 1.0, 11)
     direct = harmonic_response(beam, CANTILEVER, omega, loads)
     modal = harmonic_response(beam, CANTILEVER, omega, loads, method="modal")

@@ -191,17 +191,28 @@ class ModalQuadrature:
     mass: FloatArray  # M times the weights, (n_q,)
     shape_w: FloatArray  # (n_modes, n_q)
     shape_v: FloatArray
+    end_shapes: FloatArray = field(default_factory=lambda: np.zeros((0, 8)))  # modes' q_i, (n_modes, 8)
+    end_mass: FloatArray = field(default_factory=lambda: np.zeros(8))  # the end masses on q_i, (8,)
 
     @classmethod
     def of(cls, beam: Beam, modes: Modes, stations: tuple[float, ...] = ()) -> ModalQuadrature:
         """The quadrature of :func:`span_quadrature`, split also at ``stations``."""
         points, weights = span_quadrature(beam, modes.count, stations)
         shape_w, shape_v = modes.displacements(points)
-        return cls(points, weights, beam.M(points) * weights, shape_w, shape_v)
+        end_mass = beam.end_mass_matrix()
+        end_shapes = end_quantities(modes) if np.any(end_mass) else np.zeros((modes.count, 8))
+        return cls(points, weights, beam.M(points) * weights, shape_w, shape_v, end_shapes, end_mass)
 
-    def mass_projection(self, w: FloatArray, v: FloatArray) -> FloatArray:
-        """∫ M (Ŵₙ w + V̂ₙ v) dξ for fields w, v at the points, (n_q, ...) → (n_modes, ...)."""
-        return np.asarray((self.shape_w * self.mass) @ w + (self.shape_v * self.mass) @ v)
+    def mass_projection(self, w: FloatArray, v: FloatArray, ends: FloatArray | None = None) -> FloatArray:
+        """∫ M (Ŵₙ w + V̂ₙ v) dξ + Σᵢ mᵢ qᵢ(Ŵₙ) qᵢ(field) for fields w, v at the points, (n_q, ...)
+        → (n_modes, ...).  ``ends`` are the field's boundary quantities i = 1..8, (8, ...), for
+        the end masses' terms (required when the beam has end masses)."""
+        out = (self.shape_w * self.mass) @ w + (self.shape_v * self.mass) @ v
+        if np.any(self.end_mass):
+            if ends is None:
+                raise ValueError("a beam with end masses needs the field's end values in its mass product")
+            out = out + (self.end_shapes * self.end_mass) @ ends
+        return np.asarray(out)
 
     def load_projection(self, p: FloatArray, q: FloatArray) -> FloatArray:
         """∫ (Ŵₙ p + V̂ₙ q) dξ for loads p, q at the points, (n_q, ...) → (n_modes, ...)."""

@@ -35,7 +35,7 @@ from .ends import Ends, input_index
 from .errors import ConvergenceError, InvalidInputError, ResonanceError
 from .laws import Law, as_law
 from .modes import MAX_MODES, EigenSolver, Modes, natural_frequencies
-from .statics import Shifting, check_statically_determinate, shifting_functions
+from .statics import Shifting, check_statically_determinate, end_values, shifting_functions
 
 __all__ = ["HarmonicLoads", "HarmonicPoint", "HarmonicResponse", "harmonic_response", "frequency_response"]
 
@@ -348,7 +348,6 @@ def _modal(
     eigen: _Eigen,
     band: bool = False,
 ) -> list[HarmonicResponse]:
-    beam.refuse_end_masses("the harmonic response")
     shifting = shifting_functions(beam, ends) if np.any(boundary != 0) else None
     if isinstance(fixed, Modes):
         if fixed.beam != beam or fixed.ends != ends:
@@ -379,7 +378,8 @@ def _modal(
             force = force + pw[:, 0] * p.P + pv[:, 0] * p.Q
         if shifting is not None:
             g = shifting.evaluate(xq)
-            a = quadrature.mass_projection(g.g.T, g.gbar.T) @ boundary  # Σᵢ aₙᵢ F̂ᵢ
+            ends_q = end_values(shifting.evaluate(np.array([0.0, 1.0])))
+            a = quadrature.mass_projection(g.g.T, g.gbar.T, ends_q) @ boundary  # Σᵢ aₙᵢ F̂ᵢ
         else:
             a = np.zeros(count)
         lam = modes.frequencies

@@ -42,7 +42,14 @@ from .ends import Ends
 from .errors import ConvergenceError, InvalidInputError
 from .excitation import Excitation, InitialConditions
 from .modes import MAX_MODES, EigenSolver, Modes, ModeShapes, natural_frequencies
-from .statics import STATIC_TOLERANCE, Shifting, ShiftingValues, check_statically_determinate, shifting_functions
+from .statics import (
+    STATIC_TOLERANCE,
+    Shifting,
+    ShiftingValues,
+    check_statically_determinate,
+    end_values,
+    shifting_functions,
+)
 from .timefunctions import TimeFunction
 
 __all__ = ["Transient", "ResponseFields", "transient_response"]
@@ -316,7 +323,6 @@ def transient_response(
     array([0.01, 0.09, 0.25])
     """
     t = _instants(tau)
-    beam.refuse_end_masses("transient_response")
     initial = initial or InitialConditions()
     excitation.check_against(ends)
     if not (isinstance(tolerance, float | int) and 0 < tolerance < 1):
@@ -369,6 +375,28 @@ def _quasi_static(beam: Beam, ends: Ends, excitation: Excitation, shifting: Shif
     return QuasiStatic(
         shifting=shifting, points=states, point_count=len(excitation.points), error_estimate=float(np.max(estimate))
     )
+
+
+def _end_values(shapes: QuasiStatic) -> FloatArray:
+    """The boundary quantities i = 1..8 of every column of the quasi-static shapes; (8, columns)."""
+    return end_values(shapes.evaluate(np.array([0.0, 1.0])))
+
+
+def _initial_end_values(beam: Beam, initial: InitialConditions, *, rate: bool) -> FloatArray | None:
+    """W0, V0 (or their rates) at the ends, for the end masses' share of the initial projections;
+    their slopes enter with the rotary inertias, which such initial conditions do not take yet."""
+    if not beam.has_end_masses:
+        return None
+    w, v = (initial.W0_rate, initial.V0_rate) if rate else (initial.W0, initial.V0)
+    inertia = beam.end_mass_matrix()[[0, 2, 4, 6]]
+    if np.any(inertia) and not (w.is_zero and v.is_zero):
+        raise InvalidInputError(
+            "initial", "with rotary end inertias", "initial conditions on a beam whose end masses have rotary "
+            "inertia are not taken yet (their slopes would be needed); give inertia = 0 or start at rest",
+        )  # fmt: skip
+    ends = np.array([0.0, 1.0])
+    wv, vv = w(ends), v(ends)
+    return np.array([0.0, wv[0], 0.0, vv[0], 0.0, wv[1], 0.0, vv[1]])
 
 
 def _next_count(history: list[tuple[int, float]], target: float) -> int:
@@ -425,7 +453,7 @@ def _solve(
     columns = quasi.columns
     if shifting is not None or quasi.point_count:
         g = quasi.evaluate(xq)
-        a = quadrature.mass_projection(g.g.T, g.gbar.T)  # (n_modes, columns)
+        a = quadrature.mass_projection(g.g.T, g.gbar.T, _end_values(quasi))  # (n_modes, columns)
     else:
         a = np.zeros((count, columns))
     boundary = excitation.boundary(ends)
@@ -473,8 +501,10 @@ def _solve(
     base = np.linspace(0.0, end, 201)  # a floor of 200 intervals; refine_grid splits where needed
     samples = np.array([b for b in excitation.breakpoints() if 0.0 < b < end])
     grid = np.unique(np.concatenate([[0.0], t, base, samples]))
-    u0 = quadrature.mass_projection(initial.W0(xq), initial.V0(xq))
-    v0 = quadrature.mass_projection(initial.W0_rate(xq), initial.V0_rate(xq))
+    u0 = quadrature.mass_projection(initial.W0(xq), initial.V0(xq), _initial_end_values(beam, initial, rate=False))
+    v0 = quadrature.mass_projection(
+        initial.W0_rate(xq), initial.V0_rate(xq), _initial_end_values(beam, initial, rate=True)
+    )
     U = np.zeros((count, t.size))
     Ur = np.zeros((count, t.size))
     integration = np.zeros(count)

@@ -147,6 +147,14 @@ class ShiftingValues(NamedTuple):
     shear_bar: FloatArray
 
 
+def end_values(values: ShiftingValues) -> FloatArray:
+    """The boundary quantities i = 1..8 (W'(0), W(0), V'(0), V(0), then at ξ = 1) of shifting
+    values evaluated at ξ = (0, 1); (8, columns)."""
+    left = [values.slope[:, 0], values.g[:, 0], values.slope_bar[:, 0], values.gbar[:, 0]]
+    right = [values.slope[:, 1], values.g[:, 1], values.slope_bar[:, 1], values.gbar[:, 1]]
+    return np.stack(left + right)
+
+
 class _ShiftingMethods:
     """What both kinds of shifting functions offer, from their :meth:`evaluate`."""
 

@@ -638,7 +638,6 @@ def harmonic_state(
     times the peak as its estimate.
     Returns a function ξ ↦ (Ŵ, V̂) and the estimate of its max-norm error.
     """
-    beam.refuse_end_masses("the direct boundary-value solver")
     rhs_boundary, jumps = _point_loads(ends, boundary, [(p.at, p.P, p.Q) for p in loads.points])
     edges = np.concatenate([model_for(beam, max(lam, 1.0)).edges, [at for at, _, _ in jumps]])
     states, estimate, _ = _converged_states(beam, ends, lam, rhs_boundary[:, None], loads, jumps, tolerance, edges)
@@ -704,7 +703,6 @@ def static_states(
     Returns a function ξ ↦ states (k, 8, n_xi), the max-norm error estimate of each
     column's W and V (k,), and error estimates of the end states (k, 8, 2).
     """
-    beam.refuse_end_masses("the direct boundary-value solver")
     edges = model_for(beam, 1.0).edges
     advice = "the laws, tension or springs vary too fast for the static solver"
     return _converged_states(beam, ends, 0.0, rhs_boundary, None, [], tolerance, edges, advice)
@@ -769,7 +767,8 @@ def _harmonic_solve(
     if loads is not None:
         forcing[..., 3, :] = loads.P(xi)[..., None]
         forcing[..., 7, :] = loads.Q(xi)[..., None]
-    states = _shooting_solve(model, ends, lam, forcing, rhs_boundary, jumps)  # (k, n_sub, points, 8)
+    point = _end_point_terms(model.beam, lam)  # end masses: k − λ m on their quantities
+    states = _shooting_solve(model, ends, lam, forcing, rhs_boundary, jumps, point=point)  # (k, n_sub, points, 8)
 
     def evaluate(x: FloatArray) -> FloatArray:
         return interpolate(model, np.moveaxis(states, -1, 1), x)
