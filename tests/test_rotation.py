@@ -382,3 +382,17 @@ def test_a_harmonic_response_with_an_end_mass_direct_and_modal_agree() -> None:
     difference = max(np.max(np.abs(mw - dw)), np.max(np.abs(mv - dv)))
     assert difference <= modal.truncation_estimate + direct.truncation_estimate
     assert difference <= 1e-7 * np.max(np.abs(dw))
+
+
+def test_an_unstable_rotor_is_refused_not_clipped_to_zero() -> None:
+    """A coned rotor (βp = −0.47, η = 18.3) on soft root springs with a heavy tip mass: the spin
+    softening exceeds the stiffness and Λ² = −17.2 < 0.  Galerkin used to return Λ = 0 with an
+    estimate of 0 (found by a random sweep of rotating beams); both solvers now refuse, by name."""
+    from pretwist.errors import UnstableError
+
+    beam = Beam.principal(B1="1 - 0.3*xi", B2="2.186*(1 - 0.3*xi)", twist="5.7388*xi", M="1 - 0.3*xi")
+    beam = beam.with_end_mass(1.0, 0.9, inertia=0.03).rotating(18.3127, hub_radius=0.0467, precone=-0.4697)
+    springs = Ends.from_betas([1e3, 1e6, 1e2, 1e6, 0, 0, 0, 0])
+    for method in ("galerkin", "transfer"):
+        with pytest.raises(UnstableError, match="statically unstable"):
+            natural_frequencies(beam, springs, 4, method=method)

@@ -13,6 +13,7 @@ __all__ = [
     "StaticallySingularError",
     "ResonanceError",
     "ConvergenceError",
+    "UnstableError",
 ]
 
 
@@ -59,3 +60,9 @@ class ConvergenceError(PretwistError, ArithmeticError):
 def _show(value: object) -> str:
     text = repr(value)
     return text if len(text) <= 80 else text[:77] + "..."
+
+
+class UnstableError(PretwistError, ValueError):
+    """The operator is indefinite: a mode has Λ² < 0 (spin softening, a negative spring or the end
+    masses' softening exceed the stiffness), so the beam has no natural frequency there: it
+    diverges statically."""

@@ -60,7 +60,7 @@ from ._modal import (
 )
 from .beam import Beam
 from .ends import Ends, Plane
-from .errors import ConvergenceError, InvalidInputError
+from .errors import ConvergenceError, InvalidInputError, UnstableError
 from .operator import BeamOperator, shears
 from .operator import moments as operator_moments
 
@@ -224,6 +224,7 @@ def _galerkin_modes(
             p_low += step
             continue
         lam1, full1 = _refined_modes(sampled, ends, K, M, free, count, sigma, n_rigid)
+        _refuse_unstable(beam, lam1[n_rigid:])
         lam_mid = _truncated_ritz(sampled, ends, full1, lam1, p_mid, sigma, n_rigid)
         lam_low = _truncated_ritz(sampled, ends, full1, lam1, p_low, sigma, n_rigid)
         freq1 = _frequencies(lam1)
@@ -520,6 +521,18 @@ def _rayleigh_ritz(
             wide = wide or bool(values[-1] > 10 * max(values[0], 0.0))
         start = stop
     return lam, vectors, wide
+
+
+def _refuse_unstable(beam: Beam, lam: FloatArray) -> None:
+    """Raise UnstableError for Λ² < 0 beyond round-off: an indefinite operator has no natural
+    frequency there (clipping it to zero would be a silently wrong answer)."""
+    scale = max(1.0, float(np.max(np.abs(lam), initial=0.0)))
+    if lam.size and float(np.min(lam)) < -1e-9 * scale:
+        what = "the rotation's spin softening" if beam.is_rotating else "a negative spring"
+        raise UnstableError(
+            f"the beam is statically unstable: Lambda^2 = {float(np.min(lam)):.6g} < 0 ({what} exceeds its "
+            "stiffness); it has no natural frequency at these conditions"
+        )
 
 
 def _frequencies(lam: FloatArray) -> FloatArray:

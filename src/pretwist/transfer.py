@@ -55,7 +55,7 @@ from numpy.typing import NDArray
 from ._modal import _SIGN_GRID, Modes, ModeShapes, _same_frequency, _Shapes
 from .beam import Beam
 from .ends import Ends, Plane
-from .errors import ConvergenceError
+from .errors import ConvergenceError, UnstableError
 from .operator import STATE_INDEX, BeamOperator, mass_terms, state_matrix, stiffness_terms
 
 if TYPE_CHECKING:
@@ -319,6 +319,16 @@ def count_below(beam: Beam, ends: Ends, frequency: float) -> int:
     return _negative_count(_global_stiffness(model, ends, lam))
 
 
+def count_below_zero(beam: Beam, ends: Ends) -> int:
+    """Number of modes with Λ² < 0 (Wittrick–Williams at λ = 0: the static stiffness's negative
+    eigenvalues; no sub-element has a clamped–clamped mode below 0)."""
+    model = model_for(beam, 1.0)
+    K, _ = _assembled(model.fundamental(0.0), ends, model.elements + 1, _end_point_terms(model.beam, 0.0))
+    scale = _static_scale(model, ends)
+    values = np.linalg.eigvalsh(K * scale[:, None] * scale[None, :])
+    return int(np.sum(values < -1e-10 * np.max(np.abs(values))))  # zero modes' round-off is not negative
+
+
 def _negative_count(K: FloatArray) -> int:
     return int(np.sum(np.linalg.eigvalsh(K) < 0))
 
@@ -410,8 +420,14 @@ def transfer_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mode
     ``tolerance`` is not a resolution knob here: roots are closed to machine
     precision and the collocation is fixed; the error estimate says what was reached.
     """
-    lam, model = transfer_roots(beam, ends, count)
     rigid = sum(m.shape[0] for m in beam.rigid_body_motions(ends).values())
+    if beam.is_rotating and count_below_zero(beam, ends) > 0:  # only spin softening can make it indefinite
+        raise UnstableError(
+            "the beam is statically unstable: its dynamic stiffness at Lambda = 0 has a negative eigenvalue "
+            "(spin softening or the end masses' softening exceed the stiffness); it has no natural frequency "
+            "at these conditions"
+        )
+    lam, model = transfer_roots(beam, ends, count)
     lam, lam_error = _rayleigh_refined(model, ends, lam, rigid)
     relative = lam_error / (2 * np.maximum(lam, np.finfo(float).tiny))  # on Λ, not Λ²
     if np.any(relative[rigid:] > max(tolerance, _REFUSAL)):
