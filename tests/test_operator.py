@@ -14,9 +14,10 @@ import math
 import numpy as np
 import pytest
 
+from direct_modal import assert_direct_equals_modal
 from pretwist import Beam, Ends, GeneralShiftingFunctions, natural_frequencies, shifting_functions, stiffness_matrix
 from pretwist.excitation import Excitation
-from pretwist.harmonic import HarmonicLoads, HarmonicPoint, harmonic_response
+from pretwist.harmonic import HarmonicLoads, HarmonicPoint
 from pretwist.operator import BeamOperator
 from pretwist.paper import fig2_blade
 from pretwist.response import transient_response
@@ -194,13 +195,7 @@ def test_harmonic_response_under_tension_direct_and_modal_agree(restraints: tupl
     ends = Ends.from_restraints(left=restraints[0], right=restraints[1])
     loads = HarmonicLoads.of(P="0.2*xi", points=(HarmonicPoint(at=0.55, P=0.01, Q=0.004),))
     omega = 0.6 * float(natural_frequencies(beam, ends, 1).frequencies[0])
-    x = np.linspace(0.0, 1.0, 21)
-    direct = harmonic_response(beam, ends, omega, loads)
-    modal = harmonic_response(beam, ends, omega, loads, method="modal")
-    (dw, dv), (mw, mv) = direct.amplitudes(x), modal.amplitudes(x)
-    difference = max(np.max(np.abs(mw - dw)), np.max(np.abs(mv - dv)))
-    assert difference <= modal.truncation_estimate + direct.truncation_estimate
-    assert difference <= 1e-7 * np.max(np.abs(dw))
+    assert_direct_equals_modal(beam, ends, omega, loads, points=21)
 
 
 def test_negative_tension_is_refused_by_name() -> None:

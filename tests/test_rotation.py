@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 import scipy.optimize
 
+from direct_modal import assert_direct_equals_modal
 from pretwist import Beam, Ends, natural_frequencies
 from pretwist.campbell import campbell_diagram
 from pretwist.cli import main
@@ -275,72 +276,33 @@ def test_end_masses_in_problem_files_and_what_is_refused(tmp_path, capsys) -> No
     assert "rotary" in capsys.readouterr().err
 
 
-def test_a_rotating_root_motion_transient_agrees_with_finite_elements() -> None:
-    """A uniform cantilever at η = 3, hub radius 0.2, precone 0.15, whose clamped root moves as
-    W(0) = 0.01 (1 − cos 2τ) and V(0) = 0.005 (1 − cos 3τ) (starting at rest, as the FE model's
-    prescribed dofs assume): pretwist's shifting functions (the general
-    static path with tension and spin softening) and modes against a Hermite FE model written in
-    the test's reference module (geometric stiffness, spin springs; 40 elements, complete modal
-    basis, exact steps), which shares no code with pretwist."""
-    from fe_reference import solve as fe_solve
-    from pretwist.excitation import Excitation
-    from pretwist.response import transient_response
-
-    eta, hub, cone = 3.0, 0.2, 0.15
-    beam = UNIFORM.rotating(eta, hub_radius=hub, precone=cone)
-    excitation = Excitation.of(F={2: "0.01*(1 - cos(2*tau))", 4: "0.005*(1 - cos(3*tau))"})
-    tau = np.linspace(0.0, 3.0, 13)
-    result = transient_response(beam, CANTILEVER, excitation, tau, tolerance=1e-6)
-    stations = (0.4, 1.0)
-    w, v = result.displacements(stations)
-    c = math.cos(cone)
-
-    def tension(x):  # η² ∫ξ¹ (δ + s cos βp) cos βp ds for M = 1
-        return eta**2 * c * (hub * (1 - x) + c * (1 - x**2) / 2)
-
-    fe_w, fe_v = fe_solve(
-        beam, CANTILEVER.beta, tau, elements=40, xi=stations,
-        F={2: (lambda t: 0.01 * (1 - np.cos(2 * t)), lambda t: 0.02 * np.sin(2 * t), lambda t: 0.04 * np.cos(2 * t)),
-           4: (lambda t: 0.005 * (1 - np.cos(3 * t)), lambda t: 0.015 * np.sin(3 * t),
-               lambda t: 0.045 * np.cos(3 * t))},
-        tension=tension, spin_w=lambda x: -(eta**2) * math.sin(cone) ** 2 + 0 * x,
-        spin_v=lambda x: -(eta**2) + 0 * x,
-    )  # fmt: skip
-    scale = max(np.max(np.abs(fe_w)), np.max(np.abs(fe_v)))
-    assert scale > 1e-3
-    assert np.max(np.abs(w - fe_w)) < 1e-5 * scale and np.max(np.abs(v - fe_v)) < 1e-5 * scale
-
-
 def test_a_rotating_harmonic_root_motion_direct_and_modal_agree() -> None:
     """The Fig. 2 blade at η = 4, hub radius 0.1, precone 0.1, root displacement amplitudes in both
     planes at ϖ = 0.6 Λ1: the direct solver (collocation of the strong form) and the modal series
     (Galerkin modes of the weak form, with the general static path's shifting functions)."""
-    from pretwist.harmonic import HarmonicLoads, harmonic_response
+    from pretwist.harmonic import HarmonicLoads
 
     beam = fig2_blade().rotating(4.0, hub_radius=0.1, precone=0.1)
     loads = HarmonicLoads.of(F={2: 0.01, 4: 0.004})
     omega = 0.6 * float(natural_frequencies(beam, CANTILEVER, 1).frequencies[0])
-    x = np.linspace(0.0, 1.0, 11)
-    direct = harmonic_response(beam, CANTILEVER, omega, loads)
-    modal = harmonic_response(beam, CANTILEVER, omega, loads, method="modal")
-    (dw, dv), (mw, mv) = direct.amplitudes(x), modal.amplitudes(x)
-    difference = max(np.max(np.abs(mw - dw)), np.max(np.abs(mv - dv)))
-    assert difference <= modal.truncation_estimate + direct.truncation_estimate
-    assert difference <= 1e-7 * np.max(np.abs(dw))
+    assert_direct_equals_modal(beam, CANTILEVER, omega, loads, points=11)
 
 
-@pytest.mark.parametrize("eta", [0.0, 3.0])
-def test_a_root_motion_transient_with_a_tip_mass_agrees_with_finite_elements(eta: float) -> None:
-    """A tip mass μ = 0.3 on the uniform cantilever, at rest and at η = 3 (δ = 0.2, βp = 0.15),
-    root displacements in both planes starting at rest: the shifting functions, the modes and the
-    participations aₙᵢ with the end terms μ Ŵn(1) gᵢ(1), against the FE model with the same tip
-    mass, its spin springs and its tension μη²(δ + cos βp) cos βp along the span."""
+@pytest.mark.parametrize(("eta", "mu"), [(3.0, 0.0), (0.0, 0.3), (3.0, 0.3)])
+def test_a_rotating_root_motion_transient_agrees_with_finite_elements(eta: float, mu: float) -> None:
+    """The uniform cantilever rotating (η = 3, δ = 0.2, βp = 0.15), with a tip mass μ = 0.3, or both;
+    root displacements in both planes starting at rest (as the FE model's prescribed dofs assume).
+    pretwist's shifting functions (the general static path with tension and spin softening), modes
+    and participations aₙᵢ with the end terms μ Ŵn(1) gᵢ(1), against a Hermite FE model written in
+    tests/fe_reference.py (geometric stiffness, spin springs, the tip mass with its spin springs and
+    its tension μη²(δ + cos βp) cos βp along the span; 40 elements, complete modal basis, exact
+    steps), which shares no code with pretwist."""
     from fe_reference import solve as fe_solve
     from pretwist.excitation import Excitation
     from pretwist.response import transient_response
 
-    mu, hub, cone = 0.3, 0.2, 0.15
-    beam = UNIFORM.with_end_mass(1.0, mu)
+    hub, cone = 0.2, 0.15
+    beam = UNIFORM.with_end_mass(1.0, mu) if mu else UNIFORM
     if eta:
         beam = beam.rotating(eta, hub_radius=hub, precone=cone)
     excitation = Excitation.of(F={2: "0.01*(1 - cos(2*tau))", 4: "0.005*(1 - cos(3*tau))"})
@@ -370,18 +332,12 @@ def test_a_harmonic_response_with_an_end_mass_direct_and_modal_agree() -> None:
     """A tip mass with rotary inertias on the rotating Fig. 2 blade, a tip force and a root motion:
     the direct solver (the end mass's −ϖ²m in its boundary rows) and the modal series (its end
     terms in the mass product) agree within the modal estimate."""
-    from pretwist.harmonic import HarmonicLoads, HarmonicPoint, harmonic_response
+    from pretwist.harmonic import HarmonicLoads, HarmonicPoint
 
     beam = fig2_blade().with_end_mass(1.0, 0.2, inertia_W=0.005, inertia_V=0.002).rotating(3.0, hub_radius=0.1)
     loads = HarmonicLoads.of(F={2: 0.01}, points=(HarmonicPoint(at=1.0, P=0.02, Q=0.01),))
     omega = 0.7 * float(natural_frequencies(beam, CANTILEVER, 1).frequencies[0])
-    x = np.linspace(0.0, 1.0, 11)
-    direct = harmonic_response(beam, CANTILEVER, omega, loads)
-    modal = harmonic_response(beam, CANTILEVER, omega, loads, method="modal")
-    (dw, dv), (mw, mv) = direct.amplitudes(x), modal.amplitudes(x)
-    difference = max(np.max(np.abs(mw - dw)), np.max(np.abs(mv - dv)))
-    assert difference <= modal.truncation_estimate + direct.truncation_estimate
-    assert difference <= 1e-7 * np.max(np.abs(dw))
+    assert_direct_equals_modal(beam, CANTILEVER, omega, loads, points=11)
 
 
 def test_an_unstable_rotor_is_refused_not_clipped_to_zero() -> None:
