@@ -37,35 +37,39 @@ def _frobenius_flap(
     c0, c1, c2 = eta**2 * (hub + 0.5) + mu * eta**2 * (hub + 1), -(eta**2) * hub, -(eta**2) / 2
     t1 = c0 + c1 + c2
 
-    def series(lam: float, a2: float, a3: float) -> np.ndarray:
-        a = np.zeros(terms + 4)
+    def series(lam, a2: float, a3: float) -> np.ndarray:
+        """The coefficients aₖ for every λ of ``lam`` (scalar or array); shape (terms + 4, *λ)."""
+        lam = np.asarray(lam, dtype=float)
+        a = np.zeros((terms + 4, *lam.shape))
         a[2], a[3] = a2, a3
         for k in range(terms):
             # ξᵏ of T W'' + T' W' + λ W, T = c0 + c1 ξ + c2 ξ², T' = c1 + 2 c2 ξ
             rhs = c0 * (k + 2) * (k + 1) * a[k + 2] + c1 * (k + 1) * k * a[k + 1]
-            rhs += c2 * k * (k - 1) * a[k] if k >= 1 else 0.0
-            rhs += c1 * (k + 1) * a[k + 1] + 2 * c2 * k * a[k] + lam * a[k]
+            rhs = rhs + (c2 * k * (k - 1) * a[k] if k >= 1 else 0.0)
+            rhs = rhs + c1 * (k + 1) * a[k + 1] + 2 * c2 * k * a[k] + lam * a[k]
             a[k + 4] = rhs / ((k + 4) * (k + 3) * (k + 2) * (k + 1))
         return a
 
-    def tip(a: np.ndarray, lam: float) -> tuple[float, float]:
-        k = np.arange(a.size)
-        w, w1 = np.sum(a), np.sum(k * a)
-        w2 = np.sum(k * (k - 1) * a)
-        w3 = np.sum(k * (k - 1) * (k - 2) * a)
-        return float(w2 - lam * j * w1), float(w3 - t1 * w1 + lam * mu * w)
+    def tip(a: np.ndarray, lam) -> tuple[np.ndarray, np.ndarray]:
+        k = np.arange(a.shape[0]).reshape((-1,) + (1,) * (a.ndim - 1))
+        w, w1 = np.sum(a, axis=0), np.sum(k * a, axis=0)
+        w2 = np.sum(k * (k - 1) * a, axis=0)
+        w3 = np.sum(k * (k - 1) * (k - 2) * a, axis=0)
+        return w2 - lam * j * w1, w3 - t1 * w1 + lam * mu * w
 
-    def determinant(lam: float) -> float:
+    def determinant(lam):
         m2, s2 = tip(series(lam, 1.0, 0.0), lam)
         m3, s3 = tip(series(lam, 0.0, 1.0), lam)
         return m2 * s3 - m3 * s2
 
     grid = np.linspace(1.0, 2000.0, 4000)
-    values = [determinant(g) for g in grid]
+    values = determinant(grid)  # the whole scan at once
     roots = []
     for a, b, fa, fb in zip(grid[:-1], grid[1:], values[:-1], values[1:], strict=True):
         if fa * fb < 0:
-            roots.append(math.sqrt(scipy.optimize.brentq(determinant, a, b, xtol=1e-14, rtol=1e-15)))
+            roots.append(
+                math.sqrt(scipy.optimize.brentq(lambda x: float(determinant(x)), a, b, xtol=1e-14, rtol=1e-15))
+            )
             if len(roots) == count:
                 break
     return roots
