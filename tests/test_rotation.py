@@ -356,3 +356,26 @@ def test_an_unstable_rotor_is_refused_not_clipped_to_zero() -> None:
     for method in ("galerkin", "transfer"):
         with pytest.raises(UnstableError, match="statically unstable"):
             natural_frequencies(beam, springs, 4, method=method)
+
+
+def test_an_si_campbell_diagram_is_in_hz_against_rpm(tmp_path, capsys) -> None:
+    """The 2 m steel cantilever in SI with [rotation] hub_radius in metres: --speeds in rpm, the
+    frequencies in Hz; at 0 rpm the closed form, and at 600 rpm the dimensionless solve at
+    η = Ω t_ref with δ = 0.1 m / 2 m."""
+    path = tmp_path / "c.toml"
+    path.write_text(
+        '[beam]\nunits = "SI"\nlength = 2.0\nEI1 = 4.2e4\nEI2 = 1.68e5\nmass = 15.7\n'
+        '[ends]\nleft = "clamped"\nright = "free"\n[rotation]\nhub_radius = 0.1\n'
+    )
+    assert main(["campbell", str(path), "--speeds", "0,600", "--count", "2", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["speeds"] == [0.0, 600.0] and data["labels"] == ["flap 1", "edge 1"]
+    t_ref = math.sqrt(15.7 * 2.0**4 / 4.2e4)
+    at_rest = ROOTS_CANTILEVER**2 / (2 * math.pi * t_ref)
+    np.testing.assert_allclose(data["frequencies"][0], [at_rest, 2 * at_rest], rtol=1e-10)
+    eta = 600 * 2 * math.pi / 60 * t_ref
+    spinning = natural_frequencies(Beam.principal(B1=1.0, B2=4.0).rotating(eta, hub_radius=0.05), CANTILEVER, 2)
+    np.testing.assert_allclose(sorted(data["frequencies"][1]), spinning.frequencies / (2 * math.pi * t_ref), rtol=1e-10)
+
+
+ROOTS_CANTILEVER = 1.875104068711961
