@@ -44,6 +44,7 @@ bench: $(STAMP_BENCH)
 	$(BIN)/python benchmarks/modes.py --json
 	$(BIN)/python benchmarks/blades.py --json
 	$(BIN)/python benchmarks/response.py --json
+	$(BIN)/python benchmarks/campbell.py --json
 
 clean:
 	rm -rf $(VENV) build src/*.egg-info .pytest_cache .mypy_cache .ruff_cache
