@@ -73,15 +73,21 @@ def _positive(value: Any, field: str) -> float:
     return float(value)
 
 
-def _in_xi(text: str, length: float, divide: float, field: str) -> str:
-    """The expression ``text`` in x [m] as an expression in ξ, divided by ``divide``."""
-    parse_expression(text, variables=("x",), field=field)  # the whitelist, in x
+def _substituted(text: str, names: Mapping[str, str], field: str) -> str:
+    """``text`` with each variable token replaced by its dimensionless spelling (x → (xi*L),
+    t → (tau*t_ref)), after the whitelist check in the SI variables; never evaluated."""
+    parse_expression(text, variables=tuple(names), field=field)
     try:
         tokens = list(tokenize.generate_tokens(io.StringIO(text).readline))
     except (tokenize.TokenError, SyntaxError):
-        raise InvalidInputError(field, text, "an expression in x") from None
-    parts = [f"(xi*{length!r})" if t.type == tokenize.NAME and t.string == "x" else t.string for t in tokens]
-    return f"({' '.join(p for p in parts if p.strip())})/{divide!r}"
+        raise InvalidInputError(field, text, f"an expression in {', '.join(names)}") from None
+    parts = [names.get(t.string, t.string) if t.type == tokenize.NAME else t.string for t in tokens]
+    return " ".join(p for p in parts if p.strip())
+
+
+def _in_xi(text: str, length: float, divide: float, field: str) -> str:
+    """The expression ``text`` in x [m] as an expression in ξ, divided by ``divide``."""
+    return f"({_substituted(text, {'x': f'(xi*{length!r})'}, field)})/{divide!r}"
 
 
 class _Law:
@@ -336,11 +342,9 @@ def _rewrite(value: Any, field: str, scaling: Scaling, factor: float, variables:
     if isinstance(value, int | float):
         return float(value) * factor
     if isinstance(value, str):
-        parse_expression(value, variables=variables, field=field)  # the whitelist, in SI variables
-        names = {"x": f"(xi*{scaling.length!r})", "t": f"(tau*{scaling.time!r})"}
-        tokens = list(tokenize.generate_tokens(io.StringIO(value).readline))
-        parts = [names.get(t.string, t.string) if t.type == tokenize.NAME else t.string for t in tokens]
-        return f"({' '.join(p for p in parts if p.strip())})*{factor!r}"
+        spelled = {"x": f"(xi*{scaling.length!r})", "t": f"(tau*{scaling.time!r})"}
+        names = {v: spelled[v] for v in variables}
+        return f"({_substituted(value, names, field)})*{factor!r}"
     if isinstance(value, Mapping) and set(value) == {"t", "value"} and "t" in variables:
         t = np.asarray(value["t"], dtype=float)
         return {

@@ -666,6 +666,8 @@ class _GalerkinShapes:
         edges = self.disc.edges
         element = np.clip(np.searchsorted(edges, xi, side="right") - 1, 0, self.disc.elements - 1)
         dz, dy = self.disc.element_dofs(0), self.disc.element_dofs(1)
+        # the operator's tension at every station once (its shear is Mw' − T W'), not per element
+        tension = BeamOperator.of(self.beam).at(xi).T if derived else np.zeros(0)
         for e in np.unique(element):
             mask = element == e
             a, b = edges[e], edges[e + 1]
@@ -685,7 +687,7 @@ class _GalerkinShapes:
                 out["moment_W"][:, mask], out["moment_V"][:, mask] = mw, mv
                 # Sw = Mw' − T W', the operator's shear
                 out["shear_W"][:, mask], out["shear_V"][:, mask] = shears(
-                    BeamOperator.of(self.beam).at(xi[mask]).T,
+                    tension[mask],
                     dmw,
                     dmv,
                     out["slope_W"][:, mask],
