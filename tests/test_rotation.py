@@ -168,6 +168,40 @@ def test_campbell_pretwisted_veering_is_continuous() -> None:
     assert sorted_gap > 0.3  # a veering: the two never meet
 
 
+def test_campbell_speeds_share_one_assembly_and_match_converged_solves_at_each_speed(monkeypatch) -> None:
+    """All speeds reuse one assembly (K(0) and K(η_top), whatever the number of speeds), and every
+    entry equals an independent converged Galerkin solve of the rotated beam at that speed, within
+    the two estimates: a tapered, pretwisted beam with hub radius, precone and a tip mass."""
+    import pretwist.campbell as campbell
+
+    calls = []
+    real = campbell.assemble
+    monkeypatch.setattr(campbell, "assemble", lambda *a: calls.append(1) or real(*a))
+    beam = Beam.principal(B1="1 - 0.5*xi", B2="8*(1 - 0.5*xi)", M="1 - 0.4*xi", twist="1.2*xi")
+    beam = beam.with_end_mass(1.0, 0.2, inertia=0.01)
+    speeds = np.linspace(0.0, 9.0, 10)
+    diagram = campbell_diagram(beam, CANTILEVER, speeds, 5, hub_radius=0.15, precone=0.1)
+    assert len(calls) == 2 and "assembled once" in diagram.resolution
+    for row, speed in enumerate(speeds):
+        rotated = beam.rotating(float(speed), hub_radius=0.15, precone=0.1)
+        alone = natural_frequencies(rotated, CANTILEVER, 8)
+        nearest = np.argmin(np.abs(alone.frequencies[:, None] - diagram.frequencies[row][None, :]), axis=0)
+        tolerance = alone.error_estimate[nearest] + diagram.error_estimate[row] + 1e-13 * alone.frequencies[nearest]
+        assert np.all(np.abs(alone.frequencies[nearest] - diagram.frequencies[row]) <= tolerance)
+        assert np.unique(nearest).size == 5  # five distinct modes, not one matched twice
+
+
+def test_campbell_with_a_zero_frequency_mode_solves_each_speed() -> None:
+    """A hinged root (δ = 0) has a zero-frequency in-plane mode at every speed and a second one at
+    rest, so one model cannot serve all speeds: each speed gets its own converged solve, and the
+    first flap frequency still equals η (the hinged rotor's identity)."""
+    hinged = Ends.from_restraints(left="hinged", right="free")
+    diagram = campbell_diagram(UNIFORM, hinged, [1.0, 2.0, 3.0], 3)
+    assert "at each speed" in diagram.resolution
+    flap = [label == "flap 1" for label in diagram.labels].index(True)
+    np.testing.assert_allclose(diagram.frequencies[:, flap], [1.0, 2.0, 3.0], rtol=1e-9)
+
+
 def test_campbell_cli_json_contract_and_bad_input(tmp_path, capsys) -> None:
     path = tmp_path / "r.toml"
     path.write_text(

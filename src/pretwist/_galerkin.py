@@ -22,7 +22,7 @@ each element.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import lru_cache
 from typing import Any
 
@@ -160,12 +160,14 @@ def _scaling_powers(p: int) -> tuple[FloatArray, FloatArray, FloatArray]:
 class ElementGroup:
     """Elements that share one quadrature rule in the local coordinate t.
 
-    ``elements`` (n_e,), ``weights`` (n_e, q) (Gauss weights times the Jacobian),
-    the operator's ``coefficients`` (n_e, q), and the local functions there:
-    ``val``, ``d1`` and ``d2`` (n_e, p + 1, q), values, ξ-slopes and ξ-curvatures.
+    ``elements`` (n_e,), the quadrature ``points`` ξ and ``weights`` (n_e, q) (Gauss
+    weights times the Jacobian), the operator's ``coefficients`` (n_e, q), and the local
+    functions there: ``val``, ``d1`` and ``d2`` (n_e, p + 1, q), values, ξ-slopes and
+    ξ-curvatures.
     """
 
     elements: IntArray
+    points: FloatArray
     weights: FloatArray
     coefficients: Coefficients
     val: FloatArray
@@ -234,6 +236,7 @@ class SampledBeam:
             groups.append(
                 ElementGroup(
                     elements=elements,
+                    points=x,
                     weights=0.5 * he * local_w,
                     coefficients=operator.at(x),
                     val=val,
@@ -243,6 +246,28 @@ class SampledBeam:
             )
         end_stiffness, end_mass = operator.end_terms()
         return cls(disc, tuple(groups), end_stiffness, end_mass)
+
+    def blended(self, other: SampledBeam, fraction: float) -> SampledBeam:
+        """The sampling whose coefficients are (1 − f)·``self`` + f·``other`` on the same discretisation.
+
+        A rotating beam's operator is affine in η² (the centrifugal tension and the spin
+        softening scale with it, nothing else moves), so the samplings at η = 0 and at the
+        top speed give every speed of a Campbell diagram exactly, without the laws.
+        """
+
+        def mix(a: FloatArray, b: FloatArray) -> FloatArray:
+            return np.asarray(a + fraction * (b - a), dtype=float)
+
+        def coefficients(a: Coefficients, b: Coefficients) -> Coefficients:
+            return Coefficients(*(mix(x, y) for x, y in zip(a, b, strict=True)))
+
+        groups = tuple(
+            replace(g, coefficients=coefficients(g.coefficients, h.coefficients))
+            for g, h in zip(self.groups, other.groups, strict=True)
+        )
+        return SampledBeam(
+            self.disc, groups, mix(self.end_stiffness, other.end_stiffness), mix(self.end_mass, other.end_mass)
+        )
 
 
 _EXTRA_POINTS = 12  # Gauss points per element beyond the degree p (more only adds round-off: measured)

@@ -201,14 +201,6 @@ class Beam:
     def has_end_masses(self) -> bool:
         return any(m.mass or m.inertia_W or m.inertia_V for m in self.end_masses)
 
-    def refuse_end_masses(self, what: str) -> None:
-        """Raise InvalidInputError if this beam has end masses and ``what`` does not take them yet."""
-        if self.has_end_masses:
-            raise InvalidInputError(
-                "ends.mass", f"{len(self.end_masses)} end mass(es)",
-                f"{what} does not take end masses yet; the Galerkin modes and Campbell diagrams do",
-            )  # fmt: skip
-
     def end_mass_matrix(self) -> FloatArray:
         """The end masses on the boundary quantities i = 1..8 (W'(0), W(0), ..., V(1)); (8,)."""
         out = np.zeros(8)

@@ -13,21 +13,34 @@ is ambiguous (a matched MAC below :data:`MAC_CONFIDENT`, or a runner-up within
 times, so that a crossing (untwisted blades, whose planes decouple: MAC 0 between flap and
 edge) keeps its labels and a veering (pretwisted blades) is followed continuously.  Labels
 come from the flap fraction of each mode at the first speed.
+
+**One assembly for all speeds.**  The rotating operator is affine in η²: only the
+centrifugal tension and the spin softening move with the speed.  With the Galerkin method
+the diagram therefore takes the discretisation that converges at the top speed (where the
+tension's boundary layer is steepest), assembles K(0), K(η_top) and M once, and solves every
+speed with K(η) = K(0) + (η/η_top)² (K(η_top) − K(0)) on it.  Each speed keeps its own error
+estimate (the nested degrees of that model), its Sylvester count of missed modes and its
+stability check; if any speed fails them, the diagram is recomputed speed by speed, each
+with a converged model of its own.  The MAC and the flap fractions are then sums over the
+model's own quadrature, without evaluating shapes.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._modal import ModalQuadrature, Modes, end_mass_gram
+from ._galerkin import SampledBeam, assemble
+from ._modal import ModalQuadrature
 from ._values import freeze_arrays
 from .beam import Beam
 from .ends import Ends
 from .errors import InvalidInputError
-from .identification import flap_fractions, mode_labels
+from .identification import mode_labels, quadrature_flap_fractions
 
 __all__ = ["Campbell", "campbell_diagram"]
 
@@ -68,6 +81,7 @@ class Campbell:
     flap_fraction: FloatArray
     min_mac: float
     refined_speeds: FloatArray
+    resolution: str = ""
 
     def __post_init__(self) -> None:
         freeze_arrays(self)
@@ -77,18 +91,37 @@ class Campbell:
         return {
             "speeds": self.speeds, "frequencies": self.frequencies, "labels": list(self.labels),
             "error_estimate": self.error_estimate, "flap_fraction": self.flap_fraction, "min_mac": self.min_mac,
-            "refined_speeds": self.refined_speeds,
+            "refined_speeds": self.refined_speeds, "resolution": self.resolution,
         }  # fmt: skip
 
 
-def _mac(a: Modes, b: Modes) -> FloatArray:
-    """MAC between every mode of ``a`` (rows) and of ``b`` (columns), by the modal layer's mass product."""
-    q = ModalQuadrature.of(a.beam, a)
-    wb, vb = b.displacements(q.points)
-    cross = (q.shape_w * q.mass) @ wb.T + (q.shape_v * q.mass) @ vb.T + end_mass_gram(a, b)
-    na = np.sum((q.shape_w**2 + q.shape_v**2) * q.mass, axis=1) + np.diag(end_mass_gram(a, a))
-    nb = np.sum((wb**2 + vb**2) * q.mass, axis=1) + np.diag(end_mass_gram(b, b))
-    return np.asarray(cross**2 / np.outer(na, nb), dtype=float)
+class _Speed(NamedTuple):
+    """The modes at one speed: Λ, their estimates, and the shapes at a quadrature shared by all speeds."""
+
+    frequencies: FloatArray
+    error_estimate: FloatArray
+    quadrature: ModalQuadrature
+
+
+class _ModelTooCoarseError(Exception):
+    """The shared model does not meet the tolerance (or misses a mode) at some speed."""
+
+
+def _mac(a: ModalQuadrature, b: ModalQuadrature) -> FloatArray:
+    """MAC between every mode of ``a`` (rows) and of ``b`` (columns), by the mass product of
+    their common quadrature, end masses included."""
+    if a.points.shape != b.points.shape or not np.array_equal(a.points, b.points):
+        raise ValueError("the MAC needs both speeds' modes at the same quadrature points")
+
+    def gram(x: ModalQuadrature, y: ModalQuadrature) -> FloatArray:
+        return np.asarray(
+            (x.shape_w * x.mass) @ y.shape_w.T + (x.shape_v * x.mass) @ y.shape_v.T
+            + (x.end_shapes * x.end_mass) @ y.end_shapes.T
+        )  # fmt: skip
+
+    na = np.sum((a.shape_w**2 + a.shape_v**2) * a.mass, axis=1) + a.end_shapes**2 @ a.end_mass
+    nb = np.sum((b.shape_w**2 + b.shape_v**2) * b.mass, axis=1) + b.end_shapes**2 @ b.end_mass
+    return np.asarray(gram(a, b) ** 2 / np.outer(na, nb), dtype=float)
 
 
 def campbell_diagram(
@@ -104,6 +137,9 @@ def campbell_diagram(
 ) -> Campbell:
     """The first ``count`` modes of ``beam`` tracked across the rotor ``speeds`` η (increasing).
 
+    ``method="galerkin"`` solves every speed on one assembled model (see the module's
+    docstring); ``"transfer"`` solves each speed by the transfer method.
+
     Examples
     --------
     A uniform cantilever with equal rigidities: flap 1 rises from 3.516, and the in-plane mode
@@ -113,22 +149,103 @@ def campbell_diagram(
     >>> np.round(c.frequencies[-1], 4), c.labels
     (array([4.1373, 3.6218]), ('flap 1', 'edge 1'))
     """
-    from scipy.optimize import linear_sum_assignment
-
     from .modes import natural_frequencies
 
     eta = np.asarray(speeds, dtype=float).ravel()
     if eta.size == 0 or not np.all(np.isfinite(eta)) or np.any(eta < 0) or np.any(np.diff(eta) <= 0):
         raise InvalidInputError("speeds", eta.tolist()[:10], "one or more speeds >= 0, increasing")
+    if method not in ("galerkin", "transfer"):
+        raise InvalidInputError("method", method, "'galerkin' or 'transfer'")
+    computed = count + _EXTRA
 
-    def solve(speed: float) -> Modes:
-        rotating = beam.rotating(float(speed), hub_radius=hub_radius, precone=precone)
-        return natural_frequencies(rotating, ends, count + _EXTRA, method=method, tolerance=tolerance)
+    def rotating(speed: float) -> Beam:
+        return beam.rotating(float(speed), hub_radius=hub_radius, precone=precone)
 
-    def match(previous: Modes, current: Modes, tracked: np.ndarray) -> tuple[np.ndarray, float, bool]:
+    def per_speed(speed: float) -> _Speed:
+        modes = natural_frequencies(rotating(speed), ends, computed, method=method, tolerance=tolerance)
+        return _Speed(modes.frequencies, modes.error_estimate, ModalQuadrature.of(modes.beam, modes))
+
+    if method == "galerkin":
+        shared = _shared_model(rotating, ends, float(eta[-1]), computed, tolerance)
+        if shared is not None:
+            try:
+                return _tracked(beam, eta, count, shared[0], shared[1])
+            except _ModelTooCoarseError:
+                pass
+    return _tracked(beam, eta, count, per_speed, f"{method}, a converged model at each speed")
+
+
+def _shared_model(
+    rotating: Callable[[float], Beam], ends: Ends, top_speed: float, count: int, tolerance: float
+) -> tuple[Callable[[float], _Speed], str] | None:
+    """Solver of any speed η ≤ ``top_speed`` on the Galerkin model converged at the top speed,
+    assembled once; None where one model cannot serve every speed (zero-frequency modes,
+    whose number changes with the speed)."""
+    from .modes import (
+        _canonical_degenerate,
+        _full_mass,
+        _GalerkinShapes,
+        _refined_modes,
+        _refuse_unstable,
+        _sturm_missed,
+        eigen_shift,
+        natural_frequencies,
+        nested_estimate,
+    )
+
+    top, still = rotating(top_speed), rotating(0.0)
+    if any(m.shape[0] for m in (*top.rigid_body_motions(ends).values(), *still.rigid_body_motions(ends).values())):
+        return None
+    shapes = natural_frequencies(top, ends, count, tolerance=tolerance)._shapes
+    if not isinstance(shapes, _GalerkinShapes):  # (a Sylvester recount truncated a larger solve)
+        return None
+    disc, step, sigma = shapes.disc, shapes.step, eigen_shift(top)
+    base, peak = SampledBeam.of(still, disc), SampledBeam.of(top, disc)
+    K0, M, free = assemble(base, ends)
+    Kt, _, _ = assemble(peak, ends)
+    change, full_mass = Kt - K0, _full_mass(M, free, disc.size)
+    points = np.concatenate([g.points.ravel() for g in base.groups])
+    weights = np.concatenate([g.weights.ravel() for g in base.groups])
+    mass = np.concatenate([(g.weights * g.coefficients.M).ravel() for g in base.groups])
+    boundary = disc.boundary_dofs()
+    dofs = (disc.element_dofs(0), disc.element_dofs(1))
+
+    def displacements(full: FloatArray, plane: int) -> FloatArray:
+        return np.concatenate(
+            [
+                (full[:, dofs[plane][g.elements]].transpose(1, 0, 2) @ g.val).transpose(1, 0, 2).reshape(count, -1)
+                for g in base.groups
+            ],
+            axis=1,
+        )
+
+    def solve(speed: float) -> _Speed:
+        fraction = (speed / top_speed) ** 2 if top_speed > 0 else 0.0
+        sampled = base.blended(peak, fraction)
+        K = K0 + fraction * change
+        lam, full = _refined_modes(sampled, ends, K, M, free, count, sigma, 0)
+        _refuse_unstable(rotating(speed), lam)
+        freq, error, _, _, floor = nested_estimate(sampled, ends, full, lam, step, sigma, 0)
+        if np.any(error > np.maximum(tolerance * freq, 2 * floor)) or _sturm_missed(K, M, freq, error):
+            raise _ModelTooCoarseError
+        # equal frequencies (flap and edge of equal rigidities at rest): the canonical W/V split
+        full = _canonical_degenerate(full, freq, error, full_mass, disc, 0)
+        quadrature = ModalQuadrature(
+            points, weights, mass, displacements(full, 0), displacements(full, 1), full[:, boundary], sampled.end_mass
+        )
+        return _Speed(freq, error, quadrature)
+
+    return solve, f"galerkin, one model assembled once for all speeds: {disc.elements} elements, p = {disc.p}"
+
+
+def _tracked(beam: Beam, eta: FloatArray, count: int, solve: Callable[[float], _Speed], resolution: str) -> Campbell:
+    """The diagram of the modes ``solve`` gives at each speed, tracked by MAC with step halving."""
+    from scipy.optimize import linear_sum_assignment
+
+    def match(previous: _Speed, current: _Speed, tracked: np.ndarray) -> tuple[np.ndarray, float, bool]:
         """Columns of ``current`` that continue the tracked rows of ``previous``; the smallest
         matched MAC, and whether the match is ambiguous."""
-        mac = _mac(previous, current)[tracked]  # (count, count + extra)
+        mac = _mac(previous.quadrature, current.quadrature)[tracked]  # (count, count + extra)
         rows, cols = linear_sum_assignment(-mac)
         order = np.empty(count, dtype=int)
         order[rows] = cols
@@ -139,8 +256,11 @@ def campbell_diagram(
         ambiguous = bool(np.any(matched < MAC_CONFIDENT) or np.any(runner > matched - MAC_MARGIN))
         return order, float(np.min(matched)), ambiguous
 
-    first = solve(eta[0])
-    fractions0 = flap_fractions(first)[:count]
+    def fractions(at: _Speed) -> FloatArray:
+        return quadrature_flap_fractions(at.quadrature, beam.twist)
+
+    first = solve(float(eta[0]))
+    fractions0 = fractions(first)[:count]
     labels = tuple(mode_labels(fractions0))
     tracked = np.arange(count)
     rows_f, rows_e, rows_ff = [first.frequencies[:count]], [first.error_estimate[:count]], [fractions0]
@@ -164,11 +284,10 @@ def campbell_diagram(
                 speed, step_depth = float(target), 0
                 continue
             break
-        fractions = flap_fractions(previous)
         rows_f.append(previous.frequencies[tracked])
         rows_e.append(previous.error_estimate[tracked])
-        rows_ff.append(fractions[tracked])
+        rows_ff.append(fractions(previous)[tracked])
     return Campbell(
         speeds=eta, frequencies=np.array(rows_f), error_estimate=np.array(rows_e), labels=labels,
-        flap_fraction=np.array(rows_ff), min_mac=min_mac, refined_speeds=np.array(refined),
+        flap_fraction=np.array(rows_ff), min_mac=min_mac, refined_speeds=np.array(refined), resolution=resolution,
     )  # fmt: skip

@@ -21,10 +21,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ._modal import ModalQuadrature, Modes, end_quantities
+from ._modal import ModalQuadrature, Modes
 from .elastodyn import POLYNOMIAL_BLOCKS, mode_polynomial
 from .ends import Ends
 from .errors import InvalidInputError
+from .laws import Law
 from .units import Scaling
 
 __all__ = ["flap_fractions", "mode_labels", "elastodyn_polynomials", "modal_report", "modes_for_polynomials"]
@@ -34,20 +35,25 @@ FloatArray = NDArray[np.float64]
 
 def flap_fractions(modes: Modes) -> FloatArray:
     """φ_flap of each mode, in [0, 1]; shape (count,)."""
-    q = ModalQuadrature.of(modes.beam, modes)
-    twist = modes.beam.twist
+    return quadrature_flap_fractions(ModalQuadrature.of(modes.beam, modes), modes.beam.twist)
+
+
+def quadrature_flap_fractions(q: ModalQuadrature, twist: Law | None) -> FloatArray:
+    """φ_flap of the modes held at the points of ``q`` (with their end quantities for end
+    masses), for a beam of pretwist ``twist``; shape (count,).
+
+    An end mass's translation counts by its direction; its rotary inertia in the total only.
+    """
     theta = twist(q.points) if twist is not None else np.zeros_like(q.points)
     flap = q.shape_w * np.cos(theta) - q.shape_v * np.sin(theta)
     total = np.sum((q.shape_w**2 + q.shape_v**2) * q.mass, axis=1)
     flap_energy = np.sum(flap**2 * q.mass, axis=1)
-    if modes.beam.has_end_masses:  # an end mass's translation counts by direction; its rotary inertia in the total
-        ends = end_quantities(modes)
-        mass = modes.beam.end_mass_matrix()
-        total = total + ends**2 @ mass
+    if np.any(q.end_mass):
+        total = total + q.end_shapes**2 @ q.end_mass
         for w, v, at in ((1, 3, 0.0), (5, 7, 1.0)):
             angle = float(twist(np.array([at]))[0]) if twist is not None else 0.0
-            u = ends[:, w] * np.cos(angle) - ends[:, v] * np.sin(angle)
-            flap_energy = flap_energy + mass[w] * u**2
+            u = q.end_shapes[:, w] * np.cos(angle) - q.end_shapes[:, v] * np.sin(angle)
+            flap_energy = flap_energy + q.end_mass[w] * u**2
     return np.asarray(np.clip(flap_energy / total, 0.0, 1.0), dtype=float)
 
 

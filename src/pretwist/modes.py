@@ -175,6 +175,14 @@ def natural_frequencies(
 # --- the Galerkin solver ------------------------------------------------------------------------
 
 
+def eigen_shift(beam: Beam) -> float:
+    """The shift σ of the pencil M x = μ (K + σM) x: about the first free-free elastic
+    eigenvalue (4.730⁴ B/M), it keeps μ = 1/(λ + σ) bounded when the ends allow rigid or
+    near-rigid (soft-spring) motions."""
+    bmin, _, _, mmax = beam.rigidity_bounds
+    return 500.0 * bmin / mmax
+
+
 def _initial_degree(count: int, elements: int) -> int:
     """The coarse degree of the first convergence check: about 2·count + 8 degrees of freedom
     per plane over the span, with a floor (12 up to four elements, 9 for tables of 5 to 50
@@ -196,10 +204,7 @@ def _galerkin_modes(
     elements = edges.size - 1
     rigid = beam.rigid_body_motions(ends)
     n_rigid = sum(m.shape[0] for m in rigid.values())
-    bmin, bmax, mmin, mmax = beam.rigidity_bounds
-    # shift, about the first free-free elastic eigenvalue (4.730⁴ B/M): it keeps μ = 1/(λ + σ)
-    # bounded when the ends allow rigid or near-rigid (soft-spring) motions
-    sigma = 500.0 * bmin / mmax
+    sigma = eigen_shift(beam)
     p_low = _initial_degree(count, elements)
     step = 8 if elements <= SPARSE_ELEMENTS else (4 if elements <= 50 else 2)
     if elements > SPARSE_ELEMENTS:  # (dense models double their step: keep their ladder)
@@ -225,13 +230,7 @@ def _galerkin_modes(
             continue
         lam1, full1 = _refined_modes(sampled, ends, K, M, free, count, sigma, n_rigid)
         _refuse_unstable(beam, lam1[n_rigid:])
-        lam_mid = _truncated_ritz(sampled, ends, full1, lam1, p_mid, sigma, n_rigid)
-        lam_low = _truncated_ritz(sampled, ends, full1, lam1, p_low, sigma, n_rigid)
-        freq1 = _frequencies(lam1)
-        last = np.abs(freq1 - _frequencies(lam_mid))
-        before = np.abs(_frequencies(lam_mid) - _frequencies(lam_low))
-        floor = _roundoff_floor(freq1, p1, elements)
-        difference = last * _rate_factor(last, before, floor) + floor
+        freq1, difference, last, before, floor = nested_estimate(sampled, ends, full1, lam1, step, sigma, n_rigid)
         if np.all(difference[n_rigid:] <= np.maximum(tolerance * freq1, 2 * floor)[n_rigid:]):
             break
         worst = float(np.max((difference / np.maximum(freq1, np.finfo(float).tiny))[n_rigid:], initial=0.0))
@@ -256,9 +255,9 @@ def _galerkin_modes(
     mass = _full_mass(M, free, disc.size)
     full = _normalise(full, mass, n_rigid)
     full = _canonical_degenerate(full, freq1, error, mass, disc, n_rigid)
-    shapes = _GalerkinShapes(beam, disc, full)
+    shapes = _GalerkinShapes(beam, disc, full, step)
     full = _fix_signs(full, shapes)
-    shapes = _GalerkinShapes(beam, disc, full)
+    shapes = _GalerkinShapes(beam, disc, full, step)
     resolution = f"{elements} element{'s' if elements > 1 else ''}, p = {p1} ({disc.size} unknowns)"
     return Modes(
         beam=beam,
@@ -270,6 +269,26 @@ def _galerkin_modes(
         resolution=resolution,
         _shapes=shapes,
     )
+
+
+def nested_estimate(
+    sampled: SampledBeam, ends: Ends, full: FloatArray, lam: FloatArray, step: int, sigma: float, n_rigid: int
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Λ of the degree-p model's modes (rows ``full``, eigenvalues ``lam``) and each one's error estimate.
+
+    The modes truncated to the nested degrees p − ``step`` and p − 2·``step`` give two
+    differences, hence a convergence rate and the finest model's own error
+    (:func:`_rate_factor`), plus the round-off floor.  Returns Λ, the estimate, the two
+    differences and the floor.
+    """
+    p1 = sampled.disc.p
+    lam_mid = _truncated_ritz(sampled, ends, full, lam, p1 - step, sigma, n_rigid)
+    lam_low = _truncated_ritz(sampled, ends, full, lam, p1 - 2 * step, sigma, n_rigid)
+    freq = _frequencies(lam)
+    last = np.abs(freq - _frequencies(lam_mid))
+    before = np.abs(_frequencies(lam_mid) - _frequencies(lam_low))
+    floor = _roundoff_floor(freq, p1, sampled.disc.elements)
+    return freq, last * _rate_factor(last, before, floor) + floor, last, before, floor
 
 
 def _sturm_missed(K: Matrix, M: Matrix, freq: FloatArray, error: FloatArray) -> int:
@@ -652,6 +671,7 @@ class _GalerkinShapes:
     beam: Beam
     disc: Discretisation
     coefficients: FloatArray  # (n_modes, size)
+    step: int  # the degree step of the nested estimate that accepted this model
 
     def __call__(self, xi: FloatArray, derived: bool = True) -> ModeShapes:
         return self.evaluate(xi, derived=derived)
