@@ -29,7 +29,7 @@ from .harmonic import frequency_response
 from .identification import flap_fractions, modal_report, mode_labels
 from .modes import MAX_MODES, Modes, natural_frequencies
 from .problem import load_problem
-from .problems import HarmonicProblem, ModalProblem, TransientProblem
+from .problems import ModalProblem
 from .statics import shifting_functions, stiffness_matrix
 from .units import Scaling
 
@@ -86,6 +86,23 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--csv", metavar="CSV", help="write speed, mode, label and frequency rows")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=_run_campbell)
+
+    p = sub.add_parser("sweep", help="a parameter study: every case of the problem's [sweep] table, on Dask")
+    p.add_argument("problem", help="a problem file with a [sweep] table naming the parameters")
+    p.add_argument("--what", required=True, choices=["modes", "harmonic", "response"], help="what each case computes")
+    p.add_argument("--out", required=True, metavar="results.parquet", help="the table (Parquet, and a CSV twin)")
+    p.add_argument("--count", default="6", help="modes: number of frequencies per case (default 6)")
+    p.add_argument("--at", default="1", help="harmonic, response: stations xi, a list or range (default 1)")
+    p.add_argument("--tau", default="0:5:0.5", help="response: instants (seconds for SI problems), list or range")
+    p.add_argument("--method", help="modes: galerkin or transfer; harmonic: direct or modal")
+    p.add_argument("--tolerance", help="relative accuracy (defaults: modes 1e-11, harmonic 1e-8, response 1e-6)")
+    p.add_argument("--modes", default=None, help="harmonic (modal), response: number of modes")
+    p.add_argument("--scheduler", metavar="tcp://HOST:8786", help="run on this Dask scheduler (default: local workers)")
+    p.add_argument("--workers", default=None, help="local worker processes (default: one per core)")
+    p.add_argument("--fresh", action="store_true", help="discard the checkpoint and compute every case")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar, even on a terminal")
+    p.add_argument("--json", action="store_true", help="print the run's summary as JSON")
+    p.set_defaults(run=_run_sweep)
 
     p = sub.add_parser("elastodyn", help="ElastoDyn mode-shape polynomials of a blade file, written into a copy")
     p.add_argument("blade", metavar="BLADE.dat", help="an ElastoDyn blade file")
@@ -340,6 +357,49 @@ def write_campbell_csv(path: str, speeds: np.ndarray, frequencies: np.ndarray, l
     write_atomically(path, write)
 
 
+def _run_sweep(args: argparse.Namespace) -> str:
+    from .sweep import load_sweep_job, run_sweep
+
+    settings: dict[str, Any] = {}
+    options: dict[str, Any] = {}
+    methods = {"modes": ("galerkin", "transfer"), "harmonic": ("direct", "modal"), "response": ()}[args.what]
+    if args.method is not None:
+        if args.method not in methods:
+            allowed = f"for --what {args.what}: " + (" or ".join(methods) if methods else "no --method")
+            raise InvalidInputError("--method", args.method, allowed)
+        options["method"] = args.method
+    if args.tolerance is not None:
+        options["tolerance"] = _parse_tolerance(args.tolerance)
+    if args.what == "modes":
+        settings["count"] = _parse_count(args.count)
+    else:
+        settings["stations"] = tuple(parse_grid(args.at, field="--at", lower=0.0, upper=1.0).tolist())
+        if args.modes is not None:
+            options["modes"] = _parse_count(args.modes, field="--modes")
+    if args.what == "response":
+        tau = parse_grid(args.tau, field="--tau", lower=0.0, upper=None)
+        if tau.size > 1 and np.any(np.diff(tau) <= 0):
+            raise InvalidInputError("--tau", args.tau, "instants must increase strictly")
+        settings["times"] = tuple(tau.tolist())
+    workers = None
+    if args.workers is not None:
+        workers = int(args.workers) if args.workers.strip().isdigit() else 0
+        if not 1 <= workers <= 256:
+            raise InvalidInputError("--workers", args.workers, "a whole number of local worker processes, 1 to 256")
+    job = load_sweep_job(args.problem, args.what, options=options, **settings)
+    report = run_sweep(
+        job, args.out, scheduler=args.scheduler, workers=workers, progress=False if args.no_progress else None,
+        fresh=args.fresh,
+    )  # fmt: skip
+    if args.json:
+        return to_json(report.to_dict())
+    where = args.scheduler or f"{report.workers} local worker{'s' if report.workers != 1 else ''}"
+    return (
+        f"{report.cases} cases: {report.computed} computed on {where}, {report.resumed} from the checkpoint, "
+        f"{report.failed} failed, in {report.seconds:.1f} s; wrote {' and '.join(report.outputs)}"
+    )
+
+
 def _run_elastodyn(args: argparse.Namespace) -> str:
     from .elastodyn import blade_beam, read_blade_file, write_polynomials
     from .identification import elastodyn_polynomials, modes_for_polynomials
@@ -372,13 +432,12 @@ def _run_response(args: argparse.Namespace) -> str:
     seconds = tau
     if scaling is not None:  # an SI problem: --tau is in seconds
         tau = scaling.tau(seconds)
-    damping = problem.damping
-    result = TransientProblem(
-        beam=problem.beam, ends=problem.require_ends(), excitation=problem.excitation, tau=tuple(tau.tolist()),
-        initial=problem.initial, modes=modes, tolerance=tolerance,
-        damping=_damping_value(damping),
+    result = problem.transient_problem(
+        tuple(tau.tolist()),
+        modes=modes,
+        tolerance=tolerance,
         **_eigen_options(args),  # type: ignore[arg-type]
-    ).solve()  # fmt: skip
+    ).solve()
     w, v = result.displacements(xi)
     qw, qv = result.quasi_static(xi)
     # an SI problem answers in seconds and metres
@@ -406,12 +465,6 @@ def _run_response(args: argparse.Namespace) -> str:
     header = ["tau", "xi", "W", "V"] if scaling is None else ["t (s)", "x (m)", "W (m)", "V (m)"]
     lines.append(format_table(header, rows))
     return "\n".join(lines)
-
-
-def _damping_value(damping: object) -> float | tuple[float, ...]:
-    """A problem file's damping as a typed problem holds it: one ratio, or one per mode."""
-    values = np.asarray(damping, dtype=float)
-    return float(values) if values.ndim == 0 else tuple(float(v) for v in values.ravel())
 
 
 def _parse_tolerance(text: str, field: str = "--tolerance") -> float:
@@ -462,14 +515,12 @@ def _run_harmonic(args: argparse.Namespace) -> str:
     if args.plot:
         raise InvalidInputError("--plot", args.plot, "harmonic plots draw a frequency response: give --band too")
     omega = problem.require_omega()
-    damped = np.any(np.asarray(problem.damping) != 0)
-    method = "modal" if damped else args.method
-    damping = problem.damping
-    r = HarmonicProblem(
-        beam=problem.beam, ends=ends, omega=omega, loads=problem.harmonic, method=method,
-        damping=_damping_value(damping),
-        tolerance=tolerance, modes=modes, **_eigen_options(args),  # type: ignore[arg-type]
-    ).solve()  # fmt: skip
+    r = problem.harmonic_problem(
+        method=args.method,
+        tolerance=tolerance,
+        modes=modes,
+        **_eigen_options(args),  # type: ignore[arg-type]
+    ).solve()
     w, v = r.amplitudes(xi)
     if args.json:
         payload = r.to_dict(xi)
@@ -561,8 +612,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _fail(str(exc), status=EXIT_NOT_CONVERGED)
     except PretwistError as exc:
         return _fail(str(exc))
-    except KeyboardInterrupt:
-        return _fail("interrupted", status=130)
+    except KeyboardInterrupt as exc:
+        return _fail(str(exc) or "interrupted", status=130)
     except Exception as exc:  # a bug: still one line, but not status 2, and a way to see it
         if os.environ.get("PRETWIST_DEBUG"):
             raise

@@ -279,7 +279,7 @@ def _resonance_refusal(
         return
     eigen = eigen or _Eigen()
     modes = given if isinstance(given, Modes) else None
-    count = 8
+    count = 2  # doubled until one lies above ϖ (most sweeps drive below the second mode)
     while modes is None or not (modes.frequencies[-1] > omega * (1 + 1e-3) or modes.count >= MAX_MODES):
         modes = eigen.modes(beam, ends, count, modes)  # reuses the last modes' resolution
         count = min(2 * count, MAX_MODES)

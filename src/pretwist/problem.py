@@ -31,7 +31,9 @@ import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
 
 from .beam import Beam
 from .ends import Ends, Restraint
@@ -41,6 +43,9 @@ from .harmonic import HarmonicLoads, HarmonicPoint
 from .rotation import EndMass, Rotation
 from .timefunctions import as_time_function
 from .units import Scaling
+
+if TYPE_CHECKING:
+    from .problems import HarmonicProblem, ModalProblem, TransientProblem
 
 __all__ = ["Problem", "load_problem", "parse_problem"]
 
@@ -83,6 +88,40 @@ class Problem:
         if self.ends is None:
             raise InvalidInputError("ends", None, "this command needs an [ends] table (beta = [...] or left/right)")
         return self.ends
+
+    def modal_problem(self, count: int, *, method: str = "galerkin", tolerance: float = 1e-11) -> ModalProblem:
+        """The modes of this beam with its ends, as a typed problem."""
+        from .problems import ModalProblem
+
+        return ModalProblem(beam=self.beam, ends=self.require_ends(), count=count, method=method, tolerance=tolerance)
+
+    def harmonic_problem(
+        self, *, method: str = "direct", tolerance: float = 1e-8, modes: int | None = None,
+        eigensolver: str = "galerkin", mode_tolerance: float = 1e-11,
+    ) -> HarmonicProblem:  # fmt: skip
+        """[harmonic] as a typed problem.  Modal damping exists only in the modal series
+        (Eqs. 61–63), so a damped problem uses it whatever ``method`` says."""
+        from .problems import HarmonicProblem
+
+        damped = any(float(z) != 0 for z in np.atleast_1d(np.asarray(self.damping, dtype=float)))
+        return HarmonicProblem(
+            beam=self.beam, ends=self.require_ends(), omega=self.require_omega(), loads=self.harmonic,
+            method="modal" if damped else method, damping=self.damping, tolerance=tolerance, modes=modes,
+            eigensolver=eigensolver, mode_tolerance=mode_tolerance,
+        )  # fmt: skip
+
+    def transient_problem(
+        self, tau: tuple[float, ...], *, tolerance: float = 1e-6, modes: int | None = None,
+        eigensolver: str = "galerkin", mode_tolerance: float = 1e-11,
+    ) -> TransientProblem:  # fmt: skip
+        """[excitation], [initial] and [damping] at the instants ``tau`` (dimensionless), as a typed problem."""
+        from .problems import TransientProblem
+
+        return TransientProblem(
+            beam=self.beam, ends=self.require_ends(), excitation=self.excitation, tau=tau, initial=self.initial,
+            damping=self.damping, modes=modes, tolerance=tolerance, eigensolver=eigensolver,
+            mode_tolerance=mode_tolerance,
+        )  # fmt: skip
 
 
 def load_problem(path: str | Path, *, with_ends: bool = True) -> Problem:
@@ -133,6 +172,8 @@ def parse_problem(data: Mapping[str, Any], *, with_ends: bool = True, base: Path
     and initial conditions are translated to the dimensionless tables, then validated by the
     same readers as a dimensionless file's.
     """
+    if "sweep" in data:
+        raise InvalidInputError("sweep", "[sweep]", "a problem file with a [sweep] table is run by 'pretwist sweep'")
     _check_keys(data, _SECTIONS, "problem", "a top-level table")
     if "beam" not in data:
         raise InvalidInputError("beam", None, "a problem needs a [beam] table")
