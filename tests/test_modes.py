@@ -323,3 +323,19 @@ def test_table_laws_use_several_elements_and_both_methods_agree(interpolation):
     s = g.shapes(x)
     gram = (s.W * beam.M(x) * w) @ s.W.T + (s.V * beam.M(x) * w) @ s.V.T
     np.testing.assert_allclose(gram, np.eye(8), atol=1e-11)
+
+
+@pytest.mark.parametrize("method", ["galerkin", "transfer"])
+def test_fewer_modes_than_rigid_motions(method: str) -> None:
+    """A free–free beam has four rigid motions: asking for 1 to 4 modes returns that many zero
+    frequencies with unit norms (it used to crash in the Galerkin estimate), and 5 adds the first
+    elastic one, 4.7300408² (the free–free root)."""
+    free = Ends.from_restraints(left="free", right="free")
+    for count in (1, 3, 4):
+        modes = natural_frequencies(Beam.uniform(), free, count, method=method)
+        assert modes.count == count and modes.rigid_body_modes == count
+        np.testing.assert_array_equal(modes.frequencies, np.zeros(count))
+        np.testing.assert_allclose(modes.norms(), np.ones(count), rtol=1e-10)
+        assert modes.shapes(np.array([0.5])).W.shape == (count, 1)
+    five = natural_frequencies(Beam.uniform(), free, 5, method=method)
+    assert five.frequencies[4] == pytest.approx(4.730040744862704**2, rel=1e-10)

@@ -110,6 +110,9 @@ class TransferSolver:
     def __call__(self, beam: Beam, ends: Ends, count: int, tolerance: float) -> Modes:
         from .transfer import transfer_modes
 
+        rigid = sum(m.shape[0] for m in beam.rigid_body_motions(ends).values())
+        if count < rigid:  # the shapes come as a rigid basis: solve for all of it, keep ``count``
+            return _first_modes(transfer_modes(beam, ends, rigid, tolerance), count)
         return transfer_modes(beam, ends, count, tolerance)
 
 
@@ -204,6 +207,9 @@ def _galerkin_modes(
     elements = edges.size - 1
     rigid = beam.rigid_body_motions(ends)
     n_rigid = sum(m.shape[0] for m in rigid.values())
+    if count <= n_rigid:  # the estimate needs an elastic mode: solve for one more, keep the rigid ones
+        more = _galerkin_modes(beam, ends, n_rigid + 1, tolerance, start_degree, max_unknowns=max_unknowns)
+        return _first_modes(more, count)
     sigma = eigen_shift(beam)
     p_low = _initial_degree(count, elements)
     step = 8 if elements <= SPARSE_ELEMENTS else (4 if elements <= 50 else 2)
