@@ -369,3 +369,26 @@ def test_a_blade_file_with_a_pitch_axis_column_reads_the_same(tmp_path) -> None:
     np.testing.assert_array_equal(with_axis.flap, plain.flap)
     np.testing.assert_array_equal(with_axis.twist_deg, plain.twist_deg)
     np.testing.assert_array_equal(with_axis.mass, plain.mass)
+
+
+def test_an_elastodyn_blade_file_in_a_problem_file(tmp_path, capsys) -> None:
+    """`[beam] elastodyn = ...` with its length gives the frequencies of `--blade` (the same
+    reader); `structural_twist = false` those of `--no-twist`; a missing file and a law beside
+    the file exit 2 naming the key."""
+    text = f'[beam]\nunits = "SI"\nlength = 61.5\nelastodyn = "{DATA}"\n{{extra}}'
+    text += '[ends]\nleft = "clamped"\nright = "free"\n'
+    for extra, flags in (("", []), ("structural_twist = false\n", ["--no-twist"])):
+        path = tmp_path / "p.toml"
+        path.write_text(text.format(extra=extra))
+        status, out, _ = _run(["modes", str(path), "--count", "4", "--json", "--xi", "0,1"], capsys)
+        assert status == 0
+        status, reference, _ = _run(["modes", "--blade", str(DATA), "--length", "61.5", *flags, "--count", "4",
+                                     "--json", "--xi", "0,1"], capsys)  # fmt: skip
+        assert json.loads(out)["frequencies_hz"] == json.loads(reference)["frequencies_hz"]
+    for extra, field in (("EI1 = 3.0\n", "beam.EI1"), ('structural_twist = "no"\n', "beam.structural_twist")):
+        path.write_text(text.format(extra=extra))
+        status, _, err = _run(["modes", str(path)], capsys)
+        assert status == 2 and err.startswith(f"error: {field} = ")
+    path.write_text(text.format(extra="").replace(str(DATA), "missing.dat"))
+    status, _, err = _run(["modes", str(path)], capsys)
+    assert status == 2 and err.startswith("error: beam.elastodyn = ") and "missing.dat" in err

@@ -7,7 +7,9 @@ The laws are converted to the paper's dimensionless form by :class:`~pretwist.un
 * ``mass`` [kg/m], or ``rho`` [kg/m³] with ``area`` [m²];
 * ``twist`` [rad] or ``twist_deg`` [deg];
 * ``table = "blade.csv"``: a CSV with a header naming span position and properties, with
-  units in brackets (``x [m]``, ``EI1 [N m^2]``, ``twist [deg]``) or in ``[beam.units]``.
+  units in brackets (``x [m]``, ``EI1 [N m^2]``, ``twist [deg]``) or in ``[beam.units]``;
+* or ``elastodyn = "blade.dat"``: an OpenFAST ElastoDyn blade file, with ``length`` (TipRad −
+  HubRad) and ``structural_twist = false`` to drop StrcTwst.
 
 Each law is a number, an expression in ``x`` (whitelisted, never evaluated as code), or a
 table ``{ x = [...], value = [...] }``.  An expression in x becomes the expression in ξ
@@ -38,8 +40,10 @@ FloatArray = np.ndarray
 
 SI_BEAM_KEYS = {
     "units", "length", "EI1", "EI2", "E", "I1", "I2", "mass", "rho", "area", "twist", "twist_deg",
-    "table", "interpolation",
+    "table", "interpolation", "elastodyn", "structural_twist",
 }  # fmt: skip
+#: The keys of a beam read from an OpenFAST ElastoDyn blade file.
+_ELASTODYN_KEYS = {"units", "length", "elastodyn", "structural_twist"}
 
 #: Span-position column names of a CSV table, with what they measure.
 _SPAN_COLUMNS = {"x": "length", "span": "length", "r": "length", "xi": "fraction", "BlFract": "fraction"}
@@ -153,6 +157,25 @@ def _product(a: _Law, b: _Law, field: str) -> _Law:
     )
 
 
+def _elastodyn_beam(table: Mapping[str, Any], length: float, base: Path | None) -> tuple[Beam, Scaling]:
+    """``elastodyn = "blade.dat"`` (beside the problem file), ``length`` = TipRad − HubRad in m, and
+    ``structural_twist`` (default true; false drops StrcTwst, as ElastoDyn's own modes do)."""
+    from .elastodyn import blade_beam, read_blade_file
+
+    extra = set(table) - _ELASTODYN_KEYS
+    if extra:
+        key = sorted(extra)[0]
+        allowed = f"a beam read from an ElastoDyn file takes only {', '.join(sorted(_ELASTODYN_KEYS))}"
+        raise InvalidInputError(f"beam.{key}", table[key], allowed)
+    name, twist = table["elastodyn"], table.get("structural_twist", True)
+    if not isinstance(name, str) or not name.strip():
+        raise InvalidInputError("beam.elastodyn", name, "the path of an ElastoDyn blade file")
+    if not isinstance(twist, bool):
+        raise InvalidInputError("beam.structural_twist", twist, "true or false")
+    path = Path(name) if base is None or Path(name).is_absolute() else base / name
+    return blade_beam(read_blade_file(path, field="beam.elastodyn"), length, twist=twist)
+
+
 def parse_si_beam(table: Mapping[str, Any], base: Path | None) -> tuple[Beam, Scaling]:
     """The beam and scaling of an SI ``[beam]`` table (see the module docstring)."""
     unknown = set(table) - SI_BEAM_KEYS - {"units_of"}
@@ -164,6 +187,10 @@ def parse_si_beam(table: Mapping[str, Any], base: Path | None) -> tuple[Beam, Sc
     if "length" not in table:
         raise InvalidInputError("beam.length", None, 'an SI beam needs its length in metres (units = "SI")')
     length = _positive(table["length"], "beam.length")
+    if "elastodyn" in table:
+        return _elastodyn_beam(table, length, base)
+    if "structural_twist" in table:
+        raise InvalidInputError("beam.structural_twist", table["structural_twist"], "only with elastodyn = ...")
     laws: dict[str, _Law] = {}
     if "table" in table:
         laws.update(_csv_laws(table["table"], length, base, table.get("units_of", {})))

@@ -95,12 +95,13 @@ def _scalar(lines: list[str], name: str, label: str, path: str) -> tuple[float, 
     raise InvalidInputError(f"{name}", path, f"an ElastoDyn file with a {label} line (not found)")
 
 
-def read_blade_file(path: str | os.PathLike[str]) -> BladeFile:
-    """Read an ElastoDyn blade file (columns by header name, PitchAxis optional).
+def read_blade_file(path: str | os.PathLike[str], *, field: str = "--blade") -> BladeFile:
+    """Read an ElastoDyn blade file (columns by header name, PitchAxis optional); ``field`` names
+    the option or key that gave the path, in the message if it cannot be read.
 
     Every number is checked; a mistake raises InvalidInputError naming ``path:line``.
     """
-    name, lines = _read_text(path, "--blade")
+    name, lines = _read_text(path, field)
     stations, at = _scalar(lines, "--blade", "NBlInpSt", name)
     if stations != int(stations) or not 2 <= stations <= 10_000:
         raise InvalidInputError(f"{name}:{at + 1}", stations, "NBlInpSt: a whole number of stations from 2 to 10000")
