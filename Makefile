@@ -45,6 +45,7 @@ bench: $(STAMP_BENCH)
 	$(BIN)/python benchmarks/blades.py --json
 	$(BIN)/python benchmarks/response.py --json
 	$(BIN)/python benchmarks/campbell.py --json
+	$(BIN)/python benchmarks/sweep.py --json
 
 clean:
 	rm -rf $(VENV) build src/*.egg-info .pytest_cache .mypy_cache .ruff_cache

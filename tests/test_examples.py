@@ -72,6 +72,14 @@ def test_every_example_problem_file_loads_and_runs(path: Path, capsys) -> None:
     from pretwist.cli import main
     from pretwist.problem import load_problem
 
+    if "[sweep]" in path.read_text():  # a sweep: its first and last cases validate and solve
+        from pretwist.sweep import load_sweep_job, solve_case
+
+        job = load_sweep_job(path, "modes", count=2)
+        for index in (0, len(job.sweep) - 1):
+            outcome = solve_case(job.task(index))
+            assert not outcome.error and len(outcome.rows) == 2, outcome.error
+        return
     problem = load_problem(path)
     commands = [["modes", str(path), "--count", "2", "--json"]]
     if problem.excitation is not None and problem.excitation.has_boundary_inputs:

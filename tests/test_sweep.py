@@ -27,7 +27,8 @@ pq = pytest.importorskip("pyarrow.parquet")
 ROOT = 1.875104068711961  # the cantilever's first root
 CANTILEVER = Ends.from_restraints(left="clamped", right="free")
 #: Fig. 2 of the paper as a sweep, with 3 x 60 = 180 cases (a few seconds on two workers).
-FIG2_SWEEP = (Path(__file__).resolve().parents[1] / "examples" / "problems" / "fig2_sweep.toml").read_text()
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "problems"
+FIG2_SWEEP = (EXAMPLES / "fig2_sweep.toml").read_text()
 SHORT_FIG2 = FIG2_SWEEP.replace("num = 181", "num = 60")
 UNIFORM_B = '[beam]\nByy = "B"\nBzz = "B"\n[ends]\nleft = "clamped"\nright = "free"\n'
 
@@ -163,6 +164,30 @@ def test_a_rotating_si_sweep_of_rotor_speed_and_precone(tmp_path, capsys) -> Non
         assert float(r["frequency_hz"]) == pytest.approx(expected, rel=1e-10)
     at_rest = [float(r["frequency_hz"]) for r in rows if r["rpm"] == "0.0" and r["mode"] == "1"]
     assert at_rest == pytest.approx([ROOT**2 / (2 * math.pi * t_ref)] * 2, rel=1e-10)
+
+
+def test_the_nrel_blade_swept_over_rotor_speed_and_precone(tmp_path, capsys) -> None:
+    """The example's NREL 5-MW sweep (ElastoDyn file in the problem), on fewer cases: every row
+    equals the rotating blade solved directly at η = Ω t_ref, δ = 1.5/61.5, and the cone."""
+    from nrel_blade import DATA
+    from pretwist.elastodyn import blade_beam, read_blade_file
+
+    text = (EXAMPLES / "nrel_campbell_sweep.toml").read_text()
+    text = text.replace("../../../shared/data/NRELOffshrBsline5MW_Blade.dat", str(DATA))
+    text = text.replace("num = 25", "num = 2")
+    problem = tmp_path / "nrel.toml"
+    problem.write_text(text)
+    assert main(["sweep", str(problem), "--what", "modes", "--count", "3", "--out", str(tmp_path / "n.parquet")]) == 0
+    assert "6 cases: 6 computed" in capsys.readouterr().out
+    rows = _read_csv(tmp_path / "n.csv")
+    beam, scaling = blade_beam(read_blade_file(DATA), 61.5)
+    for r in rows:
+        eta = float(r["rpm"]) * 2 * math.pi / 60 * scaling.time
+        spinning = beam.rotating(eta, hub_radius=1.5 / 61.5, precone=math.radians(float(r["cone"])))
+        expected = scaling.hertz(natural_frequencies(spinning, CANTILEVER, 3).frequencies[int(r["mode"]) - 1])
+        assert float(r["frequency_hz"]) == pytest.approx(float(expected), rel=1e-12)
+    at_rest = [float(r["frequency_hz"]) for r in rows if r["rpm"] == "0.0" and r["label"] == "flap 1"]
+    assert at_rest == pytest.approx([0.67770] * 3, abs=5e-6)  # the blade's first flap frequency
 
 
 def test_an_inadmissible_case_is_a_failed_row_and_the_sweep_goes_on(tmp_path, capsys) -> None:
