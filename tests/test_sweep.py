@@ -329,3 +329,62 @@ def test_a_checkpoint_of_another_sweep_is_refused(tmp_path, capsys) -> None:
     assert main(["sweep", str(problem), "--what", "modes", "--out", str(out)]) == 2
     err = capsys.readouterr().err
     assert err.startswith("error: checkpoint = ") and "--fresh" in err
+
+
+def test_a_response_sweep_is_linear_in_its_input_and_equals_the_response_command(tmp_path, capsys) -> None:
+    """Table 1's moving hinge F6 = a·0.01τ² for a = 1 and 2.5: the a = 2.5 rows are 2.5 times the
+    a = 1 rows (the response is linear in the input), and a = 1 equals `pretwist response`."""
+    table1 = (EXAMPLES / "table1.toml").read_text()
+    problem = tmp_path / "t.toml"
+    problem.write_text(table1.replace('"0.01*tau**2"', '"a*0.01*tau**2"') + "\n[sweep]\na = [1.0, 2.5]\n")
+    assert main(["sweep", str(problem), "--what", "response", "--at", "0.25,0.5", "--tau", "0.5,1.5,2.5",
+                 "--out", str(tmp_path / "t.parquet")]) == 0  # fmt: skip
+    capsys.readouterr()
+    rows = _read_csv(tmp_path / "t.csv")
+    assert len(rows) == 12 and [r["tau"] for r in rows[:6]] == ["0.5", "0.5", "1.5", "1.5", "2.5", "2.5"]
+    one = np.array([float(r["W"]) for r in rows if r["a"] == "1.0"])
+    scaled = np.array([float(r["W"]) for r in rows if r["a"] == "2.5"])
+    np.testing.assert_allclose(scaled, 2.5 * one, rtol=1e-6, atol=1e-9 * np.max(np.abs(one)))
+    reference = tmp_path / "table1.toml"
+    reference.write_text(table1)
+    assert main(["response", str(reference), "--xi", "0.25,0.5", "--tau", "0.5,1.5,2.5", "--json"]) == 0
+    direct = np.array(json.loads(capsys.readouterr().out)["W"]).ravel()
+    np.testing.assert_array_equal(one, direct)  # the same solver, the same numbers
+
+
+def test_an_si_harmonic_sweep_is_the_closed_form_in_metres(tmp_path, capsys) -> None:
+    """A tip force of F newtons at f Hz on the 2 m steel cantilever, swept over f and F:
+    w(L) = F L³/(EI (bL)³)(sin bL cosh bL − cos bL sinh bL)/(1 + cos bL cosh bL), b⁴ = mω²/EI."""
+    problem = tmp_path / "h.toml"
+    problem.write_text(
+        '[beam]\nunits = "SI"\nlength = 2.0\nEI1 = 4.2e4\nEI2 = 1.68e5\nmass = 15.7\n'
+        '[ends]\nleft = "clamped"\nright = "free"\n[harmonic]\nfrequency_hz = "f"\n'
+        '[[harmonic.point]]\nat = 2.0\nP = "F"\n[sweep]\nf = [2.0, 3.0, 30.0]\nF = [100.0, -40.0]\n'
+    )
+    assert main(["sweep", str(problem), "--what", "harmonic", "--out", str(tmp_path / "h.csv")]) == 0
+    capsys.readouterr()
+    rows = _read_csv(tmp_path / "h.csv")
+    assert len(rows) == 6 and {r["x_m"] for r in rows} == {"2.0"}
+    ei, m, length = 4.2e4, 15.7, 2.0
+    for r in rows:
+        force, omega = float(r["F"]), 2 * math.pi * float(r["f"])
+        bl = (m * omega**2 / ei) ** 0.25 * length
+        tip = force * length**3 / (ei * bl**3) * (math.sin(bl) * math.cosh(bl) - math.cos(bl) * math.sinh(bl))
+        tip /= 1 + math.cos(bl) * math.cosh(bl)
+        assert float(r["W_m"]) == pytest.approx(tip, rel=1e-9) and float(r["abs_W_m"]) == pytest.approx(abs(tip))
+
+
+def test_a_root_spring_swept_from_1e_minus_8_to_1e8(tmp_path, capsys) -> None:
+    """Root rotational springs k in both planes, from 1e-8 to 1e8, tip free: Λ1 rises monotonically
+    from the spring-hinged rigid rotation, Λ² ≈ 3k (k → 0), to the cantilever's 1.8751² (k → ∞)."""
+    problem = tmp_path / "k.toml"
+    problem.write_text(
+        '[beam]\nByy = 1\nBzz = 1\n[ends]\nbeta = ["k", inf, "k", inf, 0, 0, 0, 0]\n'
+        "[sweep]\nk = [1e-8, 1e-4, 1.0, 1e4, 1e8]\n"
+    )
+    assert main(["sweep", str(problem), "--what", "modes", "--count", "1", "--out", str(tmp_path / "k.csv")]) == 0
+    assert "0 failed" in capsys.readouterr().out
+    first = np.array([float(r["frequency"]) for r in _read_csv(tmp_path / "k.csv")])
+    assert np.all(np.diff(first) > 0)
+    assert first[0] == pytest.approx(math.sqrt(3e-8), rel=1e-7)  # Λ² = 3k (1 − O(k))
+    assert first[-1] == pytest.approx(ROOT**2, rel=1e-7)  # the clamped limit, 1/k away
