@@ -8,13 +8,16 @@ import time
 from collections.abc import Callable
 
 
-def cpu_median(run: Callable[[], object], repeats: int, warmup: int = 2) -> float:
-    """Median process CPU time of ``run`` in seconds, after ``warmup`` calls."""
+def cpu_median(
+    run: Callable[[], object], repeats: int, warmup: int = 2, clock: Callable[[], float] = time.process_time
+) -> float:
+    """Median process CPU time of ``run`` in seconds, after ``warmup`` calls (or of another ``clock``:
+    the sweeps, whose work is in other processes, are timed by the wall clock)."""
     for _ in range(warmup):
         run()
     samples = []
     for _ in range(repeats):
-        start = time.process_time()
+        start = clock()
         run()
-        samples.append(time.process_time() - start)
+        samples.append(clock() - start)
     return statistics.median(samples)

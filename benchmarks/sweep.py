@@ -27,19 +27,12 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("MKL_NUM_THREADS", "1")
 
 HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
 PROBLEM = HERE.parent / "examples" / "problems" / "fig2_sweep.toml"
 
 
-def _wall(run, repeats: int) -> float:
-    samples = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        run()
-        samples.append(time.perf_counter() - start)
-    return statistics.median(samples)
-
-
 def main(repeats: int = 3) -> dict[str, object]:
+    from _timing import cpu_median
     from pretwist.sweep import load_sweep_job, run_sweep, solve_case
 
     job = load_sweep_job(PROBLEM, "harmonic")
@@ -67,9 +60,9 @@ def main(repeats: int = 3) -> dict[str, object]:
 
         return run
 
-    fixed = _wall(sweep(tiny_job, 1), repeats)
-    one = _wall(sweep(job, 1), repeats)
-    two = _wall(sweep(job, 2), repeats)
+    fixed = cpu_median(sweep(tiny_job, 1), repeats, warmup=0, clock=time.perf_counter)
+    one = cpu_median(sweep(job, 1), repeats, warmup=0, clock=time.perf_counter)
+    two = cpu_median(sweep(job, 2), repeats, warmup=0, clock=time.perf_counter)
     return {
         "problem": f"Fig. 2 sweep: 3 twist laws x 181 tip angles = {cases} harmonic cases, tip amplitudes",
         "cpus": os.cpu_count(),

@@ -45,6 +45,15 @@ def _cli(*args: str, env: dict[str, str] | None = None, timeout: float = 120) ->
     )  # fmt: skip
 
 
+def _modes_sweep(folder: Path, text: str, count: int, capsys) -> tuple[str, list[dict[str, str]]]:
+    """``pretwist sweep --what modes`` on the problem ``text``: its summary line and its CSV rows."""
+    problem = folder / "p.toml"
+    problem.write_text(text)
+    out = folder / "p.csv"
+    assert main(["sweep", str(problem), "--what", "modes", "--count", str(count), "--out", str(out)]) == 0
+    return capsys.readouterr().out, _read_csv(out)
+
+
 def _free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
@@ -191,14 +200,9 @@ def test_the_nrel_blade_swept_over_rotor_speed_and_precone(tmp_path, capsys) -> 
 
 
 def test_an_inadmissible_case_is_a_failed_row_and_the_sweep_goes_on(tmp_path, capsys) -> None:
-    problem = tmp_path / "f.toml"
-    problem.write_text(
-        '[beam]\nByy = 1\nBzz = 1\nM = "1 - a*xi"\n[ends]\nleft = "clamped"\nright = "free"\n'
-        "[sweep]\na = [0.5, 2.0, 0.25]\n"
-    )
-    assert main(["sweep", str(problem), "--what", "modes", "--count", "1", "--out", str(tmp_path / "f.parquet")]) == 0
-    assert "1 failed" in capsys.readouterr().out
-    rows = _read_csv(tmp_path / "f.csv")
+    text = '[beam]\nByy = 1\nBzz = 1\nM = "1 - a*xi"\n[ends]\nleft = "clamped"\nright = "free"\n'
+    summary, rows = _modes_sweep(tmp_path, text + "[sweep]\na = [0.5, 2.0, 0.25]\n", 1, capsys)
+    assert "1 failed" in summary
     assert [(r["case"], r["status"]) for r in rows] == [("0", "ok"), ("1", "failed"), ("2", "ok")]
     assert "beam.M" in rows[1]["error"] and "positive" in rows[1]["error"] and rows[1]["frequency"] == ""
     exact = natural_frequencies(Beam.fixed_frame(Byy=1, Bzz=1, M="1 - 0.25*xi"), CANTILEVER, 1).frequencies[0]
@@ -233,15 +237,19 @@ def cluster(tmp_path):
     """A `dask scheduler` and two `dask worker` processes (no nanny, one BLAS thread) on 127.0.0.1."""
     port = _free_port()
     address = f"tcp://127.0.0.1:{port}"
-    dask = [sys.executable, "-m", "distributed.cli.dask_scheduler"]
+    command = Path(sys.executable).with_name("dask")  # the `dask` command of this environment
+    dask = [str(command)] if command.exists() else [sys.executable, "-m", "dask"]
     audit = tmp_path / "worker-audit.txt"  # each case a worker computes
     env = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
            AUDIT_ENV: str(audit)}  # fmt: skip
     logs = (tmp_path / "dask.log").open("w")
     scheduler = subprocess.Popen(
-        [*dask, "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"], stdout=logs, stderr=logs, env=env
+        [*dask, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
+        stdout=logs,
+        stderr=logs,
+        env=env,
     )
-    worker = [sys.executable, "-m", "distributed.cli.dask_worker", address, "--nthreads", "1", "--no-nanny"]
+    worker = [*dask, "worker", address, "--nthreads", "1", "--no-nanny"]
     workers = [subprocess.Popen([*worker, "--no-dashboard"], stdout=logs, stderr=logs, env=env) for _ in range(2)]
     from distributed import Client
 
@@ -377,14 +385,10 @@ def test_an_si_harmonic_sweep_is_the_closed_form_in_metres(tmp_path, capsys) -> 
 def test_a_root_spring_swept_from_1e_minus_8_to_1e8(tmp_path, capsys) -> None:
     """Root rotational springs k in both planes, from 1e-8 to 1e8, tip free: Λ1 rises monotonically
     from the spring-hinged rigid rotation, Λ² ≈ 3k (k → 0), to the cantilever's 1.8751² (k → ∞)."""
-    problem = tmp_path / "k.toml"
-    problem.write_text(
-        '[beam]\nByy = 1\nBzz = 1\n[ends]\nbeta = ["k", inf, "k", inf, 0, 0, 0, 0]\n'
-        "[sweep]\nk = [1e-8, 1e-4, 1.0, 1e4, 1e8]\n"
-    )
-    assert main(["sweep", str(problem), "--what", "modes", "--count", "1", "--out", str(tmp_path / "k.csv")]) == 0
-    assert "0 failed" in capsys.readouterr().out
-    first = np.array([float(r["frequency"]) for r in _read_csv(tmp_path / "k.csv")])
+    text = '[beam]\nByy = 1\nBzz = 1\n[ends]\nbeta = ["k", inf, "k", inf, 0, 0, 0, 0]\n'
+    summary, rows = _modes_sweep(tmp_path, text + "[sweep]\nk = [1e-8, 1e-4, 1.0, 1e4, 1e8]\n", 1, capsys)
+    assert "0 failed" in summary
+    first = np.array([float(r["frequency"]) for r in rows])
     assert np.all(np.diff(first) > 0)
     assert first[0] == pytest.approx(math.sqrt(3e-8), rel=1e-7)  # Λ² = 3k (1 − O(k))
     assert first[-1] == pytest.approx(ROOT**2, rel=1e-7)  # the clamped limit, 1/k away
