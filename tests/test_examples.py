@@ -102,3 +102,50 @@ def test_nrel_elastodyn():
     assert flap == pytest.approx(0.67703155, rel=1e-7) and edge == pytest.approx(1.08996394, rel=1e-7)
     assert abs(numbers["twisted_hz"][0] / flap - 1) < 0.01
     assert abs(sum(numbers["polynomials"]["BldFl1Sh"]) - 1) < 1e-12
+
+
+def test_campbell_nrel():
+    """The NREL blade's Campbell diagram to rated speed: the labels of its first six modes, flap 1
+    at rest at 0.6777 Hz (the blade's known value) rising under rotation, edge 1 barely moving,
+    continuous tracks, and estimates far below the digits shown."""
+    numbers = load("campbell_nrel").main()
+    assert numbers["labels"] == ["flap 1", "edge 1", "flap 2", "edge 2", "flap 3", "flap 4"]
+    assert numbers["hz_at_rest"][0] == pytest.approx(0.67770, abs=5e-6)
+    assert numbers["hz_at_rated"][0] > 1.05 * numbers["hz_at_rest"][0]  # centrifugal stiffening
+    assert abs(numbers["hz_at_rated"][1] / numbers["hz_at_rest"][1] - 1) < 0.02  # spin softening offsets it
+    assert numbers["min_mac"] > 0.99 and numbers["max_error_estimate_hz"] < 1e-9
+
+
+def test_base_motion_transient():
+    """The NREL root moved 0.5 m: the tip overshoots, then rings about 0.5 m at the first flap
+    period (1/0.6777 Hz), with a truncation estimate far below the motion."""
+    numbers = load("base_motion_transient").main()
+    assert numbers["tip_peak_m"] > 0.6
+    assert numbers["tip_mean_after_4_s_m"] == pytest.approx(0.5, rel=0.05)  # a window of whole periods would be exact
+    assert numbers["ringing_period_s"] == pytest.approx(numbers["first_flap_period_s"], rel=0.01)
+    assert numbers["first_flap_period_s"] == pytest.approx(1 / 0.67770, rel=1e-4)
+    assert numbers["truncation_estimate"] < 1e-6
+
+
+def test_harmonic_sweep():
+    """The damped frequency response peaks at the first three natural frequencies (within the band
+    step and the damping's shift ζ²Λ), and undamped modal equals direct to 1e-9."""
+    numbers = load("harmonic_sweep").main()
+    peaks, lam, step = numbers["peaks"], numbers["natural_frequencies"], numbers["band_step"]
+    assert len(peaks) == 3
+    for peak, natural in zip(peaks, lam, strict=False):
+        assert abs(peak - natural) <= 2 * step + 0.02**2 * natural
+    assert numbers["modal_minus_direct"] < 1e-9
+
+
+def test_sweep_fig2():
+    """The Fig. 2 sweep on local Dask workers, on 7 angles: every row equals the direct harmonic
+    solution computed in this process (examples/example3_control.py's Fig. 2 curves)."""
+    import numpy as np
+
+    numbers = load("sweep_fig2").main(angles=7)
+    assert numbers["cases"] == 21 and numbers["failed"] == 0
+    curves = load("example3_control").fig2_curves(np.linspace(0.0, np.pi, 7))
+    tip = np.hypot(numbers["abs_W"], numbers["abs_V"])
+    expected = np.concatenate([np.hypot(w, v) for w, v in curves.values()])
+    np.testing.assert_allclose(tip, expected, rtol=1e-12)

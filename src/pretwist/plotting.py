@@ -120,10 +120,11 @@ def plot_response(result: Transient, path: str | Path, *, stations: int = 101, s
 
 
 def plot_campbell(
-    speeds: np.ndarray, frequencies: np.ndarray, labels: tuple[str, ...] | list[str], path: str | Path, *, si: bool
-) -> None:
+    speeds: np.ndarray, frequencies: np.ndarray, labels: tuple[str, ...] | list[str], path: str | Path, *, si: bool,
+    rated: float | None = None,
+) -> None:  # fmt: skip
     """The tracked modes against rotor speed, with the 1P…6P excitation lines (Hz against rpm
-    for SI problems, Λ against η otherwise)."""
+    for SI problems, Λ against η otherwise), and a vertical line at the ``rated`` speed."""
     plt = _pyplot()
     figure, ax = plt.subplots(figsize=(7.5, 5))
     for j, label in enumerate(labels):
@@ -138,6 +139,9 @@ def plot_campbell(
         if inside.size:
             k = inside[-1]
             ax.annotate(f"{n}P", (speeds[k], line[k]), fontsize=7, color="0.4")
+    if rated is not None:
+        ax.axvline(rated, color="0.2", lw=1.0)
+        ax.annotate(f"rated {rated:g}" + (" rpm" if si else ""), (rated, 0.97 * top), fontsize=8, ha="right")
     ax.set_ylim(0.0, top)
     ax.set_xlabel("rotor speed (rpm)" if si else "η")
     ax.set_ylabel("frequency (Hz)" if si else "Λ")
