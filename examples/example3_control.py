@@ -19,62 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pretwist import Beam, Ends
-from pretwist.control import control
-from pretwist.harmonic import HarmonicLoads, HarmonicPoint, harmonic_response
-from pretwist.paper import fig2_blade
-
-ENDS = Ends.from_restraints(left="clamped", right="free")
-LOADS = HarmonicLoads.of(points=(HarmonicPoint(at=0.5, P=0.003),))
-LAWS = {"θ = ξΦ": "xi*{phi}", "θ = ξ²Φ": "xi**2*{phi}", "θ = ξ(2 − ξ)Φ": "xi*(2 - xi)*{phi}"}
-PRINTED = {
-    "tip, inputs 2 and 4": ([1.0], [2, 4], {2: -0.04757, 4: -0.01920}),
-    "tip, inputs 1 and 3": ([1.0], [1, 3], {1: -0.04850, 3: -0.01898}),
-    "0.3 and tip, inputs 1-4": ([0.3, 1.0], [1, 2, 3, 4], {1: -0.05526, 2: 0.00665, 3: -0.02491, 4: 0.00594}),
-}
-
-
-def blade(twist: str = "pi*xi") -> Beam:
-    return fig2_blade(twist)
-
-
-def fig2_curves(phis: np.ndarray) -> dict[str, tuple[np.ndarray, np.ndarray]]:
-    curves = {}
-    for label, law in LAWS.items():
-        w, v = [], []
-        for phi in phis:
-            r = harmonic_response(blade(law.format(phi=repr(float(phi)))), ENDS, 1.0, LOADS)
-            a, b = r.amplitudes([1.0])
-            w.append(a[0].real)
-            v.append(b[0].real)
-        curves[label] = (np.array(w), np.array(v))
-    return curves
-
-
-def example3() -> dict[str, dict[str, object]]:
-    """Each strategy by both methods: {name: {"direct": {...}, "modal": {...}, "printed": {...}}}."""
-    beam = blade()
-    # the modal series (61)-(63): the uncontrolled response and the unit responses W*_i, once
-    base = harmonic_response(beam, ENDS, 1.0, LOADS, method="modal")  # point load: 1e-8 (N^-3 tail)
-    units = {
-        i: harmonic_response(beam, ENDS, 1.0, HarmonicLoads.of(F={i: 1.0}), method="modal", tolerance=1e-10)
-        for i in (1, 2, 3, 4)
-    }
-    out: dict[str, dict[str, object]] = {}
-    for name, (stations, inputs, printed) in PRINTED.items():
-        direct = control(beam, ENDS, 1.0, LOADS, stations, inputs)
-        x = np.array(stations)
-        rows = np.concatenate([v.real for v in base.amplitudes(x)])
-        columns = [np.concatenate([v.real for v in units[i].amplitudes(x)]) for i in inputs]
-        modal = np.linalg.solve(np.column_stack(columns), -rows)
-        out[name] = {
-            "direct": direct.inputs,
-            "modal": dict(zip(inputs, modal.tolist(), strict=True)),
-            "printed": printed,
-            "condition_number": direct.condition_number,
-            "residual": direct.residual,
-        }
-    return out
+from pretwist.paper import example3, fig2_curves, fig3_cases
 
 
 def main() -> dict[str, float]:
@@ -108,14 +53,7 @@ if __name__ == "__main__":
     folder.mkdir(parents=True, exist_ok=True)
     phis = np.linspace(0.0, np.pi, 37)
     plot_fig2(phis, fig2_curves(phis), folder / "fig2.png")
-    beam = blade()
-    xi = np.linspace(0, 1, 101)
-    w0, v0 = harmonic_response(beam, ENDS, 1.0, LOADS).amplitudes(xi)
-    cases = {"a: no control": (w0.real, v0.real)}
-    for label, (stations, inputs, _) in zip("bcd", PRINTED.values(), strict=True):
-        c = control(beam, ENDS, 1.0, LOADS, stations, inputs)
-        cases[f"{label}: inputs {','.join(map(str, inputs))} hold {stations}"] = c.amplitudes(xi)
-    plot_fig3(xi, cases, folder / "fig3.png")
+    plot_fig3(np.linspace(0, 1, 101), fig3_cases(np.linspace(0, 1, 101)), folder / "fig3.png")
     print(f"Figures written to {folder}/fig2.png and {folder}/fig3.png")
     print("Example 3 (control inputs F^i: direct solution, modal series, printed):")
     for name, result in example3().items():

@@ -9,22 +9,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from pretwist import Beam, Ends
-from pretwist.excitation import Excitation
-from pretwist.response import transient_response
+from pretwist.paper import TABLE1_PRINTED, TABLE1_TAU, TABLE1_XI, table1
 
-XI = [0.2, 0.4, 0.6, 0.8, 1.0]
-TAU = [1.0, 3.0, 5.0]
-PRINTED_B = [
-    [0.0005, 0.0020, 0.0042, 0.0070, 0.0100],
-    [0.0050, 0.0187, 0.0388, 0.0633, 0.0900],
-    [0.0140, 0.0520, 0.1080, 0.1760, 0.2500],
-]
+XI = list(TABLE1_XI)
+TAU = list(TABLE1_TAU)
+PRINTED_B = [list(row) for row in TABLE1_PRINTED["b"]]
 
 
 def solve():
-    ends = Ends.from_restraints(left="clamped", right="hinged")
-    return transient_response(Beam.uniform(), ends, Excitation.of(F={6: "0.01*tau**2"}), TAU, tolerance=1e-9)
+    return table1()
 
 
 def main() -> dict[str, float]:
