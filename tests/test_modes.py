@@ -339,3 +339,16 @@ def test_fewer_modes_than_rigid_motions(method: str) -> None:
         assert modes.shapes(np.array([0.5])).W.shape == (count, 1)
     five = natural_frequencies(Beam.uniform(), free, 5, method=method)
     assert five.frequencies[4] == pytest.approx(4.730040744862704**2, rel=1e-10)
+
+
+@pytest.mark.parametrize(("bzz", "count"), [(4.0, 8), (3.0, 6)])
+def test_transfer_refinement_at_a_root_exact_to_the_last_bit(bzz: float, count: int) -> None:
+    """Untwisted, the planes decouple, and the transfer method's inverse-iteration shift can land
+    on a root of the discrete model exactly: that raised LinAlgError (a singular shooting matrix).
+    The shift is now nudged by 1e-9 and the frequencies are the classical ones in both planes."""
+    roots = np.array([1.875104068711961, 4.694091132974175, 7.854757438237613, 10.99554073487547, 14.13716839104647])
+    cantilever = Ends.from_restraints(left="clamped", right="free")
+    modes = natural_frequencies(Beam.fixed_frame(Byy=1.0, Bzz=bzz), cantilever, count, method="transfer")
+    expected = np.sort(np.concatenate([roots**2, math.sqrt(bzz) * roots**2]))[:count]
+    np.testing.assert_allclose(modes.frequencies, expected, rtol=1e-10)
+    assert np.all(np.abs(modes.frequencies - expected) <= modes.error_estimate + 1e-13 * expected)

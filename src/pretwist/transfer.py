@@ -538,7 +538,13 @@ def _rayleigh_ritz(model: TransferModel, ends: Ends, lam: FloatArray) -> FloatAr
             forcing[..., 7, :] = np.moveaxis(states[..., 4] * m_xi, 0, -1)
             # an end mass's share of M y₀ is an end force mᵢ qᵢ(y₀), seen through its spring (Eq. 13)
             end_forces = (ends.gamma2 * end_mass)[:, None] * _end_quantities(states).T
-            states = _shooting_solve(model, ends, shift, forcing, end_forces, point=end_stiffness - shift * end_mass)
+            try:
+                point = end_stiffness - shift * end_mass
+                states = _shooting_solve(model, ends, shift, forcing, end_forces, point=point)
+            except np.linalg.LinAlgError:  # the shift is a root of the discrete model to the last bit
+                nudged = shift * (1.0 - 1e-9)  # (inverse iteration still amplifies the mode 1e9-fold)
+                point = end_stiffness - nudged * end_mass
+                states = _shooting_solve(model, ends, nudged, forcing, end_forces, point=point)
             orthonormal = np.linalg.inv(np.linalg.cholesky(mass_product(states, states)))
             states = np.einsum("ij,jspk->ispk", orthonormal, states)
         strain = _energy_gram(strain_terms, states, states)
