@@ -14,7 +14,7 @@ $(BIN)/python:
 	$(BIN)/python -m pip install --quiet --upgrade pip
 
 $(STAMP_RUN): pyproject.toml | $(BIN)/python
-	$(BIN)/python -m pip install --quiet -e '.[plot]'
+	$(BIN)/python -m pip install --quiet -e '.[report]'
 	touch $@
 
 $(STAMP_TEST): pyproject.toml | $(BIN)/python
@@ -25,8 +25,9 @@ $(STAMP_BENCH): pyproject.toml | $(BIN)/python
 	$(BIN)/python -m pip install --quiet -e '.[test,bench]'
 	touch $@
 
+# the main job: the paper reproduced, the NREL blade analysed and the evidence, in out/report.html
 demo: $(STAMP_RUN)
-	$(BIN)/python examples/demo.py
+	$(BIN)/pretwist report --out out/
 
 lint: $(STAMP_TEST)
 	$(BIN)/ruff check $(wildcard src tests benchmarks examples)
@@ -40,12 +41,14 @@ unit: $(STAMP_TEST)
 test: lint typecheck unit
 
 # benchmarks print JSON; pybmodes (the peer) comes with the bench extra
+# (each also writes benchmarks/results/NAME.json, which the report's benchmark table reads)
 bench: $(STAMP_BENCH)
-	$(BIN)/python benchmarks/modes.py --json
-	$(BIN)/python benchmarks/blades.py --json
-	$(BIN)/python benchmarks/response.py --json
-	$(BIN)/python benchmarks/campbell.py --json
-	$(BIN)/python benchmarks/sweep.py --json
+	mkdir -p benchmarks/results
+	for name in modes blades response campbell sweep; do \
+	  $(BIN)/python benchmarks/$$name.py --json > benchmarks/results/$$name.json.tmp && \
+	  mv benchmarks/results/$$name.json.tmp benchmarks/results/$$name.json && \
+	  cat benchmarks/results/$$name.json || exit 1; \
+	done
 
 clean:
 	rm -rf $(VENV) build src/*.egg-info .pytest_cache .mypy_cache .ruff_cache

@@ -104,6 +104,15 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print the run's summary as JSON")
     p.set_defaults(run=_run_sweep)
 
+    p = sub.add_parser("report", help="the paper reproduced, the NREL blade analysed, the evidence: HTML + Markdown")
+    p.add_argument(
+        "--out", required=True, dest="folder", metavar="DIR", help="the folder for report.html, report.md and images/"
+    )
+    p.add_argument("--elastodyn", metavar="MAIN.dat", help="the NREL 5-MW ElastoDyn main file (default ../shared/data)")
+    p.add_argument("--bench", metavar="DIR", help="benchmark JSON files (default benchmarks/results)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar, even on a terminal")
+    p.set_defaults(run=_run_report)
+
     p = sub.add_parser("elastodyn", help="ElastoDyn mode-shape polynomials of a blade file, written into a copy")
     p.add_argument("blade", metavar="BLADE.dat", help="an ElastoDyn blade file")
     p.add_argument("--length", required=True, help="the blade length in metres (TipRad - HubRad)")
@@ -398,6 +407,19 @@ def _run_sweep(args: argparse.Namespace) -> str:
         f"{report.cases} cases: {report.computed} computed on {where}, {report.resumed} from the checkpoint, "
         f"{report.failed} failed, in {report.seconds:.1f} s; wrote {' and '.join(report.outputs)}"
     )
+
+
+def _run_report(args: argparse.Namespace) -> str:
+    import importlib.util
+
+    from .report import build_report
+
+    if importlib.util.find_spec("matplotlib") is None or importlib.util.find_spec("tqdm") is None:
+        raise InvalidInputError("report", "matplotlib, tqdm", "the report needs pip install 'pretwist[plot]'")
+    files = build_report(
+        args.folder, elastodyn=args.elastodyn, bench=args.bench, progress=False if args.no_progress else None
+    )
+    return f"wrote {files.html} and {files.markdown} ({len(files.images)} images) in {files.seconds:.1f} s"
 
 
 def _run_elastodyn(args: argparse.Namespace) -> str:

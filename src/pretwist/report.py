@@ -1,0 +1,506 @@
+"""``pretwist report --out DIR``: the paper reproduced, a real blade analysed, and the evidence.
+
+Writes ``DIR/report.html``, one self-contained page (styles inline, images embedded as data
+URIs), and its Markdown twin ``DIR/report.md`` with the images in ``DIR/images/``.  Every number
+is computed when the report is built; the only typed-in numbers are the paper's printed values,
+shown beside pretwist's.  The validation table is :data:`pretwist.evidence.EVIDENCE`, the objects
+that ``tests/test_evidence.py`` asserts; the benchmark table reads the JSON that ``make bench``
+writes (``benchmarks/results``), with the date of each file.
+
+Sections: the paper (Table 1, Example 2 with its reductions, Figs. 2 and 3, the Fig. 2 blade's
+first modes, Example 3 by two methods, the misprints found); the NREL 5-MW blade (frequencies
+with labels, ElastoDyn polynomials, mode shapes in metres, a Campbell diagram to rated speed, a
+root-motion transient); the evidence.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import json
+import math
+import os
+import sys
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ._cli_support import write_atomically
+from .ends import Ends
+from .errors import InvalidInputError
+
+__all__ = ["build_report", "ReportFiles", "FIGURES"]
+
+_CANTILEVER = Ends.from_restraints(left="clamped", right="free")
+#: Every figure of the report: file name, its axes (a test checks that each PNG has content).
+FIGURES = {
+    "fig2.png": "Fig. 2", "fig3.png": "Fig. 3", "fig2_modes.png": "Fig. 2 blade modes",
+    "nrel_modes.png": "NREL mode shapes", "nrel_campbell.png": "NREL Campbell", "nrel_transient.png": "NREL transient",
+}  # fmt: skip
+_DEFAULT_MAIN = Path("..") / "shared" / "data" / "NRELOffshrBsline5MW_Onshore_ElastoDyn.dat"
+
+
+@dataclass(frozen=True)
+class ReportFiles:
+    """The files written: the page, its Markdown twin, and the images."""
+
+    html: Path
+    markdown: Path
+    images: tuple[Path, ...]
+    seconds: float
+
+
+@dataclass
+class _Document:
+    """The report's content, built once and written as HTML and as Markdown."""
+
+    images: Path
+    html: list[str] = field(default_factory=list)
+    markdown: list[str] = field(default_factory=list)
+    written: list[Path] = field(default_factory=list)
+
+    def heading(self, text: str, level: int = 2) -> None:
+        anchor = "".join(c if c.isalnum() else "-" for c in text.lower()).strip("-")
+        self.html.append(f'<h{level} id="{anchor}">{html.escape(text)}</h{level}>')
+        self.markdown.append(f"{'#' * level} {text}\n")
+
+    def paragraph(self, text: str) -> None:
+        self.html.append(f"<p>{html.escape(text)}</p>")
+        self.markdown.append(text + "\n")
+
+    def bullets(self, items: Sequence[str]) -> None:
+        self.html.append("<ul>" + "".join(f"<li>{html.escape(i)}</li>" for i in items) + "</ul>")
+        self.markdown.append("\n".join(f"- {i}" for i in items) + "\n")
+
+    def table(self, header: Sequence[str], rows: Sequence[Sequence[object]], caption: str = "") -> None:
+        cells = [[_cell(v) for v in row] for row in rows]
+        head = "".join(f"<th>{html.escape(h)}</th>" for h in header)
+        body = "".join("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in row) + "</tr>" for row in cells)
+        title = f"<caption>{html.escape(caption)}</caption>" if caption else ""
+        self.html.append(f"<table>{title}<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>")
+        lines = ([f"*{caption}*", ""] if caption else []) + ["| " + " | ".join(header) + " |"]
+        lines.append("|" + "---|" * len(header))
+        lines += ["| " + " | ".join(c.replace("|", "\\|") for c in row) + " |" for row in cells]
+        self.markdown.append("\n".join(lines) + "\n")
+
+    def figure(self, name: str, draw: Callable[[Path], None], caption: str) -> None:
+        path = self.images / name
+        draw(path)
+        self.written.append(path)
+        data = base64.b64encode(path.read_bytes()).decode("ascii")
+        self.html.append(
+            f'<figure><img alt="{html.escape(caption)}" data-name="{name}" src="data:image/png;base64,{data}">'
+            f"<figcaption>{html.escape(caption)}</figcaption></figure>"
+        )
+        self.markdown.append(f"![{caption}](images/{name})\n\n*{caption}*\n")
+
+
+def _cell(value: object) -> str:
+    if isinstance(value, bool):
+        return "yes" if value else "NO"
+    if isinstance(value, int | np.integer):
+        return str(int(value))
+    if isinstance(value, float | np.floating):
+        v = float(value)
+        if v == 0.0:
+            return "0"
+        return f"{v:.6g}" if 1e-3 <= abs(v) < 1e5 else f"{v:.3e}"
+    return str(value)
+
+
+_STYLE = """
+body { font-family: system-ui, sans-serif; max-width: 1100px; margin: 2em auto; padding: 0 1em; color: #222; }
+h1 { border-bottom: 2px solid #345; } h2 { border-bottom: 1px solid #ccc; margin-top: 2em; }
+table { border-collapse: collapse; margin: 1em 0; font-size: 0.9em; }
+th, td { border: 1px solid #bbb; padding: 0.25em 0.6em; text-align: right; }
+th { background: #eef; } caption { caption-side: top; font-style: italic; padding: 0.3em; }
+td:first-child, th:first-child { text-align: left; }
+figure { margin: 1.5em 0; } img { max-width: 100%; border: 1px solid #ddd; }
+figcaption { font-style: italic; color: #555; }
+"""
+# on load, the page records how many of its images decoded, so a headless browser can read it off the DOM
+_SCRIPT = """
+window.addEventListener("load", function () {
+  var images = Array.prototype.slice.call(document.images);
+  var loaded = images.filter(function (i) { return i.complete && i.naturalWidth > 0; }).length;
+  document.body.setAttribute("data-images", String(images.length));
+  document.body.setAttribute("data-images-loaded", String(loaded));
+});
+"""
+
+
+def build_report(
+    out: str | Path, *, elastodyn: str | Path | None = None, bench: str | Path | None = None,
+    progress: bool | None = None,
+) -> ReportFiles:  # fmt: skip
+    """Build the report into the folder ``out`` (created if missing).
+
+    ``elastodyn`` is the NREL 5-MW ElastoDyn main file (default
+    ``../shared/data/NRELOffshrBsline5MW_Onshore_ElastoDyn.dat``); ``bench`` the folder of
+    benchmark JSON files (default ``benchmarks/results``, if present).  ``progress`` shows a bar
+    on stderr (default: on a terminal).
+    """
+    started = time.perf_counter()
+    folder = Path(out)
+    if folder.exists() and not folder.is_dir():
+        raise InvalidInputError("--out", str(out), "a folder for report.html, report.md and images/")
+    main_file = Path(elastodyn) if elastodyn is not None else _DEFAULT_MAIN
+    if elastodyn is not None and not main_file.is_file():
+        raise InvalidInputError("--elastodyn", str(elastodyn), "an existing ElastoDyn main file")
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "images").mkdir(exist_ok=True)
+    doc = _Document(folder / "images")
+    steps: list[tuple[str, Callable[[_Document], None]]] = [
+        ("Table 1", _table1), ("Example 2", _example2), ("Figs. 2 and 3", _figures_2_3),
+        ("Example 3", _example3), ("misprints", _misprints),
+        ("NREL 5-MW blade", lambda d: _nrel(d, main_file)), ("evidence", _evidence),
+        ("benchmarks", lambda d: _benchmarks(d, Path(bench) if bench is not None else Path("benchmarks/results"))),
+    ]  # fmt: skip
+    from tqdm import tqdm
+
+    disable = (not sys.stderr.isatty()) if progress is None else not progress
+    doc.heading("pretwist: the paper reproduced, a real blade analysed, and the evidence", 1)
+    doc.paragraph(
+        "S. M. Lin, 'Pretwisted nonuniform beams with time-dependent elastic boundary conditions' (AIAA J.). "
+        "Every number below was computed when this report was built, except the paper's printed values."
+    )
+    for _, step in tqdm(steps, desc="report", unit="section", disable=disable):
+        step(doc)
+    doc.paragraph(f"Built in {time.perf_counter() - started:.1f} s with pretwist {_version()}.")
+    page = (
+        '<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><title>pretwist report</title>'
+        f"<style>{_STYLE}</style><script>{_SCRIPT}</script></head><body>" + "\n".join(doc.html) + "</body></html>"
+    )
+    html_path, md_path = folder / "report.html", folder / "report.md"
+    for path, text in ((html_path, page), (md_path, "\n".join(doc.markdown))):
+        write_atomically(path, _text_writer(text))
+    return ReportFiles(html_path, md_path, tuple(doc.written), time.perf_counter() - started)
+
+
+def _text_writer(text: str) -> Callable[[Path], None]:
+    def write(path: Path) -> None:
+        path.write_text(text, encoding="utf-8")
+
+    return write
+
+
+def _version() -> str:
+    from . import __version__
+
+    return __version__
+
+
+# --- the paper -------------------------------------------------------------------------------------
+
+
+def _table1(doc: _Document) -> None:
+    from .paper import TABLE1_PRINTED, TABLE1_TAU, TABLE1_XI, table1
+
+    result = table1()
+    w, _ = result.displacements(np.array(TABLE1_XI))
+    quasi, _ = result.quasi_static(np.array(TABLE1_XI))
+    doc.heading("The paper")
+    doc.heading("Table 1 (Example 1): a moving hinge", 3)
+    doc.paragraph(
+        f"A clamped–hinged uniform beam whose hinge moves as F6 = 0.01τ². pretwist's Mindlin–Goodman solution "
+        f"({result.modes.count} modes, truncation estimate {result.truncation_estimate:.1e}) beside the printed rows "
+        "a (the paper's Eq. 56), b (Eq. 55 with transfer-matrix modes), c (Lee and Lin) and d (Grant)."
+    )
+    rows: list[list[object]] = []
+    for k, tau in enumerate(TABLE1_TAU):
+        rows.append([f"τ = {tau:g}, pretwist", *[f"{v:.8f}" for v in w[k]]])
+        for name in "abcd":
+            rows.append([f"printed {name}", *[f"{v:.4f}" for v in TABLE1_PRINTED[name][k]]])
+    doc.table(["", *[f"ξ = {x:g}" for x in TABLE1_XI]], rows)
+    matches = int(np.sum(np.round(w, 4) == np.array(TABLE1_PRINTED["b"])))
+    odd = float(w[2, 2])
+    doc.paragraph(
+        f"{matches} of 15 entries round to row b. The other, τ = 5, ξ = 0.6, is {odd:.8f}: rounded to four "
+        f"decimals it is {round(odd, 4):.4f}, and the printed 0.1080 is what rounding it first to five "
+        f"({round(odd, 5):.5f}) and then to four gives. Row a equals the quasi-static part 0.01τ² g6 alone "
+        f"(pretwist's quasi-static part at τ = 1: {', '.join(f'{v:.5f}' for v in quasi[0])})."
+    )
+
+
+def _example2(doc: _Document) -> None:
+    from .evidence import friedman_kosmatka, paz_uniform_element
+    from .paper import fig2_blade
+    from .statics import stiffness_matrix
+
+    k = stiffness_matrix(fig2_blade())
+    s = k.symmetric
+    scale = float(np.max(np.abs(s)))
+    eig = np.linalg.eigvalsh(0.5 * (s + s.T))
+    doc.heading("Example 2: the exact stiffness matrix of a pretwisted tapered element", 3)
+    doc.paragraph(
+        "The element of Figs. 2 and 3 (θ = πξ, B1 = 1 − 0.1ξ, B2 = 100(1 − 0.1ξ)³), from the clamped–clamped "
+        f"shifting functions (Eqs. 57–58), in the symmetric order; error estimate {k.error_estimate:.1e}."
+    )
+    doc.table(["", *k.dofs], [[d, *(float(v) for v in s[i])] for i, d in enumerate(k.dofs)])
+    paz, fk = paz_uniform_element(), friedman_kosmatka()
+    doc.bullets([
+        f"symmetric to {float(np.max(np.abs(s - s.T))) / scale:.1e} of its largest entry, with "
+        f"{int(np.sum(np.abs(eig) < 1e-11 * scale))} rigid-body null vectors "
+        "(translations and rotations in each plane);",
+        f"untwisted and tapered, it reduces to Friedman–Kosmatka's Eq. (59): {fk.error:.1e} relative, "
+        f"against {fk.method};",
+        f"uniform, in SI units, it is Paz's matrix: {paz.error:.1e} relative.",
+    ])  # fmt: skip
+
+
+def _figures_2_3(doc: _Document) -> None:
+    from .modes import natural_frequencies
+    from .paper import fig2_blade, fig2_curves, fig3_cases
+    from .plotting import plot_fig2, plot_fig3
+
+    phis = np.linspace(0.0, math.pi, 37)
+    curves = fig2_curves(phis)
+    doc.heading("Figs. 2 and 3: pretwist influence and boundary control", 3)
+    caption = "Fig. 2: tip amplitudes under P = 0.003 sin τ at ξ = 0.5, against the tip pretwist Φ, three laws"
+    doc.figure("fig2.png", lambda p: plot_fig2(phis, curves, p), caption)
+    change = {label: float(np.max(np.abs(np.hypot(w, v) - np.hypot(w[0], v[0])))) for label, (w, v) in curves.items()}
+    doc.paragraph(
+        "The largest change of the tip amplitude over Φ ∈ [0, π]: "
+        + "; ".join(f"{label}: {c:.3e}" for label, c in change.items())
+        + f". The law {max(change, key=lambda k: change[k])} changes it most, as the paper concludes."
+    )
+    xi = np.linspace(0.0, 1.0, 101)
+    doc.figure("fig3.png", lambda p: plot_fig3(xi, fig3_cases(xi), p),
+               "Fig. 3: the θ = πξ cantilever without control and with the three controls of Example 3")  # fmt: skip
+    angles = (0.0, 90.0, 180.0)
+    modes = [natural_frequencies(fig2_blade(f"{math.radians(a)!r}*xi"), _CANTILEVER, 2) for a in angles]
+    doc.figure("fig2_modes.png", lambda p: _plot_fig2_modes(angles, modes, p),
+               "The first two modes (W solid, V dashed) of the Fig. 2 blade for Φ = 0, 90° and 180°")  # fmt: skip
+    doc.table(
+        ["Φ", "Λ1", "Λ2", "largest estimate"],
+        [[f"{a:g}°", float(m.frequencies[0]), float(m.frequencies[1]), float(np.max(m.error_estimate))]
+         for a, m in zip(angles, modes, strict=True)],
+    )  # fmt: skip
+
+
+def _plot_fig2_modes(angles: Sequence[float], modes: Sequence[Any], path: Path) -> None:
+    from .plotting import _pyplot, _save
+
+    plt = _pyplot()
+    xi = np.linspace(0.0, 1.0, 201)
+    figure, axes = plt.subplots(1, len(angles), figsize=(12, 3.6), sharey=True)
+    for ax, angle, m in zip(axes, angles, modes, strict=True):
+        shapes = m.shapes(xi)
+        for n, color in ((0, "C0"), (1, "C1")):
+            ax.plot(xi, shapes.W[n], "-", color=color, label=f"mode {n + 1} W (Λ = {m.frequencies[n]:.4f})")
+            ax.plot(xi, shapes.V[n], "--", color=color, label=f"mode {n + 1} V")
+        ax.axhline(0.0, color="0.7", lw=0.6)
+        ax.set_title(f"Φ = {angle:g}°", fontsize=10)
+        ax.set_xlabel("ξ")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+    axes[0].set_ylabel("mode shape (εn = 1)")
+    figure.tight_layout()
+    _save(figure, path)
+
+
+def _example3(doc: _Document) -> None:
+    from .harmonic import HarmonicLoads, HarmonicPoint, harmonic_response
+    from .paper import example3, fig2_blade
+
+    results = example3()
+    doc.heading("Example 3: boundary inputs that hold stations still", 3)
+    doc.paragraph(
+        "The θ = πξ cantilever under P̂ = 0.003 at ξ = 0.5, ϖ = 1: the inputs F̂i by the direct solution and by "
+        "the modal series (61)–(63), beside the printed ones."
+    )
+    rows: list[list[object]] = []
+    ratios = []
+    for name, r in results.items():
+        direct, modal, printed = r["direct"], r["modal"], r["printed"]
+        assert isinstance(direct, dict) and isinstance(modal, dict) and isinstance(printed, dict)
+        for i, value in direct.items():
+            rows.append([name, f"F̂{i}", float(value), float(modal[i]), float(printed[i]), float(printed[i] / value)])
+            ratios.append(abs(printed[i] / value))
+    doc.table(["strategy", "input", "direct", "modal series", "printed", "printed ÷ direct"], rows)
+    loads = HarmonicLoads.of(points=(HarmonicPoint(at=0.5, P=0.003),))
+    w, v = harmonic_response(fig2_blade(), _CANTILEVER, 1.0, loads).amplitudes([1.0])
+    static = 0.003 * 0.5**2 * (3 - 0.5) / 6 / 1.0  # P a²(3 − a)/6B1, the weak plane untwisted
+    difference = max(abs(float(r["direct"][i]) - float(r["modal"][i])) / abs(float(r["direct"][i]))  # type: ignore[index]
+                     for r in results.values() for i in r["direct"])  # type: ignore[attr-defined]  # fmt: skip
+    doc.bullets([
+        f"The two methods agree to {difference:.1e} relative.",
+        f"Physical estimate: at ϖ = 1, far below Λ1 ≈ 4, a root translation moves the beam almost rigidly, so it "
+        f"must cancel the uncontrolled tip motion Ŵ(1) = {w[0].real:.4e}, V̂(1) = {v[0].real:.4e}: F̂2 ≈ "
+        f"{-w[0].real:.2e} and F̂4 ≈ {-v[0].real:.2e}, the size of ours. The static tip deflection of the weak plane, "
+        f"P a²(3 − a)/6B1 = {static:.2e}, is of the same size.",
+        f"The printed values are {min(ratios):.0f} to {max(ratios):.0f} times ours (with the y-plane signs "
+        "opposite): they cannot cancel a tip motion of 2.5e-4. Nothing was tuned to them.",
+    ])  # fmt: skip
+
+
+def _misprints(doc: _Document) -> None:
+    from .beam import Beam
+    from .statics import integral_functions
+
+    f = integral_functions(Beam.uniform())
+    w1, w2 = (float(x) for x in f.w(np.array([1.0]))[:2, 0])
+    doc.heading("Misprints found", 3)
+    doc.bullets([
+        f"(A12)–(A13): the text prints g6 = −w1(ξ), ḡ6 = v1(ξ). For the uniform cantilever under a unit tip shear "
+        f"that gives a tip deflection −w1(1) = {-w1:.6f} and a tip moment of −1; the corrected g6 = w2 − w1 gives "
+        f"{w2 - w1:.6f} = 1/3, the textbook PL³/3EI, and no tip moment.",
+        "Eq. (36): Byy inside the last bracket should be Bzz (compare Eqs. 12 and 32).",
+        "Eqs. (6), (8), (10), (12) and (19)–(25): γi2 multiplies the whole shear term ∂/∂ξ(Byy W'' + Byz V''), "
+        "not only its first part.",
+        "(A10)–(A11) divide by γ11, γ21, γ31, γ41, so they fail when the left end is free in any sense; pretwist "
+        "solves the static boundary-value problem directly for any ends.",
+        "Table 1, row a equals the quasi-static part alone; the entry 0.1080 is a double rounding (above).",
+        "Example 3's printed inputs are two orders of magnitude above the ones that hold the stations still "
+        "(the ratios are in the table above).",
+    ])  # fmt: skip
+
+
+# --- the NREL 5-MW blade ------------------------------------------------------------------------------
+
+
+def _nrel(doc: _Document, main_file: Path) -> None:
+    doc.heading("A real blade: the NREL 5-MW")
+    if not main_file.is_file():
+        doc.paragraph(f"The ElastoDyn main file {main_file} was not found: pass --elastodyn MAIN.dat.")
+        return
+    from .campbell import campbell_diagram
+    from .elastodyn import blade_beam, read_blade_file, read_main_file
+    from .identification import modal_report
+    from .modes import natural_frequencies
+    from .plotting import plot_campbell
+    from .problem import parse_problem
+
+    files = read_main_file(main_file)
+    blade = read_blade_file(files.blade_file)
+    beam, scaling = blade_beam(blade, files.length)
+    modes = natural_frequencies(beam, _CANTILEVER, 6)
+    report = modal_report(modes, scaling)
+    doc.paragraph(
+        f"Read from {main_file.name} and {Path(files.blade_file).name}: a {files.length:g} m blade (TipRad − HubRad), "
+        f"{blade.fraction.size} stations, with its structural twist; clamped at the root."
+    )
+    doc.table(
+        ["mode", "label", "flap fraction", "frequency (Hz)", "error estimate (Hz)"],
+        [[k + 1, report["labels"][k], float(report["flap_fraction"][k]), float(report["frequencies_hz"][k]),
+          float(scaling.hertz(modes.error_estimate[k]))] for k in range(modes.count)],
+    )  # fmt: skip
+    untwisted, _ = blade_beam(blade, files.length, twist=False)
+    polynomials = modal_report(natural_frequencies(untwisted, _CANTILEVER, 6), scaling)["elastodyn"]
+    doc.table(
+        ["block", "x²", "x³", "x⁴", "x⁵", "x⁶", "residual"],
+        [[name, *(float(c) for c in polynomials[name]), float(polynomials["residual"][name])]
+         for name in ("BldFl1Sh", "BldFl2Sh", "BldEdgSh")],
+        "ElastoDyn mode-shape polynomials (untwisted, as ElastoDyn's own modes; residual = largest deviation)",
+    )  # fmt: skip
+    doc.figure("nrel_modes.png", lambda p: _plot_nrel_modes(modes, report["labels"], scaling, p),
+               "The first four mode shapes, in metres per metre of tip motion, against x in metres")  # fmt: skip
+    rated = files.rotor_speed_rpm or 12.1
+    rpm = np.linspace(0.0, rated, 25)
+    diagram = campbell_diagram(
+        beam, _CANTILEVER, rpm * 2 * math.pi / 60 * scaling.time, 6, hub_radius=files.hub_radius / files.length,
+        precone=math.radians(files.precone_deg or 0.0),
+    )  # fmt: skip
+    hz = scaling.hertz(diagram.frequencies)
+    caption = f"Campbell diagram: six tracked modes in Hz against rpm, the 1P–6P lines, rated {rated:g} rpm"
+    doc.figure("nrel_campbell.png", lambda p: plot_campbell(rpm, hz, diagram.labels, p, si=True, rated=rated), caption)
+    doc.paragraph(
+        f"Hub radius {files.hub_radius:g} m and precone {files.precone_deg or 0.0:g}° from the main file; tracked by "
+        f"MAC (smallest {diagram.min_mac:.4f}). At {rated:g} rpm: "
+        + ", ".join(f"{label} {f:.4f} Hz" for label, f in zip(diagram.labels, hz[-1], strict=True))
+        + "."
+    )
+    problem = parse_problem({
+        "beam": {"units": "SI", "length": files.length, "elastodyn": str(Path(files.blade_file).resolve())},
+        "ends": {"left": "clamped", "right": "free"}, "excitation": {"F": {"2": "0.5*(1 - exp(-t**2))"}},
+    })  # fmt: skip
+    seconds = np.linspace(0.0, 12.0, 241)
+    transient = problem.transient_problem(tuple(scaling.tau(seconds).tolist())).solve()
+    from .plotting import plot_response
+
+    caption = "The root moved 0.5 m out of plane as W(0) = 0.5(1 − exp(−t²)) m: the blade in seconds and metres"
+    doc.figure("nrel_transient.png", lambda p: plot_response(transient, p, scaling=scaling), caption)
+    w, _ = transient.displacements(np.array([1.0]))
+    doc.paragraph(
+        f"{transient.modes.count} modes, truncation estimate {transient.truncation_estimate:.1e}; the tip peaks at "
+        f"{float(np.max(w)) * scaling.length:.3f} m and rings about 0.5 m at the first flap frequency."
+    )
+
+
+def _plot_nrel_modes(modes: Any, labels: Sequence[str], scaling: Any, path: Path) -> None:
+    from .plotting import _pyplot, _save
+
+    plt = _pyplot()
+    xi = np.linspace(0.0, 1.0, 201)
+    shapes = modes.shapes(xi)
+    figure, axes = plt.subplots(1, 4, figsize=(13, 3.4), sharey=True)
+    for k, ax in enumerate(axes):
+        tip = shapes.W[k, -1] if abs(shapes.W[k, -1]) >= abs(shapes.V[k, -1]) else shapes.V[k, -1]
+        ax.plot(scaling.length * xi, shapes.W[k] / tip, "-", label="W, flapwise (m)")
+        ax.plot(scaling.length * xi, shapes.V[k] / tip, "--", label="V, edgewise (m)")
+        ax.axhline(0.0, color="0.7", lw=0.6)
+        ax.set_title(f"{labels[k]}: {float(scaling.hertz(modes.frequencies[k])):.4f} Hz", fontsize=10)
+        ax.set_xlabel("x (m)")
+        ax.grid(True, alpha=0.3)
+    axes[0].set_ylabel("displacement (m)")
+    axes[0].legend(fontsize=8)
+    figure.tight_layout()
+    _save(figure, path)
+
+
+# --- the evidence ----------------------------------------------------------------------------------
+
+
+def _evidence(doc: _Document) -> None:
+    from .evidence import gather
+
+    doc.heading("The evidence")
+    doc.paragraph(
+        "Each claim against a closed form or an independent method; tests/test_evidence.py asserts these same "
+        "checks, and VALIDATION.md lists the finer ones of the test suite."
+    )
+    rows = [[e.capability, e.claim, e.method, e.error, e.tolerance, e.passed] for e in gather()]
+    doc.table(["capability", "claim", "independent method", "measured error", "tolerance", "holds"], rows)
+
+
+def _benchmarks(doc: _Document, folder: Path) -> None:
+    doc.heading("Benchmarks against the peers", 3)
+    files = sorted(folder.glob("*.json")) if folder.is_dir() else []
+    if not files:
+        doc.paragraph(f"No benchmark results in {folder}: run `make bench`, which writes them there.")
+        return
+    rows: list[list[object]] = []
+    for path in files:
+        try:
+            data = json.loads(path.read_text())
+        except (OSError, json.JSONDecodeError):
+            continue
+        when = time.strftime("%Y-%m-%d", time.gmtime(os.path.getmtime(path)))
+        for key, value in _ratios(data):
+            rows.append([path.stem, key, float(value), when])
+    doc.paragraph(
+        "Ratios of process CPU time (one BLAS thread, medians of several runs) of the strongest fair baseline over "
+        "pretwist, from the benchmarks' JSON (the date is the file's)."
+    )
+    doc.table(["benchmark", "ratio", "value", "measured on"], rows)
+
+
+def _is_ratio(name: str, value: object) -> bool:
+    numeric = isinstance(value, int | float) and not isinstance(value, bool)
+    return numeric and ("ratio" in name or "speedup" in name)
+
+
+def _ratios(data: Any, prefix: str = "") -> list[tuple[str, float]]:
+    out: list[tuple[str, float]] = []
+    if isinstance(data, dict):
+        for key, value in data.items():
+            name = f"{prefix}{key}"
+            if isinstance(value, dict | list):
+                out += _ratios(value, name + ".")
+            elif _is_ratio(name, value):
+                out.append((name, float(value)))
+    return out
