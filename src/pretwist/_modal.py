@@ -35,6 +35,15 @@ class ModeShapes(NamedTuple):
     ``moment_W`` is Mw = Byy Ŵ'' + Byz V̂'' (= −Mz), ``shear_W`` is Sw = Mw' − T Ŵ'
     (the operator's shear, :func:`pretwist.operator.shears`); the ``_V`` fields are
     Mv = Bzz V̂'' + Byz Ŵ'' and Mv' − T V̂'.
+
+    Examples
+    --------
+    >>> from pretwist import natural_frequencies
+    >>> cantilever = Ends.from_restraints(left="clamped", right="free")
+    >>> modes = natural_frequencies(Beam.fixed_frame(Byy=1.0, Bzz=4.0), cantilever, 1)
+    >>> shapes = modes.shapes(np.array([0.0, 1.0]))
+    >>> np.round(shapes.W[0], 6), np.round(shapes.moment_W[0], 6) + 0.0  # εn = 1: tip 2, root moment 2(βL)²
+    (array([0., 2.]), array([7.032031, 0.      ]))
     """
 
     W: FloatArray
@@ -70,6 +79,13 @@ class Modes:
         The solver that produced them.
     resolution
         A short description of the discretisation (e.g. "1 element, p = 36").
+
+    Examples
+    --------
+    >>> from pretwist import natural_frequencies
+    >>> modes = natural_frequencies(Beam.uniform(), Ends.from_restraints(left="clamped", right="free"), 2)
+    >>> modes.count, np.round(modes.norms(), 10)
+    (2, array([1., 1.]))
     """
 
     beam: Beam
@@ -157,6 +173,12 @@ def span_quadrature(beam: Beam, count: int, stations: tuple[float, ...] = ()) ->
     about n/2 half-waves over the span, so a piece needs points in proportion to
     its share of them (on one piece, [0, 1], this is the former rule, 3·count + 32
     with a floor of 64; a 49-station table no longer gets that on each of its 48).
+
+    Examples
+    --------
+    >>> points, weights = span_quadrature(Beam.uniform(), 4)
+    >>> round(float(weights.sum()), 14), bool(np.all(np.diff(points) > 0))
+    (1.0, True)
     """
     edges = np.unique(np.array([0.0, *beam.breakpoints, *stations, 1.0], dtype=float))
     xs, ws = [], []

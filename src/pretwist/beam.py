@@ -44,7 +44,14 @@ _MAX_DIMENSIONLESS = 1e12
 
 
 class Section(NamedTuple):
-    """Section properties at an array of stations; every field has the shape of ξ."""
+    """Section properties at an array of stations; every field has the shape of ξ.
+
+    Examples
+    --------
+    >>> s = Beam.principal(B1=1.0, B2=4.0, twist="pi/2*xi").section(np.array([0.0, 1.0]))
+    >>> np.round(s.Byy, 12), np.round(s.Bzz, 12)
+    (array([1., 4.]), array([4., 1.]))
+    """
 
     Byy: FloatArray
     Bzz: FloatArray

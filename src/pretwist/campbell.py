@@ -72,6 +72,12 @@ class Campbell:
         The smallest MAC between neighbouring speeds along any track (after refinement).
     refined_speeds
         The speeds inserted between the requested ones to resolve ambiguous matches.
+
+    Examples
+    --------
+    >>> c = campbell_diagram(Beam.uniform(), Ends.from_restraints(left="clamped", right="free"), [0.0, 1.0], 1)
+    >>> c.frequencies.shape, c.labels
+    ((2, 1), ('flap 1',))
     """
 
     speeds: FloatArray

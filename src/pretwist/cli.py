@@ -621,7 +621,13 @@ def _run_stiffness(args: argparse.Namespace) -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``pretwist`` command; returns the exit status."""
+    """Entry point of the ``pretwist`` command; returns the exit status.
+
+    Examples
+    --------
+    >>> main(["modes", "--count", "0"])  # a bad count: one error line on stderr, status 2
+    2
+    """
     parser = _build_parser()
     args = parser.parse_args(argv)
     try:

@@ -55,6 +55,14 @@ class Control:
         Largest |Ŵ|, |V̂| left at the stations (0 up to round-off unless least-squares).
     effort
         ‖F̂‖₂.
+
+    Examples
+    --------
+    >>> from pretwist.harmonic import HarmonicLoads, HarmonicPoint
+    >>> tip = HarmonicLoads.of(points=(HarmonicPoint(at=1.0, P=1.0),))
+    >>> c = control(Beam.uniform(), Ends.from_restraints(left="clamped", right="free"), 1.0, tip, [1.0], [2, 4])
+    >>> sorted(c.inputs), bool(abs(c.amplitudes([1.0])[0][0]) < 1e-12)
+    ([2, 4], True)
     """
 
     stations: tuple[float, ...]
@@ -132,6 +140,18 @@ def control(
     :func:`~pretwist.harmonic.harmonic_response` (``method="modal"`` with ``modes=``
     computed Modes or a count, ``tolerance``, ``eigensolver``, ``mode_tolerance``),
     applied to the uncontrolled and to every unit response.
+
+    Examples
+    --------
+    A unit tip force on a uniform cantilever at ϖ = 1: the root translation F̂2 that holds the tip
+    still, a little under the static tip deflection 1/3 that a rigid translation would cancel (V is
+    not loaded, so F̂4 = 0).
+
+    >>> from pretwist.harmonic import HarmonicLoads, HarmonicPoint
+    >>> tip = HarmonicLoads.of(points=(HarmonicPoint(at=1.0, P=1.0),))
+    >>> c = control(Beam.uniform(), Ends.from_restraints(left="clamped", right="free"), 1.0, tip, [1.0], [2, 4])
+    >>> round(c.inputs[2], 6), round(c.inputs[4], 12)
+    (-0.318469, 0.0)
     """
     st, chosen = _check_choice(stations, inputs)
     base, units = _responses(beam, ends, omega, loads, chosen, options)
@@ -238,6 +258,14 @@ def search_controls(
 
     The uncontrolled and the eight unit responses are solved once and shared; ``options``
     as in :func:`control`.
+
+    Examples
+    --------
+    >>> from pretwist.harmonic import HarmonicLoads, HarmonicPoint
+    >>> tip = HarmonicLoads.of(points=(HarmonicPoint(at=1.0, P=1.0),))
+    >>> best = search_controls(Beam.uniform(), Ends.from_restraints(left="clamped", right="free"), 1.0, tip, [1.0])[0]
+    >>> sorted(best.inputs), round(best.inputs[2], 6)  # F̂3 = 0: the V plane is not loaded
+    ([2, 3], -0.318469)
     """
     st, _ = _check_choice(stations, [1])
     base, units = _responses(beam, ends, omega, loads, tuple(range(1, 9)), options)

@@ -46,7 +46,15 @@ _NUMBER = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eEdD][+-]?\d+)?$")
 
 @dataclass(frozen=True, kw_only=True)
 class BladeFile:
-    """The contents of an ElastoDyn blade file, as given (before the adjustment factors)."""
+    """The contents of an ElastoDyn blade file, as given (before the adjustment factors).
+
+    Examples
+    --------
+    >>> NREL_BLADE = Path(__file__).parents[3] / "shared" / "data" / "NRELOffshrBsline5MW_Blade.dat"
+    >>> blade = read_blade_file(NREL_BLADE)
+    >>> blade.fraction.size, blade.adjust_mass
+    (49, 1.04536)
+    """
 
     path: str
     fraction: FloatArray  # BlFract, (n,)
@@ -100,6 +108,13 @@ def read_blade_file(path: str | os.PathLike[str], *, field: str = "--blade") -> 
     the option or key that gave the path, in the message if it cannot be read.
 
     Every number is checked; a mistake raises InvalidInputError naming ``path:line``.
+
+    Examples
+    --------
+    >>> NREL_BLADE = Path(__file__).parents[3] / "shared" / "data" / "NRELOffshrBsline5MW_Blade.dat"
+    >>> blade = read_blade_file(NREL_BLADE)  # the NREL 5-MW blade of ../shared/data
+    >>> float(blade.flap[0]), float(blade.twist_deg[0])
+    (18110000000.0, 13.308)
     """
     name, lines = _read_text(path, field)
     stations, at = _scalar(lines, "--blade", "NBlInpSt", name)
@@ -180,7 +195,15 @@ class MainFile:
 
 
 def read_main_file(path: str | os.PathLike[str]) -> MainFile:
-    """Read TipRad, HubRad, PreCone(1), RotSpeed and BldFile(1) of an ElastoDyn main file."""
+    """Read TipRad, HubRad, PreCone(1), RotSpeed and BldFile(1) of an ElastoDyn main file.
+
+    Examples
+    --------
+    >>> NREL_BLADE = Path(__file__).parents[3] / "shared" / "data" / "NRELOffshrBsline5MW_Blade.dat"
+    >>> main = read_main_file(NREL_BLADE.with_name("NRELOffshrBsline5MW_Onshore_ElastoDyn.dat"))
+    >>> main.length, main.hub_radius, main.precone_deg, main.rotor_speed_rpm
+    (61.5, 1.5, -2.5, 12.1)
+    """
     name, lines = _read_text(path, "--elastodyn")
     tip, k_tip = _scalar(lines, "--elastodyn", "TipRad", name)
     hub, _ = _scalar(lines, "--elastodyn", "HubRad", name)
@@ -220,6 +243,13 @@ def blade_beam(blade: BladeFile, length: float, *, twist: bool = True) -> tuple[
     B1 = AdjFlSt·FlpStff / EI_ref, B2 = AdjEdSt·EdgStff / EI_ref, M = AdjBlMs·BMassDen / m_ref,
     θ = StrcTwst in radians (zero with ``twist=False``), all piecewise linear in ξ = BlFract,
     with EI_ref and m_ref the adjusted root values.
+
+    Examples
+    --------
+    >>> NREL_BLADE = Path(__file__).parents[3] / "shared" / "data" / "NRELOffshrBsline5MW_Blade.dat"
+    >>> beam, scaling = blade_beam(read_blade_file(NREL_BLADE), 61.5)
+    >>> round(float(scaling.rigidity) / 1e9, 5), float(beam.section(np.array([0.0])).M[0])
+    (18.11, 1.0)
     """
     if isinstance(length, bool) or not isinstance(length, int | float) or not (0 < length < math.inf):
         raise InvalidInputError("--length", length, "the blade length in metres, positive")

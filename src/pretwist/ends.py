@@ -50,7 +50,13 @@ STATE_NAMES: tuple[str, ...] = ("W", "W'", "Mw", "Sw", "V", "V'", "Mv", "Sv")
 
 
 def input_index(key: object, field_name: str) -> int:
-    """A boundary-input index 1..8 (the paper's numbering), from an int or its text."""
+    """A boundary-input index 1..8 (the paper's numbering), from an int or its text.
+
+    Examples
+    --------
+    >>> input_index("6", "excitation.F")
+    6
+    """
     try:
         i = int(str(key).strip())
     except ValueError:
@@ -61,7 +67,13 @@ def input_index(key: object, field_name: str) -> int:
 
 
 class Restraint(enum.Enum):
-    """Named end conditions: (rotational β, translational β) in one plane."""
+    """Named end conditions: (rotational β, translational β) in one plane.
+
+    Examples
+    --------
+    >>> Restraint("hinged").betas
+    (0.0, inf)
+    """
 
     CLAMPED = "clamped"
     FREE = "free"
@@ -92,7 +104,13 @@ class Restraint(enum.Enum):
 
 
 class Plane(enum.Enum):
-    """A bending plane: Z carries W (β1, β2, β5, β6), Y carries V (β3, β4, β7, β8)."""
+    """A bending plane: Z carries W (β1, β2, β5, β6), Y carries V (β3, β4, β7, β8).
+
+    Examples
+    --------
+    >>> Plane.Y.offsets
+    (2, 3)
+    """
 
     Z = "z"
     Y = "y"

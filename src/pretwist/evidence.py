@@ -34,7 +34,13 @@ _CANTILEVER_ROOTS = (1.875104068711961, 4.694091132974175, 7.854757438237613, 10
 
 @dataclass(frozen=True)
 class Evidence:
-    """One claim and how well it holds: ``error`` (measured) against ``tolerance`` (the bar)."""
+    """One claim and how well it holds: ``error`` (measured) against ``tolerance`` (the bar).
+
+    Examples
+    --------
+    >>> Evidence("modes", "a claim", "a method", 1e-12, 1e-10).passed
+    True
+    """
 
     capability: str
     claim: str
@@ -251,5 +257,11 @@ EVIDENCE: tuple[Callable[[], Evidence], ...] = (
 
 
 def gather(checks: tuple[Callable[[], Evidence], ...] = EVIDENCE) -> list[Evidence]:
-    """Run ``checks`` and return their evidence, in order."""
+    """Run ``checks`` and return their evidence, in order.
+
+    Examples
+    --------
+    >>> [e.passed for e in gather(EVIDENCE[:2])]
+    [True, True]
+    """
     return [check() for check in checks]

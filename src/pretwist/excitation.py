@@ -32,7 +32,15 @@ FloatArray = NDArray[np.float64]
 
 @dataclass(frozen=True, kw_only=True)
 class PointLoad:
-    """Concentrated loads P(τ) δ(ξ − at) in z and Q(τ) δ(ξ − at) in y."""
+    """Concentrated loads P(τ) δ(ξ − at) in z and Q(τ) δ(ξ − at) in y.
+
+    Examples
+    --------
+    >>> from pretwist.timefunctions import as_time_function
+    >>> p = PointLoad(at=0.5, P=as_time_function("sin(tau)", field_name="P"))
+    >>> p.at, float(p.P(np.array([np.pi / 2]))[0])
+    (0.5, 1.0)
+    """
 
     at: float
     P: TimeFunction = field(default_factory=TimeFunction.zero)
@@ -119,7 +127,14 @@ class Excitation:
 
 @dataclass(frozen=True, kw_only=True)
 class InitialConditions:
-    """W0(ξ), V0(ξ), Ẇ0(ξ), V̇0(ξ) of Eq. (14); all zero by default."""
+    """W0(ξ), V0(ξ), Ẇ0(ξ), V̇0(ξ) of Eq. (14); all zero by default.
+
+    Examples
+    --------
+    >>> ic = InitialConditions.of(W0="sin(pi*xi)")
+    >>> round(float(ic.W0(np.array([0.5]))[0]), 12)
+    1.0
+    """
 
     W0: Law = field(default_factory=lambda: Law.constant(0.0))
     V0: Law = field(default_factory=lambda: Law.constant(0.0))

@@ -337,7 +337,14 @@ class Expression:
 
 
 def parse_expression(text: str, *, variables: tuple[str, ...] = ("xi",), field: str = "expression") -> Expression:
-    """Parse ``text`` against the whitelist, or raise :class:`ExpressionError` naming ``field``."""
+    """Parse ``text`` against the whitelist, or raise :class:`ExpressionError` naming ``field``.
+
+    Examples
+    --------
+    >>> f = parse_expression("1 - 0.1*xi")
+    >>> f(xi=np.array([0.0, 1.0])), f.derivative("xi")(xi=np.array([0.5]))
+    (array([1. , 0.9]), array([-0.1]))
+    """
     if not isinstance(text, str):
         raise ExpressionError(field, text, "an expression must be a string")
     if len(text) > _MAX_LENGTH:

@@ -45,7 +45,13 @@ ComplexArray = NDArray[np.complex128]
 
 @dataclass(frozen=True, kw_only=True)
 class HarmonicPoint:
-    """Point load amplitudes P̂ (z) and Q̂ (y) at ``at``."""
+    """Point load amplitudes P̂ (z) and Q̂ (y) at ``at``.
+
+    Examples
+    --------
+    >>> HarmonicPoint(at=0.5, P=0.003).Q
+    0.0
+    """
 
     at: float
     P: float = 0.0
@@ -77,6 +83,12 @@ class HarmonicLoads:
 
     ``F``, ``Fstar``: amplitudes of Fᵢ and F*ᵢ (keys 1..8); ``P``, ``Q``: distributed
     amplitude laws of ξ; ``points``: point loads.
+
+    Examples
+    --------
+    >>> loads = HarmonicLoads.of(F={2: 1e-3}, points=(HarmonicPoint(at=0.5, P=0.003),))
+    >>> len(loads.points), loads.F
+    (1, {2: 0.001})
     """
 
     F: Mapping[int, float] = field(default_factory=dict)
@@ -137,6 +149,13 @@ class HarmonicResponse:
         The estimated max-norm error of Ŵ, V̂: the modal series' truncation
         estimate, or the direct method's discretisation estimate (the difference
         between two collocation degrees on its final sub-elements).
+
+    Examples
+    --------
+    >>> tip = HarmonicLoads.of(points=(HarmonicPoint(at=1.0, P=1.0),))
+    >>> r = harmonic_response(Beam.uniform(), Ends.from_restraints(left="clamped", right="free"), 0.0, tip)
+    >>> round(float(r.amplitudes([1.0])[0][0].real), 12)  # static: PL³/3EI
+    0.333333333333
     """
 
     omega: float
@@ -309,6 +328,14 @@ def frequency_response(
     """Complex amplitudes Ŵ, V̂ over a band of ϖ by the modal series: (n_omega, n_xi) each.
 
     Undamped sweeps stay finite off the resonances; a grid point on a resonance raises.
+
+    Examples
+    --------
+    >>> tip = HarmonicLoads.of(points=(HarmonicPoint(at=1.0, P=1.0),))
+    >>> cantilever = Ends.from_restraints(left="clamped", right="free")
+    >>> w, v = frequency_response(Beam.uniform(), cantilever, [0.0, 1.0], tip, [1.0])
+    >>> w.shape, round(float(w[0, 0].real), 8)
+    ((2, 1), 0.33333333)
     """
     w = np.atleast_1d(np.asarray(omegas, dtype=float))
     if w.ndim != 1 or w.size == 0 or not np.all(np.isfinite(w)) or np.any(w < 0):

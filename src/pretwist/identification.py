@@ -34,7 +34,16 @@ FloatArray = NDArray[np.float64]
 
 
 def flap_fractions(modes: Modes) -> FloatArray:
-    """φ_flap of each mode, in [0, 1]; shape (count,)."""
+    """φ_flap of each mode, in [0, 1]; shape (count,).
+
+    Examples
+    --------
+    >>> from pretwist import Beam, Ends, natural_frequencies
+    >>> cantilever = Ends.from_restraints(left="clamped", right="free")
+    >>> modes = natural_frequencies(Beam.principal(B1=1.0, B2=10.0), cantilever, 2)
+    >>> np.round(flap_fractions(modes), 12)  # untwisted: flap 1 (W), then edge 1 (V, √10 × 3.516)
+    array([1., 0.])
+    """
     return quadrature_flap_fractions(ModalQuadrature.of(modes.beam, modes), modes.beam.twist)
 
 
@@ -58,7 +67,13 @@ def quadrature_flap_fractions(q: ModalQuadrature, twist: Law | None) -> FloatArr
 
 
 def mode_labels(fractions: FloatArray) -> list[str]:
-    """``flap k`` or ``edge k`` for each mode, numbered within each family."""
+    """``flap k`` or ``edge k`` for each mode, numbered within each family.
+
+    Examples
+    --------
+    >>> mode_labels(np.array([0.99, 0.02, 0.97]))
+    ['flap 1', 'edge 1', 'flap 2']
+    """
     counts = {"flap": 0, "edge": 0}
     labels = []
     for fraction in fractions:
@@ -80,6 +95,15 @@ def elastodyn_polynomials(modes: Modes) -> dict[str, object]:
     1 at the tip, by :func:`~pretwist.elastodyn.mode_polynomial` on :data:`FIT_STATIONS`.
     Raises InvalidInputError unless the ends are clamped at ξ = 0 and free at ξ = 1 and the
     modes include two flap modes and one edge mode.
+
+    Examples
+    --------
+    >>> from pretwist import Beam, natural_frequencies
+    >>> cantilever = Ends.from_restraints(left="clamped", right="free")
+    >>> modes = natural_frequencies(Beam.principal(B1=1.0, B2=10.0), cantilever, 4)
+    >>> p = elastodyn_polynomials(modes)
+    >>> round(float(sum(p["BldFl1Sh"])), 12), bool(p["residual"]["BldFl1Sh"] < 0.01)
+    (1.0, True)
     """
     if modes.ends != Ends.from_restraints(left="clamped", right="free"):
         allowed = "ElastoDyn mode shapes are of a blade clamped at the root, free at the tip"
@@ -103,7 +127,16 @@ def elastodyn_polynomials(modes: Modes) -> dict[str, object]:
 
 
 def modes_for_polynomials(modes: Modes) -> Modes:
-    """``modes``, or more of the same beam's modes, enough to hold flap 1, flap 2 and edge 1."""
+    """``modes``, or more of the same beam's modes, enough to hold flap 1, flap 2 and edge 1.
+
+    Examples
+    --------
+    >>> from pretwist import Beam, natural_frequencies
+    >>> cantilever = Ends.from_restraints(left="clamped", right="free")
+    >>> modes = natural_frequencies(Beam.principal(B1=1.0, B2=10.0), cantilever, 2)
+    >>> modes_for_polynomials(modes).count >= 3  # enough for two flap modes and one edge mode
+    True
+    """
     from .modes import natural_frequencies
 
     current = modes
@@ -121,7 +154,16 @@ def modes_for_polynomials(modes: Modes) -> Modes:
 def modal_report(modes: Modes, scaling: Scaling | None) -> dict[str, Any]:
     """Labels, flap fractions, frequencies in Hz (with an SI ``scaling``) and, for a blade
     clamped at the root and free at the tip, the ElastoDyn polynomials: what ``pretwist
-    modes --json`` adds to :meth:`Modes.to_dict`."""
+    modes --json`` adds to :meth:`Modes.to_dict`.
+
+    Examples
+    --------
+    >>> from pretwist import Beam, natural_frequencies
+    >>> cantilever = Ends.from_restraints(left="clamped", right="free")
+    >>> modes = natural_frequencies(Beam.principal(B1=1.0, B2=10.0), cantilever, 4)
+    >>> modal_report(modes, None)["labels"]  # 3.516, 11.12 (√10 × 3.516), 22.03, 61.70
+    ['flap 1', 'edge 1', 'flap 2', 'flap 3']
+    """
     fractions = flap_fractions(modes)
     report: dict[str, Any] = {"labels": mode_labels(fractions), "flap_fraction": fractions}
     if scaling is not None:

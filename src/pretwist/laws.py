@@ -42,7 +42,13 @@ FloatArray = NDArray[np.float64]
 
 
 class Interpolation(enum.Enum):
-    """How a table law is read between its stations."""
+    """How a table law is read between its stations.
+
+    Examples
+    --------
+    >>> Interpolation("pchip")
+    <Interpolation.PCHIP: 'pchip'>
+    """
 
     LINEAR = "linear"
     PCHIP = "pchip"
@@ -59,7 +65,13 @@ class Interpolation(enum.Enum):
 
 
 class LawKind(enum.Enum):
-    """How a :class:`Law` was given."""
+    """How a :class:`Law` was given.
+
+    Examples
+    --------
+    >>> as_law("1 - 0.1*xi").kind
+    <LawKind.EXPRESSION: 'expression'>
+    """
 
     CONSTANT = "constant"
     EXPRESSION = "expression"
@@ -255,6 +267,11 @@ def as_law(value: object, *, field_name: str = "law", interpolation: Interpolati
     a callable; a mapping ``{"xi": [...], "value": [...]}`` with an optional
     ``"interpolation"`` (else ``interpolation``); or a sequence of
     ``(xi, value)`` pairs.
+
+    Examples
+    --------
+    >>> as_law({"xi": [0.0, 1.0], "value": [1.0, 0.5]})(np.array([0.5]))
+    array([0.75])
     """
     if isinstance(value, Law):
         return value

@@ -83,6 +83,11 @@ class EigenSolver(Protocol):
     :mod:`pretwist.modes`, and an ``error_estimate`` per mode that is never below
     the true error; meet ``tolerance`` (relative) or raise
     :class:`~pretwist.errors.ConvergenceError`, never return a worse answer silently.
+
+    Examples
+    --------
+    >>> isinstance(GalerkinSolver(), EigenSolver)
+    True
     """
 
     def __call__(self, beam: Beam, ends: Ends, count: int, tolerance: float) -> Modes: ...
@@ -95,6 +100,13 @@ class GalerkinSolver:
     ``max_unknowns`` caps the degrees of freedom of a sparse model (memory grows
     linearly with them: about 3 KiB each); a solve that would need more raises
     :class:`~pretwist.errors.ConvergenceError` saying so.
+
+    Examples
+    --------
+    >>> modes = natural_frequencies(Beam.uniform(), Ends.from_restraints(left="clamped", right="free"), 1,
+    ...                             method=GalerkinSolver())
+    >>> round(float(modes.frequencies[0]), 8)
+    3.51601527
     """
 
     max_unknowns: int = 2_000_000
@@ -105,7 +117,15 @@ class GalerkinSolver:
 
 @dataclass(frozen=True)
 class TransferSolver:
-    """The paper's transfer-matrix eigen-solver as a value (``method="transfer"``)."""
+    """The paper's transfer-matrix eigen-solver as a value (``method="transfer"``).
+
+    Examples
+    --------
+    >>> modes = natural_frequencies(Beam.uniform(), Ends.from_restraints(left="clamped", right="free"), 1,
+    ...                             method=TransferSolver())
+    >>> round(float(modes.frequencies[0]), 8), modes.method
+    (3.51601527, 'transfer')
+    """
 
     def __call__(self, beam: Beam, ends: Ends, count: int, tolerance: float) -> Modes:
         from .transfer import transfer_modes

@@ -65,6 +65,12 @@ class Coefficients(NamedTuple):
 
     ``Czz, Cyz, Cyy`` is B⁻¹, formed as :meth:`Beam.compliance` forms it (exact to
     rounding for principal beams however stiff B2/B1 is).
+
+    Examples
+    --------
+    >>> c = BeamOperator.of(Beam.principal(B1=1.0, B2=4.0)).at(np.array([0.5]))
+    >>> float(c.Byy[0]), float(c.Czz[0])
+    (1.0, 1.0)
     """
 
     Byy: FloatArray
@@ -81,7 +87,14 @@ class Coefficients(NamedTuple):
 
 @dataclass(frozen=True)
 class BeamOperator:
-    """The operator of a beam: its coefficient functions and what they imply."""
+    """The operator of a beam: its coefficient functions and what they imply.
+
+    Examples
+    --------
+    >>> c = BeamOperator.of(Beam.uniform().rotating(2.0)).at(np.array([0.0, 1.0]))
+    >>> c.T, c.kV  # T = η²(1 − ξ²)/2, spin softening −η² M in plane
+    (array([2., 0.]), array([-4., -4.]))
+    """
 
     beam: Beam
 
@@ -194,6 +207,12 @@ def stiffness_terms(c: Coefficients, *, bending: str = "curvature") -> tuple[tup
     energy as [Mw Mv] B⁻¹ [Mw Mv]ᵀ in the moments of the state (its complementary form,
     for the state-based solvers; fields ``"Mw"``, ``"Mv"``).  The tension and spring
     terms follow in both cases; terms whose coefficient is zero everywhere are left out.
+
+    Examples
+    --------
+    >>> c = BeamOperator.of(Beam.uniform()).at(np.array([0.5]))
+    >>> [(a, b) for _, a, b in stiffness_terms(c)][:2]
+    [("W''", "W''"), ("W''", "V''")]
     """
     if bending == "curvature":
         terms: list[tuple[FloatArray, str, str]] = [
@@ -210,7 +229,14 @@ def stiffness_terms(c: Coefficients, *, bending: str = "curvature") -> tuple[tup
 
 
 def mass_terms(c: Coefficients) -> tuple[tuple[FloatArray, str, str], ...]:
-    """The bilinear terms of 2T/λ, the kinetic energy: ∫ M (W² + V²) dξ (Eq. 44's product)."""
+    """The bilinear terms of 2T/λ, the kinetic energy: ∫ M (W² + V²) dξ (Eq. 44's product).
+
+    Examples
+    --------
+    >>> c = BeamOperator.of(Beam.uniform()).at(np.array([0.5]))
+    >>> [(a, b) for _, a, b in mass_terms(c)]
+    [('W', 'W'), ('V', 'V')]
+    """
     return ((c.M, "W", "W"), (c.M, "V", "V"))
 
 
@@ -222,6 +248,12 @@ def state_matrix(c: Coefficients) -> tuple[FloatArray, FloatArray]:
     """The state equation y' = (A0 + λ A1) y; returns A0 (…, 8, 8) and the mass M (…) of A1.
 
     A1 has only the two entries A1[3, 0] = A1[7, 4] = M (Sw' and Sv' gain λ M W, λ M V).
+
+    Examples
+    --------
+    >>> a0, mass = state_matrix(BeamOperator.of(Beam.uniform()).at(np.array([0.5])))
+    >>> a0.shape, mass
+    ((1, 8, 8), array([1.]))
     """
     A0 = np.zeros(c.M.shape + (8, 8))
     A0[..., 0, 1] = 1.0
@@ -243,5 +275,11 @@ def moments(c: Coefficients, curvature_W: FloatArray, curvature_V: FloatArray) -
 def shears(
     T: FloatArray, moment_slope_W: FloatArray, moment_slope_V: FloatArray, slope_W: FloatArray, slope_V: FloatArray
 ) -> tuple[FloatArray, FloatArray]:
-    """Sw = Mw' − T W' and Sv = Mv' − T V': the end forces conjugate to W and V."""
+    """Sw = Mw' − T W' and Sv = Mv' − T V': the end forces conjugate to W and V.
+
+    Examples
+    --------
+    >>> shears(np.array([2.0]), np.array([1.0]), np.array([0.0]), np.array([0.5]), np.array([0.0]))
+    (array([0.]), array([0.]))
+    """
     return moment_slope_W - T * slope_W, moment_slope_V - T * slope_V

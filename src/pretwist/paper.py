@@ -39,12 +39,24 @@ _ = np
 
 
 def fig2_blade(twist: str | float = FIG2_LAWS["twist"]) -> Beam:
-    """The tapered blade of Figs. 2–3, with the twist law ``twist`` (default θ = πξ)."""
+    """The tapered blade of Figs. 2–3, with the twist law ``twist`` (default θ = πξ).
+
+    Examples
+    --------
+    >>> fig2_blade().section(np.array([0.0])).Byy  # θ(0) = 0: Byy = B1(0)
+    array([1.])
+    """
     return Beam.principal(B1=FIG2_LAWS["B1"], B2=FIG2_LAWS["B2"], twist=twist, M=FIG2_LAWS["M"])
 
 
 def fig2_beam_toml(twist: str = FIG2_LAWS["twist"]) -> str:
-    """The blade's ``[beam]`` table for a problem file."""
+    """The blade's ``[beam]`` table for a problem file.
+
+    Examples
+    --------
+    >>> fig2_beam_toml("xi").splitlines()[3]
+    'twist = "xi"'
+    """
     laws = {**FIG2_LAWS, "twist": twist}
     return "[beam]\n" + "\n".join(f'{name} = "{laws[name]}"' for name in ("B1", "B2", "twist", "M"))
 
@@ -69,7 +81,13 @@ TABLE1_PRINTED = {
 
 
 def table1(tolerance: float = 1e-9) -> Transient:
-    """Example 1: the clamped–hinged uniform beam whose hinge moves as F6 = 0.01τ² (Eq. 56)."""
+    """Example 1: the clamped–hinged uniform beam whose hinge moves as F6 = 0.01τ² (Eq. 56).
+
+    Examples
+    --------
+    >>> round(float(table1().displacements(np.array([1.0]))[0][-1, 0]), 12)  # the hinge at τ = 5: 0.01τ²
+    0.25
+    """
     from .excitation import Excitation
     from .response import transient_response
 
@@ -100,7 +118,14 @@ def _fig2_load() -> HarmonicLoads:
 
 def fig2_curves(phis: np.ndarray) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """Fig. 2: the tip amplitudes (Ŵ(1), V̂(1)) under P = 0.003 sin τ at ξ = 0.5, ϖ = 1, against
-    the tip angle Φ, for each law of :data:`FIG2_TWIST_LAWS` (the direct solution, Eq. 60)."""
+    the tip angle Φ, for each law of :data:`FIG2_TWIST_LAWS` (the direct solution, Eq. 60).
+
+    Examples
+    --------
+    >>> w, v = fig2_curves(np.array([0.0]))["θ = ξΦ"]
+    >>> round(float(w[0]), 8), float(v[0])  # untwisted: the load bends the weak plane only
+    (0.00034478, 0.0)
+    """
     from .harmonic import harmonic_response
 
     loads = _fig2_load()
@@ -120,7 +145,14 @@ def fig2_curves(phis: np.ndarray) -> dict[str, tuple[np.ndarray, np.ndarray]]:
 def example3() -> dict[str, dict[str, object]]:
     """Example 3 by both methods: for each strategy of :data:`EXAMPLE3_PRINTED`, the inputs F̂i of
     the direct solution (Eqs. 64–66 on the exact harmonic states) and of the modal series
-    (61)–(63), beside the printed ones, with the direct system's condition number and residual."""
+    (61)–(63), beside the printed ones, with the direct system's condition number and residual.
+
+    Examples
+    --------
+    >>> r = example3()["tip, inputs 2 and 4"]
+    >>> round(r["direct"][2], 10), r["printed"][2]
+    (-0.0002287664, -0.04757)
+    """
     from .control import control
     from .harmonic import HarmonicLoads, harmonic_response
 
@@ -146,7 +178,14 @@ def example3() -> dict[str, dict[str, object]]:
 
 def fig3_cases(xi: np.ndarray) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """Fig. 3: Ŵ(ξ), V̂(ξ) of the θ = πξ cantilever without control and under each strategy of
-    Example 3."""
+    Example 3.
+
+    Examples
+    --------
+    >>> cases = fig3_cases(np.array([1.0]))
+    >>> len(cases), bool(abs(cases["b: inputs 2,4 hold ξ = 1.0"][0][0]) < 1e-12)
+    (4, True)
+    """
     from .control import control
     from .harmonic import harmonic_response
 

@@ -46,7 +46,17 @@ _MAX_PANELS = 24
 
 def plot_modes(modes: Modes, path: str | Path, *, points: int = 201, scaling: Scaling | None = None) -> None:
     """W (solid) and V (dashed) of every mode against ξ, one panel per mode; with an SI
-    ``scaling``, against x in metres, with the frequencies in Hz and the flap/edge labels."""
+    ``scaling``, against x in metres, with the frequencies in Hz and the flap/edge labels.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pretwist import Beam, Ends, natural_frequencies
+    >>> path = Path(tempfile.mkdtemp()) / "modes.png"
+    >>> plot_modes(natural_frequencies(Beam.uniform(), Ends.from_restraints(left="clamped", right="free"), 2), path)
+    >>> path.stat().st_size > 10_000
+    True
+    """
     from .identification import flap_fractions, mode_labels
 
     plt = _pyplot()
@@ -83,7 +93,21 @@ def plot_modes(modes: Modes, path: str | Path, *, points: int = 201, scaling: Sc
 
 def plot_response(result: Transient, path: str | Path, *, stations: int = 101, scaling: Scaling | None = None) -> None:
     """W and V over (ξ, τ) as two colour maps, with the tip histories below; with an SI
-    ``scaling``, over x in metres and t in seconds, displacements in metres."""
+    ``scaling``, over x in metres and t in seconds, displacements in metres.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pretwist import Beam, Ends
+    >>> from pretwist.excitation import Excitation
+    >>> from pretwist.response import transient_response
+    >>> r = transient_response(Beam.uniform(), Ends.from_restraints(left="clamped", right="hinged"),
+    ...                        Excitation.of(F={6: "0.01*tau**2"}), np.linspace(0, 2, 21))
+    >>> path = Path(tempfile.mkdtemp()) / "r.png"
+    >>> plot_response(r, path)
+    >>> path.stat().st_size > 10_000
+    True
+    """
     plt = _pyplot()
     xi = np.linspace(0.0, 1.0, stations)
     w, v = result.displacements(xi)
@@ -124,7 +148,18 @@ def plot_campbell(
     rated: float | None = None,
 ) -> None:  # fmt: skip
     """The tracked modes against rotor speed, with the 1P…6P excitation lines (Hz against rpm
-    for SI problems, Λ against η otherwise), and a vertical line at the ``rated`` speed."""
+    for SI problems, Λ against η otherwise), and a vertical line at the ``rated`` speed.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> path = Path(tempfile.mkdtemp()) / "campbell.png"
+    >>> rpm = np.linspace(0, 12, 5)
+    >>> plot_campbell(rpm, np.column_stack([0.7 + 0.001 * rpm**2, 1.1 + 0 * rpm]), ["flap 1", "edge 1"], path, si=True,
+    ...               rated=12.1)
+    >>> path.exists()
+    True
+    """
     plt = _pyplot()
     figure, ax = plt.subplots(figsize=(7.5, 5))
     for j, label in enumerate(labels):
@@ -156,7 +191,17 @@ def plot_frf(
     omega: np.ndarray, xi: np.ndarray, w: np.ndarray, v: np.ndarray, path: str | Path, *, scaling: Scaling | None = None
 ) -> None:
     """|W| and |V| against ϖ at the last station (log scale); with an SI ``scaling``, against
-    the frequency in Hz, with the amplitudes in metres at x in metres."""
+    the frequency in Hz, with the amplitudes in metres at x in metres.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> path = Path(tempfile.mkdtemp()) / "frf.png"
+    >>> w = np.array([[1.0 + 0j], [2.0 + 0j]])
+    >>> plot_frf(np.array([1.0, 2.0]), np.array([1.0]), w, 0.5 * w, path)
+    >>> path.exists()
+    True
+    """
     plt = _pyplot()
     figure, ax = plt.subplots(figsize=(7, 4))
     if scaling is None:
@@ -174,7 +219,17 @@ def plot_frf(
 
 
 def plot_fig2(phi: np.ndarray, curves: dict[str, tuple[np.ndarray, np.ndarray]], path: str | Path) -> None:
-    """Fig. 2 of the paper: tip amplitudes |W(1)|, |V(1)| against the tip pretwist Φ, per law."""
+    """Fig. 2 of the paper: tip amplitudes |W(1)|, |V(1)| against the tip pretwist Φ, per law.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> path = Path(tempfile.mkdtemp()) / "fig2.png"
+    >>> phi = np.linspace(0, np.pi, 3)
+    >>> plot_fig2(phi, {"θ = ξΦ": (np.ones(3), np.zeros(3))}, path)
+    >>> path.exists()
+    True
+    """
     plt = _pyplot()
     figure, axes = plt.subplots(1, 2, figsize=(10, 4))
     for k, (label, (w, v)) in enumerate(curves.items()):
@@ -191,7 +246,17 @@ def plot_fig2(phi: np.ndarray, curves: dict[str, tuple[np.ndarray, np.ndarray]],
 
 
 def plot_fig3(xi: np.ndarray, cases: dict[str, tuple[np.ndarray, np.ndarray]], path: str | Path) -> None:
-    """Fig. 3 of the paper: W(ξ) and V(ξ) amplitudes without and with the three controls."""
+    """Fig. 3 of the paper: W(ξ) and V(ξ) amplitudes without and with the three controls.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> path = Path(tempfile.mkdtemp()) / "fig3.png"
+    >>> xi = np.linspace(0, 1, 5)
+    >>> plot_fig3(xi, {"a: no control": (xi, -xi)}, path)
+    >>> path.exists()
+    True
+    """
     plt = _pyplot()
     figure, axes = plt.subplots(1, 2, figsize=(10, 4))
     for k, (label, (w, v)) in enumerate(cases.items()):

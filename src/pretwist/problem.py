@@ -66,6 +66,12 @@ class Problem:
 
     ``excitation``, ``initial`` and ``damping`` come from the [excitation],
     [initial] and [damping] tables (absent tables give no load, rest, and ζ = 0).
+
+    Examples
+    --------
+    >>> p = parse_problem({"beam": {"Byy": 1, "Bzz": 1}, "ends": {"left": "clamped", "right": "free"}})
+    >>> p.ends == Ends.from_restraints(left="clamped", right="free"), p.scaling is None
+    (True, True)
     """
 
     beam: Beam
@@ -125,7 +131,16 @@ class Problem:
 
 
 def load_problem(path: str | Path, *, with_ends: bool = True) -> Problem:
-    """Read and validate a problem file; ``with_ends=False`` ignores any [ends] table."""
+    """Read and validate a problem file; ``with_ends=False`` ignores any [ends] table.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> path = Path(tempfile.mkdtemp()) / "p.toml"
+    >>> _ = path.write_text('[beam]\\nByy = 1\\nBzz = 4\\n[ends]\\nleft = "clamped"\\nright = "free"\\n')
+    >>> load_problem(path).beam.Bzz(np.array([0.5]))
+    array([4.])
+    """
     p = Path(path)
     try:
         text = _read_bounded(p).decode("utf-8")
@@ -171,6 +186,12 @@ def parse_problem(data: Mapping[str, Any], *, with_ends: bool = True, base: Path
     A ``[beam]`` with ``units = "SI"`` is read by :mod:`pretwist._si`, and its loads, inputs
     and initial conditions are translated to the dimensionless tables, then validated by the
     same readers as a dimensionless file's.
+
+    Examples
+    --------
+    >>> p = parse_problem({"beam": {"units": "SI", "length": 2.0, "EI1": 4.2e4, "EI2": 1.68e5, "mass": 15.7}})
+    >>> p.scaling.length, round(float(p.scaling.hertz(1.0)), 6)  # Λ = 1 is 1/(2π √(m L⁴/EI)) Hz
+    (2.0, 2.057951)
     """
     if "sweep" in data:
         raise InvalidInputError("sweep", "[sweep]", "a problem file with a [sweep] table is run by 'pretwist sweep'")

@@ -33,7 +33,14 @@ __all__ = ["ModalProblem", "TransientProblem", "HarmonicProblem"]
 
 @dataclass(frozen=True, kw_only=True)
 class ModalProblem:
-    """Natural frequencies and modes (Eqs. 38–44): :func:`~pretwist.modes.natural_frequencies`."""
+    """Natural frequencies and modes (Eqs. 38–44): :func:`~pretwist.modes.natural_frequencies`.
+
+    Examples
+    --------
+    >>> round(float(ModalProblem(beam=Beam.uniform(), ends=Ends.from_restraints(left="clamped", right="free"),
+    ...                          count=1).solve().frequencies[0]), 8)
+    3.51601527
+    """
 
     beam: Beam
     ends: Ends
@@ -47,7 +54,16 @@ class ModalProblem:
 
 @dataclass(frozen=True, kw_only=True)
 class TransientProblem:
-    """Forced vibration at the instants ``tau`` (Eqs. 15–49): :func:`~pretwist.response.transient_response`."""
+    """Forced vibration at the instants ``tau`` (Eqs. 15–49): :func:`~pretwist.response.transient_response`.
+
+    Examples
+    --------
+    >>> from pretwist.excitation import Excitation
+    >>> r = TransientProblem(beam=Beam.uniform(), ends=Ends.from_restraints(left="clamped", right="hinged"),
+    ...                      excitation=Excitation.of(F={6: "0.01*tau**2"}), tau=(1.0,)).solve()
+    >>> round(float(r.displacements(np.array([1.0]))[0][0, 0]), 10)  # the hinge follows F6
+    0.01
+    """
 
     beam: Beam
     ends: Ends
@@ -70,7 +86,17 @@ class TransientProblem:
 
 @dataclass(frozen=True, kw_only=True)
 class HarmonicProblem:
-    """The steady response at ϖ = ``omega`` (Eqs. 60–63): :func:`~pretwist.harmonic.harmonic_response`."""
+    """The steady response at ϖ = ``omega`` (Eqs. 60–63): :func:`~pretwist.harmonic.harmonic_response`.
+
+    Examples
+    --------
+    >>> from pretwist.harmonic import HarmonicPoint
+    >>> tip = HarmonicLoads.of(points=(HarmonicPoint(at=1.0, P=1.0),))
+    >>> r = HarmonicProblem(beam=Beam.uniform(), ends=Ends.from_restraints(left="clamped", right="free"), omega=0.0,
+    ...                     loads=tip).solve()
+    >>> round(float(r.amplitudes([1.0])[0][0].real), 12)
+    0.333333333333
+    """
 
     beam: Beam
     ends: Ends

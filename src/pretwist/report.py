@@ -46,7 +46,13 @@ _DEFAULT_MAIN = Path("..") / "shared" / "data" / "NRELOffshrBsline5MW_Onshore_El
 
 @dataclass(frozen=True)
 class ReportFiles:
-    """The files written: the page, its Markdown twin, and the images."""
+    """The files written: the page, its Markdown twin, and the images.
+
+    Examples
+    --------
+    >>> ReportFiles(Path("r.html"), Path("r.md"), (), 0.0).markdown.suffix
+    '.md'
+    """
 
     html: Path
     markdown: Path
@@ -143,6 +149,15 @@ def build_report(
     ``../shared/data/NRELOffshrBsline5MW_Onshore_ElastoDyn.dat``); ``bench`` the folder of
     benchmark JSON files (default ``benchmarks/results``, if present).  ``progress`` shows a bar
     on stderr (default: on a terminal).
+
+    Examples
+    --------
+    Building the whole report takes about 15 s, so it is shown, not run here::
+
+        files = build_report("out/")     # out/report.html, out/report.md, out/images/*.png
+
+    >>> sorted(FIGURES)[:2]
+    ['fig2.png', 'fig2_modes.png']
     """
     started = time.perf_counter()
     folder = Path(out)

@@ -64,7 +64,16 @@ _REFINEMENT_PASSES = 16  # halvings of the integration grid before the solver gi
 
 class ResponseFields(ModeShapes):
     """Response on a (τ, ξ) grid: the fields of :class:`~pretwist.modes.ModeShapes` (one
-    definition of what a field is), each of shape (n_tau, n_xi) here."""
+    definition of what a field is), each of shape (n_tau, n_xi) here.
+
+    Examples
+    --------
+    >>> from pretwist.excitation import Excitation
+    >>> r = transient_response(Beam.uniform(), Ends.from_restraints(left="clamped", right="hinged"),
+    ...                        Excitation.of(F={6: "0.01*tau**2"}), [1.0])
+    >>> r.fields(np.array([0.5, 1.0])).W.shape
+    (1, 2)
+    """
 
     __slots__ = ()
 
@@ -138,6 +147,14 @@ class Transient:
         forcing's interpolation error over each interval).
     convergence
         (modes, truncation estimate) for each mode count tried.
+
+    Examples
+    --------
+    >>> from pretwist.excitation import Excitation
+    >>> r = transient_response(Beam.uniform(), Ends.from_restraints(left="clamped", right="hinged"),
+    ...                        Excitation.of(F={6: "0.01*tau**2"}), [1.0, 3.0])
+    >>> np.round(r.displacements(np.array([1.0]))[0][:, 0], 10), bool(r.truncation_estimate < 1e-6)
+    (array([0.01, 0.09]), True)
     """
 
     beam: Beam

@@ -24,7 +24,13 @@ __all__ = ["Rotation"]
 
 @dataclass(frozen=True, kw_only=True)
 class Rotation:
-    """η ≥ 0 (dimensionless speed), δ ≥ 0 (hub radius over L) and βp (precone, radians)."""
+    """η ≥ 0 (dimensionless speed), δ ≥ 0 (hub radius over L) and βp (precone, radians).
+
+    Examples
+    --------
+    >>> Rotation(speed=2.0).is_zero, Rotation(speed=0.0).is_zero
+    (False, True)
+    """
 
     speed: float
     hub_radius: float = 0.0
@@ -50,7 +56,13 @@ class EndMass:
     the axes of W' and V'.  It enters the boundary equations (shear against μ Ẅ, moment against
     j Ẅ'), the mass product (μ Wm Wn + j W'm W'n end terms) and, when rotating, the centrifugal
     tension (μ η² (δ + cos βp) cos βp for a mass at the tip) and spin softening (−η² μ in plane,
-    −η² μ sin²βp out of it)."""
+    −η² μ sin²βp out of it).
+
+    Examples
+    --------
+    >>> EndMass(at=1.0, mass=0.2, inertia_W=0.01).quantities()  # W'(1), W(1), V'(1), V(1)
+    ((5, 0.01), (6, 0.2), (7, 0.0), (8, 0.2))
+    """
 
     at: float
     mass: float = 0.0

@@ -74,6 +74,12 @@ class IntegralFunctions:
     error_estimate
         Estimated max-norm error of the integrals, from the discarded tails of
         the Chebyshev series.
+
+    Examples
+    --------
+    >>> f = integral_functions(Beam.uniform())
+    >>> np.round(f.w(np.array([1.0]))[:2, 0], 12)  # w1 = ∫∫ξ, w2 = ∫∫1 at ξ = 1
+    array([0.16666667, 0.5       ])
     """
 
     first: PiecewiseChebyshev  # the six distinct first integrals ∫ξC, ∫C of (Czz, Cyz, Cyy)
@@ -135,6 +141,13 @@ class ShiftingValues(NamedTuple):
     ``moment`` is Mw = Byy g'' + Byz ḡ'' (= −Mz,i of A2) and ``shear`` is
     Sw = Mw' − T g' (= −Qz,i of A1 when T = 0); ``moment_bar``/``shear_bar`` are Mv (= −My,i) and
     Sv (= −Qy,i) of (A3)–(A4).
+
+    Examples
+    --------
+    >>> s = shifting_functions(Beam.uniform(), Ends.from_restraints(left="clamped", right="free"))
+    >>> v = s.evaluate(np.array([1.0]))
+    >>> round(float(v.g[5, 0]), 12)  # g6: the tip under a unit tip shear, 1/3
+    0.333333333333
     """
 
     g: FloatArray
@@ -149,7 +162,14 @@ class ShiftingValues(NamedTuple):
 
 def end_values(values: ShiftingValues) -> FloatArray:
     """The boundary quantities i = 1..8 (W'(0), W(0), V'(0), V(0), then at ξ = 1) of shifting
-    values evaluated at ξ = (0, 1); (8, columns)."""
+    values evaluated at ξ = (0, 1); (8, columns).
+
+    Examples
+    --------
+    >>> s = shifting_functions(Beam.uniform(), Ends.from_restraints(left="clamped", right="clamped"))
+    >>> np.abs(np.round(end_values(s.evaluate(np.array([0.0, 1.0])))[1], 12))  # g2: unit W(0), nothing else
+    array([0., 1., 0., 0., 0., 0., 0., 0.])
+    """
     left = [values.slope[:, 0], values.g[:, 0], values.slope_bar[:, 0], values.gbar[:, 0]]
     right = [values.slope[:, 1], values.g[:, 1], values.slope_bar[:, 1], values.gbar[:, 1]]
     return np.stack(left + right)
@@ -202,6 +222,12 @@ class ShiftingFunctions(_ShiftingMethods):
         2-norm condition number of the boundary system that gave them.
     error_estimate
         Estimated max-norm error of any gi, ḡi on [0, 1].
+
+    Examples
+    --------
+    >>> s = shifting_functions(Beam.uniform(), Ends.from_restraints(left="clamped", right="free"))
+    >>> type(s).__name__, s.condition_number is not None
+    ('ShiftingFunctions', True)
     """
 
     ends: Ends
@@ -259,6 +285,12 @@ class GeneralShiftingFunctions(_ShiftingMethods):
         Estimated max-norm error of any gi, ḡi on [0, 1].
     end_error
         Estimated errors of the end states of each gi: (8 i, 8 state, 2 ends).
+
+    Examples
+    --------
+    >>> s = shifting_functions(Beam.uniform().with_tension(5.0), Ends.from_restraints(left="clamped", right="free"))
+    >>> type(s).__name__, s.condition_number
+    ('GeneralShiftingFunctions', None)
     """
 
     ends: Ends
@@ -287,7 +319,12 @@ STATIC_TOLERANCE = 1e-11
 
 def check_statically_determinate(ends: Ends, beam: Beam | None = None) -> None:
     """Raise :class:`StaticallySingularError` if ``ends`` allow a rigid-body motion (of
-    ``beam``, when given: a foundation resists every one, a tension every rotation)."""
+    ``beam``, when given: a foundation resists every one, a tension every rotation).
+
+    Examples
+    --------
+    >>> check_statically_determinate(Ends.from_restraints(left="clamped", right="free"))  # no rigid motion: passes
+    """
     problems = []
     motions_of = ends.rigid_body_motions() if beam is None else beam.rigid_body_motions(ends)
     for plane, motions in motions_of.items():
@@ -416,6 +453,13 @@ class StiffnessMatrix:
     Byz V'' (A1–A2), so row 1 is the end force at ξ = 0 conjugate to W(0) in
     the work done on the element, row 2 the end moment conjugate to W'(0), and
     so on.
+
+    Examples
+    --------
+    >>> k = stiffness_matrix(Beam.uniform())
+    >>> np.round(k.symmetric[:2, :2], 10)  # Paz's 12 and 6 (L = EI = 1)
+    array([[12.,  6.],
+           [ 6.,  4.]])
     """
 
     paper: FloatArray

@@ -88,7 +88,14 @@ _LOCAL_CONFIG = {
 
 @dataclass(frozen=True)
 class Sweep:
-    """The parameter names and the values of every case, ``cases[i][j]`` of ``names[j]``."""
+    """The parameter names and the values of every case, ``cases[i][j]`` of ``names[j]``.
+
+    Examples
+    --------
+    >>> s = parse_sweep({"a": [1, 2], "b": [3, 4], "combine": "zip"})
+    >>> len(s), s.values(1)
+    (2, {'a': 2.0, 'b': 4.0})
+    """
 
     names: tuple[str, ...]
     cases: tuple[tuple[Value, ...], ...]
@@ -272,6 +279,13 @@ class SweepJob:
     ``what`` is ``"modes"`` (``count`` frequencies), ``"harmonic"`` (amplitudes at ``stations``)
     or ``"response"`` (W and V at ``stations`` and ``times``: τ, or seconds in SI problems).
     ``options`` go to the typed problem (tolerances, methods).
+
+    Examples
+    --------
+    >>> data = {"beam": {"Byy": "B", "Bzz": "B"}, "ends": {"left": "clamped", "right": "free"}}
+    >>> job = SweepJob(data=data, sweep=parse_sweep({"B": [1.0, 4.0]}), what="modes", count=1)
+    >>> job.task(1).data["beam"], len(job.fingerprint())
+    ({'Byy': 4.0, 'Bzz': 4.0}, 64)
     """
 
     data: Mapping[str, Any]
@@ -356,7 +370,15 @@ class CaseOutcome:
 
 def solve_case(task: CaseTask) -> CaseOutcome:
     """Solve one case (on a worker).  A pretwist error (inadmissible parameters, a solver that
-    cannot meet its tolerance, an unstable rotor) is the case's outcome, not a crash."""
+    cannot meet its tolerance, an unstable rotor) is the case's outcome, not a crash.
+
+    Examples
+    --------
+    >>> data = {"beam": {"Byy": 1, "Bzz": 1, "M": "1 - a*xi"}, "ends": {"left": "clamped", "right": "free"}}
+    >>> job = SweepJob(data=data, sweep=parse_sweep({"a": [2.0]}), what="modes", count=1)
+    >>> solve_case(job.task(0)).error.split(":")[0]  # M < 0 beyond ξ = 0.5: a failed case, not a crash
+    'InvalidInputError'
+    """
     try:
         typed, scaling = task.typed()
         rows = _rows(task, typed, scaling)
@@ -409,7 +431,14 @@ def _rows(task: CaseTask, typed: Any, scaling: Scaling | None) -> tuple[tuple[An
 @dataclass(frozen=True)
 class SweepReport:
     """What a run did: the cases in all, those computed now, those taken from the checkpoint,
-    the failed ones, the files written, and the wall time."""
+    the failed ones, the files written, and the wall time.
+
+    Examples
+    --------
+    >>> SweepReport(cases=3, computed=2, resumed=1, failed=0, outputs=("r.parquet", "r.csv"), seconds=1.0,
+    ...             workers=2).to_dict()["resumed"]
+    1
+    """
 
     cases: int
     computed: int
@@ -427,7 +456,13 @@ class SweepReport:
 
 
 def checkpoint_path(out: str | Path) -> Path:
-    """The checkpoint beside the output ``results.parquet``: ``results.checkpoint.jsonl``."""
+    """The checkpoint beside the output ``results.parquet``: ``results.checkpoint.jsonl``.
+
+    Examples
+    --------
+    >>> checkpoint_path("out/results.parquet").name
+    'results.checkpoint.jsonl'
+    """
     target = Path(out)
     return target.with_name(target.stem + ".checkpoint.jsonl")
 
@@ -456,6 +491,20 @@ def run_sweep(
     discards an existing checkpoint.  Writes ``out`` (Parquet or CSV by its suffix) and its
     twin of the other format, each atomically.  On KeyboardInterrupt the cases in flight are
     collected into the checkpoint before the interrupt is raised again.
+
+    Examples
+    --------
+    A run starts a local cluster (a few seconds), so it is shown, not run here::
+
+        job = load_sweep_job("examples/problems/fig2_sweep.toml", "harmonic")
+        report = run_sweep(job, "fig2.parquet")   # fig2.parquet, fig2.csv, fig2.checkpoint.jsonl
+
+    The cases themselves are plain functions of their data:
+
+    >>> data = {"beam": {"Byy": "B", "Bzz": "B"}, "ends": {"left": "clamped", "right": "free"}}
+    >>> job = SweepJob(data=data, sweep=parse_sweep({"B": [4.0]}), what="modes", count=1)
+    >>> round(solve_case(job.task(0)).rows[0][3], 8)  # Λ1 = 1.8751² √B
+    7.03203054
     """
     started = time.perf_counter()
     parquet, csv_path = _twin_paths(out)
@@ -764,6 +813,15 @@ def load_sweep_job(path: str | Path, what: str, **settings: Any) -> SweepJob:
     """A problem file with its [sweep] table as a job; checks that every name is used.
 
     ``settings`` are :class:`SweepJob`'s ``count``, ``stations``, ``times`` and ``options``.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> path = Path(tempfile.mkdtemp()) / "s.toml"
+    >>> text = '[beam]\\nByy = "B"\\nBzz = 1\\n[ends]\\nleft = "clamped"\\nright = "free"\\n'
+    >>> _ = path.write_text(text + '[sweep]\\nB = [1, 2]\\n')
+    >>> len(load_sweep_job(path, "modes").sweep)
+    2
     """
     import tomllib
 

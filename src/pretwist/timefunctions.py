@@ -43,6 +43,14 @@ _Fn = Callable[[FloatArray], FloatArray]
 
 
 class TimeFunctionKind(enum.Enum):
+    """How a time function is given: zero, an expression in τ, a callable, or a series.
+
+    Examples
+    --------
+    >>> as_time_function("0.01*tau**2", field_name="F6").kind
+    <TimeFunctionKind.EXPRESSION: 'expression'>
+    """
+
     ZERO = "zero"
     EXPRESSION = "expression"
     CALLABLE = "callable"
@@ -59,6 +67,12 @@ class TimeFunction:
         How it was given.
     breakpoints
         Instants where f is only piecewise smooth (the samples of a series).
+
+    Examples
+    --------
+    >>> f = as_time_function("0.01*tau**2", field_name="F6")
+    >>> f(np.array([2.0])), f.derivative(2, np.array([2.0]))
+    (array([0.04]), array([0.02]))
     """
 
     kind: TimeFunctionKind
@@ -224,7 +238,13 @@ def read_series_csv(path: Path, *, field_name: str) -> TimeFunction:
 
 
 def as_time_function(value: object, *, field_name: str, base: Path | None = None) -> TimeFunction:
-    """A number, an expression in tau, ``{tau = [...], value = [...]}``, ``{csv = "file"}``, or a TimeFunction."""
+    """A number, an expression in tau, ``{tau = [...], value = [...]}``, ``{csv = "file"}``, or a TimeFunction.
+
+    Examples
+    --------
+    >>> as_time_function({"tau": [0, 1, 2], "value": [0, 1, 0]}, field_name="F2")(np.array([0.5]))
+    array([0.5])
+    """
     if isinstance(value, TimeFunction):
         return value
     if isinstance(value, bool):
@@ -260,7 +280,14 @@ def as_time_function(value: object, *, field_name: str, base: Path | None = None
 
 @dataclass(frozen=True, kw_only=True)
 class SpaceTimeFunction:
-    """A distributed load P(ξ, τ)."""
+    """A distributed load P(ξ, τ).
+
+    Examples
+    --------
+    >>> p = as_space_time_function("xi*sin(tau)", field_name="P")
+    >>> float(p(np.array([0.5]), np.array([np.pi / 2]))[0])
+    0.5
+    """
 
     description: str
     is_zero: bool = False
@@ -285,6 +312,13 @@ class SpaceTimeFunction:
 
 
 def as_space_time_function(value: object, *, field_name: str) -> SpaceTimeFunction:
+    """A distributed load P(ξ, τ) from a number, an expression in ξ and τ, or a callable.
+
+    Examples
+    --------
+    >>> as_space_time_function(0.5, field_name="P")(np.array([0.0, 1.0]), np.array([0.0, 0.0]))
+    array([0.5, 0.5])
+    """
     if isinstance(value, SpaceTimeFunction):
         return value
     if isinstance(value, bool):

@@ -111,7 +111,14 @@ def _chebyshev(n: int) -> tuple[FloatArray, FloatArray, FloatArray]:
 
 @dataclass(frozen=True)
 class TransferModel:
-    """The beam cut into sub-elements, with its coefficients at their collocation points."""
+    """The beam cut into sub-elements, with its coefficients at their collocation points.
+
+    Examples
+    --------
+    >>> model = model_for(Beam.uniform(), 100.0)
+    >>> model.elements >= 1, model.stations().shape[-1] == model.points
+    (True, True)
+    """
 
     beam: Beam
     edges: FloatArray  # (n_sub + 1,)
@@ -311,7 +318,13 @@ def model_for(beam: Beam, lam_max: float, points: int = _COLLOCATION) -> Transfe
 
 
 def count_below(beam: Beam, ends: Ends, frequency: float) -> int:
-    """Number of natural frequencies strictly below ``frequency`` (Wittrick–Williams)."""
+    """Number of natural frequencies strictly below ``frequency`` (Wittrick–Williams).
+
+    Examples
+    --------
+    >>> count_below(Beam.uniform(), Ends.from_restraints(left="clamped", right="free"), 10.0)  # 3.516 twice
+    2
+    """
     lam = float(frequency) ** 2
     if lam == 0:
         return 0
@@ -419,6 +432,12 @@ def transfer_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mode
 
     ``tolerance`` is not a resolution knob here: roots are closed to machine
     precision and the collocation is fixed; the error estimate says what was reached.
+
+    Examples
+    --------
+    >>> modes = transfer_modes(Beam.uniform(), Ends.from_restraints(left="clamped", right="free"), 2, 1e-11)
+    >>> np.round(modes.frequencies, 8)
+    array([3.51601527, 3.51601527])
     """
     rigid = sum(m.shape[0] for m in beam.rigid_body_motions(ends).values())
     if beam.is_rotating and count_below_zero(beam, ends) > 0:  # only spin softening can make it indefinite

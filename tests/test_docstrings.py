@@ -1,0 +1,27 @@
+"""Every public function and class of pretwist's public modules (their __all__) has a docstring
+with an Examples section whose doctests `make test` runs (pytest --doctest-modules)."""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+import pkgutil
+
+import pretwist
+
+
+def _public_objects():
+    for info in pkgutil.iter_modules(pretwist.__path__):
+        if info.name.startswith("_"):
+            continue
+        module = importlib.import_module(f"pretwist.{info.name}")
+        for name in getattr(module, "__all__", ()):
+            obj = getattr(module, name)
+            if inspect.isfunction(obj) or inspect.isclass(obj):
+                yield f"{info.name}.{name}", obj
+
+
+def test_every_public_function_and_class_has_a_doctest() -> None:
+    missing = [name for name, obj in _public_objects() if ">>>" not in (inspect.getdoc(obj) or "")]
+    assert not missing, f"no doctest in: {', '.join(missing)}"
+    assert len(list(_public_objects())) > 90
