@@ -21,6 +21,24 @@ def _public_objects():
                 yield f"{info.name}.{name}", obj
 
 
+def test_every_public_function_with_parameters_documents_them_numpydoc_style() -> None:
+    """numpydoc: a Parameters section (and Returns where something is returned) before Examples."""
+    missing = []
+    for name, obj in _public_objects():
+        if not inspect.isfunction(obj):
+            continue
+        doc = inspect.getdoc(obj) or ""
+        signature = inspect.signature(obj)
+        if signature.parameters and "Parameters\n----------" not in doc:
+            missing.append(f"{name} (Parameters)")
+        returns = signature.return_annotation not in (None, "None", inspect.Signature.empty)
+        if returns and "Returns\n-------" not in doc:
+            missing.append(f"{name} (Returns)")
+        if "Examples\n--------" not in doc:
+            missing.append(f"{name} (Examples)")
+    assert not missing, ", ".join(missing)
+
+
 def test_every_public_function_and_class_has_a_doctest() -> None:
     missing = [name for name, obj in _public_objects() if ">>>" not in (inspect.getdoc(obj) or "")]
     assert not missing, f"no doctest in: {', '.join(missing)}"

@@ -174,6 +174,20 @@ def span_quadrature(beam: Beam, count: int, stations: tuple[float, ...] = ()) ->
     its share of them (on one piece, [0, 1], this is the former rule, 3·count + 32
     with a floor of 64; a 49-station table no longer gets that on each of its 48).
 
+    Parameters
+    ----------
+    beam
+        The beam, whose breakpoints split the span.
+    count
+        The number of modes to be integrated (it sets the rule's order).
+    stations
+        More stations at which to split (point loads).
+
+    Returns
+    -------
+    (points, weights)
+        The quadrature over [0, 1].
+
     Examples
     --------
     >>> points, weights = span_quadrature(Beam.uniform(), 4)

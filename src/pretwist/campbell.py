@@ -146,6 +146,26 @@ def campbell_diagram(
     ``method="galerkin"`` solves every speed on one assembled model (see the module's
     docstring); ``"transfer"`` solves each speed by the transfer method.
 
+    Parameters
+    ----------
+    beam, ends
+        The beam at rest and its ends (held at the root: a rotating beam may not translate).
+    speeds
+        Rotor speeds η, increasing, ≥ 0 (Ω in the paper's time unit).
+    count
+        Number of tracked modes.
+    hub_radius, precone
+        δ = R/L and βp in radians, as in :meth:`Beam.rotating`.
+    method
+        ``"galerkin"`` (one assembly for all speeds) or ``"transfer"``.
+    tolerance
+        Relative accuracy of each frequency.
+
+    Returns
+    -------
+    Campbell
+        The tracked frequencies, estimates, labels and flap fractions.
+
     Examples
     --------
     A uniform cantilever with equal rigidities: flap 1 rises from 3.516, and the in-plane mode

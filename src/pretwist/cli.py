@@ -623,6 +623,16 @@ def _run_stiffness(args: argparse.Namespace) -> str:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``pretwist`` command; returns the exit status.
 
+    Parameters
+    ----------
+    argv
+        The arguments after ``pretwist`` (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit status: 0, 2 for invalid input, 3 for a solver that could not meet its tolerance.
+
     Examples
     --------
     >>> main(["modes", "--count", "0"])  # a bad count: one error line on stderr, status 2

@@ -141,6 +141,26 @@ def control(
     computed Modes or a count, ``tolerance``, ``eigensolver``, ``mode_tolerance``),
     applied to the uncontrolled and to every unit response.
 
+    Parameters
+    ----------
+    beam, ends
+        The beam and its end restraints.
+    omega
+        The excitation frequency ϖ.
+    loads
+        The harmonic loads whose response is to be cancelled.
+    stations
+        One to four stations ξ to hold still.
+    inputs
+        The boundary inputs i (1..8) to use.
+    **options
+        Passed to :func:`~pretwist.harmonic.harmonic_response`.
+
+    Returns
+    -------
+    Control
+        The inputs F̂ᵢ, the condition number and residual, and the controlled response.
+
     Examples
     --------
     A unit tip force on a uniform cantilever at ϖ = 1: the root translation F̂2 that holds the tip
@@ -258,6 +278,16 @@ def search_controls(
 
     The uncontrolled and the eight unit responses are solved once and shared; ``options``
     as in :func:`control`.
+
+    Parameters
+    ----------
+    beam, ends, omega, loads, stations, **options
+        As in :func:`control`.
+
+    Returns
+    -------
+    list of Control
+        Every exact subset of inputs, cheapest (smallest ‖F̂‖₂) first.
 
     Examples
     --------

@@ -109,6 +109,18 @@ def read_blade_file(path: str | os.PathLike[str], *, field: str = "--blade") -> 
 
     Every number is checked; a mistake raises InvalidInputError naming ``path:line``.
 
+    Parameters
+    ----------
+    path
+        The blade file.
+    field
+        The option or key named in a read error.
+
+    Returns
+    -------
+    BladeFile
+        Its columns and adjustment factors, as given.
+
     Examples
     --------
     >>> NREL_BLADE = Path(__file__).parents[3] / "shared" / "data" / "NRELOffshrBsline5MW_Blade.dat"
@@ -197,6 +209,16 @@ class MainFile:
 def read_main_file(path: str | os.PathLike[str]) -> MainFile:
     """Read TipRad, HubRad, PreCone(1), RotSpeed and BldFile(1) of an ElastoDyn main file.
 
+    Parameters
+    ----------
+    path
+        The ElastoDyn main (``*_ElastoDyn.dat``) file.
+
+    Returns
+    -------
+    MainFile
+        TipRad, HubRad, PreCone(1), RotSpeed and the resolved BldFile(1).
+
     Examples
     --------
     >>> NREL_BLADE = Path(__file__).parents[3] / "shared" / "data" / "NRELOffshrBsline5MW_Blade.dat"
@@ -244,6 +266,20 @@ def blade_beam(blade: BladeFile, length: float, *, twist: bool = True) -> tuple[
     θ = StrcTwst in radians (zero with ``twist=False``), all piecewise linear in ξ = BlFract,
     with EI_ref and m_ref the adjusted root values.
 
+    Parameters
+    ----------
+    blade
+        A blade file, as read by :func:`read_blade_file`.
+    length
+        The blade length in metres (TipRad − HubRad).
+    twist
+        Keep the structural twist StrcTwst (False drops it, as ElastoDyn's own modes do).
+
+    Returns
+    -------
+    (Beam, Scaling)
+        The dimensionless beam and the SI scaling of its reference quantities.
+
     Examples
     --------
     >>> NREL_BLADE = Path(__file__).parents[3] / "shared" / "data" / "NRELOffshrBsline5MW_Blade.dat"
@@ -277,6 +313,18 @@ def mode_polynomial(x: FloatArray, shape: FloatArray) -> tuple[FloatArray, float
     tip, and its value and slope vanish at the root, as ElastoDyn's cantilever shapes
     do).  Returns the coefficients and the residual, max |shape/shape(1) − polynomial|
     over ``x``.
+
+    Parameters
+    ----------
+    x
+        Span fractions of the samples.
+    shape
+        The mode's displacement at ``x``, normalised or not.
+
+    Returns
+    -------
+    (coefficients, residual)
+        The five coefficients of x²..x⁶ (summing to 1) and the largest deviation from the shape.
 
     Examples
     --------

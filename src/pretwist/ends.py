@@ -52,6 +52,18 @@ STATE_NAMES: tuple[str, ...] = ("W", "W'", "Mw", "Sw", "V", "V'", "Mv", "Sv")
 def input_index(key: object, field_name: str) -> int:
     """A boundary-input index 1..8 (the paper's numbering), from an int or its text.
 
+    Parameters
+    ----------
+    key
+        The index as an int or its text.
+    field_name
+        Named in the error if the key is not 1..8.
+
+    Returns
+    -------
+    int
+        The index 1..8.
+
     Examples
     --------
     >>> input_index("6", "excitation.F")

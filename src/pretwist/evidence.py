@@ -259,6 +259,16 @@ EVIDENCE: tuple[Callable[[], Evidence], ...] = (
 def gather(checks: tuple[Callable[[], Evidence], ...] = EVIDENCE) -> list[Evidence]:
     """Run ``checks`` and return their evidence, in order.
 
+    Parameters
+    ----------
+    checks
+        The checks to run (default: all of :data:`EVIDENCE`).
+
+    Returns
+    -------
+    list of Evidence
+        One per check, in order.
+
     Examples
     --------
     >>> [e.passed for e in gather(EVIDENCE[:2])]

@@ -339,6 +339,20 @@ class Expression:
 def parse_expression(text: str, *, variables: tuple[str, ...] = ("xi",), field: str = "expression") -> Expression:
     """Parse ``text`` against the whitelist, or raise :class:`ExpressionError` naming ``field``.
 
+    Parameters
+    ----------
+    text
+        The expression.
+    variables
+        The names it may use besides the constants ``pi`` and ``e``.
+    field
+        Named in the error if the text is refused.
+
+    Returns
+    -------
+    Expression
+        The checked, compiled expression, with exact derivatives.
+
     Examples
     --------
     >>> f = parse_expression("1 - 0.1*xi")

@@ -231,6 +231,30 @@ def harmonic_response(
     :func:`~pretwist.modes.natural_frequencies` wherever modes are computed here
     (the modal series, and the resonance check of both methods).
 
+    Parameters
+    ----------
+    beam, ends
+        The beam and its end restraints.
+    omega
+        The excitation frequency ϖ ≥ 0.
+    loads
+        Boundary input amplitudes, distributed and point loads.
+    method
+        ``"direct"`` (the exact boundary-value solution) or ``"modal"`` (Eqs. 61–63).
+    damping
+        Modal damping ratios ζ (modal method only).
+    tolerance
+        Relative accuracy of the amplitudes.
+    modes
+        The modal method's number of modes, or computed Modes (default: enough for ``tolerance``).
+    eigensolver, mode_tolerance
+        How the modes are computed (:func:`~pretwist.modes.natural_frequencies`).
+
+    Returns
+    -------
+    HarmonicResponse
+        The amplitudes Ŵ, V̂ at any stations, with their error estimate.
+
     Examples
     --------
     A unit tip displacement at ϖ → 0 gives the shifting function g6 (clamped–hinged):
@@ -328,6 +352,22 @@ def frequency_response(
     """Complex amplitudes Ŵ, V̂ over a band of ϖ by the modal series: (n_omega, n_xi) each.
 
     Undamped sweeps stay finite off the resonances; a grid point on a resonance raises.
+
+    Parameters
+    ----------
+    beam, ends, loads
+        As in :func:`harmonic_response`.
+    omegas
+        The excitation frequencies ϖ ≥ 0.
+    xi
+        Stations in [0, 1].
+    damping, tolerance, modes, eigensolver, mode_tolerance
+        As in :func:`harmonic_response` (modal series).
+
+    Returns
+    -------
+    (W, V)
+        Complex amplitudes, each (n_omega, n_xi).
 
     Examples
     --------

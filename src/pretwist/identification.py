@@ -36,6 +36,16 @@ FloatArray = NDArray[np.float64]
 def flap_fractions(modes: Modes) -> FloatArray:
     """φ_flap of each mode, in [0, 1]; shape (count,).
 
+    Parameters
+    ----------
+    modes
+        Modes of a beam, by either solver.
+
+    Returns
+    -------
+    ndarray
+        φ_flap of each mode.
+
     Examples
     --------
     >>> from pretwist import Beam, Ends, natural_frequencies
@@ -69,6 +79,16 @@ def quadrature_flap_fractions(q: ModalQuadrature, twist: Law | None) -> FloatArr
 def mode_labels(fractions: FloatArray) -> list[str]:
     """``flap k`` or ``edge k`` for each mode, numbered within each family.
 
+    Parameters
+    ----------
+    fractions
+        φ_flap of each mode.
+
+    Returns
+    -------
+    list of str
+        ``flap k`` (φ ≥ 1/2) or ``edge k``.
+
     Examples
     --------
     >>> mode_labels(np.array([0.99, 0.02, 0.97]))
@@ -95,6 +115,16 @@ def elastodyn_polynomials(modes: Modes) -> dict[str, object]:
     1 at the tip, by :func:`~pretwist.elastodyn.mode_polynomial` on :data:`FIT_STATIONS`.
     Raises InvalidInputError unless the ends are clamped at ξ = 0 and free at ξ = 1 and the
     modes include two flap modes and one edge mode.
+
+    Parameters
+    ----------
+    modes
+        Modes of a cantilevered blade with two flap modes and one edge mode among them.
+
+    Returns
+    -------
+    dict
+        BldFl1Sh, BldFl2Sh and BldEdgSh (five coefficients each) and their ``residual``.
 
     Examples
     --------
@@ -129,6 +159,16 @@ def elastodyn_polynomials(modes: Modes) -> dict[str, object]:
 def modes_for_polynomials(modes: Modes) -> Modes:
     """``modes``, or more of the same beam's modes, enough to hold flap 1, flap 2 and edge 1.
 
+    Parameters
+    ----------
+    modes
+        Modes of a cantilevered blade.
+
+    Returns
+    -------
+    Modes
+        Enough modes (by the same method) to hold two flap modes and one edge mode.
+
     Examples
     --------
     >>> from pretwist import Beam, natural_frequencies
@@ -155,6 +195,19 @@ def modal_report(modes: Modes, scaling: Scaling | None) -> dict[str, Any]:
     """Labels, flap fractions, frequencies in Hz (with an SI ``scaling``) and, for a blade
     clamped at the root and free at the tip, the ElastoDyn polynomials: what ``pretwist
     modes --json`` adds to :meth:`Modes.to_dict`.
+
+    Parameters
+    ----------
+    modes
+        Modes of a beam.
+    scaling
+        The SI scaling of the problem, or None.
+
+    Returns
+    -------
+    dict
+        ``labels``, ``flap_fraction``, with SI ``frequencies_hz`` and ``scaling``, and for a
+        cantilever ``elastodyn``.
 
     Examples
     --------

@@ -268,6 +268,19 @@ def as_law(value: object, *, field_name: str = "law", interpolation: Interpolati
     ``"interpolation"`` (else ``interpolation``); or a sequence of
     ``(xi, value)`` pairs.
 
+    Parameters
+    ----------
+    value
+        A number, an expression in ξ, a table ``{"xi": [...], "value": [...]}``, a callable or a Law.
+    field_name
+        Named in any error.
+    interpolation
+        How a table is read between its stations.
+
+    Returns
+    -------
+    Law
+
     Examples
     --------
     >>> as_law({"xi": [0.0, 1.0], "value": [1.0, 0.5]})(np.array([0.5]))

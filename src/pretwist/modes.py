@@ -165,6 +165,11 @@ def natural_frequencies(
         as they are if there are enough, and otherwise the Galerkin solver starts
         its search at their resolution instead of from the coarsest one.
 
+    Returns
+    -------
+    Modes
+        The frequencies Λn, their error estimates, and the shapes normalised to εn = 1.
+
     Examples
     --------
     Uniform cantilever: Λ1 = 1.87510407² (the seed README's check).

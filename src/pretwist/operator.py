@@ -208,6 +208,18 @@ def stiffness_terms(c: Coefficients, *, bending: str = "curvature") -> tuple[tup
     for the state-based solvers; fields ``"Mw"``, ``"Mv"``).  The tension and spring
     terms follow in both cases; terms whose coefficient is zero everywhere are left out.
 
+    Parameters
+    ----------
+    c
+        The operator's coefficients at the quadrature points.
+    bending
+        ``"curvature"`` (in W'', V'') or ``"moment"`` (in the moments, with the compliances).
+
+    Returns
+    -------
+    tuple of (coefficient, field, field)
+        The strain energy as a sum of coefficient × field × field.
+
     Examples
     --------
     >>> c = BeamOperator.of(Beam.uniform()).at(np.array([0.5]))
@@ -231,6 +243,16 @@ def stiffness_terms(c: Coefficients, *, bending: str = "curvature") -> tuple[tup
 def mass_terms(c: Coefficients) -> tuple[tuple[FloatArray, str, str], ...]:
     """The bilinear terms of 2T/λ, the kinetic energy: ∫ M (W² + V²) dξ (Eq. 44's product).
 
+    Parameters
+    ----------
+    c
+        The operator's coefficients at the quadrature points.
+
+    Returns
+    -------
+    tuple of (coefficient, field, field)
+        The kinetic energy's terms.
+
     Examples
     --------
     >>> c = BeamOperator.of(Beam.uniform()).at(np.array([0.5]))
@@ -248,6 +270,16 @@ def state_matrix(c: Coefficients) -> tuple[FloatArray, FloatArray]:
     """The state equation y' = (A0 + λ A1) y; returns A0 (…, 8, 8) and the mass M (…) of A1.
 
     A1 has only the two entries A1[3, 0] = A1[7, 4] = M (Sw' and Sv' gain λ M W, λ M V).
+
+    Parameters
+    ----------
+    c
+        The operator's coefficients at the stations.
+
+    Returns
+    -------
+    (A0, M)
+        A0 (…, 8, 8) and the mass M (…) of A1.
 
     Examples
     --------
@@ -276,6 +308,20 @@ def shears(
     T: FloatArray, moment_slope_W: FloatArray, moment_slope_V: FloatArray, slope_W: FloatArray, slope_V: FloatArray
 ) -> tuple[FloatArray, FloatArray]:
     """Sw = Mw' − T W' and Sv = Mv' − T V': the end forces conjugate to W and V.
+
+    Parameters
+    ----------
+    T
+        The axial tension at the stations.
+    moment_slope_W, moment_slope_V
+        Mw', Mv'.
+    slope_W, slope_V
+        W', V'.
+
+    Returns
+    -------
+    (Sw, Sv)
+        Mw' − T W' and Mv' − T V'.
 
     Examples
     --------

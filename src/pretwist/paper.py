@@ -41,6 +41,15 @@ _ = np
 def fig2_blade(twist: str | float = FIG2_LAWS["twist"]) -> Beam:
     """The tapered blade of Figs. 2–3, with the twist law ``twist`` (default θ = πξ).
 
+    Parameters
+    ----------
+    twist
+        The twist law θ(ξ).
+
+    Returns
+    -------
+    Beam
+
     Examples
     --------
     >>> fig2_blade().section(np.array([0.0])).Byy  # θ(0) = 0: Byy = B1(0)
@@ -51,6 +60,16 @@ def fig2_blade(twist: str | float = FIG2_LAWS["twist"]) -> Beam:
 
 def fig2_beam_toml(twist: str = FIG2_LAWS["twist"]) -> str:
     """The blade's ``[beam]`` table for a problem file.
+
+    Parameters
+    ----------
+    twist
+        The twist law θ(ξ).
+
+    Returns
+    -------
+    str
+        The ``[beam]`` table's text.
 
     Examples
     --------
@@ -82,6 +101,16 @@ TABLE1_PRINTED = {
 
 def table1(tolerance: float = 1e-9) -> Transient:
     """Example 1: the clamped–hinged uniform beam whose hinge moves as F6 = 0.01τ² (Eq. 56).
+
+    Parameters
+    ----------
+    tolerance
+        The relative truncation tolerance of the modal series.
+
+    Returns
+    -------
+    Transient
+        The response at τ = 1, 3, 5.
 
     Examples
     --------
@@ -120,6 +149,16 @@ def fig2_curves(phis: np.ndarray) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """Fig. 2: the tip amplitudes (Ŵ(1), V̂(1)) under P = 0.003 sin τ at ξ = 0.5, ϖ = 1, against
     the tip angle Φ, for each law of :data:`FIG2_TWIST_LAWS` (the direct solution, Eq. 60).
 
+    Parameters
+    ----------
+    phis
+        Tip angles Φ in radians.
+
+    Returns
+    -------
+    dict
+        For each law's label, (Ŵ(1), V̂(1)) against Φ.
+
     Examples
     --------
     >>> w, v = fig2_curves(np.array([0.0]))["θ = ξΦ"]
@@ -146,6 +185,12 @@ def example3() -> dict[str, dict[str, object]]:
     """Example 3 by both methods: for each strategy of :data:`EXAMPLE3_PRINTED`, the inputs F̂i of
     the direct solution (Eqs. 64–66 on the exact harmonic states) and of the modal series
     (61)–(63), beside the printed ones, with the direct system's condition number and residual.
+
+    Returns
+    -------
+    dict
+        For each strategy: ``direct``, ``modal`` and ``printed`` inputs by index, the
+        ``condition_number`` and the ``residual``.
 
     Examples
     --------
@@ -179,6 +224,16 @@ def example3() -> dict[str, dict[str, object]]:
 def fig3_cases(xi: np.ndarray) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """Fig. 3: Ŵ(ξ), V̂(ξ) of the θ = πξ cantilever without control and under each strategy of
     Example 3.
+
+    Parameters
+    ----------
+    xi
+        Stations.
+
+    Returns
+    -------
+    dict
+        For each case's label, (Ŵ, V̂) at ``xi``.
 
     Examples
     --------

@@ -48,6 +48,17 @@ def plot_modes(modes: Modes, path: str | Path, *, points: int = 201, scaling: Sc
     """W (solid) and V (dashed) of every mode against ξ, one panel per mode; with an SI
     ``scaling``, against x in metres, with the frequencies in Hz and the flap/edge labels.
 
+    Parameters
+    ----------
+    modes
+        The modes to draw (the first 24).
+    path
+        The PNG to write (atomically).
+    points
+        Stations per curve.
+    scaling
+        The SI scaling of the problem, or None.
+
     Examples
     --------
     >>> import tempfile
@@ -94,6 +105,17 @@ def plot_modes(modes: Modes, path: str | Path, *, points: int = 201, scaling: Sc
 def plot_response(result: Transient, path: str | Path, *, stations: int = 101, scaling: Scaling | None = None) -> None:
     """W and V over (ξ, τ) as two colour maps, with the tip histories below; with an SI
     ``scaling``, over x in metres and t in seconds, displacements in metres.
+
+    Parameters
+    ----------
+    result
+        A transient response.
+    path
+        The PNG to write (atomically).
+    stations
+        Stations of the (ξ, τ) maps.
+    scaling
+        The SI scaling of the problem, or None.
 
     Examples
     --------
@@ -193,6 +215,19 @@ def plot_frf(
     """|W| and |V| against ϖ at the last station (log scale); with an SI ``scaling``, against
     the frequency in Hz, with the amplitudes in metres at x in metres.
 
+    Parameters
+    ----------
+    omega
+        The excitation frequencies.
+    xi
+        The stations of ``w`` and ``v`` (the last one is drawn).
+    w, v
+        Complex amplitudes (n_omega, n_xi).
+    path
+        The PNG to write (atomically).
+    scaling
+        The SI scaling of the problem, or None.
+
     Examples
     --------
     >>> import tempfile
@@ -221,6 +256,15 @@ def plot_frf(
 def plot_fig2(phi: np.ndarray, curves: dict[str, tuple[np.ndarray, np.ndarray]], path: str | Path) -> None:
     """Fig. 2 of the paper: tip amplitudes |W(1)|, |V(1)| against the tip pretwist Φ, per law.
 
+    Parameters
+    ----------
+    phi
+        Tip angles Φ in radians.
+    curves
+        For each law's label, (Ŵ(1), V̂(1)) against Φ.
+    path
+        The PNG to write (atomically).
+
     Examples
     --------
     >>> import tempfile
@@ -247,6 +291,15 @@ def plot_fig2(phi: np.ndarray, curves: dict[str, tuple[np.ndarray, np.ndarray]],
 
 def plot_fig3(xi: np.ndarray, cases: dict[str, tuple[np.ndarray, np.ndarray]], path: str | Path) -> None:
     """Fig. 3 of the paper: W(ξ) and V(ξ) amplitudes without and with the three controls.
+
+    Parameters
+    ----------
+    xi
+        Stations.
+    cases
+        For each case's label, (Ŵ, V̂) at ``xi``.
+    path
+        The PNG to write (atomically).
 
     Examples
     --------

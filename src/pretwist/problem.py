@@ -133,6 +133,17 @@ class Problem:
 def load_problem(path: str | Path, *, with_ends: bool = True) -> Problem:
     """Read and validate a problem file; ``with_ends=False`` ignores any [ends] table.
 
+    Parameters
+    ----------
+    path
+        The TOML problem file.
+    with_ends
+        Read the [ends] table (False ignores it).
+
+    Returns
+    -------
+    Problem
+
     Examples
     --------
     >>> import tempfile
@@ -186,6 +197,19 @@ def parse_problem(data: Mapping[str, Any], *, with_ends: bool = True, base: Path
     A ``[beam]`` with ``units = "SI"`` is read by :mod:`pretwist._si`, and its loads, inputs
     and initial conditions are translated to the dimensionless tables, then validated by the
     same readers as a dimensionless file's.
+
+    Parameters
+    ----------
+    data
+        The parsed TOML.
+    with_ends
+        Read the [ends] table (False ignores it).
+    base
+        The folder that relative file names (tables, series) are read from.
+
+    Returns
+    -------
+    Problem
 
     Examples
     --------

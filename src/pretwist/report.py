@@ -150,6 +150,21 @@ def build_report(
     benchmark JSON files (default ``benchmarks/results``, if present).  ``progress`` shows a bar
     on stderr (default: on a terminal).
 
+    Parameters
+    ----------
+    out
+        The folder (created if missing).
+    elastodyn
+        The NREL 5-MW ElastoDyn main file.
+    bench
+        The folder of benchmark JSON files.
+    progress
+        Show a progress bar (default: on a terminal).
+
+    Returns
+    -------
+    ReportFiles
+
     Examples
     --------
     Building the whole report takes about 15 s, so it is shown, not run here::

@@ -329,6 +329,12 @@ def transient_response(
         when the modes are computed here; a count raised by the automatic choice
         starts from the modes of the last one (``start=``).
 
+    Returns
+    -------
+    Transient
+        The displacements, fields and quasi-static part at any stations and the instants
+        ``tau``, with the truncation and time-integration estimates.
+
     Examples
     --------
     Example 1 of the paper (Table 1): a clamped–hinged uniform beam whose hinge

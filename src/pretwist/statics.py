@@ -110,6 +110,15 @@ class IntegralFunctions:
 def integral_functions(beam: Beam) -> IntegralFunctions:
     """Compute the integral functions (A9) of ``beam`` to near machine precision.
 
+    Parameters
+    ----------
+    beam
+        The beam (T = k = 0).
+
+    Returns
+    -------
+    IntegralFunctions
+
     Examples
     --------
     >>> f = integral_functions(Beam.uniform(rigidity=2.0))
@@ -370,6 +379,20 @@ def shifting_functions(
     StaticallySingularError
         If the ends allow a rigid-body motion (free–free, hinged–free, ...).
 
+    Parameters
+    ----------
+    beam, ends
+        The beam and its end restraints (statically determinate).
+    integrals
+        Integral functions already computed for this beam.
+    general
+        Use the general static boundary-value path even when T = k = 0.
+
+    Returns
+    -------
+    ShiftingFunctions or GeneralShiftingFunctions
+        gᵢ and ḡᵢ with their slopes, moments and shears at any stations.
+
     Examples
     --------
     Uniform untwisted clamped–hinged beam, unit displacement at ξ = 1 (Eq. 56):
@@ -495,6 +518,18 @@ def stiffness_matrix(beam: Beam, *, general: bool = False) -> StiffnessMatrix:
     tension or a foundation (or ``general=True``) they come from the general
     boundary-value path, and the matrix includes the geometric stiffness of T and
     the foundation's.
+
+    Parameters
+    ----------
+    beam
+        The element.
+    general
+        Use the general static boundary-value path even when T = k = 0.
+
+    Returns
+    -------
+    StiffnessMatrix
+        In the paper's order and in the symmetric order, with its error estimate.
 
     Examples
     --------

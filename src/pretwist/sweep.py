@@ -112,6 +112,15 @@ class Sweep:
 def parse_sweep(table: Mapping[str, Any]) -> Sweep:
     """The [sweep] table as a :class:`Sweep`.
 
+    Parameters
+    ----------
+    table
+        The [sweep] table.
+
+    Returns
+    -------
+    Sweep
+
     Examples
     --------
     >>> s = parse_sweep({"Phi": {"start": 0, "stop": 1, "num": 3}, "shape": ["xi", "xi**2"]})
@@ -222,6 +231,20 @@ def bind_parameters(data: Mapping[str, Any], values: Mapping[str, Value]) -> tup
     ``(value)`` (numbers by their exact repr).  Only whole identifier tokens match, so ``Phi``
     does not touch ``Phi2`` or the exponent of ``1e5``.  The title is left as it is.
 
+    Parameters
+    ----------
+    data
+        The problem file's data.
+    values
+        The case's parameter values by name.
+
+    Returns
+    -------
+    (bound, used)
+        The substituted data and the names that occurred.
+
+    Examples
+    --------
     >>> bound, used = bind_parameters({"beam": {"twist": "Phi*xi", "M": "m"}}, {"Phi": 0.5, "m": 2.0})
     >>> bound, sorted(used)
     ({'beam': {'twist': '(0.5)*xi', 'M': 2.0}}, ['Phi', 'm'])
@@ -458,6 +481,15 @@ class SweepReport:
 def checkpoint_path(out: str | Path) -> Path:
     """The checkpoint beside the output ``results.parquet``: ``results.checkpoint.jsonl``.
 
+    Parameters
+    ----------
+    out
+        The sweep's output file.
+
+    Returns
+    -------
+    Path
+
     Examples
     --------
     >>> checkpoint_path("out/results.parquet").name
@@ -491,6 +523,25 @@ def run_sweep(
     discards an existing checkpoint.  Writes ``out`` (Parquet or CSV by its suffix) and its
     twin of the other format, each atomically.  On KeyboardInterrupt the cases in flight are
     collected into the checkpoint before the interrupt is raised again.
+
+    Parameters
+    ----------
+    job
+        The sweep (:func:`load_sweep_job`).
+    out
+        ``results.parquet`` (or ``.csv``); its twin and its checkpoint go beside it.
+    scheduler
+        A Dask scheduler's address, or None for a local cluster.
+    workers
+        Local worker processes (default: one per core).
+    progress
+        Show a progress bar (default: on a terminal).
+    fresh
+        Discard an existing checkpoint.
+
+    Returns
+    -------
+    SweepReport
 
     Examples
     --------

@@ -240,6 +240,19 @@ def read_series_csv(path: Path, *, field_name: str) -> TimeFunction:
 def as_time_function(value: object, *, field_name: str, base: Path | None = None) -> TimeFunction:
     """A number, an expression in tau, ``{tau = [...], value = [...]}``, ``{csv = "file"}``, or a TimeFunction.
 
+    Parameters
+    ----------
+    value
+        A number, an expression in τ, a series ``{"tau": [...], "value": [...]}``, a CSV file or a callable.
+    field_name
+        Named in any error.
+    base
+        The folder a CSV file name is read from.
+
+    Returns
+    -------
+    TimeFunction
+
     Examples
     --------
     >>> as_time_function({"tau": [0, 1, 2], "value": [0, 1, 0]}, field_name="F2")(np.array([0.5]))
@@ -313,6 +326,17 @@ class SpaceTimeFunction:
 
 def as_space_time_function(value: object, *, field_name: str) -> SpaceTimeFunction:
     """A distributed load P(ξ, τ) from a number, an expression in ξ and τ, or a callable.
+
+    Parameters
+    ----------
+    value
+        A number, an expression in ξ and τ, or a callable.
+    field_name
+        Named in any error.
+
+    Returns
+    -------
+    SpaceTimeFunction
 
     Examples
     --------

@@ -320,6 +320,18 @@ def model_for(beam: Beam, lam_max: float, points: int = _COLLOCATION) -> Transfe
 def count_below(beam: Beam, ends: Ends, frequency: float) -> int:
     """Number of natural frequencies strictly below ``frequency`` (Wittrick–Williams).
 
+    Parameters
+    ----------
+    beam, ends
+        The beam and its end restraints.
+    frequency
+        Λ.
+
+    Returns
+    -------
+    int
+        The number of natural frequencies below Λ (Wittrick–Williams).
+
     Examples
     --------
     >>> count_below(Beam.uniform(), Ends.from_restraints(left="clamped", right="free"), 10.0)  # 3.516 twice
@@ -432,6 +444,19 @@ def transfer_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mode
 
     ``tolerance`` is not a resolution knob here: roots are closed to machine
     precision and the collocation is fixed; the error estimate says what was reached.
+
+    Parameters
+    ----------
+    beam, ends
+        The beam and its end restraints.
+    count
+        Number of modes.
+    tolerance
+        The largest relative error estimate accepted.
+
+    Returns
+    -------
+    Modes
 
     Examples
     --------
