@@ -138,7 +138,7 @@ def test_the_tables_hold_numbers_computed_at_build_time(report) -> None:
     page = _Page()
     text = files.html.read_text(encoding="utf-8")
     page.feed(text)
-    assert len(page.tables) >= 7  # Table 1, Example 2, Fig. 2 modes, Example 3, NREL x2, evidence
+    assert len(page.tables) >= 13  # Table 1, Example 2, Fig. 2 modes, Example 3, NREL x2, evidence x7
     assert all(any(_numeric(c) or re.match(r"-?\d", c) for c in table) for table in page.tables)
     w, _ = table1().displacements(np.array([0.6]))
     assert f"{w[2, 0]:.8f}" in text  # Table 1's double-rounded entry, 0.10794961
@@ -180,7 +180,7 @@ def test_the_report_renders_in_headless_chromium(report, tmp_path) -> None:
     assert loaded == {"images": str(len(FIGURES)), "images-loaded": str(len(FIGURES))}
     page = _Page()
     page.feed(dom)
-    assert len(page.tables) >= 7 and all(any(_numeric(c) for c in table) for table in page.tables[:3])
+    assert len(page.tables) >= 13 and all(any(_numeric(c) for c in table) for table in page.tables[:3])
     shot = tmp_path / "shot.png"
     subprocess.run([*flags, "--window-size=1200,3000", f"--screenshot={shot}", url], capture_output=True, timeout=120)
     pixels = imread(shot)

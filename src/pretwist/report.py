@@ -493,8 +493,10 @@ def _evidence(doc: _Document) -> None:
         "Each claim against a closed form or an independent method; tests/test_evidence.py asserts these same "
         "checks, and VALIDATION.md lists the finer ones of the test suite."
     )
-    rows = [[e.capability, e.claim, e.method, e.error, e.tolerance, e.passed] for e in gather()]
-    doc.table(["capability", "claim", "independent method", "measured error", "tolerance", "holds"], rows)
+    evidence = gather()
+    for capability in dict.fromkeys(e.capability for e in evidence):
+        rows = [[e.claim, e.method, e.error, e.tolerance, e.passed] for e in evidence if e.capability == capability]
+        doc.table(["claim", "independent method", "measured error", "tolerance", "holds"], rows, capability)
 
 
 def _benchmarks(doc: _Document, folder: Path) -> None:
