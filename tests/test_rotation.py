@@ -413,3 +413,12 @@ def test_an_si_campbell_diagram_is_in_hz_against_rpm(tmp_path, capsys) -> None:
 
 
 ROOTS_CANTILEVER = 1.875104068711961
+
+
+def test_campbell_reports_progress_once_per_requested_speed() -> None:
+    """The progress callback (the CLI's bar on a terminal) is called once per requested speed,
+    refined speeds included in their step."""
+    calls: list[int] = []
+    speeds = np.arange(0.0, 12.5, 0.5)
+    campbell_diagram(Beam.principal(B1=1.0, B2=10.0), CANTILEVER, speeds, 2, progress=calls.append)
+    assert sum(calls) == speeds.size

@@ -140,6 +140,7 @@ def campbell_diagram(
     precone: float = 0.0,
     method: str = "galerkin",
     tolerance: float = 1e-11,
+    progress: Callable[[int], object] | None = None,
 ) -> Campbell:
     """The first ``count`` modes of ``beam`` tracked across the rotor ``speeds`` η (increasing).
 
@@ -160,6 +161,8 @@ def campbell_diagram(
         ``"galerkin"`` (one assembly for all speeds) or ``"transfer"``.
     tolerance
         Relative accuracy of each frequency.
+    progress
+        Called with 1 after each requested speed (a progress bar's ``update``).
 
     Returns
     -------
@@ -195,10 +198,10 @@ def campbell_diagram(
         shared = _shared_model(rotating, ends, float(eta[-1]), computed, tolerance)
         if shared is not None:
             try:
-                return _tracked(beam, eta, count, shared[0], shared[1])
+                return _tracked(beam, eta, count, shared[0], shared[1], progress)
             except _ModelTooCoarseError:
                 pass
-    return _tracked(beam, eta, count, per_speed, f"{method}, a converged model at each speed")
+    return _tracked(beam, eta, count, per_speed, f"{method}, a converged model at each speed", progress)
 
 
 def _shared_model(
@@ -264,8 +267,12 @@ def _shared_model(
     return solve, f"galerkin, one model assembled once for all speeds: {disc.elements} elements, p = {disc.p}"
 
 
-def _tracked(beam: Beam, eta: FloatArray, count: int, solve: Callable[[float], _Speed], resolution: str) -> Campbell:
+def _tracked(
+    beam: Beam, eta: FloatArray, count: int, solve: Callable[[float], _Speed], resolution: str,
+    progress: Callable[[int], object] | None = None,
+) -> Campbell:  # fmt: skip
     """The diagram of the modes ``solve`` gives at each speed, tracked by MAC with step halving."""
+    step = progress or (lambda n: None)
     from scipy.optimize import linear_sum_assignment
 
     def match(previous: _Speed, current: _Speed, tracked: np.ndarray) -> tuple[np.ndarray, float, bool]:
@@ -286,6 +293,7 @@ def _tracked(beam: Beam, eta: FloatArray, count: int, solve: Callable[[float], _
         return quadrature_flap_fractions(at.quadrature, beam.twist)
 
     first = solve(float(eta[0]))
+    step(1)
     fractions0 = fractions(first)[:count]
     labels = tuple(mode_labels(fractions0))
     tracked = np.arange(count)
@@ -313,6 +321,7 @@ def _tracked(beam: Beam, eta: FloatArray, count: int, solve: Callable[[float], _
         rows_f.append(previous.frequencies[tracked])
         rows_e.append(previous.error_estimate[tracked])
         rows_ff.append(fractions(previous)[tracked])
+        step(1)
     return Campbell(
         speeds=eta, frequencies=np.array(rows_f), error_estimate=np.array(rows_e), labels=labels,
         flap_fraction=np.array(rows_ff), min_mac=min_mac, refined_speeds=np.array(refined), resolution=resolution,

@@ -330,10 +330,12 @@ def _run_campbell(args: argparse.Namespace) -> str:
     eta = speeds * 2 * np.pi / 60 * scaling.time if scaling is not None else speeds
     rotation = problem.beam.rotation
     beam = replace(problem.beam, rotation=None)
-    diagram = campbell_diagram(
-        beam, problem.require_ends(), eta, count, method=args.method,
-        hub_radius=rotation.hub_radius if rotation else 0.0, precone=rotation.precone if rotation else 0.0,
-    )  # fmt: skip
+    with _progress_bar(eta.size, "speed") as bar:
+        diagram = campbell_diagram(
+            beam, problem.require_ends(), eta, count, method=args.method,
+            hub_radius=rotation.hub_radius if rotation else 0.0, precone=rotation.precone if rotation else 0.0,
+            progress=bar.update,
+        )  # fmt: skip
     frequencies = diagram.frequencies if scaling is None else scaling.hertz(diagram.frequencies)
     if args.csv:
         write_campbell_csv(args.csv, speeds, frequencies, diagram.labels, scaling is not None)
@@ -351,6 +353,29 @@ def _run_campbell(args: argparse.Namespace) -> str:
     rows = [[float(s), *map(float, f)] for s, f in zip(speeds, frequencies, strict=True)]
     lines = [f"Campbell diagram: {count} tracked modes, smallest MAC between neighbours {diagram.min_mac:.3f}"]
     return "\n".join([*lines, "", format_table(header, rows, width=14)])
+
+
+def _progress_bar(total: int, unit: str) -> Any:
+    """A tqdm bar on a terminal's stderr (rate and time left), a silent stand-in in a pipe, in CI
+    or without tqdm."""
+    import importlib.util
+
+    if not sys.stderr.isatty() or importlib.util.find_spec("tqdm") is None:
+        return _SilentBar()
+    from tqdm import tqdm
+
+    return tqdm(total=total, unit=unit, leave=False)
+
+
+class _SilentBar:
+    def __enter__(self) -> _SilentBar:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        return None
+
+    def update(self, n: int = 1) -> None:
+        return None
 
 
 def write_campbell_csv(path: str, speeds: np.ndarray, frequencies: np.ndarray, labels: Sequence[str], si: bool) -> None:
