@@ -357,14 +357,17 @@ def _example3(doc: _Document) -> None:
     static = 0.003 * 0.5**2 * (3 - 0.5) / 6 / 1.0  # P a²(3 − a)/6B1, the weak plane untwisted
     difference = max(abs(float(r["direct"][i]) - float(r["modal"][i])) / abs(float(r["direct"][i]))  # type: ignore[index]
                      for r in results.values() for i in r["direct"])  # type: ignore[attr-defined]  # fmt: skip
+    from .modes import natural_frequencies
+
+    lam1 = float(natural_frequencies(fig2_blade(), _CANTILEVER, 1).frequencies[0])
     doc.bullets([
         f"The two methods agree to {difference:.1e} relative.",
-        f"Physical estimate: at ϖ = 1, far below Λ1 ≈ 4, a root translation moves the beam almost rigidly, so it "
-        f"must cancel the uncontrolled tip motion Ŵ(1) = {w[0].real:.4e}, V̂(1) = {v[0].real:.4e}: F̂2 ≈ "
+        f"Physical estimate: at ϖ = 1, far below Λ1 = {lam1:.4f}, a root translation moves the beam almost "
+        f"rigidly, so it must cancel the uncontrolled tip motion Ŵ(1) = {w[0].real:.4e}, V̂(1) = {v[0].real:.4e}: F̂2 ≈ "
         f"{-w[0].real:.2e} and F̂4 ≈ {-v[0].real:.2e}, the size of ours. The static tip deflection of the weak plane, "
         f"P a²(3 − a)/6B1 = {static:.2e}, is of the same size.",
         f"The printed values are {min(ratios):.0f} to {max(ratios):.0f} times ours (with the y-plane signs "
-        "opposite): they cannot cancel a tip motion of 2.5e-4. Nothing was tuned to them.",
+        f"opposite): they cannot cancel a tip motion of {abs(w[0]):.1e}. Nothing was tuned to them.",
     ])  # fmt: skip
 
 
