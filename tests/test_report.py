@@ -129,7 +129,7 @@ def test_every_image_has_content_size_and_axes(report) -> None:
 
 
 def test_the_tables_hold_numbers_computed_at_build_time(report) -> None:
-    from pretwist import natural_frequencies
+    from pretwist import Ends, natural_frequencies
     from pretwist.elastodyn import blade_beam, read_blade_file, read_main_file
     from pretwist.evidence import gather
     from pretwist.paper import table1
@@ -144,8 +144,7 @@ def test_the_tables_hold_numbers_computed_at_build_time(report) -> None:
     assert f"{w[2, 0]:.8f}" in text  # Table 1's double-rounded entry, 0.10794961
     files_ = read_main_file(MAIN)
     beam, scaling = blade_beam(read_blade_file(files_.blade_file), files_.length)
-    hz = scaling.hertz(natural_frequencies(beam, __import__("pretwist").Ends.from_restraints(
-        left="clamped", right="free"), 1).frequencies[0])  # fmt: skip
+    hz = scaling.hertz(natural_frequencies(beam, Ends.from_restraints(left="clamped", right="free"), 1).frequencies[0])
     assert f"{float(hz):.6g}" in text  # 0.677701 Hz
     assert text.count(">yes<") == len(gather()) and ">NO<" not in text  # every claim holds
 

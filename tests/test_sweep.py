@@ -352,7 +352,8 @@ def test_a_response_sweep_is_linear_in_its_input_and_equals_the_response_command
     assert len(rows) == 12 and [r["tau"] for r in rows[:6]] == ["0.5", "0.5", "1.5", "1.5", "2.5", "2.5"]
     one = np.array([float(r["W"]) for r in rows if r["a"] == "1.0"])
     scaled = np.array([float(r["W"]) for r in rows if r["a"] == "2.5"])
-    np.testing.assert_allclose(scaled, 2.5 * one, rtol=1e-6, atol=1e-9 * np.max(np.abs(one)))
+    # the same modes serve both (the truncation is relative): linear to round-off, measured 9e-14
+    np.testing.assert_allclose(scaled, 2.5 * one, rtol=1e-12, atol=1e-12 * np.max(np.abs(one)))
     reference = tmp_path / "table1.toml"
     reference.write_text(table1)
     assert main(["response", str(reference), "--xi", "0.25,0.5", "--tau", "0.5,1.5,2.5", "--json"]) == 0

@@ -147,6 +147,37 @@ def format_table(header: Sequence[str], rows: Sequence[Sequence[float | str]], *
     return "\n".join("  ".join(c.rjust(w) for c, w in zip(r, widths, strict=False)) for r in table)
 
 
+class SilentBar:
+    """What :func:`progress_bar` returns where no bar is shown: the same calls, doing nothing."""
+
+    def __enter__(self) -> SilentBar:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        return None
+
+    def update(self, n: int = 1) -> None:
+        return None
+
+    def close(self) -> None:
+        return None
+
+
+def progress_bar(total: int, *, unit: str, show: bool | None = None, initial: int = 0, desc: str | None = None,
+                 leave: bool = True) -> Any:  # fmt: skip
+    """A tqdm bar on stderr with the count, the rate and the time left, shown on a terminal
+    (``show=None``) or as ``show`` says; a :class:`SilentBar` in a pipe, in CI, or without tqdm."""
+    import importlib.util
+    import sys
+
+    visible = sys.stderr.isatty() if show is None else show
+    if not visible or importlib.util.find_spec("tqdm") is None:
+        return SilentBar()
+    from tqdm import tqdm
+
+    return tqdm(total=total, initial=initial, unit=unit, desc=desc, leave=leave, smoothing=0.1, dynamic_ncols=True)
+
+
 def write_csv(
     path: str | Path, tau: FloatArray, xi: FloatArray, columns: dict[str, FloatArray],
     names: tuple[str, str] = ("tau", "xi"),

@@ -20,7 +20,7 @@ from typing import Any, NoReturn
 import numpy as np
 
 from . import __version__
-from ._cli_support import check_output, format_table, parse_grid, to_json, write_atomically
+from ._cli_support import check_output, format_table, parse_grid, progress_bar, to_json, write_atomically
 from .beam import Beam
 from .control import control, search_controls
 from .ends import QUANTITY_NAMES, Ends
@@ -330,7 +330,7 @@ def _run_campbell(args: argparse.Namespace) -> str:
     eta = speeds * 2 * np.pi / 60 * scaling.time if scaling is not None else speeds
     rotation = problem.beam.rotation
     beam = replace(problem.beam, rotation=None)
-    with _progress_bar(eta.size, "speed") as bar:
+    with progress_bar(eta.size, unit="speed", leave=False) as bar:
         diagram = campbell_diagram(
             beam, problem.require_ends(), eta, count, method=args.method,
             hub_radius=rotation.hub_radius if rotation else 0.0, precone=rotation.precone if rotation else 0.0,
@@ -353,29 +353,6 @@ def _run_campbell(args: argparse.Namespace) -> str:
     rows = [[float(s), *map(float, f)] for s, f in zip(speeds, frequencies, strict=True)]
     lines = [f"Campbell diagram: {count} tracked modes, smallest MAC between neighbours {diagram.min_mac:.3f}"]
     return "\n".join([*lines, "", format_table(header, rows, width=14)])
-
-
-def _progress_bar(total: int, unit: str) -> Any:
-    """A tqdm bar on a terminal's stderr (rate and time left), a silent stand-in in a pipe, in CI
-    or without tqdm."""
-    import importlib.util
-
-    if not sys.stderr.isatty() or importlib.util.find_spec("tqdm") is None:
-        return _SilentBar()
-    from tqdm import tqdm
-
-    return tqdm(total=total, unit=unit, leave=False)
-
-
-class _SilentBar:
-    def __enter__(self) -> _SilentBar:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        return None
-
-    def update(self, n: int = 1) -> None:
-        return None
 
 
 def write_campbell_csv(path: str, speeds: np.ndarray, frequencies: np.ndarray, labels: Sequence[str], si: bool) -> None:
@@ -439,8 +416,8 @@ def _run_report(args: argparse.Namespace) -> str:
 
     from .report import build_report
 
-    if importlib.util.find_spec("matplotlib") is None or importlib.util.find_spec("tqdm") is None:
-        raise InvalidInputError("report", "matplotlib, tqdm", "the report needs pip install 'pretwist[plot]'")
+    if importlib.util.find_spec("matplotlib") is None:
+        raise InvalidInputError("report", "matplotlib", "the report's figures need pip install 'pretwist[report]'")
     files = build_report(
         args.folder, elastodyn=args.elastodyn, bench=args.bench, progress=False if args.no_progress else None
     )

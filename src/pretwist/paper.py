@@ -15,6 +15,7 @@ M = "1 - 0.1*xi"
 
 from __future__ import annotations
 
+import functools
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -99,6 +100,7 @@ TABLE1_PRINTED = {
 }  # fmt: skip
 
 
+@functools.lru_cache(maxsize=2)  # a value: the report and its evidence ask for it three times
 def table1(tolerance: float = 1e-9) -> Transient:
     """Example 1: the clamped–hinged uniform beam whose hinge moves as F6 = 0.01τ² (Eq. 56).
 

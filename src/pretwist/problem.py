@@ -152,6 +152,12 @@ def load_problem(path: str | Path, *, with_ends: bool = True) -> Problem:
     >>> load_problem(path).beam.Bzz(np.array([0.5]))
     array([4.])
     """
+    return parse_problem(read_problem_data(path), with_ends=with_ends, base=Path(path).parent)
+
+
+def read_problem_data(path: str | Path) -> dict[str, Any]:
+    """The parsed TOML of a problem file, not yet validated; every way the file cannot be read
+    is an InvalidInputError naming it (``pretwist sweep`` reads its files here too)."""
     p = Path(path)
     try:
         text = _read_bounded(p).decode("utf-8")
@@ -164,10 +170,9 @@ def load_problem(path: str | Path, *, with_ends: bool = True) -> Problem:
     except OSError as exc:
         raise InvalidInputError("problem", str(path), f"a readable file ({exc.strerror})") from None
     try:
-        data = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InvalidInputError("problem", str(path), f"valid TOML ({exc})") from None
-    return parse_problem(data, with_ends=with_ends, base=p.parent)
 
 
 #: The largest problem file read (a table of 1e5 stations is a few MiB).

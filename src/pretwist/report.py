@@ -20,7 +20,6 @@ import html
 import json
 import math
 import os
-import sys
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -29,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from ._cli_support import write_atomically
+from ._cli_support import progress_bar, write_atomically
 from .ends import Ends
 from .errors import InvalidInputError
 
@@ -190,16 +189,15 @@ def build_report(
         ("NREL 5-MW blade", lambda d: _nrel(d, main_file)), ("evidence", _evidence),
         ("benchmarks", lambda d: _benchmarks(d, Path(bench) if bench is not None else Path("benchmarks/results"))),
     ]  # fmt: skip
-    from tqdm import tqdm
-
-    disable = (not sys.stderr.isatty()) if progress is None else not progress
     doc.heading("pretwist: the paper reproduced, a real blade analysed, and the evidence", 1)
     doc.paragraph(
         "S. M. Lin, 'Pretwisted nonuniform beams with time-dependent elastic boundary conditions' (AIAA J.). "
         "Every number below was computed when this report was built, except the paper's printed values."
     )
-    for _, step in tqdm(steps, desc="report", unit="section", disable=disable):
-        step(doc)
+    with progress_bar(len(steps), unit="section", show=progress, desc="report") as bar:
+        for _, step in steps:
+            step(doc)
+            bar.update(1)
     doc.paragraph(f"Built in {time.perf_counter() - started:.1f} s with pretwist {_version()}.")
     page = (
         '<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><title>pretwist report</title>'

@@ -35,7 +35,6 @@ import json
 import math
 import os
 import re
-import sys
 import time
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -44,10 +43,10 @@ from typing import Any
 
 import numpy as np
 
-from ._cli_support import check_output, write_atomically
+from ._cli_support import check_output, progress_bar, write_atomically
 from .errors import ConvergenceError, InvalidInputError, PretwistError
 from .expressions import FUNCTIONS
-from .problem import Problem, parse_problem
+from .problem import Problem, parse_problem, read_problem_data
 from .units import Scaling
 
 __all__ = ["Sweep", "parse_sweep", "bind_parameters", "SweepJob", "SweepReport", "run_sweep", "checkpoint_path"]
@@ -576,7 +575,7 @@ def run_sweep(
         first.typed()  # the first case validates the file: its errors are the user's, not a failed row
         with _client(scheduler, workers) as client, _Checkpoint(checkpoint, fingerprint, len(job.sweep)) as log:
             n_workers = len(client.scheduler_info().get("workers", {}))
-            bar = _progress(len(job.sweep), resumed, progress)
+            bar = progress_bar(len(job.sweep), unit="case", show=progress, initial=resumed)
             runner = _Runner(client, job, todo, first, fingerprint)
 
             def record(outcome: CaseOutcome) -> None:
@@ -616,58 +615,55 @@ def _require_modules() -> None:
         )
 
 
-class _client:  # noqa: N801 - a context manager used as a function
-    """A Dask client: on the scheduler at ``address``, or on a local cluster started for the run."""
+@contextlib.contextmanager
+def _client(address: str | None, workers: int | None) -> Iterator[Any]:
+    """A Dask client: on the scheduler at ``address``, or on a local cluster of ``workers``
+    processes (default: one per core) started for the run and stopped after it."""
+    import logging
 
-    def __init__(self, address: str | None, workers: int | None) -> None:
-        self.address, self.workers = address, workers
-        self.cluster: Any = None
-        self.client: Any = None
+    from distributed import Client, LocalCluster
 
-    def __enter__(self) -> Any:
-        import logging
-
-        from distributed import Client, LocalCluster
-
-        if self.address is not None:
-            try:
-                self.client = Client(self.address, timeout=SCHEDULER_TIMEOUT)
-            except (OSError, TimeoutError, ValueError) as exc:
-                reason = " ".join(str(exc).split())[:200] or type(exc).__name__
-                allowed = (
-                    f"the address of a running Dask scheduler (none answered within {SCHEDULER_TIMEOUT:g} s: {reason})"
-                )
-                raise InvalidInputError("--scheduler", self.address, allowed) from None
-            return self.client
-        n = self.workers if self.workers is not None else max(1, os.cpu_count() or 1)
-        # the workers start with SIGINT ignored (inherited through exec), so that Ctrl-C at a
-        # terminal, which signals the whole process group, stops only the client: it then
-        # collects the cases in flight instead of losing them with their workers
-        import signal
-        import threading
-
-        main_thread = threading.current_thread() is threading.main_thread()
-        previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if main_thread else None
-        import dask
-
+    if address is not None:
         try:
-            with dask.config.set(_LOCAL_CONFIG):
-                self.cluster = LocalCluster(
-                    n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
-                    silence_logs=logging.ERROR,
-                )  # fmt: skip
+            client = Client(address, timeout=SCHEDULER_TIMEOUT)
+        except (OSError, TimeoutError, ValueError) as exc:
+            reason = " ".join(str(exc).split())[:200] or type(exc).__name__
+            waited = f"none answered within {SCHEDULER_TIMEOUT:g} s: {reason}"
+            allowed = f"the address of a running Dask scheduler ({waited})"
+            raise InvalidInputError("--scheduler", address, allowed) from None
+        try:
+            yield client
         finally:
-            if main_thread:
-                signal.signal(signal.SIGINT, previous)
-        self.client = Client(self.cluster)
-        return self.client
-
-    def __exit__(self, *exc: object) -> None:
-        with contextlib.suppress(Exception):
-            self.client.close()
-        if self.cluster is not None:
             with contextlib.suppress(Exception):
-                self.cluster.close()
+                client.close()
+        return
+    import signal
+    import threading
+
+    import dask
+
+    n = workers if workers is not None else max(1, os.cpu_count() or 1)
+    # the workers start with SIGINT ignored (inherited through exec), so that Ctrl-C at a
+    # terminal, which signals the whole process group, stops only the client: it then
+    # collects the cases in flight instead of losing them with their workers
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if main_thread else None
+    try:
+        with dask.config.set(_LOCAL_CONFIG):
+            cluster = LocalCluster(
+                n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.ERROR
+            )
+    finally:
+        if main_thread:
+            signal.signal(signal.SIGINT, previous)
+    client = Client(cluster)
+    try:
+        yield client
+    finally:
+        with contextlib.suppress(Exception):
+            client.close()
+        with contextlib.suppress(Exception):
+            cluster.close()
 
 
 class _Runner:
@@ -792,14 +788,6 @@ def _read_checkpoint(path: Path, fingerprint: str, cases: int) -> dict[int, Case
     return done
 
 
-def _progress(total: int, initial: int, show: bool | None) -> Any:
-    """A tqdm bar with rate and time left on a terminal (``show=None``), silent elsewhere."""
-    from tqdm import tqdm
-
-    disable = (not sys.stderr.isatty()) if show is None else not show
-    return tqdm(total=total, initial=initial, unit="case", disable=disable, smoothing=0.1, dynamic_ncols=True)
-
-
 def _write_table(job: SweepJob, done: Mapping[int, CaseOutcome], parquet: Path, csv_path: Path) -> None:
     """The tidy table, one row per case and output, in case order: Parquet and CSV, each atomic."""
     outputs = job.columns()
@@ -874,19 +862,7 @@ def load_sweep_job(path: str | Path, what: str, **settings: Any) -> SweepJob:
     >>> len(load_sweep_job(path, "modes").sweep)
     2
     """
-    import tomllib
-
-    from .problem import _read_bounded
-
-    p = Path(path)
-    try:
-        data = tomllib.loads(_read_bounded(p).decode("utf-8"))
-    except FileNotFoundError:
-        raise InvalidInputError("problem", str(path), "no such file") from None
-    except (OSError, UnicodeDecodeError):
-        raise InvalidInputError("problem", str(path), "a readable UTF-8 TOML file") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise InvalidInputError("problem", str(path), f"valid TOML ({exc})") from None
+    data = read_problem_data(path)
     if "sweep" not in data:
         raise InvalidInputError("sweep", None, "a sweep needs a [sweep] table of parameter names and values")
     if what not in _OUTPUTS:
@@ -897,4 +873,4 @@ def load_sweep_job(path: str | Path, what: str, **settings: Any) -> SweepJob:
         if name not in used:
             raise InvalidInputError(f"sweep.{name}", name, "a name that the problem uses in an expression or value")
     problem = {k: v for k, v in data.items() if k != "sweep"}
-    return SweepJob(data=problem, sweep=sweep, what=what, base=str(p.parent), **settings)
+    return SweepJob(data=problem, sweep=sweep, what=what, base=str(Path(path).parent), **settings)
