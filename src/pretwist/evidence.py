@@ -119,7 +119,7 @@ def cantilever_frequencies(method: str) -> Callable[[], Evidence]:
         expected = np.sort(np.concatenate([flap, 2 * flap]))[:8]
         return Evidence("modes", f"uniform cantilever Λ1..Λ8, both planes ({method})",
                         "the classical roots of 1 + cos βL cosh βL = 0", _relative(modes.frequencies, expected),
-                        1e-10)  # fmt: skip
+                        1e-11 if method == "galerkin" else 1e-10)  # each solver's own accuracy  # fmt: skip
 
     check.__name__ = f"cantilever_frequencies_{method}"
     return check
@@ -172,7 +172,7 @@ def harmonic_two_methods() -> Evidence:
     scale = max(float(np.max(np.abs(d))) for d in direct)
     error = max(float(np.max(np.abs(m - d))) for m, d in zip(modal, direct, strict=True)) / scale
     return Evidence("harmonic", "Fig. 2 blade, point load and root motion at ϖ = 1: the direct solution",
-                    "the modal series (61)–(63) with mode acceleration", error, 1e-8)  # fmt: skip
+                    "the modal series (61)–(63) with mode acceleration", error, 1e-9)  # fmt: skip
 
 
 def harmonic_static_limit() -> Evidence:
@@ -244,7 +244,7 @@ def steel_cantilever_in_hertz() -> Evidence:
     hz = problem.scaling.hertz(natural_frequencies(problem.beam, problem.ends, 1).frequencies[0])
     expected = _CANTILEVER_ROOTS[0] ** 2 / (2 * math.pi) * math.sqrt(210e9 * 2e-7 / (7850 * 2e-3 * 2.0**4))
     return Evidence("SI units", "a 2 m steel cantilever in SI (E, I, ρ, A): f1 in Hz",
-                    "(βL)²/(2π) √(EI/(m L⁴))", _relative(hz, expected), 1e-10)  # fmt: skip
+                    "(βL)²/(2π) √(EI/(m L⁴))", _relative(hz, expected), 1e-11)  # fmt: skip
 
 
 #: Every check, in the report's order.

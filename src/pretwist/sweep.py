@@ -148,13 +148,13 @@ def parse_sweep(table: Mapping[str, Any]) -> Sweep:
             counts = ", ".join(f"{n}: {len(c)}" for n, c in zip(names, columns, strict=True))
             raise InvalidInputError("sweep.combine", "zip", f"names of equal lengths to zip (here {counts})")
         cases = tuple(zip(*columns, strict=True))
+        if len(cases) > MAX_CASES:
+            raise InvalidInputError("sweep", f"{len(cases)} cases", f"at most {MAX_CASES} cases")
     else:
         total = math.prod(len(c) for c in columns)
         if total > MAX_CASES:
             raise InvalidInputError("sweep", f"{total} cases", f"at most {MAX_CASES} cases")
         cases = tuple(itertools.product(*columns))
-    if len(cases) > MAX_CASES:
-        raise InvalidInputError("sweep", f"{len(cases)} cases", f"at most {MAX_CASES} cases")
     return Sweep(names=names, cases=cases, combine=combine)
 
 
