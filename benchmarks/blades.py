@@ -39,7 +39,7 @@ sys.path.insert(0, str(HERE.parent / "tests"))
 from _fe_sparse import cantilever_frequencies  # noqa: E402
 from _pybmodes import cantilever_solver  # noqa: E402
 from _timing import cpu_median  # noqa: E402
-from nrel_blade import DATA, dimensionless, nrel_columns, resampled  # noqa: E402
+from nrel_blade import MAIN, dimensionless, nrel_columns, resampled  # noqa: E402
 from pretwist import Beam, Ends, natural_frequencies, shifting_functions  # noqa: E402
 from shooting_reference import refine_roots  # noqa: E402
 
@@ -64,7 +64,7 @@ def no_twist_hz(table: dict[str, np.ndarray]) -> dict[str, object]:
     they agree and the digits pybmodes itself converges to (80 against 160 elements)."""
     from pretwist.elastodyn import blade_beam, read_blade_file, read_main_file
 
-    main_file = read_main_file(DATA.parent / "NRELOffshrBsline5MW_Onshore_ElastoDyn.dat")
+    main_file = read_main_file(MAIN)
     beam, scale = blade_beam(read_blade_file(main_file.blade_file), main_file.length, twist=False)
     modes = natural_frequencies(beam, CANTILEVER, COUNT)
     twisted, _ = blade_beam(read_blade_file(main_file.blade_file), main_file.length)

@@ -5,18 +5,18 @@ labels, and the ElastoDyn mode-shape polynomials, with and without the structura
 
 The same from the command line:
 
-    pretwist modes --elastodyn ../shared/data/NRELOffshrBsline5MW_Onshore_ElastoDyn.dat --count 6
+    pretwist datasets --copy nrel        # NREL's files, shipped with pretwist
+    pretwist modes --elastodyn nrel/5MW_Land_DLL_WTurb/NRELOffshrBsline5MW_Onshore_ElastoDyn.dat --count 6
 """
 
 from __future__ import annotations
 
-from pathlib import Path
-
 from pretwist import Ends, natural_frequencies
+from pretwist.datasets import nrel_5mw
 from pretwist.elastodyn import blade_beam, read_blade_file, read_main_file
 from pretwist.identification import flap_fractions, modal_report, mode_labels
 
-MAIN = Path(__file__).resolve().parents[2] / "shared" / "data" / "NRELOffshrBsline5MW_Onshore_ElastoDyn.dat"
+MAIN = nrel_5mw().main  # the NREL 5-MW files shipped with pretwist (OpenFAST r-test)
 
 
 def main() -> dict[str, object]:

@@ -1,5 +1,6 @@
-"""The NREL 5-MW blade of ../shared/data, read by hand (no file reader of the package), for the
-tests and the benchmarks.  It fails loudly when the file is missing."""
+"""The NREL 5-MW blade shipped in the package (src/pretwist/datasets/nrel_5mw, NREL's r-test
+original), read by hand (no file reader of the package), for the tests and the benchmarks.  It
+fails loudly when the file is missing."""
 
 from __future__ import annotations
 
@@ -7,19 +8,21 @@ from pathlib import Path
 
 import numpy as np
 
-DATA = Path(__file__).resolve().parents[2] / "shared" / "data" / "NRELOffshrBsline5MW_Blade.dat"
+DECK = Path(__file__).resolve().parents[1] / "src" / "pretwist" / "datasets" / "nrel_5mw"
+DATA = DECK / "5MW_Baseline" / "NRELOffshrBsline5MW_Blade.dat"
+MAIN = DECK / "5MW_Land_DLL_WTurb" / "NRELOffshrBsline5MW_Onshore_ElastoDyn.dat"
 
 
 def nrel_columns() -> dict[str, np.ndarray]:
     """BlFract, StrcTwst [deg], BMassDen [kg/m] times the file's AdjBlMs (1.04536), FlpStff and
     EdgStff [N m^2], by the names xi, twist_deg, mass, flap, edge; 49 stations."""
-    assert DATA.exists(), f"the NREL 5-MW blade file is expected at {DATA} (shared/data beside the repository)"
+    assert DATA.exists(), f"the NREL 5-MW blade file is expected at {DATA} (shipped in the package)"
     rows = []
     for line in DATA.read_text().splitlines():
         parts = line.split()
-        if len(parts) == 5:
+        if len(parts) == 6:  # BlFract PitchAxis StrcTwst BMassDen FlpStff EdgStff
             try:
-                rows.append([float(p) for p in parts])
+                rows.append([float(p) for k, p in enumerate(parts) if k != 1])
             except ValueError:
                 continue
     table = np.array(rows)

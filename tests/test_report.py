@@ -18,11 +18,10 @@ pytest.importorskip("tqdm")
 
 from matplotlib.image import imread  # noqa: E402
 
-from nrel_blade import DATA  # noqa: E402
+from nrel_blade import MAIN  # noqa: E402
 from pretwist.cli import main  # noqa: E402
 from pretwist.report import FIGURES, build_report  # noqa: E402
 
-MAIN = DATA.parent / "NRELOffshrBsline5MW_Onshore_ElastoDyn.dat"
 #: Each figure's size in pixels (figsize x 120 dpi) and its panels' axis labels (x, y).
 EXPECTED = {
     "fig2.png": ((480, 1200), [("tip pretwist Φ (degrees)", "|W(1)|"), ("tip pretwist Φ (degrees)", "|V(1)|")]),

@@ -12,13 +12,12 @@ import pytest
 import scipy.integrate
 import scipy.optimize
 
-from nrel_blade import DATA, nrel_columns
+from nrel_blade import DATA, MAIN, nrel_columns
 from pretwist import Beam, Ends, natural_frequencies
 from pretwist.cli import main
 from pretwist.elastodyn import blade_beam, mode_polynomial, read_blade_file, read_main_file
 from pretwist.identification import FIT_STATIONS, flap_fractions, mode_labels
 
-MAIN = DATA.parent / "NRELOffshrBsline5MW_Onshore_ElastoDyn.dat"
 CANTILEVER = Ends.from_restraints(left="clamped", right="free")
 # cantilever roots βL of cos βL cosh βL = −1
 ROOTS = (1.875104068711961, 4.694091132974175, 7.854757438237613)
@@ -210,14 +209,14 @@ def _row(lines: list[str], station: int) -> int:
         (
             "decreasing",
             lambda ls: ls.__setitem__(
-                _row(ls, 5), ls[_row(ls, 5)].replace("6.829000000000000E-02", "1.000000000000000E-02", 1)
+                _row(ls, 5), ls[_row(ls, 5)].replace("6.8290000E-02", "1.0000000E-02", 1)
             ),
             "BlFract must increase",
         ),
         (
             "negative",
             lambda ls: ls.__setitem__(
-                _row(ls, 7), ls[_row(ls, 7)].replace("6.309540000000000E+09", "-6.309540000000000E+09")
+                _row(ls, 7), ls[_row(ls, 7)].replace("6.3095400E+09", "-6.3095400E+09")
             ),
             "FlpStff: a positive",
         ),

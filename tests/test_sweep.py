@@ -182,7 +182,7 @@ def test_the_nrel_blade_swept_over_rotor_speed_and_precone(tmp_path, capsys) -> 
     from pretwist.elastodyn import blade_beam, read_blade_file
 
     text = (EXAMPLES / "nrel_campbell_sweep.toml").read_text()
-    text = text.replace("../../../shared/data/NRELOffshrBsline5MW_Blade.dat", str(DATA))
+    text = text.replace("../../src/pretwist/datasets/nrel_5mw/5MW_Baseline/NRELOffshrBsline5MW_Blade.dat", str(DATA))
     text = text.replace("num = 25", "num = 2")
     problem = tmp_path / "nrel.toml"
     problem.write_text(text)

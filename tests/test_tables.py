@@ -1,6 +1,6 @@
 """Real blade tables: the NREL 5-MW blade and random tables, against the shooting reference.
 
-The NREL 5-MW blade file is read from ../shared/data (beside the repository, as in CI) and
+The NREL 5-MW blade file shipped in the package (NREL's r-test original) is read and
 made dimensionless by hand here (EI and rho A divided by their root values; AdjBlMs applied),
 so these tests do not depend on a file reader of the package.
 """

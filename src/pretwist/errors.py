@@ -111,8 +111,10 @@ class ConvergenceError(PretwistError, ArithmeticError):
 
 
 def _show(value: object) -> str:
+    """The value as written, at most 80 characters: a long one keeps its head and its tail (a
+    path keeps its file name)."""
     text = repr(value)
-    return text if len(text) <= 80 else text[:77] + "..."
+    return text if len(text) <= 80 else text[:38] + "..." + text[-39:]
 
 
 class UnstableError(PretwistError, ValueError):
