@@ -20,6 +20,7 @@ from ._values import freeze_arrays
 from .beam import Beam
 from .ends import Ends
 from .errors import InvalidInputError
+from .units import Scaling, require_scaling
 
 FloatArray = NDArray[np.float64]
 
@@ -106,6 +107,27 @@ class Modes:
     @property
     def count(self) -> int:
         return int(self.frequencies.size)
+
+    @property
+    def scaling(self) -> Scaling | None:
+        """The SI scaling of the solved beam (``beam.scaling``), None for a dimensionless beam."""
+        return self.beam.scaling
+
+    @property
+    def frequencies_hz(self) -> FloatArray:
+        """fn = Λn / (2π t_ref) in Hz, shape (n,); InvalidInputError for a dimensionless beam."""
+        hint = "or convert by hand: scaling.hertz(modes.frequencies)"
+        return require_scaling(self.beam.scaling, "modes.frequencies_hz", "a dimensionless beam", hint).hertz(
+            self.frequencies
+        )
+
+    @property
+    def error_estimate_hz(self) -> FloatArray:
+        """The error estimate of each fn in Hz, shape (n,); InvalidInputError for a dimensionless beam."""
+        hint = "or convert by hand: scaling.hertz(modes.error_estimate)"
+        return require_scaling(self.beam.scaling, "modes.error_estimate_hz", "a dimensionless beam", hint).hertz(
+            self.error_estimate
+        )
 
     @property
     def eigenvalues(self) -> FloatArray:

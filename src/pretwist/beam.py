@@ -21,6 +21,7 @@ principal rigidities B1(ξ), B2(ξ) and pretwist angle θ(ξ), with::
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 from functools import cached_property
 from typing import NamedTuple
@@ -32,6 +33,7 @@ from .ends import Ends, Plane
 from .errors import InvalidInputError
 from .laws import Interpolation, Law, as_law
 from .rotation import EndMass, Rotation
+from .units import Scaling, require_scaling
 
 __all__ = ["Beam", "Section"]
 
@@ -71,7 +73,9 @@ class Beam:
     Build it with :meth:`fixed_frame` or :meth:`principal`; both validate the
     section on a dense grid of [0, 1] (M > 0, Byy > 0, Bzz > 0, Byy Bzz − Byz² > 0,
     all finite) and raise :class:`~pretwist.errors.InvalidInputError` naming
-    the first station where a check fails.
+    the first station where a check fails.  A beam may carry the SI scaling of its laws
+    (:meth:`with_scaling`): it then takes rpm, metres, kg and kg m² in :meth:`rotating` and
+    :meth:`with_end_mass`, and its modes give Hz (:func:`pretwist.modes.frequencies_hz`).
 
     Examples
     --------
@@ -100,8 +104,15 @@ class Beam:
     rotation: Rotation | None = None
     #: Concentrated masses and rotary inertias at the ends (:class:`~pretwist.rotation.EndMass`).
     end_masses: tuple[EndMass, ...] = ()
+    #: The SI scaling (L, EI_ref, m_ref; :class:`~pretwist.units.Scaling`) the dimensionless laws
+    #: were made with, or None (a dimensionless beam).  It never enters the numerics; with it
+    #: :meth:`rotating` and :meth:`with_end_mass` take SI keywords and the modes report Hz.  It is
+    #: part of the value: beams that differ only in their scaling are not equal.
+    scaling: Scaling | None = None
 
     def __post_init__(self) -> None:
+        if self.scaling is not None and not isinstance(self.scaling, Scaling):
+            raise InvalidInputError("beam.scaling", self.scaling, "a pretwist.units.Scaling or None")
         fixed = (self.Byy, self.Bzz, self.Byz)
         principal = (self.B1, self.B2, self.twist)
         if any(v is not None for v in fixed) == any(v is not None for v in principal):
@@ -191,16 +202,107 @@ class Beam:
     def has_tension(self) -> bool:
         return (self.tension is not None and not self.tension.is_zero) or self.is_rotating
 
-    def rotating(self, speed: float, *, hub_radius: float = 0.0, precone: float = 0.0) -> Beam:
-        """The same beam turning at η = ``speed`` with hub radius δ and precone βp (radians)."""
-        return replace(self, rotation=Rotation(speed=speed, hub_radius=hub_radius, precone=precone))
+    def with_scaling(self, scaling: Scaling | None) -> Beam:
+        """The same beam carrying the SI ``scaling`` of its laws (None: dimensionless again).
 
-    def with_end_mass(self, at: float, mass: float = 0.0, *, inertia: float = 0.0, inertia_W: float | None = None,
-                      inertia_V: float | None = None) -> Beam:  # fmt: skip
-        """The same beam with a concentrated mass μ and rotary inertia j (both planes, or each) at ``at``."""
+        The numerics do not change; the beam then takes SI keywords (``rotating(rpm=...,
+        hub_radius_m=...)``, ``with_end_mass(mass_kg=..., inertia_kg_m2=...)``) and its modes
+        give Hz.
+
+        >>> from pretwist.units import Scaling
+        >>> beam = Beam.uniform().with_scaling(Scaling(length=33.0, rigidity=4.2e9, mass=310.0))
+        >>> round(beam.rotating(rpm=12.1).rotation.speed, 6), beam.with_scaling(None) == Beam.uniform()
+        (0.374885, True)
+        """
+        return replace(self, scaling=scaling)
+
+    def rotating(
+        self,
+        speed: float | None = None,
+        *,
+        hub_radius: float | None = None,
+        precone: float | None = None,
+        rpm: float | None = None,
+        hub_radius_m: float | None = None,
+        precone_deg: float | None = None,
+    ) -> Beam:
+        """The same beam turning at η = ``speed`` with hub radius δ and precone βp (radians).
+
+        Each quantity is given once, dimensionless or in SI: the speed as ``speed`` (η) or
+        ``rpm`` (η = 2π rpm/60 · t_ref, :meth:`Scaling.eta <pretwist.units.Scaling.eta>`), the
+        hub radius as ``hub_radius`` (δ = R/L) or ``hub_radius_m`` (R in metres), the precone
+        as ``precone`` (radians) or ``precone_deg`` (degrees).  ``rpm`` and ``hub_radius_m``
+        need a beam that carries its scaling (:meth:`with_scaling`); ``precone_deg`` does not.
+        Both spellings of one quantity, or an SI keyword on a dimensionless beam, raise
+        :class:`~pretwist.errors.InvalidInputError`.
+
+        >>> from pretwist.units import Scaling
+        >>> beam = Beam.uniform().with_scaling(Scaling(length=33.0, rigidity=4.2e9, mass=310.0))
+        >>> r = beam.rotating(rpm=12.1, hub_radius_m=1.5, precone_deg=-2.5).rotation
+        >>> round(r.speed, 6), round(r.hub_radius, 6), round(r.precone, 6)
+        (0.374885, 0.045455, -0.043633)
+        """
+        _not_both("rotation", ("speed", speed), ("rpm", rpm), "the speed as speed (eta) or rpm, not both")
+        _not_both("rotation", ("hub_radius", hub_radius), ("hub_radius_m", hub_radius_m),
+                  "the hub radius as hub_radius (R/L) or hub_radius_m (metres), not both")  # fmt: skip
+        _not_both("rotation", ("precone", precone), ("precone_deg", precone_deg),
+                  "the precone as precone (radians) or precone_deg (degrees), not both")  # fmt: skip
+        if rpm is not None:
+            scaling = require_scaling(self.scaling, "rotation.rpm", rpm, "or give speed = eta = rpm*2*pi/60*t_ref")
+            speed = scaling.eta(_si_number("rotation.rpm", rpm, "a rotor speed in rpm"))
+        if speed is None:
+            raise InvalidInputError("rotation.speed", None, "give the speed: speed (eta) or rpm (an SI beam)")
+        if hub_radius_m is not None:
+            scaling = require_scaling(self.scaling, "rotation.hub_radius_m", hub_radius_m, "or give hub_radius = R/L")
+            hub_radius = scaling.hub_radius(_si_number("rotation.hub_radius_m", hub_radius_m, "a hub radius in metres"))
+        if precone_deg is not None:
+            degrees = _si_number("rotation.precone_deg", precone_deg, "a precone angle in degrees", low=-90.0)
+            if degrees > 90.0:
+                raise InvalidInputError("rotation.precone_deg", precone_deg, "a precone angle in degrees, in [-90, 90]")
+            precone = math.radians(degrees)
+        hub, cone = 0.0 if hub_radius is None else hub_radius, 0.0 if precone is None else precone
+        return replace(self, rotation=Rotation(speed=speed, hub_radius=hub, precone=cone))
+
+    def with_end_mass(
+        self,
+        at: float | str,
+        mass: float | None = None,
+        *,
+        inertia: float | None = None,
+        inertia_W: float | None = None,
+        inertia_V: float | None = None,
+        mass_kg: float | None = None,
+        inertia_kg_m2: float | None = None,
+        inertia_W_kg_m2: float | None = None,
+        inertia_V_kg_m2: float | None = None,
+    ) -> Beam:
+        """The same beam with a concentrated mass μ and rotary inertia j (both planes, or each) at ``at``.
+
+        ``at`` is the end: 0 or ``"root"``, 1 or ``"tip"``.  Each quantity is given once,
+        dimensionless or in SI: the mass as ``mass`` (μ) or ``mass_kg`` (μ = m/(m_ref L),
+        :meth:`Scaling.end_mass <pretwist.units.Scaling.end_mass>`), the rotary inertia of both
+        planes as ``inertia`` (j) or ``inertia_kg_m2`` (j = J/(m_ref L³),
+        :meth:`Scaling.end_inertia <pretwist.units.Scaling.end_inertia>`), and that of one plane
+        (about the axis of W' or of V'; it overrides the both-planes value there) as
+        ``inertia_W``/``inertia_V`` or ``inertia_W_kg_m2``/``inertia_V_kg_m2``.  The SI keywords
+        need a beam that carries its scaling (:meth:`with_scaling`).  Missing quantities are 0.
+
+        >>> from pretwist.units import Scaling
+        >>> beam = Beam.uniform().with_scaling(Scaling(length=2.0, rigidity=4.2e4, mass=15.7))
+        >>> beam.with_end_mass("tip", mass_kg=31.4, inertia_kg_m2=12.56).end_masses[0]
+        EndMass(at=1.0, mass=1.0, inertia_W=0.1, inertia_V=0.1)
+        """
+        if isinstance(at, str):
+            if at not in _ENDS:
+                raise InvalidInputError("ends.mass.at", at, "an end: 0 or 'root', 1 or 'tip'")
+            at = _ENDS[at]
+        given = {"mass": (mass, mass_kg), "inertia": (inertia, inertia_kg_m2),
+                 "inertia_W": (inertia_W, inertia_W_kg_m2), "inertia_V": (inertia_V, inertia_V_kg_m2)}  # fmt: skip
+        value = {name: _end_quantity(self.scaling, name, *pair) for name, pair in given.items()}
+        both = value["inertia"]
         extra = EndMass(
-            at=at, mass=mass, inertia_W=inertia if inertia_W is None else inertia_W,
-            inertia_V=inertia if inertia_V is None else inertia_V,
+            at=at, mass=0.0 if value["mass"] is None else value["mass"],
+            inertia_W=_first_given(value["inertia_W"], both), inertia_V=_first_given(value["inertia_V"], both),
         )  # fmt: skip
         return replace(self, end_masses=(*self.end_masses, extra))
 
@@ -420,6 +522,44 @@ class Beam:
                     f"{values['Byz'][i]:.6g} at {_where(bad, x)} (Byy*Bzz - Byz**2 = {det[i]:.6g})",
                     "the rigidity matrix must be positive definite: Byy*Bzz - Byz**2 > 0 on [0, 1]",
                 )
+
+
+#: The names of the ends that :meth:`Beam.with_end_mass` takes besides 0 and 1.
+_ENDS = {"root": 0.0, "tip": 1.0}
+
+
+def _not_both(where: str, first: tuple[str, object], second: tuple[str, object], allowed: str) -> None:
+    """Refuse one quantity given in both spellings (dimensionless and SI), naming the second."""
+    if first[1] is not None and second[1] is not None:
+        raise InvalidInputError(f"{where}.{second[0]}", second[1], f"{allowed} (also given: {first[0]} = {first[1]!r})")
+
+
+def _si_number(field: str, value: object, what: str, low: float = 0.0) -> float:
+    """An SI keyword's value as a float: a finite real number >= ``low`` (not a bool)."""
+    if isinstance(value, bool | np.bool_) or not isinstance(value, int | float | np.integer | np.floating):
+        raise InvalidInputError(field, value, f"{what}: a finite number >= {low:g}")
+    if not (low <= float(value) < math.inf):
+        raise InvalidInputError(field, value, f"{what}: a finite number >= {low:g}")
+    return float(value)
+
+
+def _end_quantity(scaling: Scaling | None, name: str, dimensionless: float | None, si: float | None) -> float | None:
+    """One quantity of an end mass (``name``: mass, inertia, inertia_W or inertia_V) from its
+    dimensionless or its SI keyword (mass_kg, inertia_kg_m2, ...), None when neither is given."""
+    si_name = "mass_kg" if name == "mass" else f"{name}_kg_m2"
+    _not_both("ends.mass", (name, dimensionless), (si_name, si), f"{name} (dimensionless) or {si_name} (SI), not both")
+    if si is None:
+        return dimensionless
+    field = f"ends.mass.{si_name}"
+    by_hand = "m/(m_ref*L)" if name == "mass" else "J/(m_ref*L**3)"
+    have = require_scaling(scaling, field, si, f"or give {name} = {by_hand}")
+    if name == "mass":
+        return have.end_mass(_si_number(field, si, "an end mass in kg"))
+    return have.end_inertia(_si_number(field, si, "a rotary inertia in kg m^2"))
+
+
+def _first_given(value: float | None, default: float | None) -> float:
+    return value if value is not None else (0.0 if default is None else default)
 
 
 def _optional_law(value: object, field_name: str, rule: Interpolation) -> Law | None:

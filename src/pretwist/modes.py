@@ -63,10 +63,11 @@ from .ends import Ends, Plane
 from .errors import ConvergenceError, InvalidInputError, UnstableError
 from .operator import BeamOperator, shears
 from .operator import moments as operator_moments
+from .units import require_scaling
 
 __all__ = [
     "Modes", "ModeShapes", "EigenSolver", "GalerkinSolver", "TransferSolver", "natural_frequencies", "MAX_MODES",
-    "span_quadrature",
+    "span_quadrature", "frequencies_hz", "error_estimate_hz",
 ]  # fmt: skip
 
 FloatArray = NDArray[np.float64]
@@ -198,6 +199,61 @@ def natural_frequencies(
                 beam, ends, int(count), float(tolerance), start._shapes.disc.p, max_unknowns=method.max_unknowns
             )
     return method(beam, ends, int(count), float(tolerance))
+
+
+def frequencies_hz(modes: Modes) -> FloatArray:
+    """The natural frequencies in Hz, fn = Λn / (2π t_ref), of modes of a beam that carries its
+    SI scaling (``modes.beam.scaling``; :meth:`Beam.with_scaling <pretwist.beam.Beam.with_scaling>`).
+
+    Parameters
+    ----------
+    modes
+        Modes from :func:`natural_frequencies` (or any :class:`EigenSolver`).
+
+    Returns
+    -------
+    FloatArray
+        fn in Hz, shape (n,).  A dimensionless beam (``scaling=None``) raises
+        :class:`~pretwist.errors.InvalidInputError`: it has no Hz.
+
+    Examples
+    --------
+    >>> from pretwist.units import Scaling
+    >>> beam = Beam.uniform().with_scaling(Scaling(length=2.0, rigidity=4.2e4, mass=15.7))
+    >>> modes = natural_frequencies(beam, Ends.from_restraints(left="clamped", right="free"), 1)
+    >>> np.round(frequencies_hz(modes), 6)
+    array([7.235786])
+    """
+    hint = "or convert by hand: scaling.hertz(modes.frequencies)"
+    scaling = require_scaling(modes.beam.scaling, "modes.frequencies_hz", "a dimensionless beam", hint)
+    return scaling.hertz(modes.frequencies)
+
+
+def error_estimate_hz(modes: Modes) -> FloatArray:
+    """The error estimates of :func:`frequencies_hz`, in Hz: ``modes.error_estimate`` / (2π t_ref).
+
+    Parameters
+    ----------
+    modes
+        Modes of a beam that carries its SI scaling.
+
+    Returns
+    -------
+    FloatArray
+        The estimated absolute error of each fn in Hz, shape (n,); a dimensionless beam raises
+        :class:`~pretwist.errors.InvalidInputError`.
+
+    Examples
+    --------
+    >>> from pretwist.units import Scaling
+    >>> beam = Beam.uniform().with_scaling(Scaling(length=2.0, rigidity=4.2e4, mass=15.7))
+    >>> modes = natural_frequencies(beam, Ends.from_restraints(left="clamped", right="free"), 1)
+    >>> bool(error_estimate_hz(modes)[0] < 1e-9 * frequencies_hz(modes)[0])
+    True
+    """
+    hint = "or convert by hand: scaling.hertz(modes.error_estimate)"
+    scaling = require_scaling(modes.beam.scaling, "modes.error_estimate_hz", "a dimensionless beam", hint)
+    return scaling.hertz(modes.error_estimate)
 
 
 # --- the Galerkin solver ------------------------------------------------------------------------

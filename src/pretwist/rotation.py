@@ -10,6 +10,11 @@ enters the operator (:mod:`pretwist.operator`) as
 * spin softening: −η² M V in the in-plane equation and −η² M sin²βp W in the out-of-plane one.
 
 Coriolis coupling is neglected, as in BModes.
+
+In SI (:class:`~pretwist.units.Scaling`): η = 2π rpm/60 · t_ref, δ = R/L with R in metres, and
+an end mass μ = m/(m_ref L), j = J/(m_ref L³) (m in kg, J in kg m²); a beam that carries its
+scaling takes them directly (``Beam.rotating(rpm=..., hub_radius_m=..., precone_deg=...)``,
+``Beam.with_end_mass("tip", mass_kg=..., inertia_kg_m2=...)``).
 """
 
 from __future__ import annotations

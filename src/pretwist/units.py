@@ -12,6 +12,15 @@ so that a dimensionless frequency Λ is ω = Λ / t_ref rad/s, f = Λ / (2π t_r
 a dimensionless displacement W is w = W · L metres.  Springs, loads and tensions scale
 by the powers of L that make them dimensionless (:class:`Scaling`); W (z) is the
 flapwise displacement and V (y) the edgewise one, so W goes with EI1 at zero twist.
+
+The operating condition and the end masses scale the same way (:mod:`pretwist.rotation`)::
+
+    η = Ω t_ref,  Ω = 2π rpm / 60 rad/s      δ = R / L  (hub radius R [m])
+    μ = m / (m_ref L)  (end mass m [kg])     j = J / (m_ref L³)  (rotary inertia J [kg m²])
+
+A :class:`~pretwist.beam.Beam` can carry its scaling (``beam.with_scaling(scaling)``): it then
+takes these quantities in SI (``beam.rotating(rpm=...)``, ``beam.with_end_mass(mass_kg=...)``).
+The scaling does not enter the numerics.
 """
 
 from __future__ import annotations
@@ -24,7 +33,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .errors import InvalidInputError
 
-__all__ = ["Scaling"]
+__all__ = ["Scaling", "require_scaling"]
 
 FloatArray = NDArray[np.float64]
 
@@ -96,5 +105,85 @@ class Scaling:
         """A foundation stiffness per length [N/m²]: k L⁴ / EI_ref."""
         return np.asarray(k, dtype=float) * self.length**4 / self.rigidity
 
+    # --- the operating condition and end masses ---------------------------------------------
+
+    def eta(self, rpm: float) -> float:
+        """η of a rotor speed in rpm: η = Ω t_ref with Ω = 2π rpm / 60 [rad/s].
+
+        Time is τ = t / t_ref, so a speed of Ω rad/s turns Ω t_ref radians per unit of τ:
+        η = Ω √(m_ref L⁴ / EI_ref), the speed of :class:`~pretwist.rotation.Rotation`.
+
+        >>> round(Scaling(length=61.5, rigidity=1.811e10, mass=678.935).eta(12.1), 6)
+        0.927938
+        """
+        return float(rpm) * 2 * math.pi / 60 * self.time
+
+    def hub_radius(self, metres: float) -> float:
+        """δ of a hub radius R [m]: δ = R / L (lengths scale by L, ξ = x / L)."""
+        return float(metres) / self.length
+
+    def end_mass(self, kg: float) -> float:
+        """μ of a concentrated end mass m [kg]: μ = m / (m_ref L).
+
+        The end's shear balances the mass's inertia force, EI w''' = m ẅ at the end (the
+        boundary equations of :class:`~pretwist.rotation.EndMass`).  With x = L ξ, w = L W,
+        t = t_ref τ and EI = EI_ref B this is (EI_ref / L²) B W''' = (m L / t_ref²) Ẅ, so
+        B W''' = μ Ẅ with μ = m L³ / (EI_ref t_ref²) = m / (m_ref L): the mass over the
+        reference mass of the beam, m_ref L.
+
+        >>> Scaling(length=2.0, rigidity=4.2e4, mass=15.7).end_mass(31.4)
+        1.0
+        """
+        return float(kg) / (self.mass * self.length)
+
+    def end_inertia(self, kg_m2: float) -> float:
+        """j of a rotary inertia J [kg m²] at an end: j = J / (m_ref L³).
+
+        The end's moment balances the rotary inertia, EI w'' = J ẅ' (the slope w' = W' is
+        dimensionless), i.e. (EI_ref / L) B W'' = (J / t_ref²) Ẅ', so B W'' = j Ẅ' with
+        j = J L / (EI_ref t_ref²) = J / (m_ref L³).
+
+        >>> Scaling(length=2.0, rigidity=4.2e4, mass=15.7).end_inertia(125.6)
+        1.0
+        """
+        return float(kg_m2) / (self.mass * self.length**3)
+
     def to_dict(self) -> dict[str, float]:
         return {"length": self.length, "rigidity": self.rigidity, "mass": self.mass, "time": self.time}
+
+
+def require_scaling(
+    scaling: Scaling | None, field: str, value: object, instead: str = "or give the dimensionless quantity"
+) -> Scaling:
+    """``scaling`` itself, or :class:`~pretwist.errors.InvalidInputError` when it is None.
+
+    Parameters
+    ----------
+    scaling
+        The scaling a beam carries (``beam.scaling``), None for a dimensionless beam.
+    field
+        The SI keyword or quantity that needs it, named in the error (``"rotation.rpm"``).
+    value
+        The value given for it, shown in the error.
+    instead
+        What the error suggests besides attaching a scaling.
+
+    Returns
+    -------
+    Scaling
+        ``scaling``, when it is not None.
+
+    Examples
+    --------
+    >>> try:
+    ...     require_scaling(None, "rotation.rpm", 12.1)
+    ... except InvalidInputError as exc:
+    ...     print(exc.field, exc.value)
+    rotation.rpm 12.1
+    """
+    if scaling is None:
+        raise InvalidInputError(
+            field, value, "SI units need a beam that carries its SI scaling, "
+            f"beam.with_scaling(Scaling(length=L, rigidity=EI_ref, mass=m_ref)); {instead}",
+        )  # fmt: skip
+    return scaling
