@@ -35,8 +35,9 @@ lint: $(STAMP_TEST)
 typecheck: $(STAMP_TEST)
 	$(BIN)/mypy
 
+# both cores (pytest-xdist), and the slowest tests listed at the end
 unit: $(STAMP_TEST)
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n 2 --durations=15
 
 test: lint typecheck unit
 

@@ -1,27 +1,26 @@
 """The Campbell diagram of the NREL 5-MW blade: six modes tracked from 0 to 12.1 rpm (rated), with
-the hub radius (1.5 m) and precone (-2.5 deg) of its ElastoDyn files, against the 1P-6P lines.
+the hub radius (1.5 m) and precone (-2.5 deg) of its ElastoDyn files, against the per-revolution lines nP.
 
     python examples/campbell_nrel.py [campbell.png]
 
-The same from the command line, with a problem file that names the blade file
-(examples/problems/nrel_campbell_sweep.toml has its [beam] and [rotation] tables):
+The same from the command line, from the main file (speeds 0 to its RotSpeed):
 
-    pretwist campbell P.toml --speeds 0:12.1:0.5 --count 6 --json --plot campbell.png
+    pretwist campbell --elastodyn MAIN.dat --count 6 --json --plot campbell.png
 """
 
 from __future__ import annotations
 
 import math
 import sys
-from pathlib import Path
 
 import numpy as np
 
 from pretwist import Ends
 from pretwist.campbell import campbell_diagram
+from pretwist.datasets import nrel_5mw
 from pretwist.elastodyn import blade_beam, read_blade_file, read_main_file
 
-MAIN = Path(__file__).resolve().parents[2] / "shared" / "data" / "NRELOffshrBsline5MW_Onshore_ElastoDyn.dat"
+MAIN = nrel_5mw().main  # the NREL 5-MW files shipped with pretwist (OpenFAST r-test)
 RATED_RPM = 12.1
 
 

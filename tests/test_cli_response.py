@@ -52,7 +52,7 @@ def test_response_json_contract(capsys, tmp_path):
     path = write(tmp_path, TABLE1)
     assert main(["response", str(path), "--xi", "0.5,1", "--tau", "0:5:0.01", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
-    assert set(data) == {"xi", "tau", "W", "V"}
+    assert set(data) == {"xi", "tau", "W", "V", "damping"} and data["damping"] == 0.0
     assert data["xi"] == [0.5, 1.0] and len(data["tau"]) == 501
     assert data["tau"][0] == 0.0 and data["tau"][-1] == pytest.approx(5.0)
     assert np.shape(data["W"]) == (501, 2) and np.shape(data["V"]) == (501, 2)

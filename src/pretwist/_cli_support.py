@@ -21,7 +21,8 @@ MAX_GRID_POINTS = 1_000_000
 
 
 def parse_grid(text: str, *, field: str, lower: float | None = None, upper: float | None = None) -> FloatArray:
-    """A list ``1,3,5`` or an inclusive range ``start:stop:step`` as an array.
+    """A list ``1,3,5`` or an inclusive range ``start:stop:step`` as an array; a range always
+    ends at ``stop``, its last step shorter where ``step`` does not divide it.
 
     Each way to get it wrong has its own message: not numbers, a range of other
     than three parts, a zero or negative step, a reversed range, more than
@@ -77,6 +78,8 @@ def _parse_range(text: str, field: str) -> FloatArray:
         raise InvalidInputError(field, text, f"a range of at most {MAX_GRID_POINTS} points")
     values = start + step * np.arange(int(math.floor(count)) + 1)
     values[-1] = min(values[-1], stop)
+    if stop - values[-1] > 1e-9 * step:  # the range always ends at stop (0:12.1:0.5 ends at 12.1)
+        values = np.append(values, stop)
     return np.asarray(values, dtype=float)
 
 
@@ -157,6 +160,9 @@ class SilentBar:
         return None
 
     def update(self, n: int = 1) -> None:
+        return None
+
+    def set_description(self, desc: str | None = None) -> None:
         return None
 
     def close(self) -> None:

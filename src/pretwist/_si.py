@@ -31,6 +31,7 @@ from typing import Any
 import numpy as np
 
 from .beam import Beam
+from .damping import FamilyDamping
 from .ends import Ends
 from .errors import InvalidInputError
 from .expressions import parse_expression
@@ -157,9 +158,12 @@ def _product(a: _Law, b: _Law, field: str) -> _Law:
     )
 
 
-def _elastodyn_beam(table: Mapping[str, Any], length: float, base: Path | None) -> tuple[Beam, Scaling]:
+def _elastodyn_beam(
+    table: Mapping[str, Any], length: float, base: Path | None
+) -> tuple[Beam, Scaling, FamilyDamping | None]:
     """``elastodyn = "blade.dat"`` (beside the problem file), ``length`` = TipRad − HubRad in m, and
-    ``structural_twist`` (default true; false drops StrcTwst, as ElastoDyn's own modes do)."""
+    ``structural_twist`` (default true; false drops StrcTwst, as ElastoDyn's own modes do); with
+    the file's BldFlDmp(1), BldFlDmp(2) and BldEdDmp(1) (None where all three are 0)."""
     from .elastodyn import blade_beam, read_blade_file
 
     extra = set(table) - _ELASTODYN_KEYS
@@ -173,11 +177,17 @@ def _elastodyn_beam(table: Mapping[str, Any], length: float, base: Path | None) 
     if not isinstance(twist, bool):
         raise InvalidInputError("beam.structural_twist", twist, "true or false")
     path = Path(name) if base is None or Path(name).is_absolute() else base / name
-    return blade_beam(read_blade_file(path, field="beam.elastodyn"), length, twist=twist)
+    blade = read_blade_file(path, field="beam.elastodyn")
+    beam, scaling = blade_beam(blade, length, twist=twist)
+    damping = None
+    if any(blade.damping_percent):
+        damping = FamilyDamping.from_elastodyn(blade.damping_percent, source=f"{Path(name).name} (BldFlDmp, BldEdDmp)")
+    return beam, scaling, damping
 
 
-def parse_si_beam(table: Mapping[str, Any], base: Path | None) -> tuple[Beam, Scaling]:
-    """The beam and scaling of an SI ``[beam]`` table (see the module docstring)."""
+def parse_si_beam(table: Mapping[str, Any], base: Path | None) -> tuple[Beam, Scaling, FamilyDamping | None]:
+    """The beam and scaling of an SI ``[beam]`` table (see the module docstring), and the modal
+    damping of an ElastoDyn deck's blade file (None for other beams)."""
     unknown = set(table) - SI_BEAM_KEYS - {"units_of"}
     if unknown:
         key = sorted(unknown)[0]
@@ -249,7 +259,7 @@ def parse_si_beam(table: Mapping[str, Any], base: Path | None) -> tuple[Beam, Sc
                 float(np.max(theta)),
                 "twist in radians, |twist| <= 2 pi (these look like degrees: give twist_deg)",
             )
-    return beam, scaling
+    return beam.with_scaling(scaling), scaling, None
 
 
 def _csv_laws(name: Any, length: float, base: Path | None, units_of: Any) -> dict[str, _Law]:

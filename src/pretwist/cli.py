@@ -10,10 +10,11 @@ are written to a temporary name and renamed).
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import sys
 from collections.abc import Sequence
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, NoReturn
 
@@ -28,7 +29,7 @@ from .errors import ConvergenceError, InvalidInputError, PretwistError
 from .harmonic import frequency_response
 from .identification import flap_fractions, modal_report, mode_labels
 from .modes import MAX_MODES, Modes, natural_frequencies
-from .problem import load_problem
+from .problem import Problem, load_problem
 from .problems import ModalProblem
 from .statics import shifting_functions, stiffness_matrix
 from .units import Scaling
@@ -37,6 +38,11 @@ __all__ = ["main"]
 
 EXIT_USAGE = 2
 EXIT_NOT_CONVERGED = 3
+#: Lengths [m] and first natural frequencies [Hz] of the beams pretwist is for: compressor and
+#: propeller blades of a centimetre to towers of a few hundred metres; a floating tower's platform
+#: modes of a few mHz to a small compressor blade's tens of kHz.  Outside, a warning is printed.
+PLAUSIBLE_LENGTH_M = (0.005, 500.0)
+PLAUSIBLE_FIRST_HZ = (1e-3, 1e5)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -66,6 +72,10 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--blade", metavar="BLADE.dat", help="an ElastoDyn blade file alone (with --length)")
     p.add_argument("--length", help="the blade length in metres (with --blade)")
     p.add_argument("--no-twist", action="store_true", help="drop the structural twist (ElastoDyn practice)")
+    p.add_argument(
+        "--rpm", metavar="N|rated",
+        help="with --elastodyn or --blade: the rotor speed in rpm, or 'rated' (the main file's RotSpeed), default 0",
+    )  # fmt: skip
     p.add_argument("--count", default="6", help=f"number of modes, 1..{MAX_MODES} (default 6)")
     p.add_argument("--xi", default="0:1:0.1", help="stations: a list 0,0.5,1 or a range start:stop:step")
     p.add_argument("--method", default="galerkin", choices=["galerkin", "transfer"], help="eigen-solver")
@@ -76,10 +86,17 @@ def _build_parser() -> argparse.ArgumentParser:
     p.set_defaults(run=_run_modes)
 
     p = sub.add_parser("campbell", help="Campbell diagram: frequencies against rotor speed, modes tracked")
-    p.add_argument("problem", help="a problem file; [rotation] gives hub_radius and precone (the speed is swept)")
     p.add_argument(
-        "--speeds", required=True, help="rotor speeds: eta, or rpm for an SI problem (list or start:stop:step)"
+        "problem", nargs="?", help="a problem file; [rotation] gives hub_radius and precone (or give --elastodyn)"
     )
+    p.add_argument(
+        "--elastodyn", metavar="MAIN.dat", help="an ElastoDyn main file: its blade, HubRad, PreCone(1) and RotSpeed"
+    )
+    p.add_argument("--no-twist", action="store_true", help="with --elastodyn: drop the structural twist")
+    p.add_argument(
+        "--speeds", help="rotor speeds: eta, or rpm for an SI problem (list or start:stop:step, which ends at stop); "
+        "with --elastodyn the default is 0 to RotSpeed in 24 steps",
+    )  # fmt: skip
     p.add_argument("--count", default="6", help="number of tracked modes (default 6)")
     p.add_argument("--method", default="galerkin", choices=["galerkin", "transfer"], help="eigen-solver")
     p.add_argument("--plot", metavar="PNG", help="draw the tracked modes and the 1P-6P lines")
@@ -92,7 +109,9 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--what", required=True, choices=["modes", "harmonic", "response"], help="what each case computes")
     p.add_argument("--out", required=True, metavar="results.parquet", help="the table (Parquet, and a CSV twin)")
     p.add_argument("--count", default="6", help="modes: number of frequencies per case (default 6)")
-    p.add_argument("--at", default="1", help="harmonic, response: stations xi, a list or range (default 1)")
+    p.add_argument(
+        "--xi", "--at", dest="xi", default="1", help="harmonic, response: stations xi, a list or range (default 1)"
+    )
     p.add_argument("--tau", default="0:5:0.5", help="response: instants (seconds for SI problems), list or range")
     p.add_argument("--method", help="modes: galerkin or transfer; harmonic: direct or modal")
     p.add_argument("--tolerance", help="relative accuracy (defaults: modes 1e-11, harmonic 1e-8, response 1e-6)")
@@ -108,7 +127,9 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--out", required=True, dest="folder", metavar="DIR", help="the folder for report.html, report.md and images/"
     )
-    p.add_argument("--elastodyn", metavar="MAIN.dat", help="the NREL 5-MW ElastoDyn main file (default ../shared/data)")
+    p.add_argument(
+        "--elastodyn", metavar="MAIN.dat", help="the NREL 5-MW ElastoDyn main file (default: the copy shipped)"
+    )
     p.add_argument("--bench", metavar="DIR", help="benchmark JSON files (default benchmarks/results)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar, even on a terminal")
     p.set_defaults(run=_run_report)
@@ -116,10 +137,20 @@ def _build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("elastodyn", help="ElastoDyn mode-shape polynomials of a blade file, written into a copy")
     p.add_argument("blade", metavar="BLADE.dat", help="an ElastoDyn blade file")
     p.add_argument("--length", required=True, help="the blade length in metres (TipRad - HubRad)")
-    p.add_argument("--out", required=True, metavar="NEW.dat", help="the copy, with the three blocks replaced")
+    p.add_argument("--out", metavar="NEW.dat", help="the copy, with the three blocks replaced")
+    p.add_argument("--in-place", action="store_true", help="rewrite BLADE.dat itself (or allow --out BLADE.dat)")
+    p.add_argument(
+        "--check", action="store_true", help="how far the file's polynomials are from the computed mode shapes"
+    )
+    p.add_argument("--diff", action="store_true", help="show what --out would change, as a unified diff")
     p.add_argument("--no-twist", action="store_true", help="drop the structural twist (ElastoDyn practice)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=_run_elastodyn)
+
+    p = sub.add_parser("datasets", help="the decks shipped with pretwist (the NREL 5-MW ElastoDyn files)")
+    p.add_argument("--copy", metavar="DIR", help="copy every deck into DIR, keeping its folder layout")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=_run_datasets)
 
     p = sub.add_parser("response", help="forced vibration under time-dependent boundary conditions (Eqs. 15-49)")
     p.add_argument("problem")
@@ -127,6 +158,7 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--tau", default="0:5:0.05", help="instants: a list or a range start:stop:step")
     p.add_argument("--modes", default=None, help="number of modes (default: chosen to meet --tolerance)")
     p.add_argument("--tolerance", default="1e-6", help="relative truncation tolerance (default 1e-6)")
+    _damping_argument(p)
     _eigen_arguments(p, method="--method")
     p.add_argument("--plot", metavar="PNG", help="draw W and V over (xi, tau) to this PNG file")
     p.add_argument("--csv", metavar="FILE", help="write a tidy table tau, xi, W, V, quasi-static W, V")
@@ -139,6 +171,7 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--method", default="direct", choices=["direct", "modal"], help="direct BVP (exact) or modal series")
     p.add_argument("--modes", default=None, help="modal series: number of modes (default: chosen to meet --tolerance)")
     p.add_argument("--tolerance", default="1e-8", help="relative accuracy of the amplitudes (default 1e-8)")
+    _damping_argument(p)
     _eigen_arguments(p, method="--eigensolver")
     p.add_argument("--band", help="sweep omega over a list or range start:stop:step (modal series)")
     p.add_argument("--plot", metavar="PNG", help="with --band: draw the frequency response at the last station")
@@ -163,6 +196,47 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=_run_stiffness)
     return parser
+
+
+def _damping_argument(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--damping", metavar="ZETA|none",
+        help="modal damping ratio of every mode, or 'none' (default: the problem's [damping]; for an ElastoDyn "
+        "deck, its BldFlDmp and BldEdDmp)",
+    )  # fmt: skip
+
+
+def _with_damping(problem: Problem, text: str | None) -> Problem:
+    """The problem with ``--damping``: one ratio for every mode, or ``none`` (ζ = 0)."""
+    if text is None:
+        return problem
+    if text.strip().lower() == "none":
+        return replace(problem, damping=0.0)
+    try:
+        zeta = float(text)
+    except ValueError:
+        zeta = float("nan")
+    if not 0 <= zeta < 1:
+        raise InvalidInputError("--damping", text, "a modal damping ratio in [0, 1) (0.01 is 1% of critical), or none")
+    return replace(problem, damping=zeta)
+
+
+def _damping_note(damping: object) -> str:
+    """How the response was damped, for the text output."""
+    from .damping import FamilyDamping
+
+    if isinstance(damping, FamilyDamping):
+        return damping.describe()
+    values = np.atleast_1d(np.asarray(damping, dtype=float))
+    if not np.any(values):
+        return "undamped"
+    return f"modal damping {', '.join(f'{100 * z:g}%' for z in values)} of critical"
+
+
+def _damping_payload(damping: object) -> object:
+    from .damping import FamilyDamping
+
+    return damping.to_dict() if isinstance(damping, FamilyDamping) else damping
 
 
 def _eigen_arguments(p: argparse.ArgumentParser, *, method: str) -> None:
@@ -209,37 +283,82 @@ def _parse_count(text: str, *, field: str = "--count") -> int:
     return count
 
 
-def _modal_source(args: argparse.Namespace) -> tuple[Beam, Ends, Scaling | None, str]:
+@dataclass(frozen=True)
+class _Source:
+    """What ``modes`` and ``campbell`` solve: the beam (rotating at ``rpm`` where SI), its ends,
+    its SI scaling (None for a dimensionless problem), and, for a deck, its main file."""
+
+    beam: Beam
+    ends: Ends
+    scaling: Scaling | None
+    name: str
+    main: Any = None  # pretwist.elastodyn.MainFile of --elastodyn
+    rpm: float | None = None  # the rotor speed solved at, for an SI source
+
+
+def _modal_source(args: argparse.Namespace) -> _Source:
     """The beam, ends and SI scaling of ``modes``: a problem file, an ElastoDyn main file, or
-    a blade file with its length (clamped at the root, free at the tip)."""
-    given = [name for name in ("problem", "elastodyn", "blade") if getattr(args, name)]
+    a blade file with its length (clamped at the root, free at the tip), at ``--rpm``."""
+    given = [name for name in ("problem", "elastodyn", "blade") if getattr(args, name, None)]
     if len(given) != 1:
         raise InvalidInputError(
-            "modes",
+            args.command,
             " and ".join(given) or "nothing",
             "one of a problem file, --elastodyn MAIN.dat or --blade BLADE.dat",
         )
-    cantilever = Ends.from_restraints(left="clamped", right="free")
+    rpm_text = getattr(args, "rpm", None)
     if args.problem:
-        if args.length or args.no_twist:
-            raise InvalidInputError(
-                "--length" if args.length else "--no-twist", True, "only with --blade or --elastodyn"
-            )
+        for option, value in (("--length", getattr(args, "length", None)), ("--no-twist", args.no_twist),
+                              ("--rpm", rpm_text)):  # fmt: skip
+            if value:
+                raise InvalidInputError(
+                    option, value, "only with --blade or --elastodyn (a problem file has [rotation])"
+                )
         problem = load_problem(args.problem)
-        return problem.beam, problem.require_ends(), problem.scaling, args.problem
+        scaling, rotation = problem.scaling, problem.beam.rotation
+        rpm = None
+        if scaling is not None:
+            rpm = 0.0 if rotation is None else rotation.speed / scaling.eta(1.0)
+        return _Source(problem.beam, problem.require_ends(), scaling, args.problem, rpm=rpm)
     from .elastodyn import blade_beam, read_blade_file, read_main_file
 
+    cantilever = Ends.from_restraints(left="clamped", right="free")
+    main = None
     if args.elastodyn:
-        if args.length:
+        if getattr(args, "length", None):
             raise InvalidInputError("--length", args.length, "not with --elastodyn (its length is TipRad - HubRad)")
         main = read_main_file(args.elastodyn)
-        beam, scaling = blade_beam(read_blade_file(main.blade_file), main.length, twist=not args.no_twist)
-        return beam, cantilever, scaling, main.blade_file
-    if not args.length:
-        raise InvalidInputError("--length", None, "the blade length in metres, with --blade")
-    length = _parse_positive(args.length, "--length")
-    beam, scaling = blade_beam(read_blade_file(args.blade), length, twist=not args.no_twist)
-    return beam, cantilever, scaling, args.blade
+        blade_file, length = main.blade_file, main.length
+        hub_radius, precone_deg = main.hub_radius, main.precone_deg
+    else:
+        if not args.length:
+            raise InvalidInputError("--length", None, "the blade length in metres, with --blade")
+        blade_file, length = args.blade, _parse_positive(args.length, "--length")
+        hub_radius = precone_deg = 0.0
+    beam, scaling = blade_beam(read_blade_file(blade_file), length, twist=not args.no_twist)
+    rpm = _parse_rpm(rpm_text, main)
+    if rpm > 0:
+        beam = beam.rotating(
+            scaling.eta(rpm), hub_radius=hub_radius / length, precone=math.radians(precone_deg)
+        )
+    return _Source(beam, cantilever, scaling, blade_file, main=main, rpm=rpm)
+
+
+def _parse_rpm(text: str | None, main: Any) -> float:
+    """``--rpm``: a speed in rpm, or ``rated`` (the main file's RotSpeed); none is 0 (parked)."""
+    if text is None:
+        return 0.0
+    if text.strip().lower() == "rated":
+        if main is None:
+            raise InvalidInputError("--rpm", text, "a speed in rpm ('rated' needs --elastodyn, whose RotSpeed it is)")
+        return float(main.rotor_speed_rpm)
+    try:
+        rpm = float(text)
+    except ValueError:
+        raise InvalidInputError("--rpm", text, "a rotor speed in rpm, 0 or more, or 'rated'") from None
+    if not 0 <= rpm < 1e6:
+        raise InvalidInputError("--rpm", text, "a rotor speed in rpm, 0 or more and below 1e6, or 'rated'")
+    return rpm
 
 
 def _parse_positive(text: str, field: str) -> float:
@@ -255,20 +374,27 @@ def _parse_positive(text: str, field: str) -> float:
 def _run_modes(args: argparse.Namespace) -> str:
     count = _parse_count(args.count)
     xi = parse_grid(args.xi, field="--xi", lower=0.0, upper=1.0)
-    beam, ends, scaling, _ = _modal_source(args)
+    source = _modal_source(args)
+    beam, ends, scaling = source.beam, source.ends, source.scaling
     tolerance = _parse_tolerance(args.tolerance)
     modes = ModalProblem(beam=beam, ends=ends, count=count, method=args.method, tolerance=tolerance).solve()
     shapes = modes.shapes(xi)
     report: dict[str, Any] = modal_report(modes, scaling)
+    if scaling is not None:
+        warn_implausible(scaling, float(report["frequencies_hz"][0]))
     if args.csv:
         write_mode_csv(args.csv, modes, scaling)
     if args.plot:
         from .plotting import plot_modes
 
         plot_modes(modes, args.plot, scaling=scaling)
+    speed = {} if source.rpm is None else {"rpm": source.rpm}
     if args.json:
-        return to_json({**modes.to_dict(xi), **report})
-    lines = [f"natural frequencies ({modes.method}, {modes.resolution}); shapes have eps_n = 1", ""]
+        return to_json({**modes.to_dict(xi), **report, **speed})
+    lines = [f"natural frequencies ({modes.method}, {modes.resolution}); shapes have eps_n = 1"]
+    if source.rpm is not None:
+        lines.append(_speed_line(source))
+    lines.append("")
     header = ["mode", "label", "flap frac.", "Lambda", "error est."] + (["f (Hz)"] if scaling else [])
     rows: list[list[float | str]] = []
     for k in range(count):
@@ -293,6 +419,39 @@ def _run_modes(args: argparse.Namespace) -> str:
             format_table([position, "W", "V"], [[x, shapes.W[k, j], shapes.V[k, j]] for j, x in enumerate(at)]),
         ]
     return "\n".join(lines)
+
+
+def _speed_line(source: _Source) -> str:
+    """Which rotor speed was solved, and where the rated speed would come from."""
+    if source.rpm:
+        text = f"rotor speed {source.rpm:g} rpm"
+        if source.main is not None:
+            main = source.main
+            text += f" (hub radius {main.hub_radius:g} m, precone {main.precone_deg:g} deg, from the main file)"
+        return text
+    text = "rotor speed 0 rpm (parked)"
+    if source.main is not None and source.main.rotor_speed_rpm:
+        text += f"; the main file's RotSpeed is {source.main.rotor_speed_rpm:g} rpm: give --rpm rated for it"
+    return text
+
+
+def warn_implausible(scaling: Scaling, first_hz: float | None = None) -> None:
+    """One ``warning:`` line on stderr when an SI length or first frequency lies far outside the
+    range of the beams pretwist is for (:data:`PLAUSIBLE_LENGTH_M`, :data:`PLAUSIBLE_FIRST_HZ`):
+    a length typed in millimetres runs, but is almost certainly a mistake."""
+    low, high = PLAUSIBLE_LENGTH_M
+    if not low <= scaling.length <= high:
+        sys.stderr.write(
+            f"warning: the length {scaling.length:g} m lies outside {low:g} to {high:g} m, the range of the "
+            "blades and towers pretwist is for; is it in the right unit?\n"
+        )
+        return
+    low, high = PLAUSIBLE_FIRST_HZ
+    if first_hz is not None and first_hz > 0 and not low <= first_hz <= high:
+        sys.stderr.write(
+            f"warning: the first natural frequency {first_hz:.3g} Hz lies outside {low:g} to {high:g} Hz, the range "
+            "of the blades and towers pretwist is for; are the section properties in SI units?\n"
+        )
 
 
 def write_mode_csv(path: str | Path, modes: Modes, scaling: Scaling | None, points: int = 101) -> None:
@@ -320,33 +479,57 @@ def write_mode_csv(path: str | Path, modes: Modes, scaling: Scaling | None, poin
 def _run_campbell(args: argparse.Namespace) -> str:
     from .campbell import campbell_diagram
 
-    problem = load_problem(args.problem)
     count = _parse_count(args.count)
-    speeds = parse_grid(args.speeds, field="--speeds", lower=0.0, upper=None)
+    given = [name for name in ("problem", "elastodyn") if getattr(args, name)]
+    if len(given) != 1:
+        raise InvalidInputError("campbell", " and ".join(given) or "nothing", "a problem file or --elastodyn MAIN.dat")
+    if args.problem:
+        if args.no_twist:
+            raise InvalidInputError("--no-twist", True, "only with --elastodyn")
+        problem = load_problem(args.problem)
+        scaling, ends, rotation = problem.scaling, problem.require_ends(), problem.beam.rotation
+        beam = replace(problem.beam, rotation=None)
+        hub_radius = rotation.hub_radius if rotation else 0.0
+        precone = rotation.precone if rotation else 0.0
+        if args.speeds is None:
+            raise InvalidInputError("--speeds", None, "the rotor speeds to sweep (eta, or rpm for an SI problem)")
+        default_speeds: float | None = None
+    else:
+        from .elastodyn import blade_beam, read_blade_file, read_main_file
+
+        main = read_main_file(args.elastodyn)
+        beam, deck_scaling = blade_beam(read_blade_file(main.blade_file), main.length, twist=not args.no_twist)
+        scaling, ends = deck_scaling, Ends.from_restraints(left="clamped", right="free")
+        hub_radius, precone = main.hub_radius / main.length, math.radians(main.precone_deg)
+        default_speeds = main.rotor_speed_rpm
+        if args.speeds is None and not default_speeds > 0:
+            raise InvalidInputError("--speeds", None, f"rotor speeds in rpm ({main.path} has RotSpeed = 0)")
+    if args.speeds is None:
+        speeds = np.linspace(0.0, float(default_speeds or 0.0), 25)
+    else:
+        speeds = parse_grid(args.speeds, field="--speeds", lower=0.0, upper=None)
     if speeds.size > 1 and np.any(np.diff(speeds) <= 0):
         raise InvalidInputError("--speeds", args.speeds, "speeds must increase strictly")
-    scaling = problem.scaling
     # SI: rpm in, Hz out; otherwise eta in, Lambda out
-    eta = speeds * 2 * np.pi / 60 * scaling.time if scaling is not None else speeds
-    rotation = problem.beam.rotation
-    beam = replace(problem.beam, rotation=None)
+    eta = scaling.eta(1.0) * speeds if scaling is not None else speeds
     with progress_bar(eta.size, unit="speed", leave=False) as bar:
         diagram = campbell_diagram(
-            beam, problem.require_ends(), eta, count, method=args.method,
-            hub_radius=rotation.hub_radius if rotation else 0.0, precone=rotation.precone if rotation else 0.0,
-            progress=bar.update,
+            beam, ends, eta, count, method=args.method, hub_radius=hub_radius, precone=precone, progress=bar.update,
         )  # fmt: skip
     frequencies = diagram.frequencies if scaling is None else scaling.hertz(diagram.frequencies)
+    if scaling is not None:
+        warn_implausible(scaling, float(np.min(frequencies[0])))
     if args.csv:
         write_campbell_csv(args.csv, speeds, frequencies, diagram.labels, scaling is not None)
     if args.plot:
         from .plotting import plot_campbell
 
-        plot_campbell(speeds, frequencies, diagram.labels, args.plot, si=scaling is not None)
+        rated = float(default_speeds) if default_speeds else None
+        plot_campbell(speeds, frequencies, diagram.labels, args.plot, si=scaling is not None, rated=rated)
     if args.json:
         payload = {**diagram.to_dict(), "speeds": speeds, "frequencies": frequencies}
         if scaling is not None:
-            payload.update({"units": "SI (rpm, Hz)", "eta": eta, "Lambda": diagram.frequencies})
+            payload.update({"units": "SI (rpm, Hz)", "eta": eta, "Lambda": diagram.frequencies, "rpm": speeds})
         return to_json(payload)
     unit = ("rpm", "Hz") if scaling is not None else ("eta", "Lambda")
     header = [unit[0], *[f"{label} ({unit[1]})" for label in diagram.labels]]
@@ -384,7 +567,7 @@ def _run_sweep(args: argparse.Namespace) -> str:
     if args.what == "modes":
         settings["count"] = _parse_count(args.count)
     else:
-        settings["stations"] = tuple(parse_grid(args.at, field="--at", lower=0.0, upper=1.0).tolist())
+        settings["stations"] = tuple(parse_grid(args.xi, field="--xi", lower=0.0, upper=1.0).tolist())
         if args.modes is not None:
             options["modes"] = _parse_count(args.modes, field="--modes")
     if args.what == "response":
@@ -425,22 +608,77 @@ def _run_report(args: argparse.Namespace) -> str:
 
 
 def _run_elastodyn(args: argparse.Namespace) -> str:
-    from .elastodyn import blade_beam, read_blade_file, write_polynomials
-    from .identification import elastodyn_polynomials, modes_for_polynomials
+    from .elastodyn import blade_beam, polynomial_text, read_blade_file, write_polynomials
+    from .identification import elastodyn_polynomials, modes_for_polynomials, polynomial_check
 
-    check_output(args.out, "--out")
+    out = args.blade if args.in_place and not args.out else args.out
+    if not (out or args.check or args.diff):
+        raise InvalidInputError("elastodyn", args.blade, "an action: --out NEW.dat, --in-place, --check or --diff")
+    if out and _same_file(out, args.blade) and not args.in_place:
+        raise InvalidInputError(
+            "--out", out, "a new file, not the input deck itself (give --in-place to rewrite BLADE.dat)"
+        )
     length = _parse_positive(args.length, "--length")
     blade = read_blade_file(args.blade)
     beam, _ = blade_beam(blade, length, twist=not args.no_twist)
     cantilever = Ends.from_restraints(left="clamped", right="free")
-    polynomials = elastodyn_polynomials(modes_for_polynomials(natural_frequencies(beam, cantilever, 6)))
-    write_polynomials(blade, {k: polynomials[k] for k in ("BldFl1Sh", "BldFl2Sh", "BldEdgSh")}, args.out)  # type: ignore[misc]
+    modes = modes_for_polynomials(natural_frequencies(beam, cantilever, 6))
+    polynomials = elastodyn_polynomials(modes)
+    blocks = {k: polynomials[k] for k in ("BldFl1Sh", "BldFl2Sh", "BldEdgSh")}
+    payload: dict[str, Any] = {"elastodyn": polynomials}
+    lines: list[str] = []
+    if args.check:
+        check = polynomial_check(blade, modes)
+        payload["check"] = check
+        lines.append(f"{args.blade}: the file's polynomials against the computed mode shapes")
+        lines.append(format_table(
+            ["block", "file vs shape", "new fit vs shape", "file coefficients"],
+            [[b, check[b]["file_deviation"], check[b]["fit_residual"],
+              " ".join(f"{c:.4g}" for c in blade.polynomials[b])] for b in blocks],
+            width=16,
+        ))  # fmt: skip
+    if args.diff:
+        import difflib
+
+        old = polynomial_text(blade, {})
+        new = polynomial_text(blade, blocks)  # type: ignore[arg-type]
+        diff = "".join(difflib.unified_diff(old, new, fromfile=args.blade, tofile=out or "(new)"))
+        payload["diff"] = diff
+        lines.append(diff.rstrip("\n") or "(no change)")
+    if out:
+        write_polynomials(blade, blocks, out)  # type: ignore[arg-type]
+        payload["out"] = out
+        lines.append(f"wrote {out}: the three mode-shape blocks of {args.blade} replaced")
+        for block in blocks:
+            numbers = "  ".join(f"{c: .7e}" for c in polynomials[block])  # type: ignore[attr-defined]
+            lines.append(f"  {block}: {numbers}   residual {polynomials['residual'][block]:.2e}")  # type: ignore[index]
     if args.json:
-        return to_json({"elastodyn": polynomials, "out": args.out})
-    lines = [f"wrote {args.out}: the three mode-shape blocks of {args.blade} replaced"]
-    for block in ("BldFl1Sh", "BldFl2Sh", "BldEdgSh"):
-        numbers = "  ".join(f"{c: .7e}" for c in polynomials[block])  # type: ignore[attr-defined]
-        lines.append(f"  {block}: {numbers}   residual {polynomials['residual'][block]:.2e}")  # type: ignore[index]
+        return to_json(payload)
+    return "\n".join(lines)
+
+
+def _same_file(a: str, b: str) -> bool:
+    """Whether two paths name one file (a symlink or ``./`` included)."""
+    try:
+        return Path(a).resolve() == Path(b).resolve() or (Path(a).exists() and os.path.samefile(a, b))
+    except OSError:
+        return False
+
+
+def _run_datasets(args: argparse.Namespace) -> str:
+    from .datasets import DECKS, copy_deck
+
+    decks = [make() for make in DECKS.values()]
+    if args.copy:
+        decks = [copy_deck(deck, Path(args.copy) / deck.name) for deck in decks]
+    if args.json:
+        return to_json({"datasets": [deck.to_dict() for deck in decks]})
+    lines = []
+    for deck in decks:
+        lines += [f"{deck.name}: {deck.description}", f"  main   {deck.main}", f"  blade  {deck.blade}",
+                  f"  tower  {deck.tower}", f"  source {deck.notice}"]  # fmt: skip
+    if args.copy:
+        lines.append(f"copied into {args.copy}")
     return "\n".join(lines)
 
 
@@ -451,7 +689,7 @@ def _run_response(args: argparse.Namespace) -> str:
         raise InvalidInputError("--tau", args.tau, "instants must increase strictly")
     modes = None if args.modes is None else _parse_count(args.modes, field="--modes")
     tolerance = _parse_tolerance(args.tolerance)
-    problem = load_problem(args.problem)
+    problem = _with_damping(load_problem(args.problem), args.damping)
     scaling = problem.scaling
     seconds = tau
     if scaling is not None:  # an SI problem: --tau is in seconds
@@ -476,13 +714,14 @@ def _run_response(args: argparse.Namespace) -> str:
 
         plot_response(result, args.plot, scaling=scaling)
     if args.json:
-        payload = result.to_dict(xi)
+        payload = {**result.to_dict(xi), "damping": _damping_payload(problem.damping)}
         if scaling is not None:
             payload.update({"t": seconds, "x": xi * unit, "W": w * unit, "V": v * unit, "units": "SI (s, m)"})
         return to_json(payload)
     lines = [
         f"transient response: {result.modes.count} modes, truncation estimate {result.truncation_estimate:.2g}, "
         f"time-integration estimate {result.integration_estimate:.2g}",
+        _damping_note(problem.damping),
         "",
     ]
     rows = [[t, x * unit, w[i, j] * unit, v[i, j] * unit] for i, t in enumerate(seconds) for j, x in enumerate(xi)]
@@ -505,7 +744,7 @@ def _run_harmonic(args: argparse.Namespace) -> str:
     xi = parse_grid(args.xi, field="--xi", lower=0.0, upper=1.0)
     modes = None if args.modes is None else _parse_count(args.modes, field="--modes")
     tolerance = _parse_tolerance(args.tolerance)
-    problem = load_problem(args.problem)
+    problem = _with_damping(load_problem(args.problem), args.damping)
     ends = problem.require_ends()
     scaling = problem.scaling
     unit = 1.0 if scaling is None else scaling.length
@@ -522,7 +761,10 @@ def _run_harmonic(args: argparse.Namespace) -> str:
             from .plotting import plot_frf
 
             plot_frf(band, xi, w, v, args.plot, scaling=scaling)
-        payload: dict[str, object] = {"omega": band, "xi": xi, "W": w.real * unit, "V": v.real * unit}
+        payload: dict[str, object] = {
+            "omega": band, "xi": xi, "W": w.real * unit, "V": v.real * unit,
+            "damping": _damping_payload(problem.damping),
+        }  # fmt: skip
         if np.any(w.imag) or np.any(v.imag):
             payload.update({"W_cos": w.imag * unit, "V_cos": v.imag * unit})
         if scaling is not None:
@@ -535,7 +777,7 @@ def _run_harmonic(args: argparse.Namespace) -> str:
             for j, x in enumerate(xi)
         ]
         header = ["omega", "xi", "|W|", "|V|"] if scaling is None else ["f (Hz)", "x (m)", "|W| (m)", "|V| (m)"]
-        return format_table(header, rows)
+        return _damping_note(problem.damping) + "\n\n" + format_table(header, rows)
     if args.plot:
         raise InvalidInputError("--plot", args.plot, "harmonic plots draw a frequency response: give --band too")
     omega = problem.require_omega()
@@ -547,7 +789,7 @@ def _run_harmonic(args: argparse.Namespace) -> str:
     ).solve()
     w, v = r.amplitudes(xi)
     if args.json:
-        payload = r.to_dict(xi)
+        payload = {**r.to_dict(xi), "damping": _damping_payload(problem.damping)}
         if scaling is not None:
             payload.update({"x": xi * unit, "W": w.real * unit, "V": v.real * unit, "units": "SI (m)"})
             if np.any(w.imag) or np.any(v.imag):
@@ -556,7 +798,7 @@ def _run_harmonic(args: argparse.Namespace) -> str:
         return to_json(payload)
     head = (
         f"steady harmonic response at omega = {omega:g} ({r.method}, error estimate {r.truncation_estimate:.2g}); "
-        "W(tau) = W sin + W_cos cos"
+        f"W(tau) = W sin + W_cos cos; {_damping_note(problem.damping)}"
     )
     rows = [[x * unit, w[j].real * unit, v[j].real * unit] for j, x in enumerate(xi)]
     header = ["xi", "W", "V"] if scaling is None else ["x (m)", "W (m)", "V (m)"]

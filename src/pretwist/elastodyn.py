@@ -33,12 +33,16 @@ from .beam import Beam
 from .errors import InvalidInputError
 from .units import Scaling
 
-__all__ = ["BladeFile", "read_blade_file", "read_main_file", "blade_beam", "mode_polynomial", "POLYNOMIAL_BLOCKS"]
+__all__ = [
+    "BladeFile", "MainFile", "read_blade_file", "read_main_file", "blade_beam", "mode_polynomial", "polynomial_text",
+    "write_polynomials", "POLYNOMIAL_BLOCKS",
+]  # fmt: skip
 
 FloatArray = NDArray[np.float64]
 
 #: The three mode-shape blocks of a blade file, each BlockName(2) … BlockName(6).
 POLYNOMIAL_BLOCKS: tuple[str, ...] = ("BldFl1Sh", "BldFl2Sh", "BldEdgSh")
+_DAMPING = ("BldFlDmp(1)", "BldFlDmp(2)", "BldEdDmp(1)")
 _REQUIRED = ("BlFract", "StrcTwst", "BMassDen", "FlpStff", "EdgStff")
 _MAX_BYTES = 16 * 1024 * 1024
 _NUMBER = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eEdD][+-]?\d+)?$")
@@ -50,10 +54,10 @@ class BladeFile:
 
     Examples
     --------
-    >>> NREL_BLADE = Path(__file__).parents[3] / "shared" / "data" / "NRELOffshrBsline5MW_Blade.dat"
-    >>> blade = read_blade_file(NREL_BLADE)
-    >>> blade.fraction.size, blade.adjust_mass
-    (49, 1.04536)
+    >>> from pretwist.datasets import nrel_5mw
+    >>> blade = read_blade_file(nrel_5mw().blade)
+    >>> blade.fraction.size, blade.adjust_mass, blade.damping_percent
+    (49, 1.04536, (0.477465, 0.477465, 0.477465))
     """
 
     path: str
@@ -67,6 +71,9 @@ class BladeFile:
     adjust_edge: float  # AdjEdSt
     polynomials: dict[str, tuple[float, ...]]  # BldFl1Sh: (c2..c6), ...
     polynomial_lines: dict[str, tuple[int, ...]]  # 0-based line numbers of each coefficient
+    #: BldFlDmp(1), BldFlDmp(2), BldEdDmp(1): structural damping of flap 1, flap 2 and edge 1,
+    #: in percent of critical (0 where the file has none)
+    damping_percent: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     def __post_init__(self) -> None:
         freeze_arrays(self)
@@ -81,8 +88,8 @@ def _read_text(path: str | os.PathLike[str], what: str) -> tuple[str, list[str]]
         raise InvalidInputError(what, name, "a regular file")
     if p.stat().st_size > _MAX_BYTES:
         raise InvalidInputError(what, name, f"a file of at most {_MAX_BYTES // (1024 * 1024)} MiB")
-    try:
-        text = p.read_text(encoding="utf-8", errors="replace")
+    try:  # bytes, so each line keeps its ending (CRLF decks stay CRLF when rewritten)
+        text = p.read_bytes().decode("utf-8", errors="replace")
     except OSError as exc:
         raise InvalidInputError(what, name, f"a readable file ({exc.strerror})") from None
     return name, text.splitlines(keepends=True)
@@ -94,13 +101,55 @@ def _number(token: str, where: str, what: str) -> float:
     return float(token.replace("d", "e").replace("D", "E"))
 
 
-def _scalar(lines: list[str], name: str, label: str, path: str) -> tuple[float, int]:
-    """The value of the line whose second token is ``label`` (ElastoDyn's 'value  Label - text')."""
+def _spellings(label: str) -> tuple[str, ...]:
+    """``BldFile(1)`` and ``BldFile1``: OpenFAST 3 and later drop the parentheses of indexed labels."""
+    match = re.fullmatch(r"(\w+)\((\d+)\)", label)
+    return (label, f"{match.group(1)}{match.group(2)}") if match else (label,)
+
+
+def _find(lines: list[str], label: str) -> tuple[str, int] | None:
+    """The first token and 0-based line of the line whose second token is ``label`` (either spelling)."""
+    names = _spellings(label)
     for k, line in enumerate(lines):
         tokens = line.split()
-        if len(tokens) >= 2 and tokens[1] == label:
-            return _number(tokens[0], f"{path}:{k + 1}", label), k
-    raise InvalidInputError(f"{name}", path, f"an ElastoDyn file with a {label} line (not found)")
+        if len(tokens) >= 2 and tokens[1] in names:
+            return tokens[0], k
+    return None
+
+
+def _scalar(lines: list[str], name: str, label: str, path: str) -> tuple[float, int]:
+    """The value of the line whose second token is ``label`` (ElastoDyn's 'value  Label - text')."""
+    found = _find(lines, label)
+    if found is None:
+        raise InvalidInputError(f"{name}", path, f"an ElastoDyn file with a {label} line (not found)")
+    return _number(found[0], f"{path}:{found[1] + 1}", label), found[1]
+
+
+def _optional_scalar(lines: list[str], label: str, path: str, default: float = 0.0) -> float:
+    found = _find(lines, label)
+    return default if found is None else _number(found[0], f"{path}:{found[1] + 1}", label)
+
+
+def _kind(lines: list[str]) -> str:
+    """``main``, ``blade``, ``tower`` or ``unknown``: by the labels an ElastoDyn file of each kind must have."""
+    if _find(lines, "NBlInpSt") is not None:
+        return "blade"
+    if _find(lines, "NTwInpSt") is not None:
+        return "tower"
+    if _find(lines, "TipRad") is not None or _find(lines, "BldFile(1)") is not None:
+        return "main"
+    return "unknown"
+
+
+def _refuse_kind(lines: list[str], name: str, field: str, wanted: str) -> None:
+    """One error naming the option to use when a file of another kind is given to ``field``."""
+    kind = _kind(lines)
+    if kind in ("unknown", wanted):
+        return
+    use = {"main": "--elastodyn", "blade": "--blade", "tower": "the tower file's own command"}[kind]
+    raise InvalidInputError(
+        field, name, f"an ElastoDyn {wanted} file: this looks like an ElastoDyn {kind} file, use {use}"
+    )
 
 
 def read_blade_file(path: str | os.PathLike[str], *, field: str = "--blade") -> BladeFile:
@@ -123,12 +172,13 @@ def read_blade_file(path: str | os.PathLike[str], *, field: str = "--blade") -> 
 
     Examples
     --------
-    >>> NREL_BLADE = Path(__file__).parents[3] / "shared" / "data" / "NRELOffshrBsline5MW_Blade.dat"
-    >>> blade = read_blade_file(NREL_BLADE)  # the NREL 5-MW blade of ../shared/data
+    >>> from pretwist.datasets import nrel_5mw
+    >>> blade = read_blade_file(nrel_5mw().blade)  # the NREL 5-MW blade shipped with pretwist
     >>> float(blade.flap[0]), float(blade.twist_deg[0])
     (18110000000.0, 13.308)
     """
     name, lines = _read_text(path, field)
+    _refuse_kind(lines, name, field, "blade")
     stations, at = _scalar(lines, "--blade", "NBlInpSt", name)
     if stations != int(stations) or not 2 <= stations <= 10_000:
         raise InvalidInputError(f"{name}:{at + 1}", stations, "NBlInpSt: a whole number of stations from 2 to 10000")
@@ -176,6 +226,13 @@ def read_blade_file(path: str | os.PathLike[str], *, field: str = "--blade") -> 
         if np.any(~np.isfinite(values) | (values <= 0)):
             i = int(np.argmax(~np.isfinite(values) | (values <= 0)))
             raise InvalidInputError(f"{name}:{first + i + 1}", float(values[i]), f"{column}: a positive {what}")
+    flap1, flap2, edge1 = (_optional_scalar(lines, label, name) for label in _DAMPING)
+    damping = (flap1, flap2, edge1)
+    for label, value in zip(_DAMPING, damping, strict=True):
+        if not 0 <= value < 100:
+            located = _find(lines, label)
+            where = f"{name}:{located[1] + 1}" if located else name
+            raise InvalidInputError(where, value, f"{label}: a damping ratio in percent of critical, 0 to 100")
     polynomials: dict[str, tuple[float, ...]] = {}
     polynomial_lines: dict[str, tuple[int, ...]] = {}
     for block in POLYNOMIAL_BLOCKS:
@@ -186,77 +243,95 @@ def read_blade_file(path: str | os.PathLike[str], *, field: str = "--blade") -> 
         path=name, fraction=fraction, twist_deg=data["StrcTwst"], mass=data["BMassDen"],
         flap=data["FlpStff"], edge=data["EdgStff"], adjust_mass=adjust["AdjBlMs"][0],
         adjust_flap=adjust["AdjFlSt"][0], adjust_edge=adjust["AdjEdSt"][0],
-        polynomials=polynomials, polynomial_lines=polynomial_lines,
+        polynomials=polynomials, polynomial_lines=polynomial_lines, damping_percent=damping,
     )  # fmt: skip
 
 
 @dataclass(frozen=True, kw_only=True)
 class MainFile:
-    """What pretwist reads of an ElastoDyn main file."""
+    """What pretwist reads of an ElastoDyn main file (:func:`read_main_file`).
+
+    Examples
+    --------
+    >>> from pretwist.datasets import nrel_5mw
+    >>> read_main_file(nrel_5mw().main).length  # TipRad - HubRad
+    61.5
+    """
 
     path: str
-    tip_radius: float
-    hub_radius: float
-    precone_deg: float
-    rotor_speed_rpm: float
-    blade_file: str  # resolved against the main file's directory
+    tip_radius: float  # TipRad [m]
+    hub_radius: float  # HubRad [m]
+    precone_deg: float  # PreCone(1) [deg]
+    rotor_speed_rpm: float  # RotSpeed [rpm]
+    blade_file: str  # BldFile(1), resolved against the main file's directory
+    tower_file: str | None = None  # TwrFile, resolved likewise (None where the file names none)
 
     @property
     def length(self) -> float:
+        """The blade length TipRad − HubRad [m]."""
         return self.tip_radius - self.hub_radius
 
 
-def read_main_file(path: str | os.PathLike[str]) -> MainFile:
-    """Read TipRad, HubRad, PreCone(1), RotSpeed and BldFile(1) of an ElastoDyn main file.
+def _named_file(lines: list[str], name: str, label: str) -> tuple[Path, str, str] | None:
+    """The path that the line ``label`` names, resolved beside the main file (``../`` included):
+    (resolved path, the path as written, ``file:line``)."""
+    found = _find(lines, label)
+    if found is None:
+        return None
+    written = found[0].strip("\"'")
+    return (Path(name).parent / written).resolve(), written, f"{name}:{found[1] + 1}"
+
+
+def read_main_file(path: str | os.PathLike[str], *, field: str = "--elastodyn") -> MainFile:
+    """Read TipRad, HubRad, PreCone(1), RotSpeed, BldFile(1) and TwrFile of an ElastoDyn main file.
+
+    Both spellings of indexed labels are read: ``BldFile(1)`` and ``PreCone(1)`` (FAST 8,
+    OpenFAST 2) and ``BldFile1`` and ``PreCone1`` (OpenFAST 3 and later).  File names are
+    resolved beside the main file, ``../`` included.
 
     Parameters
     ----------
     path
         The ElastoDyn main (``*_ElastoDyn.dat``) file.
+    field
+        The option or key named in a read error.
 
     Returns
     -------
     MainFile
-        TipRad, HubRad, PreCone(1), RotSpeed and the resolved BldFile(1).
+        TipRad, HubRad, PreCone(1), RotSpeed and the resolved BldFile(1) and TwrFile.
 
     Examples
     --------
-    >>> NREL_BLADE = Path(__file__).parents[3] / "shared" / "data" / "NRELOffshrBsline5MW_Blade.dat"
-    >>> main = read_main_file(NREL_BLADE.with_name("NRELOffshrBsline5MW_Onshore_ElastoDyn.dat"))
+    >>> from pretwist.datasets import nrel_5mw
+    >>> main = read_main_file(nrel_5mw().main)
     >>> main.length, main.hub_radius, main.precone_deg, main.rotor_speed_rpm
     (61.5, 1.5, -2.5, 12.1)
+    >>> Path(main.blade_file).name, Path(main.tower_file).name
+    ('NRELOffshrBsline5MW_Blade.dat', 'NRELOffshrBsline5MW_Onshore_ElastoDyn_Tower.dat')
     """
-    name, lines = _read_text(path, "--elastodyn")
-    tip, k_tip = _scalar(lines, "--elastodyn", "TipRad", name)
-    hub, _ = _scalar(lines, "--elastodyn", "HubRad", name)
+    name, lines = _read_text(path, field)
+    _refuse_kind(lines, name, field, "main")
+    tip, k_tip = _scalar(lines, field, "TipRad", name)
+    hub, _ = _scalar(lines, field, "HubRad", name)
     if not (0 <= hub < tip < math.inf):
         raise InvalidInputError(f"{name}:{k_tip + 1}", tip, f"TipRad: larger than HubRad = {hub:g}")
     precone = _optional_scalar(lines, "PreCone(1)", name)
+    if not abs(precone) < 90:
+        raise InvalidInputError(name, precone, "PreCone(1): a cone angle in degrees, between -90 and 90")
     speed = _optional_scalar(lines, "RotSpeed", name)
-    blade = None
-    for k, line in enumerate(lines):
-        tokens = line.split()
-        if len(tokens) >= 2 and tokens[1] == "BldFile(1)":
-            blade = tokens[0].strip("\"'")
-            where = f"{name}:{k + 1}"
-            break
+    if not 0 <= speed < 1e6:
+        raise InvalidInputError(name, speed, "RotSpeed: a rotor speed in rpm, 0 or more")
+    blade = _named_file(lines, name, "BldFile(1)")
     if blade is None:
-        raise InvalidInputError("--elastodyn", name, "an ElastoDyn main file with a BldFile(1) line (not found)")
-    resolved = Path(name).parent / blade
-    if not resolved.is_file():
-        raise InvalidInputError(where, blade, f"BldFile(1): an existing blade file ({resolved} is missing)")
+        raise InvalidInputError(field, name, "an ElastoDyn main file with a BldFile(1) or BldFile1 line (not found)")
+    if not blade[0].is_file():
+        raise InvalidInputError(blade[2], blade[1], f"BldFile(1): an existing blade file ({blade[0]} is missing)")
+    tower = _named_file(lines, name, "TwrFile")
     return MainFile(
         path=name, tip_radius=tip, hub_radius=hub, precone_deg=precone, rotor_speed_rpm=speed,
-        blade_file=str(resolved),
+        blade_file=str(blade[0]), tower_file=None if tower is None else str(tower[0]),
     )  # fmt: skip
-
-
-def _optional_scalar(lines: list[str], label: str, path: str) -> float:
-    for k, line in enumerate(lines):
-        tokens = line.split()
-        if len(tokens) >= 2 and tokens[1] == label:
-            return _number(tokens[0], f"{path}:{k + 1}", label)
-    return 0.0
 
 
 def blade_beam(blade: BladeFile, length: float, *, twist: bool = True) -> tuple[Beam, Scaling]:
@@ -278,12 +353,13 @@ def blade_beam(blade: BladeFile, length: float, *, twist: bool = True) -> tuple[
     Returns
     -------
     (Beam, Scaling)
-        The dimensionless beam and the SI scaling of its reference quantities.
+        The dimensionless beam, carrying its scaling (``beam.scaling``, so its modes have
+        ``frequencies_hz``), and the SI scaling of its reference quantities.
 
     Examples
     --------
-    >>> NREL_BLADE = Path(__file__).parents[3] / "shared" / "data" / "NRELOffshrBsline5MW_Blade.dat"
-    >>> beam, scaling = blade_beam(read_blade_file(NREL_BLADE), 61.5)
+    >>> from pretwist.datasets import nrel_5mw
+    >>> beam, scaling = blade_beam(read_blade_file(nrel_5mw().blade), 61.5)
     >>> round(float(scaling.rigidity) / 1e9, 5), float(beam.section(np.array([0.0])).M[0])
     (18.11, 1.0)
     """
@@ -302,7 +378,7 @@ def blade_beam(blade: BladeFile, length: float, *, twist: bool = True) -> tuple[
         twist={"xi": xi, "value": theta},
         M={"xi": xi, "value": mass / scaling.mass},
     )
-    return beam, scaling
+    return beam.with_scaling(scaling), scaling
 
 
 def mode_polynomial(x: FloatArray, shape: FloatArray) -> tuple[FloatArray, float]:
@@ -347,11 +423,30 @@ def mode_polynomial(x: FloatArray, shape: FloatArray) -> tuple[FloatArray, float
     return coefficients, residual
 
 
-def write_polynomials(blade: BladeFile, polynomials: dict[str, FloatArray], out: str | Path) -> None:
-    """A copy of the blade file with the three mode-shape blocks replaced, nothing else changed;
-    written to a temporary file beside ``out`` and renamed."""
-    from ._cli_support import write_atomically
+def polynomial_text(blade: BladeFile, polynomials: dict[str, FloatArray]) -> list[str]:
+    """The lines of the blade file with the mode-shape blocks in ``polynomials`` replaced, every
+    other character (line endings included) as in the file.
 
+    Parameters
+    ----------
+    blade
+        The blade file, as read by :func:`read_blade_file`.
+    polynomials
+        New coefficients (c2..c6) by block name; blocks not given keep the file's.
+
+    Returns
+    -------
+    list of str
+        The file's lines, each with its line ending.
+
+    Examples
+    --------
+    >>> from pretwist.datasets import nrel_5mw
+    >>> blade = read_blade_file(nrel_5mw().blade)
+    >>> lines = polynomial_text(blade, {"BldEdgSh": np.array([1.0, 0.0, 0.0, 0.0, 0.0])})
+    >>> lines[blade.polynomial_lines["BldEdgSh"][0]].split()[:2]
+    ['1.0000000E+00', 'BldEdgSh(2)']
+    """
     _, lines = _read_text(blade.path, "--blade")
     lines = list(lines)
     for block, numbers in polynomials.items():
@@ -361,9 +456,37 @@ def write_polynomials(blade: BladeFile, polynomials: dict[str, FloatArray], out:
             assert match is not None
             # the number keeps its right edge, so the labels stay where they were
             lines[k] = f"{value:.7E}".rjust(len(match.group(1)) + len(match.group(2))) + match.group(3)
-    text = "".join(lines)
+    return lines
+
+
+def write_polynomials(blade: BladeFile, polynomials: dict[str, FloatArray], out: str | Path) -> None:
+    """A copy of the blade file with the three mode-shape blocks replaced, nothing else changed
+    (:func:`polynomial_text`); written to a temporary file beside ``out`` and renamed.
+
+    Parameters
+    ----------
+    blade
+        The blade file, as read by :func:`read_blade_file`.
+    polynomials
+        New coefficients (c2..c6) by block name.
+    out
+        The file to write (never half-written: a temporary file is renamed onto it).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pretwist.datasets import nrel_5mw
+    >>> blade = read_blade_file(nrel_5mw().blade)
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     write_polynomials(blade, {"BldFl1Sh": np.array([0.5, 0.5, 0.0, 0.0, 0.0])}, Path(folder) / "new.dat")
+    ...     read_blade_file(Path(folder) / "new.dat").polynomials["BldFl1Sh"]
+    (0.5, 0.5, 0.0, 0.0, 0.0)
+    """
+    from ._cli_support import write_atomically
+
+    data = "".join(polynomial_text(blade, polynomials)).encode("utf-8")
 
     def write(tmp: Path) -> None:
-        tmp.write_text(text, encoding="utf-8")
+        tmp.write_bytes(data)
 
     write_atomically(out, write)

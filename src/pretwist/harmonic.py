@@ -31,6 +31,7 @@ from numpy.typing import ArrayLike, NDArray
 from ._modal import ModalQuadrature
 from ._values import freeze_arrays
 from .beam import Beam
+from .damping import FamilyDamping, is_damped, modal_damping
 from .ends import Ends, input_index
 from .errors import ConvergenceError, InvalidInputError, ResonanceError
 from .laws import Law, as_law
@@ -214,7 +215,7 @@ def harmonic_response(
     loads: HarmonicLoads,
     *,
     method: str = "direct",
-    damping: float | ArrayLike = 0.0,
+    damping: float | ArrayLike | FamilyDamping = 0.0,
     tolerance: float = 1e-8,
     modes: int | Modes | None = None,
     eigensolver: str | EigenSolver = "galerkin",
@@ -268,10 +269,10 @@ def harmonic_response(
     boundary = loads.boundary_amplitudes(ends)
     if np.any(boundary != 0):
         check_statically_determinate(ends, beam)
-    zeta_in = np.asarray(damping, dtype=float)
     if method == "direct":
-        if np.any(zeta_in != 0):
-            raise InvalidInputError("damping", zeta_in.tolist(), "the direct method is undamped; use method='modal'")
+        if is_damped(damping):
+            shown = damping.to_dict() if isinstance(damping, FamilyDamping) else np.asarray(damping).tolist()
+            raise InvalidInputError("damping", shown, "the direct method is undamped; use method='modal'")
         _resonance_refusal(beam, ends, omega, modes, _Eigen(eigensolver, mode_tolerance))
         from .transfer import harmonic_state
 
@@ -343,7 +344,7 @@ def frequency_response(
     loads: HarmonicLoads,
     xi: ArrayLike,
     *,
-    damping: float | ArrayLike = 0.0,
+    damping: float | ArrayLike | FamilyDamping = 0.0,
     tolerance: float = 1e-8,
     modes: int | Modes | None = None,
     eigensolver: str | EigenSolver = "galerkin",
@@ -409,7 +410,7 @@ def _modal(
     omegas: FloatArray,
     loads: HarmonicLoads,
     boundary: FloatArray,
-    damping: float | ArrayLike,
+    damping: float | ArrayLike | FamilyDamping,
     tolerance: float,
     fixed: int | Modes | None,
     eigen: _Eigen,
@@ -431,10 +432,7 @@ def _modal(
     modes: Modes | None = None
     while True:
         modes = fixed if isinstance(fixed, Modes) else eigen.modes(beam, ends, count, modes)
-        zeta = np.asarray(damping, dtype=float)
-        zeta = np.full(count, float(zeta)) if zeta.ndim == 0 else zeta[:count]
-        if zeta.size < count or np.any((zeta < 0) | (zeta >= 1)):
-            raise InvalidInputError("damping", np.asarray(damping).tolist(), "ratios in [0, 1), one or one per mode")
+        zeta = modal_damping(damping, modes)
         for omega in omegas:
             _resonance_check(modes, float(omega), zeta)
         quadrature = ModalQuadrature.of(beam, modes)  # split at the stations of a table

@@ -22,13 +22,16 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ._modal import ModalQuadrature, Modes
-from .elastodyn import POLYNOMIAL_BLOCKS, mode_polynomial
+from .elastodyn import POLYNOMIAL_BLOCKS, BladeFile, mode_polynomial
 from .ends import Ends
 from .errors import InvalidInputError
 from .laws import Law
 from .units import Scaling
 
-__all__ = ["flap_fractions", "mode_labels", "elastodyn_polynomials", "modal_report", "modes_for_polynomials"]
+__all__ = [
+    "flap_fractions", "mode_labels", "elastodyn_polynomials", "modal_report", "modes_for_polynomials",
+    "polynomial_check",
+]  # fmt: skip
 
 FloatArray = NDArray[np.float64]
 
@@ -153,6 +156,59 @@ def elastodyn_polynomials(modes: Modes) -> dict[str, object]:
         out[block] = coefficients
     out["residual"] = residual
     out["fitted"] = {"BldFl1Sh": "W (flapwise)", "BldFl2Sh": "W (flapwise)", "BldEdgSh": "V (edgewise)"}
+    return out
+
+
+def polynomial_check(blade: BladeFile, modes: Modes) -> dict[str, dict[str, float]]:
+    """How far a blade file's mode-shape polynomials are from the computed mode shapes.
+
+    For each block (BldFl1Sh, BldFl2Sh, BldEdgSh), ``file_deviation`` is
+    max over :data:`FIT_STATIONS` of |Σ cₖ xᵏ − φ(x)/φ(1)|, with cₖ the file's coefficients and
+    φ the computed shape (Ŵ of flap 1 and 2, V̂ of edge 1), and ``fit_residual`` the same for the
+    polynomial :func:`elastodyn_polynomials` fits now; ``file_sum`` is Σ cₖ, which ElastoDyn
+    needs to be 1.  A deviation far above the fit's residual means the file's shapes are of
+    another blade (or another twist, or mass): pybmodes' validator reports the same.
+
+    Parameters
+    ----------
+    blade
+        The blade file read by :func:`pretwist.elastodyn.read_blade_file`.
+    modes
+        Modes of that blade, cantilevered, holding flap 1, flap 2 and edge 1.
+
+    Returns
+    -------
+    dict
+        By block: ``file_deviation``, ``fit_residual`` and ``file_sum``.
+
+    Examples
+    --------
+    >>> from pretwist.datasets import nrel_5mw
+    >>> from pretwist.elastodyn import blade_beam, read_blade_file
+    >>> from pretwist.modes import natural_frequencies
+    >>> blade = read_blade_file(nrel_5mw().blade)
+    >>> beam, _ = blade_beam(blade, 61.5)
+    >>> cantilever = Ends.from_restraints(left="clamped", right="free")
+    >>> check = polynomial_check(blade, natural_frequencies(beam, cantilever, 6))
+    >>> bool(check["BldFl1Sh"]["fit_residual"] < check["BldFl1Sh"]["file_deviation"] < 0.05)
+    True
+    """
+    fitted = elastodyn_polynomials(modes)
+    labels = mode_labels(flap_fractions(modes))
+    shapes = modes.shapes(FIT_STATIONS)
+    wanted = {"BldFl1Sh": ("flap 1", "W"), "BldFl2Sh": ("flap 2", "W"), "BldEdgSh": ("edge 1", "V")}
+    powers = FIT_STATIONS[:, None] ** np.arange(2, 7)[None, :]
+    out: dict[str, dict[str, float]] = {}
+    for block, (label, component) in wanted.items():
+        k = labels.index(label)
+        values = shapes.W[k] if component == "W" else shapes.V[k]
+        shape = values / values[-1]
+        given = np.asarray(blade.polynomials[block], dtype=float)
+        out[block] = {
+            "file_deviation": float(np.max(np.abs(powers @ given - shape))),
+            "fit_residual": float(fitted["residual"][block]),  # type: ignore[index]
+            "file_sum": float(np.sum(given)),
+        }
     return out
 
 

@@ -33,9 +33,8 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
 from .beam import Beam
+from .damping import FamilyDamping, is_damped
 from .ends import Ends, Restraint
 from .errors import InvalidInputError
 from .excitation import Excitation, InitialConditions, PointLoad
@@ -65,7 +64,9 @@ class Problem:
     """A validated problem: the beam, and whatever else the file gives.
 
     ``excitation``, ``initial`` and ``damping`` come from the [excitation],
-    [initial] and [damping] tables (absent tables give no load, rest, and ζ = 0).
+    [initial] and [damping] tables (absent tables give no load, rest, and ζ = 0, except for a
+    beam read from an ElastoDyn blade file, whose BldFlDmp and BldEdDmp give the damping of its
+    flap and edge modes: :class:`~pretwist.damping.FamilyDamping`).
 
     Examples
     --------
@@ -79,7 +80,7 @@ class Problem:
     title: str = ""
     excitation: Excitation = field(default_factory=Excitation)
     initial: InitialConditions = field(default_factory=InitialConditions)
-    damping: float | tuple[float, ...] = 0.0
+    damping: float | tuple[float, ...] | FamilyDamping = 0.0
     omega: float | None = None
     harmonic: HarmonicLoads = field(default_factory=HarmonicLoads)
     #: The SI scaling of a problem given in SI units (None for a dimensionless one).
@@ -109,11 +110,10 @@ class Problem:
         (Eqs. 61–63), so a damped problem uses it whatever ``method`` says."""
         from .problems import HarmonicProblem
 
-        damped = any(float(z) != 0 for z in np.atleast_1d(np.asarray(self.damping, dtype=float)))
         return HarmonicProblem(
             beam=self.beam, ends=self.require_ends(), omega=self.require_omega(), loads=self.harmonic,
-            method="modal" if damped else method, damping=self.damping, tolerance=tolerance, modes=modes,
-            eigensolver=eigensolver, mode_tolerance=mode_tolerance,
+            method="modal" if is_damped(self.damping) else method, damping=self.damping, tolerance=tolerance,
+            modes=modes, eigensolver=eigensolver, mode_tolerance=mode_tolerance,
         )  # fmt: skip
 
     def transient_problem(
@@ -149,6 +149,7 @@ def load_problem(path: str | Path, *, with_ends: bool = True) -> Problem:
     >>> import tempfile
     >>> path = Path(tempfile.mkdtemp()) / "p.toml"
     >>> _ = path.write_text('[beam]\\nByy = 1\\nBzz = 4\\n[ends]\\nleft = "clamped"\\nright = "free"\\n')
+    >>> import numpy as np
     >>> load_problem(path).beam.Bzz(np.array([0.5]))
     array([4.])
     """
@@ -232,13 +233,14 @@ def parse_problem(data: Mapping[str, Any], *, with_ends: bool = True, base: Path
     if not isinstance(title, str):
         raise InvalidInputError("title", title, "a string")
     scaling = None
+    deck_damping: FamilyDamping | None = None
     sections: Mapping[str, Any] = data
     if "units" in beam_table:
         from ._si import parse_si_beam, parse_si_ends, si_sections
 
         if beam_table["units"] != "SI":
             raise InvalidInputError("beam.units", beam_table["units"], '"SI" (or no units: the dimensionless form)')
-        beam, scaling = parse_si_beam(beam_table, base)
+        beam, scaling, deck_damping = parse_si_beam(beam_table, base)
         given = with_ends and "ends" in data
         ends_table = {k: v for k, v in _table(data["ends"], "ends").items() if k != "mass"} if given else {}
         ends = parse_si_ends(ends_table, scaling, _spring, _parse_ends) if given else None
@@ -255,7 +257,9 @@ def parse_problem(data: Mapping[str, Any], *, with_ends: bool = True, base: Path
         beam = beam.rotating(rotation.speed, hub_radius=rotation.hub_radius, precone=rotation.precone)
     excitation = _parse_excitation(_table(sections.get("excitation", {}), "excitation"), base)
     initial = _parse_initial(_table(sections.get("initial", {}), "initial"))
-    damping = _parse_damping(_table(data.get("damping", {}), "damping"))
+    damping: float | tuple[float, ...] | FamilyDamping = _parse_damping(_table(data.get("damping", {}), "damping"))
+    if "damping" not in data and deck_damping is not None:  # a deck's own ratios, unless [damping] says otherwise
+        damping = deck_damping
     omega, harmonic = _parse_harmonic(_table(sections.get("harmonic", {}), "harmonic"))
     return Problem(
         beam=beam, ends=ends, title=title, excitation=excitation, initial=initial,
@@ -264,10 +268,12 @@ def parse_problem(data: Mapping[str, Any], *, with_ends: bool = True, base: Path
 
 
 _MASS_KEYS = {"at", "mass", "inertia", "inertia_W", "inertia_V"}
+#: ``at = "root"`` and ``at = "tip"`` name the ends in both unit systems (ξ = 0 and ξ = 1)
+_END_NAMES = {"root": 0.0, "tip": 1.0}
 
 
 def _parse_end_masses(table: Mapping[str, Any], scaling: Scaling | None) -> list[EndMass]:
-    """[[ends.mass]]: ``at`` (0 or 1; in SI, 0 or the length in metres), ``mass`` μ = m/(ρA(0)L)
+    """[[ends.mass]]: ``at`` ("root" or "tip", or 0 or 1; in SI, 0 or the length in metres), ``mass`` μ = m/(ρA(0)L)
     and ``inertia`` j = J/(ρA(0)L³) for both planes, or ``inertia_W`` and ``inertia_V``; in SI,
     kg and kg m²."""
     raw = table.get("mass", [])
@@ -282,8 +288,12 @@ def _parse_end_masses(table: Mapping[str, Any], scaling: Scaling | None) -> list
             raise InvalidInputError(f"{where}.inertia", entry["inertia"], "give inertia, or inertia_W and inertia_V")
         at = entry.get("at")
         if at is None:
-            raise InvalidInputError(f"{where}.at", None, "an end mass needs its end: at = 0 or 1")
-        if scaling is not None and isinstance(at, int | float) and not isinstance(at, bool):
+            raise InvalidInputError(f"{where}.at", None, 'an end mass needs its end: at = "root" or "tip" (or 0 or 1)')
+        if isinstance(at, str):
+            if at not in _END_NAMES:
+                raise InvalidInputError(f"{where}.at", at, 'an end: "root" or "tip" (or a number)')
+            at = _END_NAMES[at]
+        elif scaling is not None and isinstance(at, int | float) and not isinstance(at, bool):
             at = at / scaling.length if at != 0 else 0.0
             at = 1.0 if abs(at - 1.0) < 1e-12 else at
         mass_scale = 1.0 if scaling is None else scaling.mass * scaling.length

@@ -22,6 +22,7 @@ import numpy as np
 
 from ._modal import Modes
 from .beam import Beam
+from .damping import FamilyDamping
 from .ends import Ends
 from .excitation import Excitation, InitialConditions
 from .harmonic import HarmonicLoads, HarmonicResponse, harmonic_response
@@ -70,7 +71,7 @@ class TransientProblem:
     excitation: Excitation
     tau: tuple[float, ...]
     initial: InitialConditions | None = None
-    damping: float | tuple[float, ...] = 0.0
+    damping: float | tuple[float, ...] | FamilyDamping = 0.0
     modes: int | None = None
     tolerance: float = 1e-6
     eigensolver: str | EigenSolver = "galerkin"
@@ -79,9 +80,13 @@ class TransientProblem:
     def solve(self) -> Transient:
         return transient_response(
             self.beam, self.ends, self.excitation, np.array(self.tau), initial=self.initial, modes=self.modes,
-            tolerance=self.tolerance, damping=self.damping if isinstance(self.damping, float) else list(self.damping),
+            tolerance=self.tolerance, damping=_damping_argument(self.damping),
             eigensolver=self.eigensolver, mode_tolerance=self.mode_tolerance,
         )  # fmt: skip
+
+
+def _damping_argument(damping: float | tuple[float, ...] | FamilyDamping) -> float | list[float] | FamilyDamping:
+    return list(damping) if isinstance(damping, tuple) else damping
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -103,7 +108,7 @@ class HarmonicProblem:
     omega: float
     loads: HarmonicLoads
     method: str = "direct"
-    damping: float | tuple[float, ...] = 0.0
+    damping: float | tuple[float, ...] | FamilyDamping = 0.0
     tolerance: float = 1e-8
     modes: int | None = None
     eigensolver: str | EigenSolver = "galerkin"
@@ -112,7 +117,7 @@ class HarmonicProblem:
     def solve(self) -> HarmonicResponse:
         return harmonic_response(
             self.beam, self.ends, self.omega, self.loads, method=self.method,
-            damping=self.damping if isinstance(self.damping, float) else list(self.damping),
+            damping=_damping_argument(self.damping),
             tolerance=self.tolerance, modes=self.modes, eigensolver=self.eigensolver,
             mode_tolerance=self.mode_tolerance,
         )  # fmt: skip

@@ -20,6 +20,7 @@ import html
 import json
 import math
 import os
+import sys
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -28,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from ._cli_support import progress_bar, write_atomically
+from ._cli_support import SilentBar, progress_bar, write_atomically
 from .ends import Ends
 from .errors import InvalidInputError
 
@@ -40,7 +41,6 @@ FIGURES = {
     "fig2.png": "Fig. 2", "fig3.png": "Fig. 3", "fig2_modes.png": "Fig. 2 blade modes",
     "nrel_modes.png": "NREL mode shapes", "nrel_campbell.png": "NREL Campbell", "nrel_transient.png": "NREL transient",
 }  # fmt: skip
-_DEFAULT_MAIN = Path("..") / "shared" / "data" / "NRELOffshrBsline5MW_Onshore_ElastoDyn.dat"
 
 
 @dataclass(frozen=True)
@@ -92,7 +92,7 @@ class _Document:
         lines += ["| " + " | ".join(c.replace("|", "\\|") for c in row) + " |" for row in cells]
         self.markdown.append("\n".join(lines) + "\n")
 
-    def figure(self, name: str, draw: Callable[[Path], None], caption: str) -> None:
+    def figure(self, name: str, draw: Callable[[Path], object], caption: str) -> None:
         path = self.images / name
         draw(path)
         self.written.append(path)
@@ -144,10 +144,11 @@ def build_report(
 ) -> ReportFiles:  # fmt: skip
     """Build the report into the folder ``out`` (created if missing).
 
-    ``elastodyn`` is the NREL 5-MW ElastoDyn main file (default
-    ``../shared/data/NRELOffshrBsline5MW_Onshore_ElastoDyn.dat``); ``bench`` the folder of
-    benchmark JSON files (default ``benchmarks/results``, if present).  ``progress`` shows a bar
-    on stderr (default: on a terminal).
+    ``elastodyn`` is the NREL 5-MW ElastoDyn main file (default: the copy shipped with pretwist,
+    :func:`pretwist.datasets.nrel_5mw`); ``bench`` the folder of benchmark JSON files (default
+    ``benchmarks/results``, if present).  ``progress`` shows what is being built on stderr: a bar
+    on a terminal, else one line per section with its elapsed time (default: the bar on a
+    terminal, the lines elsewhere; False: nothing).
 
     Parameters
     ----------
@@ -158,7 +159,7 @@ def build_report(
     bench
         The folder of benchmark JSON files.
     progress
-        Show a progress bar (default: on a terminal).
+        Show progress on stderr (default: a bar on a terminal, one line per section elsewhere).
 
     Returns
     -------
@@ -177,9 +178,14 @@ def build_report(
     folder = Path(out)
     if folder.exists() and not folder.is_dir():
         raise InvalidInputError("--out", str(out), "a folder for report.html, report.md and images/")
-    main_file = Path(elastodyn) if elastodyn is not None else _DEFAULT_MAIN
-    if elastodyn is not None and not main_file.is_file():
-        raise InvalidInputError("--elastodyn", str(elastodyn), "an existing ElastoDyn main file")
+    if elastodyn is None:
+        from .datasets import nrel_5mw
+
+        main_file = nrel_5mw().main
+    else:
+        main_file = Path(elastodyn)
+    if not main_file.is_file():  # a section is never dropped: a missing input is the user's error
+        raise InvalidInputError("--elastodyn", str(main_file), "an existing ElastoDyn main file")
     folder.mkdir(parents=True, exist_ok=True)
     (folder / "images").mkdir(exist_ok=True)
     doc = _Document(folder / "images")
@@ -195,9 +201,15 @@ def build_report(
         "Every number below was computed when this report was built, except the paper's printed values."
     )
     with progress_bar(len(steps), unit="section", show=progress, desc="report") as bar:
-        for _, step in steps:
+        lines = progress is None and isinstance(bar, SilentBar)  # not a terminal: a line per section
+        for k, (name, step) in enumerate(steps, start=1):
+            bar.set_description(f"report: {name}")
+            begun = time.perf_counter()
             step(doc)
             bar.update(1)
+            if lines:
+                sys.stderr.write(f"report [{k}/{len(steps)}] {name}: {time.perf_counter() - begun:.1f} s\n")
+                sys.stderr.flush()
     doc.paragraph(f"Built in {time.perf_counter() - started:.1f} s with pretwist {_version()}.")
     page = (
         '<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><title>pretwist report</title>'
@@ -396,9 +408,6 @@ def _misprints(doc: _Document) -> None:
 
 def _nrel(doc: _Document, main_file: Path) -> None:
     doc.heading("A real blade: the NREL 5-MW")
-    if not main_file.is_file():
-        doc.paragraph(f"The ElastoDyn main file {main_file} was not found: pass --elastodyn MAIN.dat.")
-        return
     from .campbell import campbell_diagram
     from .elastodyn import blade_beam, read_blade_file, read_main_file
     from .identification import modal_report
@@ -411,22 +420,24 @@ def _nrel(doc: _Document, main_file: Path) -> None:
     beam, scaling = blade_beam(blade, files.length)
     modes = natural_frequencies(beam, _CANTILEVER, 6)
     report = modal_report(modes, scaling)
+    model = "with its structural twist, clamped at the root, parked (0 rpm)"
     doc.paragraph(
         f"Read from {main_file.name} and {Path(files.blade_file).name}: a {files.length:g} m blade (TipRad − HubRad), "
-        f"{blade.fraction.size} stations, with its structural twist; clamped at the root."
+        f"{blade.fraction.size} stations. One model throughout this section, as `pretwist modes --elastodyn` "
+        f"computes it by default: the blade {model}; the Campbell diagram spins the same blade."
     )
     doc.table(
         ["mode", "label", "flap fraction", "frequency (Hz)", "error estimate (Hz)"],
         [[k + 1, report["labels"][k], float(report["flap_fraction"][k]), float(report["frequencies_hz"][k]),
           float(scaling.hertz(modes.error_estimate[k]))] for k in range(modes.count)],
+        f"Natural frequencies of the blade {model}",
     )  # fmt: skip
-    untwisted, _ = blade_beam(blade, files.length, twist=False)
-    polynomials = modal_report(natural_frequencies(untwisted, _CANTILEVER, 6), scaling)["elastodyn"]
+    polynomials = report["elastodyn"]  # of the same model as the frequencies (the CLI's default)
     doc.table(
         ["block", "x²", "x³", "x⁴", "x⁵", "x⁶", "residual"],
         [[name, *(float(c) for c in polynomials[name]), float(polynomials["residual"][name])]
          for name in ("BldFl1Sh", "BldFl2Sh", "BldEdgSh")],
-        "ElastoDyn mode-shape polynomials (untwisted, as ElastoDyn's own modes; residual = largest deviation)",
+        f"ElastoDyn mode-shape polynomials of the same model ({model}; residual = largest deviation)",
     )  # fmt: skip
     doc.figure("nrel_modes.png", lambda p: _plot_nrel_modes(modes, report["labels"], scaling, p),
                "The first four mode shapes, in metres per metre of tip motion, against x in metres")  # fmt: skip
@@ -437,13 +448,23 @@ def _nrel(doc: _Document, main_file: Path) -> None:
         precone=math.radians(files.precone_deg or 0.0),
     )  # fmt: skip
     hz = scaling.hertz(diagram.frequencies)
-    caption = f"Campbell diagram: six tracked modes in Hz against rpm, the 1P–6P lines, rated {rated:g} rpm"
-    doc.figure("nrel_campbell.png", lambda p: plot_campbell(rpm, hz, diagram.labels, p, si=True, rated=rated), caption)
+    caption = (
+        f"Campbell diagram: six tracked modes in Hz against rpm, the per-revolution lines nP up to the highest "
+        f"mode (1P–6P zoomed), each crossing below rated {rated:g} rpm marked"
+    )
+    crossings: list[Any] = []
+    doc.figure(
+        "nrel_campbell.png",
+        lambda p: crossings.extend(plot_campbell(rpm, hz, diagram.labels, p, si=True, rated=rated)), caption,
+    )  # fmt: skip
+    low = [c for c in crossings if c.n <= 6]
     doc.paragraph(
         f"Hub radius {files.hub_radius:g} m and precone {files.precone_deg or 0.0:g}° from the main file; tracked by "
         f"MAC (smallest {diagram.min_mac:.4f}). At {rated:g} rpm: "
         + ", ".join(f"{label} {f:.4f} Hz" for label, f in zip(diagram.labels, hz[-1], strict=True))
-        + "."
+        + ". Crossings of 1P–6P below rated speed: "
+        + ("; ".join(f"{c.label} with {c.n}P at {c.speed:.2f} rpm ({c.frequency:.3f} Hz)" for c in low) or "none")
+        + f" ({len(crossings)} crossings with all the lines drawn)."
     )
     problem = parse_problem({
         "beam": {"units": "SI", "length": files.length, "elastodyn": str(Path(files.blade_file).resolve())},
@@ -456,9 +477,11 @@ def _nrel(doc: _Document, main_file: Path) -> None:
     caption = "The root moved 0.5 m out of plane as W(0) = 0.5(1 − exp(−t²)) m: the blade in seconds and metres"
     doc.figure("nrel_transient.png", lambda p: plot_response(transient, p, scaling=scaling), caption)
     w, _ = transient.displacements(np.array([1.0]))
+    damping = problem.damping.describe() if hasattr(problem.damping, "describe") else f"damping {problem.damping}"
     doc.paragraph(
+        f"The same blade and model, parked; {damping}, as ElastoDyn damps it. "
         f"{transient.modes.count} modes, truncation estimate {transient.truncation_estimate:.1e}; the tip peaks at "
-        f"{float(np.max(w)) * scaling.length:.3f} m and rings about 0.5 m at the first flap frequency."
+        f"{float(np.max(w)) * scaling.length:.3f} m and rings about 0.5 m at the first flap frequency, decaying slowly."
     )
 
 

@@ -38,6 +38,7 @@ from . import _duhamel
 from ._modal import ModalQuadrature
 from ._values import freeze_arrays
 from .beam import Beam
+from .damping import FamilyDamping, modal_damping
 from .ends import Ends
 from .errors import ConvergenceError, InvalidInputError
 from .excitation import Excitation, InitialConditions
@@ -276,18 +277,6 @@ def _check_modes_match(modes: Modes, beam: Beam, ends: Ends) -> None:
         )  # fmt: skip
 
 
-def _damping(damping: float | ArrayLike, count: int) -> FloatArray:
-    z = np.asarray(damping, dtype=float)
-    if z.ndim == 0:
-        z = np.full(count, float(z))
-    if z.ndim != 1 or z.size < count:
-        raise InvalidInputError("damping", np.asarray(damping).tolist(), f"a ratio or one ratio per mode ({count})")
-    z = z[:count]
-    if not np.all(np.isfinite(z)) or np.any((z < 0) | (z >= 1)):
-        raise InvalidInputError("damping", z.tolist(), "modal damping ratios must lie in [0, 1)")
-    return z
-
-
 def transient_response(
     beam: Beam,
     ends: Ends,
@@ -297,7 +286,7 @@ def transient_response(
     initial: InitialConditions | None = None,
     modes: int | Modes | None = None,
     tolerance: float = 1e-6,
-    damping: float | ArrayLike = 0.0,
+    damping: float | ArrayLike | FamilyDamping = 0.0,
     eigensolver: str | EigenSolver = "galerkin",
     mode_tolerance: float = 1e-11,
 ) -> Transient:
@@ -457,7 +446,7 @@ def _solve(
     modes: Modes,
     quasi: QuasiStatic,
     tolerance: float,
-    damping: float | ArrayLike,
+    damping: float | ArrayLike | FamilyDamping,
     history: tuple[tuple[int, float], ...],
     grid_tolerance: float | None = None,
 ) -> Transient:
@@ -465,7 +454,7 @@ def _solve(
     target of the integration grid (1e-2·tolerance at first); it is tightened, and the
     solve repeated, until the integration estimate meets 1e-2·tolerance of the response."""
     count = modes.count
-    zeta = _damping(damping, count)
+    zeta = modal_damping(damping, modes)
     freq = modes.frequencies
     rigid = freq == 0.0
     # split at the point loads too: their static responses have a kink in the third derivative there
