@@ -35,9 +35,10 @@ lint: $(STAMP_TEST)
 typecheck: $(STAMP_TEST)
 	$(BIN)/mypy
 
-# both cores (pytest-xdist), and the slowest tests listed at the end
+# both cores (pytest-xdist, one BLAS thread per worker: two workers of two threads each on two
+# cores ran the suite 2.8x slower), and the slowest tests listed at the end
 unit: $(STAMP_TEST)
-	$(BIN)/python -m pytest -n 2 --durations=15
+	OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 $(BIN)/python -m pytest -n 2 --durations=15
 
 test: lint typecheck unit
 

@@ -273,10 +273,15 @@ def harmonic_response(
         if is_damped(damping):
             shown = damping.to_dict() if isinstance(damping, FamilyDamping) else np.asarray(damping).tolist()
             raise InvalidInputError("damping", shown, "the direct method is undamped; use method='modal'")
-        _resonance_refusal(beam, ends, omega, modes, _Eigen(eigensolver, mode_tolerance))
+        amplification = _resonance_refusal(beam, ends, omega, modes, _Eigen(eigensolver, mode_tolerance))
         from .transfer import harmonic_state
 
         evaluate, estimate = harmonic_state(beam, ends, omega**2, boundary, loads, tolerance)
+        # near a resonance the shooting system's round-off is amplified by the distance to it
+        # (its condition grows like Λn²/|Λn² − ϖ²|): the estimate's round-off floor grows with it
+        w, v = evaluate(np.linspace(0.0, 1.0, 41))
+        peak = float(max(np.max(np.abs(w)), np.max(np.abs(v))))
+        estimate = estimate + _ROUNDOFF_FLOOR * (amplification - 1.0) * peak
         return HarmonicResponse(
             omega=omega, boundary=boundary, method="direct", modes_used=0, truncation_estimate=estimate,
             _evaluate=evaluate,
@@ -299,6 +304,9 @@ class _Eigen:
 
 
 _PROJECTION_FLOOR = 1e-10  # relative floor of the modal series' estimate (see _modal)
+#: the direct solver's round-off floor, relative to the peak (harmonic_state's own, 1024 ε),
+#: amplified near a resonance by Λn²/|Λn² − ϖ²|
+_ROUNDOFF_FLOOR = 1024 * float(np.finfo(float).eps)
 
 #: Relative half-width of the undamped resonance refusal: ϖ is refused when
 #: |ϖ − Λn| ≤ RESONANCE_WINDOW·Λn + (the error estimate of Λn).
@@ -307,8 +315,9 @@ RESONANCE_WINDOW = 1e-9
 
 def _resonance_refusal(
     beam: Beam, ends: Ends, omega: float, given: int | Modes | None = None, eigen: _Eigen | None = None
-) -> None:
-    """Refuse ϖ within :data:`RESONANCE_WINDOW` (relative) of a natural frequency.
+) -> float:
+    """Refuse ϖ within :data:`RESONANCE_WINDOW` (relative) of a natural frequency, and return
+    the amplification of round-off by the nearest one, max(1, maxₙ Λn²/|Λn² − ϖ²|).
 
     The frequencies come from the default eigen-solver (accurate to ~1e-13, with an
     honest estimate), computed until one lies above ϖ, so the window is exact on
@@ -320,7 +329,7 @@ def _resonance_refusal(
                 "omega = 0 with ends that allow rigid-body motion (Lambda = 0): a static load has no "
                 "steady solution; restrain the beam or give omega > 0"
             )
-        return
+        return 1.0
     eigen = eigen or _Eigen()
     modes = given if isinstance(given, Modes) else None
     count = 2  # doubled until one lies above ϖ (most sweeps drive below the second mode)
@@ -328,6 +337,10 @@ def _resonance_refusal(
         modes = eigen.modes(beam, ends, count, modes)  # reuses the last modes' resolution
         count = min(2 * count, MAX_MODES)
     _resonance_check(modes, omega, np.zeros(modes.count))
+    lam = modes.frequencies[modes.frequencies > 0]
+    # the distance counts Λn's own error: the nearest ϖ may lie from Λn
+    distance = np.maximum(np.abs(lam**2 - omega**2) - 2 * lam * modes.error_estimate[modes.frequencies > 0], 0.0)
+    return float(max(1.0, np.max(lam**2 / np.maximum(distance, np.finfo(float).tiny)))) if lam.size else 1.0
 
 
 def _count_covering(beam: Beam, ends: Ends, omega: float) -> int:
@@ -455,6 +468,15 @@ def _modal(
             loads_part = loads_part - force[None, :] / lam[None, :] ** 2  # carries only the dynamic rest
         modal = loads_part + (omegas[:, None] ** 2) * a[None, :] / denominator
         cw, cv = modes.displacements(check)
+        # each Λn's own error δΛn moves its term by |∂term/∂Λn| δΛn (Eqs. 61-63 differentiated):
+        # near a resonance, where 1/(Λn² − ϖ²) is steep, this is what the answer is uncertain by
+        slope = -(force[None, :] + (omegas[:, None] ** 2) * a[None, :]) * (
+            2 * lam[None, :] + 2j * zeta[None, :] * omegas[:, None]
+        ) / denominator**2
+        if static is not None:
+            slope = slope + 2 * force[None, :] / np.where(lam > 0, lam, np.inf)[None, :] ** 3
+        shape_peak = np.maximum(np.max(np.abs(cw), axis=1), np.max(np.abs(cv), axis=1))
+        eigen_error = np.abs(slope) * modes.error_estimate[None, :] @ shape_peak
         # twice the last quarter's contribution: for terms decaying like n⁻⁴ (a point load) the
         # remainder of the series is about 2.3 times the last quarter's share
         quarter = max(2, count // 4)
@@ -485,7 +507,7 @@ def _modal(
                 boundary=boundary,
                 method="modal",
                 modes_used=count,
-                truncation_estimate=float(tail[k] + floor[k]),
+                truncation_estimate=float(tail[k] + floor[k] + eigen_error[k]),
                 _evaluate=_ModalEvaluator(modes, modal[k], boundary, shifting, None if static is None else static[0]),
             )  # fmt: skip
         )
