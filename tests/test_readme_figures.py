@@ -21,7 +21,11 @@ README = ROOT / "README.md"
 RESULTS = ROOT / "benchmarks" / "results"
 #: Timings, sizes and ratios of the prose that are not benchmark results, each with the phrase it stands in.
 NOT_RESULTS = {
-    "about 15 s after installation": "the time `make demo` takes to build the report",
+    # the setup times of a fresh clone (make demo twice, make test), measured by hand on the 2-core machine
+    "installation, took 39 s": "the first make demo of a fresh clone",
+    "a second 17 s": "a second make demo",
+    "took 169 s": "make test of a fresh clone",
+    "itself 135 s": "the suite inside make test",
     "at most 64 MiB": "a limit on problem files",
     "target was 100 ms": "the issue's target",
     "target was 0.3 s": "the issue's target",
