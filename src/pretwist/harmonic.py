@@ -36,7 +36,7 @@ from .ends import Ends, input_index
 from .errors import ConvergenceError, InvalidInputError, ResonanceError
 from .laws import Law, as_law
 from .modes import MAX_MODES, EigenSolver, Modes, natural_frequencies
-from .statics import Shifting, check_statically_determinate, end_values, shifting_functions
+from .statics import check_statically_determinate, shifting_functions
 
 __all__ = ["HarmonicLoads", "HarmonicPoint", "HarmonicResponse", "harmonic_response", "frequency_response"]
 
@@ -411,9 +411,9 @@ def frequency_response(
     if first.static is not None:
         sw, sv = first.static(x)
         W, V = W + sw[None, :], V + sv[None, :]
-    if first.shifting is not None:
-        q = first.shifting.evaluate(x)
-        W, V = W + (boundary @ q.g)[None, :], V + (boundary @ q.gbar)[None, :]
+    if first.boundary_field is not None:
+        bw, bv = first.boundary_field.displacements(x)
+        W, V = W + bw[None, :], V + bv[None, :]
     return np.asarray(W, dtype=complex), np.asarray(V, dtype=complex)
 
 
@@ -429,7 +429,6 @@ def _modal(
     eigen: _Eigen,
     band: bool = False,
 ) -> list[HarmonicResponse]:
-    shifting = shifting_functions(beam, ends) if np.any(boundary != 0) else None
     if isinstance(fixed, Modes):
         if fixed.beam != beam or fixed.ends != ends:
             raise InvalidInputError(
@@ -440,11 +439,22 @@ def _modal(
     else:
         count = fixed or max(12, _count_covering(beam, ends, float(np.max(omegas))) + 4)
     check = np.linspace(0.0, 1.0, 41)
-    static = _static_load_response(beam, ends, loads, tolerance)
-    static_w, static_v = static[0](check) if static is not None else (np.zeros(check.size),) * 2
+    static: tuple[Callable[[FloatArray], tuple[FloatArray, FloatArray]], float] | None = None
+    static_w = np.zeros(check.size)
+    field: _BoundaryField | None = None
+    field_w = np.zeros(check.size)
+    shift2: float | None = None
     modes: Modes | None = None
     while True:
         modes = fixed if isinstance(fixed, Modes) else eigen.modes(beam, ends, count, modes)
+        if shift2 is None:  # the exact parts, once, at the shift the first modes call for
+            shift2 = _acceleration_shift(beam, ends, modes, float(np.max(omegas)))
+            if loads.has_distributed or loads.points:
+                static = _static_load_response(beam, ends, loads, tolerance, shift2)
+                static_w = static[0](check)[0]
+            if np.any(boundary != 0):
+                field = _BoundaryField.solve(beam, ends, boundary, shift2, tolerance)
+                field_w = field.displacements(check)[0]
         zeta = modal_damping(damping, modes)
         for omega in omegas:
             _resonance_check(modes, float(omega), zeta)
@@ -454,27 +464,24 @@ def _modal(
         for p in loads.points:
             pw, pv = modes.displacements([p.at])
             force = force + pw[:, 0] * p.P + pv[:, 0] * p.Q
-        if shifting is not None:
-            g = shifting.evaluate(xq)
-            ends_q = end_values(shifting.evaluate(np.array([0.0, 1.0])))
-            a = quadrature.mass_projection(g.g.T, g.gbar.T, ends_q) @ boundary  # Σᵢ aₙᵢ F̂ᵢ
-        else:
-            a = np.zeros(count)
+        # Σᵢ aₙᵢ F̂ᵢ: the mass projection of the boundary field (the shifting functions' at σ = 0)
+        a = field.projection(quadrature) if field is not None else np.zeros(count)
         lam = modes.frequencies
         # (n_omega, n_modes) modal amplitudes of (61)–(63)
         denominator = lam[None, :] ** 2 - omegas[:, None] ** 2 + 2j * zeta[None, :] * lam[None, :] * omegas[:, None]
         loads_part = force[None, :] / denominator
-        if static is not None:  # mode acceleration: the loads' static response is exact, the series
-            loads_part = loads_part - force[None, :] / lam[None, :] ** 2  # carries only the dynamic rest
-        modal = loads_part + (omegas[:, None] ** 2) * a[None, :] / denominator
+        if static is not None:  # mode acceleration: the loads' (shifted) static response is exact,
+            loads_part = loads_part - force[None, :] / (lam[None, :] ** 2 + shift2)  # the series the rest
+        # u = w − field obeys (K − ϖ²M)u = (ϖ² + σ²) M field: at σ = 0, Eq. (61)'s ϖ² aₙᵢ F̂ᵢ
+        modal = loads_part + (omegas[:, None] ** 2 + shift2) * a[None, :] / denominator
         cw, cv = modes.displacements(check)
         # each Λn's own error δΛn moves its term by |∂term/∂Λn| δΛn (Eqs. 61-63 differentiated):
         # near a resonance, where 1/(Λn² − ϖ²) is steep, this is what the answer is uncertain by
-        slope = -(force[None, :] + (omegas[:, None] ** 2) * a[None, :]) * (
+        slope = -(force[None, :] + (omegas[:, None] ** 2 + shift2) * a[None, :]) * (
             2 * lam[None, :] + 2j * zeta[None, :] * omegas[:, None]
         ) / denominator**2
         if static is not None:
-            slope = slope + 2 * force[None, :] / np.where(lam > 0, lam, np.inf)[None, :] ** 3
+            slope = slope + 2 * force[None, :] * lam[None, :] / (lam[None, :] ** 2 + shift2) ** 2
         shape_peak = np.maximum(np.max(np.abs(cw), axis=1), np.max(np.abs(cv), axis=1))
         eigen_error = np.abs(slope) * modes.error_estimate[None, :] @ shape_peak
         # twice the last quarter's contribution: for terms decaying like n⁻⁴ (a point load) the
@@ -482,10 +489,7 @@ def _modal(
         quarter = max(2, count // 4)
         tail = 2 * np.max(np.abs(modal[:, -quarter:] @ cw[-quarter:]), axis=1)
         tail = np.maximum(tail, 2 * np.max(np.abs(modal[:, -quarter:] @ cv[-quarter:]), axis=1))
-        total = np.abs(modal @ cw + static_w)
-        if shifting is not None:
-            qs = shifting.evaluate(check)
-            total = np.abs(modal @ cw + static_w + boundary @ qs.g)
+        total = np.abs(modal @ cw + static_w + field_w)
         scale = float(np.max(total)) if total.size else 0.0
         if fixed is not None or np.all(tail <= tolerance * max(scale, np.finfo(float).tiny)):
             break
@@ -497,8 +501,9 @@ def _modal(
     # the projections f̂ₙ, aₙᵢ are Gauss sums (split at the breakpoints) of shapes accurate to
     # ~1e-13: measured 1.2e-12 of the peak on a B2/B1 = 1e4, 3π-twist beam whose truncation
     # estimate was 1.7e-14, so the reported estimate has a floor of 1e-10 of the peak
-    peak = np.abs(modal @ cw + static_w + (0.0 if shifting is None else boundary @ qs.g))
+    peak = np.abs(modal @ cw + static_w + field_w)
     floor = _PROJECTION_FLOOR * np.max(peak, axis=1) + (static[1] if static is not None else 0.0)
+    floor = floor + (field.estimate if field is not None else 0.0)
     responses = []
     for k, omega in enumerate(omegas):
         responses.append(
@@ -508,38 +513,86 @@ def _modal(
                 method="modal",
                 modes_used=count,
                 truncation_estimate=float(tail[k] + floor[k] + eigen_error[k]),
-                _evaluate=_ModalEvaluator(modes, modal[k], boundary, shifting, None if static is None else static[0]),
+                _evaluate=_ModalEvaluator(modes, modal[k], field, None if static is None else static[0]),
             )  # fmt: skip
         )
     return responses
 
 
-def _static_load_response(
-    beam: Beam, ends: Ends, loads: HarmonicLoads, tolerance: float
-) -> tuple[Callable[[FloatArray], tuple[FloatArray, FloatArray]], float] | None:
-    """The static deflection under the loads' amplitudes P̂, Q̂ and point loads, with its error
-    estimate, for the mode-acceleration form of the series; None without loads, or for ends
-    that allow a rigid motion (no static response).
+def _acceleration_shift(beam: Beam, ends: Ends, modes: Modes, omega: float) -> float:
+    """σ² of the mode-acceleration form: 0 (the static response) below the first elastic mode
+    of a beam without rigid motions; else max(ϖ², 1), so that no mode, rigid or near-rigid,
+    enters the exact part with a 1/Λn² that the series must cancel."""
+    elastic = modes.frequencies[modes.frequencies > 0]
+    rigid = any(m.shape[0] for m in beam.rigid_body_motions(ends).values())
+    if not rigid and elastic.size and omega <= float(elastic[0]):
+        return 0.0
+    return max(omega**2, 1.0)
 
-    With it the series' load terms are f̂ₙ [1/(Λn² − ϖ² + 2iζΛnϖ) − 1/Λn²], which fall like
-    ϖ²/Λn⁴ times the plain ones: a point load's series converged like N⁻³ and gave up past
-    500 modes.  It is the direct solver at ϖ = 0, to 1e-2 of the tolerance.
+
+def _static_load_response(
+    beam: Beam, ends: Ends, loads: HarmonicLoads, tolerance: float, shift2: float = 0.0
+) -> tuple[Callable[[FloatArray], tuple[FloatArray, FloatArray]], float]:
+    """The response to the loads' amplitudes P̂, Q̂ and point loads at λ = −σ² (σ² = ``shift2``;
+    0 is the static deflection), with its error estimate, for the mode-acceleration form of
+    the series.
+
+    With it the series' load terms are f̂ₙ [1/(Λn² − ϖ² + 2iζΛnϖ) − 1/(Λn² + σ²)], which fall
+    like (ϖ² + σ²)/Λn⁴ times the plain ones: a point load's series converged like N⁻³ and gave
+    up past 500 modes.  At σ² = 0 it is the direct solver at ϖ = 0, to 1e-2 of the tolerance.
+    The static deflection of a beam with near-rigid modes (springs of 1e-8) is dominated by
+    their 1/Λ² ~ 1e8, which the series must then cancel to the last digits (it was 26% off);
+    at σ² = max(ϖ², 1) the operator K + σ²M is positive definite, and nothing is cancelled.
     """
-    if not loads.has_distributed and not loads.points:
-        return None
-    if any(m.shape[0] for m in beam.rigid_body_motions(ends).values()):
-        return None
     from .transfer import harmonic_state
 
-    return harmonic_state(beam, ends, 0.0, np.zeros(8), loads, 1e-2 * tolerance)
+    return harmonic_state(beam, ends, -shift2, np.zeros(8), loads, 1e-2 * tolerance)
+
+
+@dataclass(frozen=True)
+class _BoundaryField:
+    """The exact part of the boundary inputs: the field with boundary values F̂ solving the
+    state equation at λ = −σ² (σ² = 0: Σᵢ gᵢ F̂ᵢ, the shifting functions, Eqs. 16–25), its
+    states ξ ↦ (8, n) (W, W', Mw, Sw, V, V', Mv, Sv) and its error estimate."""
+
+    states: Callable[[FloatArray], FloatArray]
+    estimate: float
+
+    @classmethod
+    def solve(cls, beam: Beam, ends: Ends, boundary: FloatArray, shift2: float, tolerance: float) -> _BoundaryField:
+        if shift2 == 0.0:  # the shifting functions themselves (closed forms where they exist)
+            shifting = shifting_functions(beam, ends)
+
+            def states(x: FloatArray) -> FloatArray:
+                v = shifting.evaluate(x)
+                rows = [v.g, v.slope, v.gbar, v.slope_bar]
+                out = np.zeros((8, np.size(x)))
+                out[[0, 1, 4, 5]] = [boundary @ r for r in rows]
+                return out
+
+            return cls(states, float(shifting.error_estimate) * float(np.max(np.abs(boundary))))
+        from .transfer import boundary_states
+
+        evaluate, estimate = boundary_states(beam, ends, -shift2, boundary, 1e-2 * tolerance)
+        return cls(evaluate, estimate)
+
+    def displacements(self, x: FloatArray) -> tuple[FloatArray, FloatArray]:
+        y = self.states(np.asarray(x, dtype=float))
+        return y[0], y[4]
+
+    def projection(self, quadrature: ModalQuadrature) -> FloatArray:
+        """Σᵢ aₙᵢ F̂ᵢ: the field's mass product with each mode, end masses included, (n_modes,)."""
+        y = self.states(quadrature.points)
+        e = self.states(np.array([0.0, 1.0]))
+        ends = np.array([e[1, 0], e[0, 0], e[5, 0], e[4, 0], e[1, 1], e[0, 1], e[5, 1], e[4, 1]])
+        return np.asarray(quadrature.mass_projection(y[0], y[4], ends))
 
 
 @dataclass(frozen=True)
 class _ModalEvaluator:
     modes: Modes
     modal: ComplexArray
-    boundary: FloatArray
-    shifting: Shifting | None
+    boundary_field: _BoundaryField | None
     static: Callable[[FloatArray], tuple[FloatArray, FloatArray]] | None = None
 
     def __call__(self, x: FloatArray) -> tuple[ComplexArray, ComplexArray]:
@@ -548,7 +601,7 @@ class _ModalEvaluator:
         if self.static is not None:
             sw, sv = self.static(x)
             W, V = W + sw, V + sv
-        if self.shifting is not None:
-            q = self.shifting.evaluate(x)
-            W, V = W + self.boundary @ q.g, V + self.boundary @ q.gbar
+        if self.boundary_field is not None:
+            bw, bv = self.boundary_field.displacements(x)
+            W, V = W + bw, V + bv
         return W, V

@@ -715,6 +715,25 @@ def harmonic_state(
     return evaluate, float(estimate[0])
 
 
+def boundary_states(
+    beam: Beam, ends: Ends, lam: float, boundary: FloatArray, tolerance: float
+) -> tuple[Callable[[FloatArray], FloatArray], float]:
+    """The field with boundary values ``boundary`` (F̂, 8) that satisfies the state equation at
+    λ (no loads), by the multiple shooting of :func:`harmonic_state`: at λ = 0 it is Σᵢ gᵢ F̂ᵢ,
+    the shifting functions' combination; at λ = −σ² < 0 their shifted twin, which exists for
+    every beam (K + σ²M is positive definite).  Returns ξ ↦ the eight states (8, n_xi) and the
+    max-norm error estimate of W and V."""
+    edges = model_for(beam, max(abs(lam), 1.0)).edges
+    states, estimate, _ = _converged_states(
+        beam, ends, lam, np.asarray(boundary, dtype=float)[:, None], None, [], tolerance, edges
+    )
+
+    def evaluate(x: FloatArray) -> FloatArray:
+        return np.asarray(states(x)[0])
+
+    return evaluate, float(estimate[0])
+
+
 def _point_loads(
     ends: Ends, boundary: FloatArray, points: Sequence[tuple[float, float, float]]
 ) -> tuple[FloatArray, list[tuple[float, float, float]]]:
