@@ -367,12 +367,17 @@ def transient_response(
         scale = _response_scale(result)
         if result.truncation_estimate <= tolerance * max(scale, np.finfo(float).tiny):
             return Transient(**{**result.__dict__, "convergence": tuple(history)})
-        if count >= MAX_MODES:
+        target = tolerance * max(scale, np.finfo(float).tiny)
+        needed = _predicted_count(history, target)
+        # say so once three counts agree it is far out of reach, not after MAX_MODES modes
+        if count >= MAX_MODES or (len(history) >= 3 and needed > 2 * MAX_MODES):
+            more = f", and would need about {needed} at its rate" if needed > MAX_MODES else ""
             raise ConvergenceError(
                 f"the modal series did not reach {tolerance:g} relative with {count} modes "
-                f"(estimate {result.truncation_estimate:.3g} of {scale:.3g}); pass modes= or a looser tolerance"
+                f"(estimate {result.truncation_estimate:.3g} of {scale:.3g}{more}){_start_jump(excitation, initial, t)}; "
+                "pass modes= or a looser tolerance"
             )
-        count = _next_count(history, tolerance * max(scale, np.finfo(float).tiny))
+        count = _next_count(history, target)
 
 
 def _quasi_static(beam: Beam, ends: Ends, excitation: Excitation, shifting: Shifting | None) -> QuasiStatic:
@@ -409,6 +414,36 @@ def _initial_end_values(beam: Beam, initial: InitialConditions, *, rate: bool) -
     ends = np.array([0.0, 1.0])
     wv, vv = w(ends), v(ends)
     return np.array([0.0, wv[0], 0.0, vv[0], 0.0, wv[1], 0.0, vv[1]])
+
+
+def _predicted_count(history: list[tuple[int, float]], target: float) -> int:
+    """The count at which the estimates, falling like N^-α (α from the last two), meet ``target``
+    (0 before two falling estimates)."""
+    if len(history) < 2 or not (history[-1][1] > 0 and history[-2][1] > history[-1][1]):
+        return 0
+    (n0, e0), (n1, e1) = history[-2], history[-1]
+    alpha = float(np.clip(np.log(e0 / e1) / np.log(n1 / n0), 1.0, 8.0))
+    return int(min(np.ceil(n1 * (e1 / target) ** (1.0 / alpha)), 1e9))
+
+
+def _start_jump(excitation: Excitation, initial: InitialConditions, t: FloatArray) -> str:
+    """Why a series converges slowly: boundary inputs that start moving at a finite speed from
+    an initial rest jump in velocity, which excites every mode as aₙᵢ F̄ᵢ'(0)/Λn (the series then
+    converges like N⁻² at best); the message's hint, or nothing."""
+    if not (initial.W0_rate.is_zero and initial.V0_rate.is_zero) or not excitation.F:
+        return ""
+    for i, f in sorted(excitation.F.items()):
+        try:
+            rate = float(f.derivative(1, np.array([t[0]]))[0])
+        except InvalidInputError:
+            continue
+        if rate != 0.0:
+            return (
+                f": F{i} starts moving at a finite rate ({rate:.3g} at tau = {t[0]:g}) from an initial rest, and "
+                "that velocity jump excites every mode (the exact series converges like N^-2); start the input "
+                "smoothly (e.g. 1 - cos), give the matching initial velocity"
+            )
+    return ""
 
 
 def _next_count(history: list[tuple[int, float]], target: float) -> int:
