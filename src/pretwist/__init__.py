@@ -7,6 +7,8 @@ statics (integral functions, shifting functions, stiffness matrix), modes
 harmonic response, and boundary vibration control.
 """
 
+# first: Ctrl-C while the command line imports the rest ends in one line, not a traceback
+from . import _startup  # noqa: F401
 from .beam import Beam, Section
 from .control import Control, control, search_controls
 from .ends import QUANTITY_NAMES, STATE_NAMES, Ends, Plane, Restraint

@@ -30,6 +30,7 @@ from typing import Any
 
 import numpy as np
 
+from ._numbers import MAX_SQUARABLE, as_float, number_array
 from .beam import Beam
 from .damping import FamilyDamping
 from .ends import Ends
@@ -73,7 +74,7 @@ _SPRINGS = {
 
 
 def _positive(value: Any, field: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float) or not (0 < float(value) < math.inf):
+    if isinstance(value, bool) or not isinstance(value, int | float) or not (0 < as_float(value, field) < math.inf):
         raise InvalidInputError(field, value, "a positive, finite number (SI units)")
     return float(value)
 
@@ -103,6 +104,8 @@ class _Law:
         if isinstance(value, bool):
             raise InvalidInputError(field, value, "a number, an expression in x, or a table {x = [...], value = [...]}")
         if isinstance(value, int | float):
+            if not math.isfinite(as_float(value, field)):
+                raise InvalidInputError(field, value, "a finite number (SI units)")
             self.kind, self.constant = "constant", float(value) * unit
         elif isinstance(value, str):
             self.kind, self.text, self.unit = "expression", value, unit
@@ -111,13 +114,13 @@ class _Law:
             keys = set(value)
             if keys - {"x", "value", "interpolation"} or not {"x", "value"} <= keys:
                 raise InvalidInputError(field, dict(value), "a table {x = [...], value = [...]} in metres")
-            x = np.asarray(value["x"], dtype=float)
+            x = number_array(value["x"], f"{field}.x", what="stations in metres: a list of numbers")
             if x.ndim != 1 or x.size < 2 or np.any(np.diff(x) <= 0) or abs(x[0]) > 1e-12 * length:
                 raise InvalidInputError(f"{field}.x", value["x"], "stations in metres, from 0, increasing")
             if abs(x[-1] - length) > 1e-9 * length:
                 raise InvalidInputError(f"{field}.x", value["x"], f"stations that end at the length, {length:g} m")
             self.kind, self.x = "table", x
-            self.values = np.asarray(value["value"], dtype=float) * unit
+            self.values = number_array(value["value"], f"{field}.value") * unit
             self.interpolation = value.get("interpolation")
             if self.values.shape != x.shape:
                 raise InvalidInputError(f"{field}.value", value["value"], f"{x.size} values, one per station")
@@ -178,7 +181,7 @@ def _elastodyn_beam(
         raise InvalidInputError("beam.structural_twist", twist, "true or false")
     path = Path(name) if base is None or Path(name).is_absolute() else base / name
     blade = read_blade_file(path, field="beam.elastodyn")
-    beam, scaling = blade_beam(blade, length, twist=twist)
+    beam, scaling = blade_beam(blade, length, twist=twist, field="beam.length")
     damping = None
     if any(blade.damping_percent):
         damping = FamilyDamping.from_elastodyn(blade.damping_percent, source=f"{Path(name).name} (BldFlDmp, BldEdDmp)")
@@ -246,11 +249,15 @@ def parse_si_beam(table: Mapping[str, Any], base: Path | None) -> tuple[Beam, Sc
             "beam.EI1" if rigidity <= 0 else "beam.mass", min(rigidity, mass), "positive at the root (the reference)"
         )
     scaling = Scaling(length=length, rigidity=rigidity, mass=mass)
-    beam = Beam.principal(
-        B1=laws["EI1"].scaled(rigidity), B2=laws["EI2"].scaled(rigidity),
-        twist=twist.scaled(1.0) if twist is not None else 0.0, M=laws["mass"].scaled(mass),
-        interpolation=table.get("interpolation", "linear"),
-    )  # fmt: skip
+    try:
+        beam = Beam.principal(
+            B1=laws["EI1"].scaled(rigidity), B2=laws["EI2"].scaled(rigidity),
+            twist=twist.scaled(1.0) if twist is not None else 0.0, M=laws["mass"].scaled(mass),
+            interpolation=table.get("interpolation", "linear"),
+        )  # fmt: skip
+    except InvalidInputError as exc:  # the dimensionless beam's names, B1 and M, are not what the file says
+        named = {"B1": laws["EI1"], "B2": laws["EI2"], "M": laws["mass"], **({"twist": twist} if twist else {})}
+        raise _as_written(exc, {f"beam.{k}": law.field for k, law in named.items()}) from None
     if twist is not None and twist.kind != "table":
         theta = np.abs(beam.twist(np.linspace(0, 1, 201))) if beam.twist is not None else np.zeros(1)
         if np.max(theta) > 2 * math.pi:
@@ -260,6 +267,16 @@ def parse_si_beam(table: Mapping[str, Any], base: Path | None) -> tuple[Beam, Sc
                 "twist in radians, |twist| <= 2 pi (these look like degrees: give twist_deg)",
             )
     return beam.with_scaling(scaling), scaling, None
+
+
+def _as_written(exc: InvalidInputError, names: Mapping[str, str]) -> InvalidInputError:
+    """``exc`` with its field in the SI file's spelling: ``beam.B1.value`` becomes ``beam.EI1.value``
+    (``xi`` becomes ``x``), or the CSV column ``blade.csv:EI1``."""
+    for inner, written in names.items():
+        if exc.field == inner or exc.field.startswith((inner + ".", inner + " ")):
+            rest = exc.field[len(inner) :].replace(".xi", ".x", 1)
+            return InvalidInputError(written + rest, exc.value, exc.allowed)
+    return exc
 
 
 def _csv_laws(name: Any, length: float, base: Path | None, units_of: Any) -> dict[str, _Law]:
@@ -292,7 +309,20 @@ def _csv_laws(name: Any, length: float, base: Path | None, units_of: Any) -> dic
         if unit not in factors:
             raise InvalidInputError(f"{path}:1", cell, f"a unit of {quantity}: {', '.join(u for u in factors if u)}")
         if label in _SPAN_COLUMNS:
+            if span is not None:
+                raise InvalidInputError(
+                    f"{path}:1", cell, f"one span column (column {span + 1}, {rows[0][span].strip()}, is one already)"
+                )
             span = j
+        else:
+            earlier = next((k for k, c in enumerate(columns) if c[0] == quantity and k != span), None)
+            if earlier is not None:  # a second EI1 column silently replaced the first
+                raise InvalidInputError(
+                    f"{path}:1",
+                    cell,
+                    f"one column per property (column {earlier + 1}, {rows[0][earlier].strip()!r}, is {quantity} "
+                    f"already; a second would replace it)",
+                )
         columns.append((quantity, label, factors[unit]))
     if span is None:
         raise InvalidInputError(f"{path}:1", ",".join(rows[0]), "a span column: x [m] or xi / BlFract (fraction)")
@@ -305,6 +335,8 @@ def _csv_laws(name: Any, length: float, base: Path | None, units_of: Any) -> dic
                 data[i - 2, j] = float(cell)
             except ValueError:
                 raise InvalidInputError(f"{path}:{i}", cell, f"a number in column {columns[j][1]}") from None
+            if not math.isfinite(data[i - 2, j]):  # nan, inf, or 1e400
+                raise InvalidInputError(f"{path}:{i}", cell.strip(), f"a finite number in column {columns[j][1]}")
     quantity, _, factor = columns[span]
     x = data[:, span] * (length if quantity == "fraction" else factor)
     bad = np.nonzero(np.diff(x) <= 0)[0]
@@ -383,11 +415,13 @@ def _rewrite(value: Any, field: str, scaling: Scaling, factor: float, variables:
         names = {v: spelled[v] for v in variables}
         return f"({_substituted(value, names, field)})*{factor!r}"
     if isinstance(value, Mapping) and set(value) == {"t", "value"} and "t" in variables:
-        t = np.asarray(value["t"], dtype=float)
-        return {
-            "tau": (t / scaling.time).tolist(),
-            "value": (np.asarray(value["value"], dtype=float) * factor).tolist(),
-        }
+        t = number_array(value["t"], f"{field}.t", what="instants in seconds: a list of numbers")
+        samples = number_array(value["value"], f"{field}.value")
+        if samples.size != t.size:
+            raise InvalidInputError(
+                f"{field}.value", f"{samples.size} values for {t.size} instants", "one value for each instant t"
+            )
+        return {"tau": (t / scaling.time).tolist(), "value": (samples * factor).tolist()}
     raise InvalidInputError(
         field, value, "in SI: a number, an expression in x and t (s), or {t = [...], value = [...]}"
     )
@@ -465,9 +499,12 @@ def si_sections(data: Mapping[str, Any], scaling: Scaling) -> dict[str, Any]:
         if "omega" in table or "frequency_hz" in table:
             key = "omega" if "omega" in table else "frequency_hz"
             value = table[key]
-            if isinstance(value, bool) or not isinstance(value, int | float) or not value >= 0:
-                raise InvalidInputError(f"harmonic.{key}", value, "an excitation frequency >= 0")
+            if isinstance(value, bool) or not isinstance(value, int | float) or not 0 <= value < math.inf:
+                raise InvalidInputError(f"harmonic.{key}", value, "a finite excitation frequency >= 0")
             omega = float(value) * (2 * math.pi if key == "frequency_hz" else 1.0)
+            if not omega * scaling.time <= MAX_SQUARABLE:  # the solvers square it
+                allowed = f"an excitation frequency up to {MAX_SQUARABLE:g} in the problem's time unit (its square)"
+                raise InvalidInputError(f"harmonic.{key}", value, allowed)
             converted["omega"] = omega * scaling.time
         out["harmonic"] = converted
     if "initial" in data:

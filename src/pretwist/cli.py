@@ -82,6 +82,10 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--tolerance", default="1e-11", help="relative accuracy of each frequency (default 1e-11)")
     p.add_argument("--plot", metavar="PNG", help="draw W and V of each mode to this PNG file")
     p.add_argument("--csv", metavar="CSV", help="write the shapes (span position, W, V, slopes) of every mode")
+    p.add_argument(
+        "--polynomials", action=argparse.BooleanOptionalAction, default=None,
+        help="fit the ElastoDyn mode-shape polynomials (default: for blades in SI units and ElastoDyn decks)",
+    )  # fmt: skip
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=_run_modes)
 
@@ -253,7 +257,7 @@ def _eigen_arguments(p: argparse.ArgumentParser, *, method: str) -> None:
 def _eigen_options(args: argparse.Namespace) -> dict[str, object]:
     return {
         "eigensolver": args.eigensolver,
-        "mode_tolerance": _parse_tolerance(args.mode_tolerance, "--mode-tolerance"),
+        "mode_tolerance": _parse_tolerance(args.mode_tolerance, "--mode-tolerance", args.eigensolver),
     }
 
 
@@ -376,10 +380,10 @@ def _run_modes(args: argparse.Namespace) -> str:
     xi = parse_grid(args.xi, field="--xi", lower=0.0, upper=1.0)
     source = _modal_source(args)
     beam, ends, scaling = source.beam, source.ends, source.scaling
-    tolerance = _parse_tolerance(args.tolerance)
+    tolerance = _parse_tolerance(args.tolerance, solver=args.method)
     modes = ModalProblem(beam=beam, ends=ends, count=count, method=args.method, tolerance=tolerance).solve()
     shapes = modes.shapes(xi)
-    report: dict[str, Any] = modal_report(modes, scaling)
+    report: dict[str, Any] = modal_report(modes, scaling, polynomials=args.polynomials)
     if scaling is not None:
         warn_implausible(scaling, float(report["frequencies_hz"][0]))
     if args.csv:
@@ -408,6 +412,9 @@ def _run_modes(args: argparse.Namespace) -> str:
     if isinstance(polynomials, dict):
         lines += ["", "ElastoDyn mode-shape polynomials (x^2..x^6, sum 1; residual = max deviation)"]
         for block in ("BldFl1Sh", "BldFl2Sh", "BldEdgSh"):
+            if block in polynomials["absent"]:
+                lines.append(f"  {block}: absent ({polynomials['absent'][block]})")
+                continue
             numbers = "  ".join(f"{c: .7e}" for c in polynomials[block])
             lines.append(f"  {block}: {numbers}   residual {polynomials['residual'][block]:.2e}")
     for k in range(count):
@@ -577,7 +584,8 @@ def _run_sweep(args: argparse.Namespace) -> str:
         settings["times"] = tuple(tau.tolist())
     workers = None
     if args.workers is not None:
-        workers = int(args.workers) if args.workers.strip().isdigit() else 0
+        text = args.workers.strip()
+        workers = int(text) if text.isascii() and text.isdigit() else 0  # "²".isdigit() is True, int("²") fails
         if not 1 <= workers <= 256:
             raise InvalidInputError("--workers", args.workers, "a whole number of local worker processes, 1 to 256")
     job = load_sweep_job(args.problem, args.what, options=options, **settings)
@@ -624,6 +632,10 @@ def _run_elastodyn(args: argparse.Namespace) -> str:
     cantilever = Ends.from_restraints(left="clamped", right="free")
     modes = modes_for_polynomials(natural_frequencies(beam, cantilever, 6))
     polynomials = elastodyn_polynomials(modes)
+    absent: dict[str, str] = polynomials["absent"]  # type: ignore[assignment]
+    if absent:
+        block, reason = next(iter(absent.items()))
+        raise InvalidInputError(args.blade, block, f"a blade whose modes give all three blocks ({reason})")
     blocks = {k: polynomials[k] for k in ("BldFl1Sh", "BldFl2Sh", "BldEdgSh")}
     payload: dict[str, Any] = {"elastodyn": polynomials}
     lines: list[str] = []
@@ -688,7 +700,7 @@ def _run_response(args: argparse.Namespace) -> str:
     if tau.size > 1 and np.any(np.diff(tau) <= 0):
         raise InvalidInputError("--tau", args.tau, "instants must increase strictly")
     modes = None if args.modes is None else _parse_count(args.modes, field="--modes")
-    tolerance = _parse_tolerance(args.tolerance)
+    tolerance = _parse_tolerance(args.tolerance, solver="transient")
     problem = _with_damping(load_problem(args.problem), args.damping)
     scaling = problem.scaling
     seconds = tau
@@ -730,20 +742,42 @@ def _run_response(args: argparse.Namespace) -> str:
     return "\n".join(lines)
 
 
-def _parse_tolerance(text: str, field: str = "--tolerance") -> float:
+def _parse_tolerance(text: str, field: str = "--tolerance", solver: str | None = None) -> float:
+    """A relative tolerance in (0, 1), at or above the floor of ``solver`` (a key of
+    :func:`_tolerance_floors`), refused at once below it rather than refined for ever."""
     try:
         value = float(text)
     except ValueError:
         value = float("nan")
     if not 0 < value < 1:
         raise InvalidInputError(field, text, "a relative tolerance in (0, 1)")
+    if solver is not None:
+        from .errors import check_tolerance
+
+        floor, name = _tolerance_floors()[solver]
+        check_tolerance(value, floor, name, field)
     return value
+
+
+def _tolerance_floors() -> dict[str, tuple[float, str]]:
+    """Each method's smallest reachable relative tolerance, where the library states it."""
+    from .harmonic import _DIRECT_FLOOR, _PROJECTION_FLOOR
+    from .modes import GalerkinSolver, TransferSolver
+    from .response import TRANSIENT_TOLERANCE_FLOOR
+
+    return {
+        "galerkin": (GalerkinSolver.tolerance_floor, "the Galerkin solver"),
+        "transfer": (TransferSolver.tolerance_floor, "the transfer method"),
+        "direct": (_DIRECT_FLOOR, "the direct solver"),
+        "modal": (_PROJECTION_FLOOR, "the modal series"),
+        "transient": (TRANSIENT_TOLERANCE_FLOOR, "the transient series"),
+    }
 
 
 def _run_harmonic(args: argparse.Namespace) -> str:
     xi = parse_grid(args.xi, field="--xi", lower=0.0, upper=1.0)
     modes = None if args.modes is None else _parse_count(args.modes, field="--modes")
-    tolerance = _parse_tolerance(args.tolerance)
+    tolerance = _parse_tolerance(args.tolerance, solver="modal" if args.band or args.method == "modal" else "direct")
     problem = _with_damping(load_problem(args.problem), args.damping)
     ends = problem.require_ends()
     scaling = problem.scaling
@@ -813,7 +847,7 @@ def _run_control(args: argparse.Namespace) -> str:
     if stations.size > 4:
         raise InvalidInputError("--zero-at", args.zero_at, "at most four stations (eight inputs)")
     options = {
-        "method": args.method, "tolerance": _parse_tolerance(args.tolerance),
+        "method": args.method, "tolerance": _parse_tolerance(args.tolerance, solver=args.method),
         "modes": None if args.modes is None else _parse_count(args.modes, field="--modes"), **_eigen_options(args),
     }  # fmt: skip
     problem = load_problem(args.problem)
@@ -882,26 +916,34 @@ def main(argv: Sequence[str] | None = None) -> int:
     >>> main(["modes", "--count", "0"])  # a bad count: one error line on stderr, status 2
     2
     """
-    parser = _build_parser()
-    args = parser.parse_args(argv)
+    from ._cli_support import StdoutError, as_option, output_options, print_output, system_error
+    from ._startup import restore_interrupt
+
+    args: argparse.Namespace | None = None
     try:
+        restore_interrupt()  # Ctrl-C is a KeyboardInterrupt again from here (one line while importing)
+        args = _build_parser().parse_args(argv)
         _check_outputs(args)
         with np.errstate(all="ignore"):
             output = args.run(args)
+        if output:
+            print_output(output)
     except InvalidInputError as exc:
-        return _fail(str(exc))
+        return _fail(str(as_option(exc, output_options(args))))
     except ConvergenceError as exc:  # "not converged" is not "your input is wrong"
         return _fail(str(exc), status=EXIT_NOT_CONVERGED)
     except PretwistError as exc:
         return _fail(str(exc))
     except KeyboardInterrupt as exc:
         return _fail(str(exc) or "interrupted", status=130)
+    except StdoutError as exc:  # a closed stdout, a pipe whose reader has gone (| head), a full disk
+        return _fail(str(exc))
+    except OSError as exc:  # the system refused a path the user gave (a folder as a checkpoint, a read-only disk)
+        return _fail(str(system_error(exc, output_options(args))))
     except Exception as exc:  # a bug: still one line, but not status 2, and a way to see it
         if os.environ.get("PRETWIST_DEBUG"):
             raise
         return _fail(f"internal error ({type(exc).__name__}: {exc}); set PRETWIST_DEBUG=1 for details", status=1)
-    if output:
-        sys.stdout.write(output + "\n")
     return 0
 
 
@@ -930,10 +972,14 @@ _CLI_SPELLING = (
 
 def _fail(message: str, *, status: int = EXIT_USAGE) -> int:
     """One ``error:`` line, in the CLI's spelling of options (``--modes``, not ``modes=``)."""
+    import contextlib
+
     text = " ".join(message.split())
     for library, command in _CLI_SPELLING:
         text = text.replace(library, command)
-    sys.stderr.write("error: " + text + "\n")
+    with contextlib.suppress(OSError, AttributeError):  # a closed stderr (2>&-): the status still tells
+        sys.stderr.write("error: " + text + "\n")
+        sys.stderr.flush()
     return status
 
 

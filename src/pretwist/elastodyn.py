@@ -98,7 +98,10 @@ def _read_text(path: str | os.PathLike[str], what: str) -> tuple[str, list[str]]
 def _number(token: str, where: str, what: str) -> float:
     if not _NUMBER.match(token):
         raise InvalidInputError(where, token, f"a number for {what}")
-    return float(token.replace("d", "e").replace("D", "E"))
+    value = float(token.replace("d", "e").replace("D", "E"))
+    if not math.isfinite(value):  # 1e400 reads as inf: a float overflow, not a number
+        raise InvalidInputError(where, token, f"a finite number for {what} (magnitude below 1.8e308)")
+    return value
 
 
 def _spellings(label: str) -> tuple[str, ...]:
@@ -201,9 +204,15 @@ def read_blade_file(path: str | os.PathLike[str], *, field: str = "--blade") -> 
     first = header + 2  # the line after the units line
     rows = []
     for k in range(first, first + count):
-        if k >= len(lines):
+        # a line of dashes, a label or the end of the file: the table is shorter than NBlInpSt says
+        ended = k >= len(lines) or not any(_NUMBER.match(t) for t in lines[k].split())
+        if ended:
+            end = "the file ends" if k >= len(lines) else f"line {k + 1} is {lines[k].strip()[:40]!r}"
             raise InvalidInputError(
-                f"{name}:{k + 1}", "end of file", f"{count} station rows (NBlInpSt); the file ends after {k - first}"
+                f"{name}:{at + 1}",
+                count,
+                f"NBlInpSt: the number of station rows below the header; the table has {k - first} station rows "
+                f"({end})",
             )
         tokens = lines[k].split()
         if len(tokens) < len(columns):
@@ -218,6 +227,12 @@ def read_blade_file(path: str | os.PathLike[str], *, field: str = "--blade") -> 
     if bad.size:
         k = first + int(bad[0]) + 1
         raise InvalidInputError(f"{name}:{k + 1}", float(fraction[bad[0] + 1]), "BlFract must increase strictly")
+    after = first + count
+    more = lines[after].split() if after < len(lines) else []
+    if abs(fraction[-1] - 1) > 1e-9 and more and _NUMBER.match(more[0]):
+        raise InvalidInputError(  # the table goes on below the last row read
+            f"{name}:{at + 1}", count, f"NBlInpSt: the number of station rows; line {after + 1} is a station row too"
+        )
     if abs(fraction[0]) > 1e-9 or abs(fraction[-1] - 1) > 1e-9:
         k = first if abs(fraction[0]) > 1e-9 else first + count - 1
         raise InvalidInputError(f"{name}:{k + 1}", float(fraction[k - first]), "BlFract must run from 0 to 1")
@@ -334,7 +349,7 @@ def read_main_file(path: str | os.PathLike[str], *, field: str = "--elastodyn") 
     )  # fmt: skip
 
 
-def blade_beam(blade: BladeFile, length: float, *, twist: bool = True) -> tuple[Beam, Scaling]:
+def blade_beam(blade: BladeFile, length: float, *, twist: bool = True, field: str = "--length") -> tuple[Beam, Scaling]:
     """The principal beam of a blade file of ``length`` m, with the adjustment factors applied.
 
     B1 = AdjFlSt·FlpStff / EI_ref, B2 = AdjEdSt·EdgStff / EI_ref, M = AdjBlMs·BMassDen / m_ref,
@@ -349,6 +364,8 @@ def blade_beam(blade: BladeFile, length: float, *, twist: bool = True) -> tuple[
         The blade length in metres (TipRad − HubRad).
     twist
         Keep the structural twist StrcTwst (False drops it, as ElastoDyn's own modes do).
+    field
+        The option or key that gave the length, named if it is refused.
 
     Returns
     -------
@@ -364,11 +381,14 @@ def blade_beam(blade: BladeFile, length: float, *, twist: bool = True) -> tuple[
     (18.11, 1.0)
     """
     if isinstance(length, bool) or not isinstance(length, int | float) or not (0 < length < math.inf):
-        raise InvalidInputError("--length", length, "the blade length in metres, positive")
+        raise InvalidInputError(field, length, "the blade length in metres, positive")
     flap = blade.adjust_flap * blade.flap
     edge = blade.adjust_edge * blade.edge
     mass = blade.adjust_mass * blade.mass
-    scaling = Scaling(length=float(length), rigidity=float(flap[0]), mass=float(mass[0]))
+    try:
+        scaling = Scaling(length=float(length), rigidity=float(flap[0]), mass=float(mass[0]))
+    except InvalidInputError as exc:  # a length whose powers overflow: name what gave it
+        raise InvalidInputError(field if exc.field == "beam.length" else exc.field, exc.value, exc.allowed) from None
     xi = blade.fraction.copy()
     xi[0], xi[-1] = 0.0, 1.0
     theta = np.deg2rad(blade.twist_deg) if twist else np.zeros_like(xi)
@@ -410,7 +430,8 @@ def mode_polynomial(x: FloatArray, shape: FloatArray) -> tuple[FloatArray, float
     ([0.5, 0.0, 0.0, 0.0, 0.5], True)
     """
     tip = float(shape[-1])
-    if x[-1] != 1.0 or abs(tip) < 1e-12 * float(np.max(np.abs(shape))):
+    largest = float(np.max(np.abs(shape)))
+    if x[-1] != 1.0 or not math.isfinite(tip) or abs(tip) <= 1e-12 * largest or largest == 0.0:
         raise InvalidInputError("mode", tip, "a mode shape with a non-zero tip displacement")
     y = shape / tip
     powers = np.arange(2, 7)

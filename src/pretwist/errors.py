@@ -111,10 +111,14 @@ class ConvergenceError(PretwistError, ArithmeticError):
 
 
 def _show(value: object) -> str:
-    """The value as written, at most 80 characters: a long one keeps its head and its tail (a
-    path keeps its file name)."""
+    """The value as written, at most 80 characters (300 for a string such as a path, which the
+    user needs whole): a longer one keeps its head and its tail."""
     text = repr(value)
-    return text if len(text) <= 80 else text[:38] + "..." + text[-39:]
+    limit = 300 if isinstance(value, str) else 80
+    if len(text) <= limit:
+        return text
+    half = (limit - 3) // 2
+    return text[:half] + "..." + text[-half:]
 
 
 class UnstableError(PretwistError, ValueError):
@@ -134,3 +138,27 @@ class UnstableError(PretwistError, ValueError):
     ...     print("statically unstable")
     statically unstable
     """
+
+
+def check_tolerance(tolerance: object, floor: float, method: str, field: str = "tolerance") -> float:
+    """``tolerance`` as a float, if it lies in [``floor``, 1): below the floor the method's own
+    round-off cannot meet it, and a solve would refine for ever; else InvalidInputError naming
+    the floor.
+
+    Examples
+    --------
+    >>> check_tolerance(1e-8, 1e-12, "the direct solver")
+    1e-08
+    >>> try:
+    ...     check_tolerance(1e-16, 1e-12, "the direct solver")
+    ... except InvalidInputError as exc:
+    ...     print(exc)
+    tolerance = 1e-16: a relative tolerance from 1e-12 to below 1 (the direct solver's round-off floor)
+    """
+    if isinstance(tolerance, bool) or not isinstance(tolerance, float | int) or not (0 < tolerance < 1):
+        raise InvalidInputError(field, tolerance, "a relative tolerance in (0, 1)")
+    if tolerance < floor:
+        raise InvalidInputError(
+            field, tolerance, f"a relative tolerance from {floor:g} to below 1 ({method}'s round-off floor)"
+        )
+    return float(tolerance)

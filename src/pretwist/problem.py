@@ -33,6 +33,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from ._numbers import MAX_SQUARABLE, number_array, refuse_huge_integers
 from .beam import Beam
 from .damping import FamilyDamping, is_damped
 from .ends import Ends, Restraint
@@ -171,9 +172,11 @@ def read_problem_data(path: str | Path) -> dict[str, Any]:
     except OSError as exc:
         raise InvalidInputError("problem", str(path), f"a readable file ({exc.strerror})") from None
     try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
+        data = tomllib.loads(text)
+    except ValueError as exc:  # TOMLDecodeError, or an integer of more than 4300 digits
         raise InvalidInputError("problem", str(path), f"valid TOML ({exc})") from None
+    refuse_huge_integers(data)  # a 400-digit integer, before any reader calls float() on it
+    return data
 
 
 #: The largest problem file read (a table of 1e5 stations is a few MiB).
@@ -225,6 +228,7 @@ def parse_problem(data: Mapping[str, Any], *, with_ends: bool = True, base: Path
     """
     if "sweep" in data:
         raise InvalidInputError("sweep", "[sweep]", "a problem file with a [sweep] table is run by 'pretwist sweep'")
+    refuse_huge_integers(data)
     _check_keys(data, _SECTIONS, "problem", "a top-level table")
     if "beam" not in data:
         raise InvalidInputError("beam", None, "a problem needs a [beam] table")
@@ -352,9 +356,14 @@ def _parse_rotation(table: Mapping[str, Any], scaling: Scaling | None) -> Rotati
 
 def _parse_harmonic(table: Mapping[str, Any]) -> tuple[float | None, HarmonicLoads]:
     _check_keys(table, _HARMONIC_KEYS, "harmonic", "a harmonic setting")
+    _numeric_tables(table, "harmonic")
     omega = table.get("omega")
-    if omega is not None and (isinstance(omega, bool) or not isinstance(omega, int | float) or not omega >= 0):
-        raise InvalidInputError("harmonic.omega", omega, "the excitation frequency must be a number >= 0")
+    if omega is not None and (
+        isinstance(omega, bool) or not isinstance(omega, int | float) or not 0 <= omega < math.inf
+    ):
+        raise InvalidInputError("harmonic.omega", omega, "the excitation frequency must be a finite number >= 0")
+    if omega is not None and omega > MAX_SQUARABLE:  # the solvers square it
+        raise InvalidInputError("harmonic.omega", omega, f"an excitation frequency from 0 to {MAX_SQUARABLE:g}")
     for name in ("F", "Fstar"):
         if not isinstance(table.get(name, {}), Mapping):
             raise InvalidInputError(f"harmonic.{name}", table[name], "a table of amplitudes: { 2 = 0.01 }")
@@ -419,6 +428,7 @@ def _point_tables(table: Mapping[str, Any], section: str) -> list[tuple[str, Map
 
 def _parse_initial(table: Mapping[str, Any]) -> InitialConditions:
     _check_keys(table, _INITIAL_KEYS, "initial", "an initial condition")
+    _numeric_tables(table, "initial")
     return InitialConditions.of(**{k: table[k] for k in _INITIAL_KEYS if k in table})
 
 
@@ -434,6 +444,7 @@ def _parse_damping(table: Mapping[str, Any]) -> float | tuple[float, ...]:
 
 def _parse_beam(table: Mapping[str, Any]) -> Beam:
     _check_keys(table, _BEAM_KEYS, "beam", "a beam law")
+    _numeric_tables(table, "beam")
     fixed = {"Byy", "Bzz", "Byz"} & set(table)
     principal = {"B1", "B2", "twist"} & set(table)
     if fixed and principal:
@@ -501,6 +512,20 @@ def _spring(value: Any, field_name: str) -> float:
     if math.isnan(v) or v < 0:
         raise InvalidInputError(field_name, value, "a spring constant must lie in [0, inf]")
     return v
+
+
+def _numeric_tables(section: Mapping[str, Any], where: str) -> None:
+    """The stations and values of every table law in ``section`` are lists of numbers: a string,
+    a quoted number, a nested list or NaN is refused naming its key and position, as the SI
+    reader refuses them (:func:`pretwist._numbers.number_array`)."""
+    for key, law in section.items():
+        if isinstance(law, Mapping):
+            for name in ("xi", "value"):
+                if name in law:
+                    number_array(law[name], f"{where}.{key}.{name}")
+        elif isinstance(law, list) and law and all(isinstance(pair, list) for pair in law):  # [[xi, value], ...]
+            for k, pair in enumerate(law, start=1):
+                number_array(pair, f"{where}.{key}[{k}]")
 
 
 def _table(value: Any, field_name: str) -> Mapping[str, Any]:

@@ -22,9 +22,14 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from ._numbers import MAX_SQUARABLE
 from .errors import InvalidInputError
 
-__all__ = ["Rotation"]
+__all__ = ["Rotation", "MAX_SPEED"]
+
+#: The largest speed η: the operator takes η², which must stay a finite float (``1e300**2``
+#: raises OverflowError).
+MAX_SPEED = MAX_SQUARABLE
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -46,6 +51,8 @@ class Rotation:
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int | float) or not (low <= value < math.inf):
                 raise InvalidInputError(f"rotation.{name}", value, f"a finite number >= {low:g}")
+            if not value <= MAX_SPEED:  # its square (η², or the hub radius's in the tension) must stay finite
+                raise InvalidInputError(f"rotation.{name}", value, f"a number from {low:g} to {MAX_SPEED:g}")
         p = self.precone
         if isinstance(p, bool) or not isinstance(p, int | float) or not (-math.pi / 2 <= p <= math.pi / 2):
             raise InvalidInputError("rotation.precone", p, "a precone angle in radians, in [-pi/2, pi/2]")

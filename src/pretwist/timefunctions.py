@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._numbers import number_array
 from .errors import InvalidInputError
 from .expressions import Expression, parse_expression
 
@@ -154,6 +155,10 @@ class TimeFunction:
         """The piecewise-linear function through (τk, fk); constant beyond the last sample."""
         t = np.asarray(tau, dtype=float)
         v = np.asarray(values, dtype=float)
+        if t.ndim == 1 and v.ndim == 1 and v.size != t.size:
+            raise InvalidInputError(
+                f"{field_name}.value", f"{v.size} values for {t.size} instants", "one value for each instant"
+            )
         if t.ndim != 1 or v.shape != t.shape or t.size < 2:
             raise InvalidInputError(field_name, f"{t.size} samples", "a series needs at least two (tau, value) samples")
         if not (np.all(np.isfinite(t)) and np.all(np.isfinite(v))):
@@ -279,11 +284,8 @@ def as_time_function(value: object, *, field_name: str, base: Path | None = None
             path = Path(value["csv"])
             return read_series_csv(path if path.is_absolute() or base is None else base / path, field_name=field_name)
         if set(value) == {"tau", "value"}:
-            try:
-                t = np.asarray(value["tau"], dtype=float)
-                v = np.asarray(value["value"], dtype=float)
-            except (TypeError, ValueError):
-                raise InvalidInputError(field_name, value, "tau and value must be lists of numbers") from None
+            t = number_array(value["tau"], f"{field_name}.tau", what="tau and value must be lists of numbers")
+            v = number_array(value["value"], f"{field_name}.value", what="tau and value must be lists of numbers")
             return TimeFunction.samples(t, v, field_name=field_name)
         raise InvalidInputError(field_name, value, 'a series is {tau = [...], value = [...]} or {csv = "file.csv"}')
     if callable(value):

@@ -37,6 +37,10 @@ __all__ = ["Scaling", "require_scaling"]
 
 FloatArray = NDArray[np.float64]
 
+#: The lengths a scaling takes [m]: the scales use L up to L⁴, which must stay a finite, non-zero
+#: float (``1e300**4`` raises OverflowError).
+LENGTH_RANGE = (1e-75, 1e75)
+
 
 @dataclass(frozen=True, kw_only=True)
 class Scaling:
@@ -60,6 +64,17 @@ class Scaling:
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int | float) or not (0 < value < math.inf):
                 raise InvalidInputError(f"beam.{name}", value, "a positive, finite number (SI units)")
+        low, high = LENGTH_RANGE
+        if not low <= self.length <= high:
+            raise InvalidInputError(
+                "beam.length", self.length, f"a length from {low:g} to {high:g} m (its fourth power must stay finite)"
+            )
+        if not 0 < self.mass * self.length**4 / self.rigidity < math.inf:
+            raise InvalidInputError(
+                "beam.mass", self.mass,
+                f"a mass per length for which the time scale sqrt(m L^4 / EI) is finite and not zero "
+                f"(with L = {self.length:g} m and EI = {self.rigidity:g} N m^2)",
+            )  # fmt: skip
 
     @property
     def time(self) -> float:
