@@ -33,12 +33,16 @@ def test_modes_json_contract(capsys, fig2_file):
     out, err = capsys.readouterr()
     assert code == 0 and err == ""
     data = json.loads(out)
-    # Modes.to_dict, and modal_report: labels and flap fractions, and a cantilever's ElastoDyn polynomials
-    assert set(data) == {"frequencies", "error_estimate", "xi", "W", "V", "labels", "flap_fraction", "elastodyn"}
+    # Modes.to_dict, and modal_report: labels and flap fractions (the ElastoDyn polynomials only for
+    # blades in their own units, or with --polynomials)
+    assert set(data) == {"frequencies", "error_estimate", "xi", "W", "V", "labels", "flap_fraction"}
     # a half turn of twist: mode 1's kinetic energy lies mostly off the local flapwise direction
     fractions = np.array(data["flap_fraction"])
     assert data["labels"][0] == "edge 1" and fractions[0] < 0.5 and np.all((fractions >= 0) & (fractions <= 1))
-    assert set(data["elastodyn"]) >= {"BldFl1Sh", "BldFl2Sh", "BldEdgSh", "residual"}
+    assert main(["modes", str(fig2_file), "--count", "4", "--xi", "0,0.5,1", "--json", "--polynomials"]) == 0
+    asked = json.loads(capsys.readouterr().out)
+    assert set(asked["elastodyn"]) >= {"BldFl1Sh", "BldFl2Sh", "BldEdgSh", "residual", "absent"}
+    assert asked["elastodyn"]["absent"] == {}
     assert data["xi"] == [0.0, 0.5, 1.0]
     assert np.shape(data["W"]) == (4, 3) and np.shape(data["V"]) == (4, 3)
     beam = fig2_blade()

@@ -247,6 +247,19 @@ class SampledBeam:
         end_stiffness, end_mass = operator.end_terms()
         return cls(disc, tuple(groups), end_stiffness, end_mass)
 
+    def softening(self) -> float:
+        """c ≥ 0 with K + c M ⪰ (bending, tension and springs) on this model: the largest −k/M
+        at the quadrature points and −(end stiffness)/(end mass) at the ends (the spin softening,
+        η² for a rotor).  The assembled K + (σ + c) M is then positive definite for any σ > 0:
+        the negative terms of K are sums of w (k + c M) W² ≥ 0 with the same weights as M."""
+        c = 0.0
+        for g in self.groups:
+            for k in (g.coefficients.kW, g.coefficients.kV):
+                c = max(c, float(np.max(-k / g.coefficients.M, initial=0.0)))
+        held = self.end_mass > 0
+        c = max(c, float(np.max(-self.end_stiffness[held] / self.end_mass[held], initial=0.0)))
+        return c
+
     def blended(self, other: SampledBeam, fraction: float) -> SampledBeam:
         """The sampling whose coefficients are (1 − f)·``self`` + f·``other`` on the same discretisation.
 

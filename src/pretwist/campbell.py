@@ -41,6 +41,7 @@ from .beam import Beam
 from .ends import Ends
 from .errors import InvalidInputError
 from .identification import mode_labels, quadrature_flap_fractions
+from .rotation import MAX_SPEED
 
 __all__ = ["Campbell", "campbell_diagram"]
 
@@ -183,6 +184,10 @@ def campbell_diagram(
     eta = np.asarray(speeds, dtype=float).ravel()
     if eta.size == 0 or not np.all(np.isfinite(eta)) or np.any(eta < 0) or np.any(np.diff(eta) <= 0):
         raise InvalidInputError("speeds", eta.tolist()[:10], "one or more speeds >= 0, increasing")
+    if np.any(eta > MAX_SPEED):
+        raise InvalidInputError(
+            "speeds", float(np.max(eta)), f"speeds eta up to {MAX_SPEED:g} (eta**2 must stay finite)"
+        )
     if method not in ("galerkin", "transfer"):
         raise InvalidInputError("method", method, "'galerkin' or 'transfer'")
     computed = count + _EXTRA
@@ -214,12 +219,11 @@ def _shared_model(
         _canonical_degenerate,
         _full_mass,
         _GalerkinShapes,
-        _refined_modes,
-        _refuse_unstable,
         _sturm_missed,
         eigen_shift,
         natural_frequencies,
         nested_estimate,
+        stable_modes,
     )
 
     top, still = rotating(top_speed), rotating(0.0)
@@ -252,8 +256,7 @@ def _shared_model(
         fraction = (speed / top_speed) ** 2 if top_speed > 0 else 0.0
         sampled = base.blended(peak, fraction)
         K = K0 + fraction * change
-        lam, full = _refined_modes(sampled, ends, K, M, free, count, sigma, 0)
-        _refuse_unstable(rotating(speed), lam)
+        lam, full = stable_modes(rotating(speed), sampled, ends, K, M, free, count, sigma, 0)
         freq, error, _, _, floor = nested_estimate(sampled, ends, full, lam, step, sigma, 0)
         if np.any(error > np.maximum(tolerance * freq, 2 * floor)) or _sturm_missed(K, M, freq, error):
             raise _ModelTooCoarseError

@@ -16,6 +16,7 @@ untwisted blade the planes decouple and φ_flap is exactly 0 or 1.
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -64,7 +65,12 @@ def quadrature_flap_fractions(q: ModalQuadrature, twist: Law | None) -> FloatArr
     """φ_flap of the modes held at the points of ``q`` (with their end quantities for end
     masses), for a beam of pretwist ``twist``; shape (count,).
 
-    An end mass's translation counts by its direction; its rotary inertia in the total only.
+    An end mass counts in its own planes at the twist θ of its end, with the flapwise direction
+    f = (cos θ, −sin θ) and the edgewise e = (sin θ, cos θ) in the (W, V) plane: its translation
+    u = (W, V) with the masses m = diag(μ_W, μ_V) adds (fᵀu)(fᵀm u) to the flap energy (μ (fᵀu)²
+    for one mass μ), and its rotation s = (W', V') with the inertias J = diag(j_W, j_V) adds
+    (fᵀs)(fᵀJ s), the flapwise half of sᵀJ s = (fᵀs)(fᵀJ s) + (eᵀs)(eᵀJ s) (j (fᵀs)² when
+    j_W = j_V, j_W W'² untwisted).  Both count whole in the total.
     """
     theta = twist(q.points) if twist is not None else np.zeros_like(q.points)
     flap = q.shape_w * np.cos(theta) - q.shape_v * np.sin(theta)
@@ -72,10 +78,14 @@ def quadrature_flap_fractions(q: ModalQuadrature, twist: Law | None) -> FloatArr
     flap_energy = np.sum(flap**2 * q.mass, axis=1)
     if np.any(q.end_mass):
         total = total + q.end_shapes**2 @ q.end_mass
-        for w, v, at in ((1, 3, 0.0), (5, 7, 1.0)):
+        for base, at in ((0, 0.0), (4, 1.0)):
             angle = float(twist(np.array([at]))[0]) if twist is not None else 0.0
-            u = q.end_shapes[:, w] * np.cos(angle) - q.end_shapes[:, v] * np.sin(angle)
-            flap_energy = flap_energy + q.end_mass[w] * u**2
+            c, s = np.cos(angle), np.sin(angle)
+            # (rotation W', V'), then (translation W, V): the boundary quantities base + 0..3
+            for along_w, along_v in ((base, base + 2), (base + 1, base + 3)):
+                a, b = q.end_shapes[:, along_w], q.end_shapes[:, along_v]
+                mass_w, mass_v = q.end_mass[along_w], q.end_mass[along_v]
+                flap_energy = flap_energy + (c * a - s * b) * (c * mass_w * a - s * mass_v * b)
     return np.asarray(np.clip(flap_energy / total, 0.0, 1.0), dtype=float)
 
 
@@ -116,18 +126,23 @@ def elastodyn_polynomials(modes: Modes) -> dict[str, object]:
     The first two flap modes are fitted on their flapwise displacement Ŵ (out of the rotor
     plane, in the root's frame) and the first edge mode on V̂ (in plane), each normalised to
     1 at the tip, by :func:`~pretwist.elastodyn.mode_polynomial` on :data:`FIT_STATIONS`.
-    Raises InvalidInputError unless the ends are clamped at ξ = 0 and free at ξ = 1 and the
-    modes include two flap modes and one edge mode.
+    A block whose mode is not among ``modes``, or whose shape has no tip displacement to
+    normalise by, is left out and named in ``absent`` with its reason; it never fails the rest.
+    Where the mode is one of a degenerate pair (equal frequencies, B1 = B2: any combination of
+    the two is a mode), the combination along the principal directions at the tip is fitted:
+    for a flap block the one with no in-plane tip motion V̂(1) = 0, for the edge block the one
+    with Ŵ(1) = 0.  Raises InvalidInputError unless the ends are clamped at ξ = 0 and free at ξ = 1.
 
     Parameters
     ----------
     modes
-        Modes of a cantilevered blade with two flap modes and one edge mode among them.
+        Modes of a cantilevered blade.
 
     Returns
     -------
     dict
-        BldFl1Sh, BldFl2Sh and BldEdgSh (five coefficients each) and their ``residual``.
+        BldFl1Sh, BldFl2Sh and BldEdgSh (five coefficients each) that could be fitted, their
+        ``residual``, what each was ``fitted`` on, and ``absent``: the reason for each block left out.
 
     Examples
     --------
@@ -135,8 +150,10 @@ def elastodyn_polynomials(modes: Modes) -> dict[str, object]:
     >>> cantilever = Ends.from_restraints(left="clamped", right="free")
     >>> modes = natural_frequencies(Beam.principal(B1=1.0, B2=10.0), cantilever, 4)
     >>> p = elastodyn_polynomials(modes)
-    >>> round(float(sum(p["BldFl1Sh"])), 12), bool(p["residual"]["BldFl1Sh"] < 0.01)
-    (1.0, True)
+    >>> round(float(sum(p["BldFl1Sh"])), 12), bool(p["residual"]["BldFl1Sh"] < 0.01), p["absent"]
+    (1.0, True, {})
+    >>> elastodyn_polynomials(natural_frequencies(Beam.principal(B1=1.0, B2=1e4), cantilever, 2))["absent"]
+    {'BldEdgSh': 'no edge 1 among the 2 modes computed'}
     """
     if modes.ends != Ends.from_restraints(left="clamped", right="free"):
         allowed = "ElastoDyn mode shapes are of a blade clamped at the root, free at the tip"
@@ -146,17 +163,44 @@ def elastodyn_polynomials(modes: Modes) -> dict[str, object]:
     shapes = modes.shapes(FIT_STATIONS)
     out: dict[str, object] = {}
     residual: dict[str, float] = {}
+    absent: dict[str, str] = {}
     for block in POLYNOMIAL_BLOCKS:
         label, component = wanted[block]
         if label not in labels:
-            raise InvalidInputError("--count", modes.count, f"enough modes to include {label} ({', '.join(labels)})")
+            absent[block] = f"no {label} among the {modes.count} modes computed"
+            continue
         k = labels.index(label)
-        values = shapes.W[k] if component == "W" else shapes.V[k]
-        coefficients, residual[block] = mode_polynomial(FIT_STATIONS, values)
-        out[block] = coefficients
+        w, v = _principal_combination(modes, shapes.W, shapes.V, k, component)
+        try:
+            coefficients, fit_residual = mode_polynomial(FIT_STATIONS, w if component == "W" else v)
+        except InvalidInputError:
+            absent[block] = f"{label} has no {'flapwise' if component == 'W' else 'edgewise'} tip displacement to fit"
+            continue
+        out[block], residual[block] = coefficients, fit_residual
     out["residual"] = residual
-    out["fitted"] = {"BldFl1Sh": "W (flapwise)", "BldFl2Sh": "W (flapwise)", "BldEdgSh": "V (edgewise)"}
+    out["fitted"] = {b: ("W (flapwise)" if wanted[b][1] == "W" else "V (edgewise)") for b in residual}
+    out["absent"] = absent
     return out
+
+
+def _principal_combination(
+    modes: Modes, W: FloatArray, V: FloatArray, k: int, component: str
+) -> tuple[FloatArray, FloatArray]:
+    """Ŵ and V̂ of mode ``k``, or, where it is one of a degenerate pair, the pair's combination
+    with no tip motion across ``component`` (V̂(1) = 0 for a flap fit on Ŵ, Ŵ(1) = 0 for an
+    edge fit on V̂)."""
+    lam = modes.frequencies
+    close = np.abs(lam - lam[k]) <= 1e-9 * lam[k] + modes.error_estimate + modes.error_estimate[k]
+    partners = [j for j in np.nonzero(close)[0] if j != k]
+    if lam[k] == 0 or len(partners) != 1:
+        return W[k], V[k]
+    j = int(partners[0])
+    across = V if component == "W" else W  # the tip motion to cancel
+    a, b = float(across[k, -1]), float(across[j, -1])
+    if abs(a) + abs(b) == 0.0:
+        return W[k], V[k]
+    c = np.array([b, -a]) / math.hypot(a, b)  # c_k a + c_j b = 0
+    return c[0] * W[k] + c[1] * W[j], c[0] * V[k] + c[1] * V[j]
 
 
 def polynomial_check(blade: BladeFile, modes: Modes) -> dict[str, dict[str, float]]:
@@ -213,7 +257,8 @@ def polynomial_check(blade: BladeFile, modes: Modes) -> dict[str, dict[str, floa
 
 
 def modes_for_polynomials(modes: Modes) -> Modes:
-    """``modes``, or more of the same beam's modes, enough to hold flap 1, flap 2 and edge 1.
+    """``modes``, or more of the same beam's modes, enough to hold flap 1, flap 2 and edge 1,
+    up to 48 modes (then as many as there are: :func:`elastodyn_polynomials` names the rest).
 
     Parameters
     ----------
@@ -223,7 +268,7 @@ def modes_for_polynomials(modes: Modes) -> Modes:
     Returns
     -------
     Modes
-        Enough modes (by the same method) to hold two flap modes and one edge mode.
+        Enough modes (by the same method) to hold two flap modes and one edge mode, or 48.
 
     Examples
     --------
@@ -241,16 +286,18 @@ def modes_for_polynomials(modes: Modes) -> Modes:
         if {"flap 1", "flap 2", "edge 1"} <= set(labels):
             return current
         if current.count >= 48:
-            raise InvalidInputError(
-                "modes", current.count, "a blade whose first 48 modes hold two flap and one edge mode"
-            )
-        current = natural_frequencies(current.beam, current.ends, 2 * current.count, start=current)
+            return current
+        current = natural_frequencies(current.beam, current.ends, min(48, 2 * current.count), start=current)
 
 
-def modal_report(modes: Modes, scaling: Scaling | None) -> dict[str, Any]:
+def modal_report(modes: Modes, scaling: Scaling | None, *, polynomials: bool | None = None) -> dict[str, Any]:
     """Labels, flap fractions, frequencies in Hz (with an SI ``scaling``) and, for a blade
     clamped at the root and free at the tip, the ElastoDyn polynomials: what ``pretwist
     modes --json`` adds to :meth:`Modes.to_dict`.
+
+    The polynomials are fitted for blades in their own units (``scaling`` given), or where
+    ``polynomials`` asks; a fit that cannot be made is named in ``elastodyn["absent"]``, and
+    never fails the report.
 
     Parameters
     ----------
@@ -258,6 +305,8 @@ def modal_report(modes: Modes, scaling: Scaling | None) -> dict[str, Any]:
         Modes of a beam.
     scaling
         The SI scaling of the problem, or None.
+    polynomials
+        Fit the ElastoDyn polynomials (default: for an SI blade only).
 
     Returns
     -------
@@ -270,14 +319,18 @@ def modal_report(modes: Modes, scaling: Scaling | None) -> dict[str, Any]:
     >>> from pretwist import Beam, natural_frequencies
     >>> cantilever = Ends.from_restraints(left="clamped", right="free")
     >>> modes = natural_frequencies(Beam.principal(B1=1.0, B2=10.0), cantilever, 4)
-    >>> modal_report(modes, None)["labels"]  # 3.516, 11.12 (√10 × 3.516), 22.03, 61.70
-    ['flap 1', 'edge 1', 'flap 2', 'flap 3']
+    >>> report = modal_report(modes, None)
+    >>> report["labels"], "elastodyn" in report  # 3.516, 11.12 (√10 × 3.516), 22.03, 61.70
+    (['flap 1', 'edge 1', 'flap 2', 'flap 3'], False)
+    >>> sorted(modal_report(modes, None, polynomials=True)["elastodyn"])
+    ['BldEdgSh', 'BldFl1Sh', 'BldFl2Sh', 'absent', 'fitted', 'residual']
     """
     fractions = flap_fractions(modes)
     report: dict[str, Any] = {"labels": mode_labels(fractions), "flap_fraction": fractions}
     if scaling is not None:
         report["frequencies_hz"] = scaling.hertz(modes.frequencies)
         report["scaling"] = scaling.to_dict()
-    if modes.ends == Ends.from_restraints(left="clamped", right="free"):
+    wanted = scaling is not None if polynomials is None else polynomials
+    if wanted and modes.ends == Ends.from_restraints(left="clamped", right="free"):
         report["elastodyn"] = elastodyn_polynomials(modes_for_polynomials(modes))
     return report

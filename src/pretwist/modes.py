@@ -31,7 +31,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Protocol, runtime_checkable
+from typing import Any, ClassVar, NoReturn, Protocol, runtime_checkable
 
 import numpy as np
 import numpy.polynomial.chebyshev as cheb
@@ -60,7 +60,7 @@ from ._modal import (
 )
 from .beam import Beam
 from .ends import Ends, Plane
-from .errors import ConvergenceError, InvalidInputError, UnstableError
+from .errors import ConvergenceError, InvalidInputError, UnstableError, check_tolerance
 from .operator import BeamOperator, shears
 from .operator import moments as operator_moments
 from .units import require_scaling
@@ -111,6 +111,8 @@ class GalerkinSolver:
     """
 
     max_unknowns: int = 2_000_000
+    #: the smallest relative tolerance it meets: its nested estimate's round-off floor
+    tolerance_floor: ClassVar[float] = 1e-13
 
     def __call__(self, beam: Beam, ends: Ends, count: int, tolerance: float) -> Modes:
         return _galerkin_modes(beam, ends, count, tolerance, max_unknowns=self.max_unknowns)
@@ -127,6 +129,9 @@ class TransferSolver:
     >>> round(float(modes.frequencies[0]), 8), modes.method
     (3.51601527, 'transfer')
     """
+
+    #: the smallest relative tolerance it meets (good to 1e-12 to 3e-11 on adversarial beams)
+    tolerance_floor: ClassVar[float] = 1e-11
 
     def __call__(self, beam: Beam, ends: Ends, count: int, tolerance: float) -> Modes:
         from .transfer import transfer_modes
@@ -181,13 +186,13 @@ def natural_frequencies(
     """
     if isinstance(count, bool) or not isinstance(count, int | np.integer) or not 1 <= count <= MAX_MODES:
         raise InvalidInputError("count", count, f"a whole number of modes from 1 to {MAX_MODES}")
-    if not (isinstance(tolerance, float | int) and 0 < tolerance < 1):
-        raise InvalidInputError("tolerance", tolerance, "a relative tolerance in (0, 1)")
     if isinstance(method, str):
         named: dict[str, EigenSolver] = {"galerkin": GalerkinSolver(), "transfer": TransferSolver()}
         if method not in named:
             raise InvalidInputError("method", method, "'galerkin', 'transfer' or an EigenSolver")
         method = named[method]
+    name = {GalerkinSolver: "the Galerkin solver", TransferSolver: "the transfer method"}.get(type(method), "it")
+    tolerance = check_tolerance(tolerance, float(getattr(method, "tolerance_floor", 0.0)), name)
     if start is not None:
         if not isinstance(start, Modes) or start.beam != beam or start.ends != ends:
             raise InvalidInputError("start", type(start).__name__, "Modes of this beam and these ends")
@@ -315,10 +320,18 @@ def _galerkin_modes(
         if K.shape[0] < count + 4:
             p_low += step
             continue
-        lam1, full1 = _refined_modes(sampled, ends, K, M, free, count, sigma, n_rigid)
-        _refuse_unstable(beam, lam1[n_rigid:])
+        lam1, full1 = stable_modes(beam, sampled, ends, K, M, free, count, sigma, n_rigid)
         freq1, difference, last, before, floor = nested_estimate(sampled, ends, full1, lam1, step, sigma, n_rigid)
         if np.all(difference[n_rigid:] <= np.maximum(tolerance * freq1, 2 * floor)[n_rigid:]):
+            # converged to the round-off floor; a floor above the tolerance is no answer to it
+            over = (difference > tolerance * np.maximum(freq1, np.finfo(float).tiny))[n_rigid:]
+            if np.any(over):
+                worst = float(np.max((difference / np.maximum(freq1, np.finfo(float).tiny))[n_rigid:]))
+                raise ConvergenceError(
+                    f"natural frequencies reached only {worst:.2g} relative (tolerance {tolerance:g}) with "
+                    f"{elements} elements, p = {p1}: the round-off of this model is above the tolerance; "
+                    "pass a looser tolerance"
+                )
             break
         worst = float(np.max((difference / np.maximum(freq1, np.finfo(float).tiny))[n_rigid:], initial=0.0))
         history.append(worst)
@@ -478,9 +491,30 @@ def _scaled(A: Matrix, d: FloatArray) -> Matrix:
     return A
 
 
-def _eig(K: Matrix, M: Matrix, count: int, sigma: float) -> tuple[FloatArray, FloatArray]:
-    """Lowest ``count`` eigenpairs of K x = λ M x via M x = μ (K + σM) x; λ ascending."""
-    mu, vec = _inverse_pencil(K, M, count, sigma)
+class _IndefinitePencilError(ArithmeticError):
+    """K + σM is not positive definite: K has an eigenvalue λ < −σ (M is positive definite), so
+    the operator is indefinite.  ``shift`` is σ."""
+
+    def __init__(self, shift: float) -> None:
+        super().__init__(f"K + {shift:g} M is indefinite")
+        self.shift = shift
+
+
+def _eig(K: Matrix, M: Matrix, count: int, sigma: float, softening: float = 0.0) -> tuple[FloatArray, FloatArray]:
+    """Lowest ``count`` eigenpairs of K x = λ M x via M x = μ (K + σM) x; λ ascending.
+
+    The shift σ keeps K + σM positive definite only while K is semi-definite.  A softening
+    operator (spin softening beyond the stiffness) makes K indefinite with λ < −σ; the pencil
+    is then solved again with the shift σ + ``softening`` (:meth:`SampledBeam.softening`, which
+    makes it definite), so the negative λ come out as they are and the caller can refuse them.
+    Raises :class:`_IndefinitePencilError` if that does not help either."""
+    try:
+        mu, vec = _inverse_pencil(K, M, count, sigma)
+    except _IndefinitePencilError:
+        if not softening > 0:
+            raise
+        sigma = sigma + softening
+        mu, vec = _inverse_pencil(K, M, count, sigma)
     order = np.argsort(-mu)[:count]
     return np.asarray(1.0 / mu[order] - sigma, dtype=float), np.asarray(vec[:, order], dtype=float)
 
@@ -507,9 +541,16 @@ def _inverse_pencil(K: Matrix, M: Matrix, count: int, sigma: float) -> tuple[Flo
         Ks, Ms = _scaled(K, d), _scaled(M, d)
         # K + σM in span order is banded: SuperLU in natural order, without pivoting (it is
         # positive definite), factors it with no fill beyond the band (faster than COLAMD)
-        lu = scipy.sparse.linalg.splu(
-            Ks + sigma * Ms, permc_spec="NATURAL", diag_pivot_thresh=0.0, options={"SymmetricMode": True}
-        )
+        try:
+            lu = scipy.sparse.linalg.splu(
+                Ks + sigma * Ms, permc_spec="NATURAL", diag_pivot_thresh=0.0, options={"SymmetricMode": True}
+            )
+        except RuntimeError:  # an exactly zero pivot: K + σM is singular, so K is not semi-definite
+            raise _IndefinitePencilError(sigma) from None
+        # without pivoting the LU is an LDLᵀ: a pivot ≤ 0 means an eigenvalue λ ≤ −σ (Sylvester),
+        # which Lanczos about −σ would not find (it would return the modes above it instead)
+        if np.any(lu.U.diagonal() <= 0):
+            raise _IndefinitePencilError(sigma)
         shift_invert = scipy.sparse.linalg.LinearOperator((n, n), matvec=lu.solve, dtype=float)
         start = np.ones(n)  # a fixed starting vector: the same answer on every run
         values, vec = scipy.sparse.linalg.eigsh(
@@ -520,7 +561,14 @@ def _inverse_pencil(K: Matrix, M: Matrix, count: int, sigma: float) -> tuple[Flo
     A = K + sigma * M
     subset = {} if n <= 300 else {"subset_by_index": [n - count, n - 1]}
     driver = "gvd" if n <= 300 else "gvx"
-    mu, vec = scipy.linalg.eigh(M, A, driver=driver, **subset)
+    try:
+        mu, vec = scipy.linalg.eigh(M, A, driver=driver, **subset)
+    except np.linalg.LinAlgError:
+        try:  # LAPACK's Cholesky of K + σM failed: an eigenvalue λ < −σ
+            scipy.linalg.cholesky(A)
+        except np.linalg.LinAlgError:
+            raise _IndefinitePencilError(sigma) from None
+        raise ConvergenceError(f"the dense eigensolver (LAPACK {driver}) did not converge on {n} unknowns") from None
     return np.asarray(mu, dtype=float), np.asarray(vec, dtype=float)
 
 
@@ -539,7 +587,7 @@ def _refined_modes(
 
     Returns λ (count,) and coefficient rows in the numbering of ``disc`` (count, size).
     """
-    lam, vec = _eig(K, M, count, sigma)
+    lam, vec = _eig(K, M, count, sigma, sampled.softening())
     full = np.zeros((count, sampled.disc.size))
     full[:, free] = vec.T
     return _quadrature_refined(sampled, ends, full, lam, sigma, n_rigid)
@@ -629,16 +677,50 @@ def _rayleigh_ritz(
     return lam, vectors, wide
 
 
+def stable_modes(
+    beam: Beam,
+    sampled: SampledBeam,
+    ends: Ends,
+    K: Matrix,
+    M: Matrix,
+    free: NDArray[np.int_],
+    count: int,
+    sigma: float,
+    n_rigid: int,
+) -> tuple[FloatArray, FloatArray]:
+    """:func:`_refined_modes` of the model of ``beam``, or UnstableError where its operator is
+    indefinite (an elastic Λ² < 0), however far below zero."""
+    try:
+        lam, full = _refined_modes(sampled, ends, K, M, free, count, sigma, n_rigid)
+    except _IndefinitePencilError as exc:
+        _raise_unstable(beam, f"Lambda^2 < {-exc.shift:.6g}")
+    _refuse_unstable(beam, lam[n_rigid:])
+    return lam, full
+
+
 def _refuse_unstable(beam: Beam, lam: FloatArray) -> None:
     """Raise UnstableError for Λ² < 0 beyond round-off: an indefinite operator has no natural
     frequency there (clipping it to zero would be a silently wrong answer)."""
     scale = max(1.0, float(np.max(np.abs(lam), initial=0.0)))
     if lam.size and float(np.min(lam)) < -1e-9 * scale:
-        what = "the rotation's spin softening" if beam.is_rotating else "a negative spring"
-        raise UnstableError(
-            f"the beam is statically unstable: Lambda^2 = {float(np.min(lam)):.6g} < 0 ({what} exceeds its "
-            "stiffness); it has no natural frequency at these conditions"
+        _raise_unstable(beam, f"Lambda^2 = {float(np.min(lam)):.6g} < 0")
+
+
+def _raise_unstable(beam: Beam, value: str) -> NoReturn:
+    """The UnstableError of ``beam``: ``value`` (the negative Λ²), the cause, and the speed."""
+    if beam.rotation is not None and beam.is_rotating:
+        rotation = beam.rotation
+        where = (
+            f" at speed eta = {rotation.speed:.6g} (hub radius {rotation.hub_radius:.6g}, "
+            f"precone {rotation.precone:.6g} rad)"
         )
+        what = "the rotation's spin softening"
+    else:
+        where, what = "", "a negative spring"
+    raise UnstableError(
+        f"the beam is statically unstable{where}: {value} ({what} exceeds its stiffness); "
+        "it has no natural frequency at these conditions"
+    )
 
 
 def _frequencies(lam: FloatArray) -> FloatArray:
