@@ -33,7 +33,7 @@ from ._values import freeze_arrays
 from .beam import Beam
 from .damping import FamilyDamping, is_damped, modal_damping
 from .ends import Ends, input_index
-from .errors import ConvergenceError, InvalidInputError, ResonanceError
+from .errors import ConvergenceError, InvalidInputError, ResonanceError, check_tolerance
 from .laws import Law, as_law
 from .modes import MAX_MODES, EigenSolver, Modes, natural_frequencies
 from .statics import check_statically_determinate, shifting_functions
@@ -266,6 +266,9 @@ def harmonic_response(
     0.3125
     """
     omega = _check_omega(omega)
+    direct = method == "direct"
+    floor, name = (_DIRECT_FLOOR, "the direct solver") if direct else (_PROJECTION_FLOOR, "the modal series")
+    tolerance = check_tolerance(tolerance, floor, name)
     boundary = loads.boundary_amplitudes(ends)
     if np.any(boundary != 0):
         check_statically_determinate(ends, beam)
@@ -307,6 +310,8 @@ _PROJECTION_FLOOR = 1e-10  # relative floor of the modal series' estimate (see _
 #: the direct solver's round-off floor, relative to the peak (harmonic_state's own, 1024 ε),
 #: amplified near a resonance by Λn²/|Λn² − ϖ²|
 _ROUNDOFF_FLOOR = 1024 * float(np.finfo(float).eps)
+#: the smallest relative tolerance the direct solver meets: a few times its round-off floor
+_DIRECT_FLOOR = 1e-12
 
 #: Relative half-width of the undamped resonance refusal: ϖ is refused when
 #: |ϖ − Λn| ≤ RESONANCE_WINDOW·Λn + (the error estimate of Λn).
@@ -394,6 +399,7 @@ def frequency_response(
     w = np.atleast_1d(np.asarray(omegas, dtype=float))
     if w.ndim != 1 or w.size == 0 or not np.all(np.isfinite(w)) or np.any(w < 0):
         raise InvalidInputError("omega", w.tolist()[:8], "finite excitation frequencies >= 0")
+    tolerance = check_tolerance(tolerance, _PROJECTION_FLOOR, "the modal series")
     boundary = loads.boundary_amplitudes(ends)
     if np.any(boundary != 0):
         check_statically_determinate(ends, beam)

@@ -40,7 +40,7 @@ from ._values import freeze_arrays
 from .beam import Beam
 from .damping import FamilyDamping, modal_damping
 from .ends import Ends
-from .errors import ConvergenceError, InvalidInputError
+from .errors import ConvergenceError, InvalidInputError, check_tolerance
 from .excitation import Excitation, InitialConditions
 from .modes import MAX_MODES, EigenSolver, Modes, ModeShapes, natural_frequencies
 from .statics import (
@@ -60,6 +60,9 @@ FloatArray = NDArray[np.float64]
 _MAX_INSTANTS = 2_000_000
 #: Relative tolerance of the static point-load responses of the mode-acceleration form.
 _STATIC_TOLERANCE = STATIC_TOLERANCE
+#: the smallest relative tolerance the transient series meets: its modes (to 1e-11 by default) and
+#: its Duhamel sums (to 1e-2 of the tolerance) cannot do better
+TRANSIENT_TOLERANCE_FLOOR = 1e-10
 _REFINEMENT_PASSES = 16  # halvings of the integration grid before the solver gives up
 
 
@@ -337,8 +340,7 @@ def transient_response(
     t = _instants(tau)
     initial = initial or InitialConditions()
     excitation.check_against(ends)
-    if not (isinstance(tolerance, float | int) and 0 < tolerance < 1):
-        raise InvalidInputError("tolerance", tolerance, "a relative tolerance in (0, 1)")
+    tolerance = check_tolerance(tolerance, TRANSIENT_TOLERANCE_FLOOR, "the transient series")
     shifting = None
     if excitation.has_boundary_inputs:
         check_statically_determinate(ends, beam)  # the shifting functions must exist
@@ -372,9 +374,10 @@ def transient_response(
         # say so once three counts agree it is far out of reach, not after MAX_MODES modes
         if count >= MAX_MODES or (len(history) >= 3 and needed > 2 * MAX_MODES):
             more = f", and would need about {needed} at its rate" if needed > MAX_MODES else ""
+            why = _start_jump(excitation, initial, t)
             raise ConvergenceError(
                 f"the modal series did not reach {tolerance:g} relative with {count} modes "
-                f"(estimate {result.truncation_estimate:.3g} of {scale:.3g}{more}){_start_jump(excitation, initial, t)}; "
+                f"(estimate {result.truncation_estimate:.3g} of {scale:.3g}{more}){why}; "
                 "pass modes= or a looser tolerance"
             )
         count = _next_count(history, target)
