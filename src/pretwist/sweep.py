@@ -17,11 +17,15 @@ as ``[rotation] rpm = "rpm"`` take a number), and a name inside an expression be
 validation as any problem file (:func:`pretwist.problem.parse_problem`).
 
 Cases run on Dask (:mod:`distributed`): by default on a :class:`~distributed.LocalCluster`
-of worker processes on this machine, or on an existing scheduler.  Each case has its own task
+of worker processes on this machine (with no dashboard), or on an existing scheduler, whose
+address is checked first: within :data:`SCHEDULER_TIMEOUT` seconds it must answer as a Dask
+scheduler.  Each case has its own task
 key (its index and the sweep's fingerprint), so equal parameter values never merge.  Results
 are appended, as they arrive, to a checkpoint beside the output (JSON lines, one per case); a
 rerun of the same command skips the cases already there, so an interrupted sweep resumes and
-recomputes none of them.  A worker that dies costs only its cases, which the scheduler runs
+recomputes none of them; while a sweep runs, a lock file beside the checkpoint
+(``results.checkpoint.jsonl.lock``, with its PID) makes a second sweep on the same output stop
+with an error instead of computing every case again.  A worker that dies costs only its cases, which the scheduler runs
 again (Dask's own re-execution of lost tasks, and ``retries`` for tasks that raise).  A case
 whose problem is inadmissible or whose solver fails is a failed row with its message.
 """
@@ -63,8 +67,11 @@ _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 _DISTRIBUTIONS = {"uniform": ("low", "high"), "normal": ("mean", "std"), "lognormal": ("mean", "sigma")}
 #: Retries of a task that raised (a lost worker's tasks are re-run by the scheduler itself).
 TASK_RETRIES = 2
-#: Seconds to wait for a scheduler given by address.
+#: Seconds to wait for a scheduler given by address: its name resolved, the connection made and
+#: its greeting read, all within this one deadline.
 SCHEDULER_TIMEOUT = 5.0
+#: The largest greeting accepted from a scheduler (a Dask handshake is about 60 bytes).
+_GREETING_LIMIT = 1 << 16
 #: Environment variable naming a file to which every computed case appends its key (auditing).
 AUDIT_ENV = "PRETWIST_SWEEP_AUDIT"
 _FORMAT = 1  # the checkpoint's row format
@@ -73,13 +80,25 @@ _FLUSH_SECONDS = 0.2  # the longest a finished case waits in the checkpoint's bu
 #: independent, so the scheduler sends each worker its share at once instead of queueing them
 #: (worker-saturation), there is nothing to steal, and the statistical profiler and the monitors
 #: would only take CPU from the cases on a small machine.
+#:
+#: No dashboard: distributed's scheduler opens its HTTP server whatever it is told (even with
+#: ``dashboard_address=None`` it listens on port 8787, and a second cluster then warns that the
+#: port is in use; dask/distributed#7207), and no option or config key stops it
+#: (``distributed.dashboard.link`` only formats the link it prints).  So the cluster is given no
+#: dashboard (``dashboard=False``: no Bokeh application), its HTTP servers no routes (they serve
+#: nothing), and the scheduler's server an ephemeral port on the loopback interface
+#: (``127.0.0.1:0``; ``":0"`` would listen on every interface), where it collides with nothing.
 _LOCAL_CONFIG = {
     "distributed.scheduler.worker-saturation": float("inf"),
     "distributed.scheduler.work-stealing": False,
     "distributed.worker.profile.enabled": False,
     "distributed.admin.system-monitor.interval": "2s",
     "distributed.worker.memory.monitor-interval": "1s",
+    "distributed.scheduler.http.routes": [],
+    "distributed.worker.http.routes": [],
 }
+#: The scheduler's HTTP server (which cannot be switched off): loopback, any free port.
+_LOCAL_HTTP_ADDRESS = "127.0.0.1:0"
 
 
 # --- describing a sweep --------------------------------------------------------------------------
@@ -563,6 +582,24 @@ def run_sweep(
     _require_modules()
     checkpoint = checkpoint_path(out)
     fingerprint = job.fingerprint()
+    with _CheckpointLock(checkpoint, out):  # one sweep at a time on a checkpoint
+        return _run_locked(job, checkpoint, fingerprint, parquet, csv_path, started, scheduler, workers, progress,
+                           fresh)  # fmt: skip
+
+
+def _run_locked(
+    job: SweepJob,
+    checkpoint: Path,
+    fingerprint: str,
+    parquet: Path,
+    csv_path: Path,
+    started: float,
+    scheduler: str | None,
+    workers: int | None,
+    progress: bool | None,
+    fresh: bool,
+) -> SweepReport:
+    """:func:`run_sweep` once it holds the checkpoint's lock."""
     if fresh:
         checkpoint.unlink(missing_ok=True)
     done = _read_checkpoint(checkpoint, fingerprint, len(job.sweep))
@@ -619,28 +656,20 @@ def _require_modules() -> None:
 def _client(address: str | None, workers: int | None) -> Iterator[Any]:
     """A Dask client: on the scheduler at ``address``, or on a local cluster of ``workers``
     processes (default: one per core) started for the run and stopped after it."""
-    import logging
-
-    from distributed import Client, LocalCluster
-
     if address is not None:
-        try:
-            client = Client(address, timeout=SCHEDULER_TIMEOUT)
-        except (OSError, TimeoutError, ValueError) as exc:
-            reason = " ".join(str(exc).split())[:200] or type(exc).__name__
-            waited = f"none answered within {SCHEDULER_TIMEOUT:g} s: {reason}"
-            allowed = f"the address of a running Dask scheduler ({waited})"
-            raise InvalidInputError("--scheduler", address, allowed) from None
+        client = _remote_client(address)
         try:
             yield client
         finally:
             with contextlib.suppress(Exception):
                 client.close()
         return
+    import logging
     import signal
     import threading
 
     import dask
+    from distributed import Client, LocalCluster
 
     n = workers if workers is not None else max(1, os.cpu_count() or 1)
     # the workers start with SIGINT ignored (inherited through exec), so that Ctrl-C at a
@@ -651,8 +680,10 @@ def _client(address: str | None, workers: int | None) -> Iterator[Any]:
     try:
         with dask.config.set(_LOCAL_CONFIG):
             cluster = LocalCluster(
-                n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.ERROR
-            )
+                n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None,
+                worker_dashboard_address=None, silence_logs=logging.ERROR,
+                scheduler_kwargs={"dashboard": False, "dashboard_address": _LOCAL_HTTP_ADDRESS},
+            )  # fmt: skip
     finally:
         if main_thread:
             signal.signal(signal.SIGINT, previous)
@@ -664,6 +695,200 @@ def _client(address: str | None, workers: int | None) -> Iterator[Any]:
             client.close()
         with contextlib.suppress(Exception):
             cluster.close()
+
+
+def _remote_client(address: str) -> Any:
+    """A client on the scheduler at ``address``, which is first checked by hand: within
+    :data:`SCHEDULER_TIMEOUT` seconds in all, something must listen there and greet like a Dask
+    server.  (distributed's own connect waits for more than its timeout when nothing listens,
+    takes the first bytes of any other server for a message length, and so tries to allocate
+    exabytes for an HTTP server's answer, and raises TypeError on tls:// without certificates.)"""
+    from distributed import Client
+
+    scheme, host, port = _parse_scheduler_address(address)
+    context = None
+    if scheme == "tls":
+        from distributed.security import Security
+
+        context = Security().get_connection_args("client").get("ssl_context")
+        if context is None:
+            raise InvalidInputError(
+                "--scheduler", address,
+                "a tcp://HOST:PORT address of a Dask scheduler; tls:// needs Dask's TLS settings "
+                "(distributed.comm.tls.ca-file, .client.cert and .client.key), and none are configured",
+            )  # fmt: skip
+    deadline = time.monotonic() + SCHEDULER_TIMEOUT
+    _probe_scheduler(address, host, port, context, deadline)
+    try:
+        client = Client(address if "://" in address else f"tcp://{address.strip()}", timeout=SCHEDULER_TIMEOUT)
+    except Exception as exc:  # it greeted like Dask, but is not a scheduler that takes clients (a worker)
+        reason = f"it is a Dask server, but not a scheduler that takes clients: {_reason(exc)}"
+        raise _scheduler_error(address, reason) from None
+    try:
+        kind = client.scheduler_info().get("type", "Scheduler")
+    except Exception as exc:
+        kind = f"unknown ({_reason(exc)})"
+    if kind != "Scheduler":
+        with contextlib.suppress(Exception):
+            client.close()
+        raise _scheduler_error(address, f"it is a Dask {kind}, not a scheduler")
+    return client
+
+
+def _parse_scheduler_address(address: str) -> tuple[str, str, int]:
+    """``tcp://HOST:PORT`` (or ``HOST:PORT``, ``[::1]:PORT``, ``tls://...``) as (scheme, host, port)."""
+    allowed = "the address of a Dask scheduler, tcp://HOST:PORT (e.g. tcp://127.0.0.1:8786)"
+    text = address.strip()
+    scheme, sep, rest = text.partition("://")
+    scheme = scheme.lower() if sep else "tcp"
+    if not sep:
+        rest = text
+    if scheme not in ("tcp", "tls"):
+        raise InvalidInputError("--scheduler", address, f"{allowed}; {scheme}:// is not supported")
+    match = re.fullmatch(r"\[([0-9A-Fa-f:.%\w]+)\]:(\d{1,5})|([^\s:/\[\]@?#]+):(\d{1,5})", rest)
+    if match is None:
+        raise InvalidInputError("--scheduler", address, allowed)
+    host = match.group(1) or match.group(3)
+    port = int(match.group(2) or match.group(4))
+    if not 1 <= port <= 65535:
+        raise InvalidInputError("--scheduler", address, f"{allowed}, with a port from 1 to 65535")
+    return scheme, host, port
+
+
+def _reason(exc: BaseException) -> str:
+    return " ".join(str(exc).split())[:200] or type(exc).__name__
+
+
+def _scheduler_error(address: str, reason: str) -> InvalidInputError:
+    return InvalidInputError("--scheduler", address, f"the address of a running Dask scheduler ({reason})")
+
+
+def _probe_scheduler(address: str, host: str, port: int, context: Any, deadline: float) -> None:
+    """Raise InvalidInputError unless a Dask server at (host, port) greets within the deadline.
+
+    A Dask server speaks first: on accepting a connection it sends its handshake, a message
+    length (8 bytes), the frame count and lengths, and a msgpack map of its settings.  Nothing
+    is sent to it, and nothing longer than :data:`_GREETING_LIMIT` is read.
+    """
+    import socket
+    import ssl
+    import struct
+    import threading
+
+    waited = f"{SCHEDULER_TIMEOUT:g} s"
+    found: dict[str, Any] = {}
+
+    def resolve() -> None:  # getaddrinfo has no timeout of its own
+        try:
+            found["infos"] = socket.getaddrinfo(host, port, type=socket.SOCK_STREAM)
+        except OSError as exc:
+            found["error"] = exc
+
+    resolver = threading.Thread(target=resolve, name="pretwist-resolve", daemon=True)
+    resolver.start()
+    resolver.join(max(0.0, deadline - time.monotonic()))
+    if "error" in found:
+        raise _scheduler_error(address, f"the host {host!r} is not known: {_reason(found['error'])}")
+    if "infos" not in found:
+        raise _scheduler_error(address, f"the host {host!r} was not resolved within {waited}")
+
+    def left() -> float:
+        return deadline - time.monotonic()
+
+    sock: socket.socket | None = None
+    refused = False
+    pause = 0.05
+    while sock is None and left() > 0:
+        for family, kind, proto, _, where in found["infos"]:
+            if left() <= 0:
+                break
+            attempt = socket.socket(family, kind, proto)
+            attempt.settimeout(left())
+            try:
+                attempt.connect(where)
+            except ConnectionRefusedError:
+                refused = True
+                attempt.close()
+            except OSError as exc:
+                attempt.close()
+                if not isinstance(exc, TimeoutError):
+                    raise _scheduler_error(address, f"the connection failed: {_reason(exc)}") from None
+            else:
+                sock = attempt
+                break
+        if sock is None and left() > 0:  # a scheduler may be starting: try again until the deadline
+            time.sleep(min(pause, max(0.0, left())))
+            pause = min(2 * pause, 0.5)
+    if sock is None:
+        if refused:
+            raise _scheduler_error(address, f"nothing listens there: the connection was refused for {waited}")
+        raise _scheduler_error(address, f"no answer within {waited}")
+    not_dask = "so it is not a Dask scheduler"
+    try:
+        if context is not None:
+            sock.settimeout(max(left(), 0.001))
+            try:
+                sock = context.wrap_socket(sock, server_hostname=host)
+            except (ssl.SSLError, OSError) as exc:
+                raise _scheduler_error(address, f"the TLS handshake failed: {_reason(exc)}") from None
+
+        def receive(count: int) -> bytes:
+            data = b""
+            while len(data) < count:
+                if left() <= 0:
+                    raise TimeoutError
+                sock.settimeout(left())
+                chunk = sock.recv(count - len(data))
+                if not chunk:
+                    raise ConnectionResetError("closed")
+                data += chunk
+            return data
+
+        head = b""
+        try:
+            head = receive(8)
+            (length,) = struct.unpack("=Q", head)
+            if not 16 <= length <= _GREETING_LIMIT:
+                raise ValueError(head)
+            body = receive(length)
+        except TimeoutError:
+            raise _scheduler_error(address, f"it accepted the connection but sent no Dask greeting in {waited}, "
+                                            f"{not_dask}") from None  # fmt: skip
+        except ValueError:
+            with contextlib.suppress(OSError):  # a little more of what it sent, to name it
+                sock.settimeout(0.2)
+                head += sock.recv(40)
+            shown = head[:40].decode("ascii", "backslashreplace")
+            raise _scheduler_error(address, f"it answered {shown!r}..., {not_dask}") from None
+        except OSError as exc:
+            detail = "closed the connection" if isinstance(exc, ConnectionResetError) else _reason(exc)
+            raise _scheduler_error(address, f"it {detail} without a Dask greeting, {not_dask}") from None
+        if not _is_dask_greeting(body):
+            raise _scheduler_error(address, f"it answered {head[:8] + body[:32]!r}..., {not_dask}")
+    finally:
+        sock.close()
+
+
+def _is_dask_greeting(body: bytes) -> bool:
+    """Whether ``body`` (after the length) is a Dask handshake: frames whose first is a msgpack
+    map of settings such as ``compression`` and ``pickle-protocol``."""
+    import importlib
+    import struct
+
+    msgpack = importlib.import_module("msgpack")  # distributed's wire format (untyped)
+    try:
+        (count,) = struct.unpack_from("=Q", body)
+        if not 1 <= count <= 64:
+            return False
+        lengths = struct.unpack_from(f"={count}Q", body, 8)
+        start = 8 * (1 + count)
+        first = body[start : start + lengths[0]]
+        if len(first) != lengths[0]:
+            return False
+        settings = msgpack.unpackb(first, raw=False, strict_map_key=False)  # bounded: at most _GREETING_LIMIT bytes
+    except Exception:
+        return False
+    return isinstance(settings, dict) and bool({"compression", "python", "pickle-protocol"} & set(settings))
 
 
 class _Runner:
@@ -725,6 +950,127 @@ class _Runner:
             return result
         # an exception: lost workers beyond Dask's allowed failures, or a bug in a case
         return CaseOutcome(index, error=f"{type(result).__name__}: {' '.join(str(result).split())[:500]}")
+
+
+class _CheckpointLock:
+    """An exclusive lock on a checkpoint, so that two sweeps on one ``--out`` never both compute
+    every case into it: the file ``<checkpoint>.lock`` beside it, holding the owner's PID, locked
+    with :func:`fcntl.flock` (where there is none, created with ``O_CREAT | O_EXCL``).
+
+    The kernel drops a flock when its process dies, however it dies, so the lock file that a
+    killed sweep leaves behind is stale by construction and the next sweep takes it over.  The
+    holder removes the file when it is done; a sweep that locked a file which was meanwhile
+    removed (or replaced) tries again on the new one.
+    """
+
+    def __init__(self, checkpoint: Path, out: str | Path) -> None:
+        self.path = checkpoint.with_name(checkpoint.name + ".lock")
+        self.checkpoint, self.out = checkpoint, out
+        self.fd: int | None = None
+
+    def __enter__(self) -> _CheckpointLock:
+        try:
+            import fcntl
+        except ImportError:  # not POSIX
+            self.fd = self._create_exclusive()
+        else:
+            self.fd = self._flock(fcntl)
+        try:
+            os.ftruncate(self.fd, 0)
+            os.write(self.fd, f"{os.getpid()}\n".encode())
+        except BaseException:
+            self.__exit__()
+            raise
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if self.fd is not None:
+            with contextlib.suppress(OSError):
+                self.path.unlink()  # while still holding it, so no one locks the removed file
+            os.close(self.fd)
+            self.fd = None
+
+    def _flock(self, fcntl: Any) -> int:
+        for _ in range(100):
+            fd = self._open(os.O_RDWR | os.O_CREAT)
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:  # held by another open file: another sweep
+                holder = self._holder(fd)
+                os.close(fd)
+                raise self._held(holder) from None
+            except OSError as exc:  # a file system without locks (ENOLCK)
+                os.close(fd)
+                raise self._unlockable(exc) from None
+            try:
+                current = os.stat(self.path)
+            except FileNotFoundError:
+                current = None
+            mine = os.fstat(fd)
+            if current is not None and (current.st_dev, current.st_ino) == (mine.st_dev, mine.st_ino):
+                return fd
+            os.close(fd)  # the holder removed it between our open and our lock: again, on the new file
+        raise self._held(None)
+
+    def _create_exclusive(self) -> int:
+        """Without flock: the file created with O_EXCL, and one of a dead PID removed (best
+        effort: two sweeps that find the same stale file at the same instant may both start)."""
+        for _ in range(3):
+            try:
+                return self._open(os.O_RDWR | os.O_CREAT | os.O_EXCL)
+            except FileExistsError:
+                try:
+                    fd = self._open(os.O_RDONLY)
+                except FileNotFoundError:  # its holder just removed it
+                    continue
+                holder = self._holder(fd)
+                age = time.time() - os.fstat(fd).st_mtime
+                os.close(fd)
+                if (holder is None and age < 10) or (holder is not None and _alive(holder)):
+                    raise self._held(holder) from None  # (no PID yet: its holder is about to write it)
+                with contextlib.suppress(FileNotFoundError):
+                    self.path.unlink()  # stale: its process is gone
+        raise self._held(None)
+
+    def _open(self, flags: int) -> int:
+        try:
+            return os.open(self.path, flags, 0o644)
+        except (FileExistsError, FileNotFoundError):
+            if not self.path.parent.is_dir():
+                raise self._unlockable(FileNotFoundError("no such folder")) from None
+            raise
+        except OSError as exc:
+            raise self._unlockable(exc) from None
+
+    @staticmethod
+    def _holder(fd: int) -> int | None:
+        with contextlib.suppress(OSError, ValueError):
+            os.lseek(fd, 0, os.SEEK_SET)
+            return int(os.read(fd, 32).decode("ascii").strip())
+        return None
+
+    def _unlockable(self, exc: OSError) -> InvalidInputError:
+        allowed = f"a folder where the sweep can lock its checkpoint ({self.path}: {_reason(exc)})"
+        return InvalidInputError("--out", str(self.out), allowed)
+
+    def _held(self, holder: int | None) -> InvalidInputError:
+        who = f"another sweep (process {holder})" if holder is not None else "another sweep"
+        return InvalidInputError(
+            "--out", str(self.out),
+            f"{who} holds its checkpoint {self.checkpoint} (lock file {self.path.name}): "
+            "wait for it to finish, or choose another --out",
+        )  # fmt: skip
+
+
+def _alive(pid: int) -> bool:
+    """Whether process ``pid`` exists (for the lock file where there is no flock)."""
+    import importlib
+
+    try:
+        psutil = importlib.import_module("psutil")  # distributed's dependency (untyped)
+    except ImportError:
+        return True
+    return bool(psutil.pid_exists(pid))
 
 
 class _Checkpoint:
