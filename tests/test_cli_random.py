@@ -26,7 +26,8 @@ def _law(rng: np.random.Generator, scale: float) -> str:
         return f'"{scale:.6g}*(1 - {rng.uniform(0, 0.7):.4f}*xi)**{int(rng.integers(1, 4))}"'
     xi = np.sort(np.concatenate([[0.0, 1.0], rng.uniform(0.05, 0.95, int(rng.integers(1, 6)))]))
     values = scale * (1 - rng.uniform(0, 0.6) * xi) * rng.uniform(0.8, 1.2, xi.size)
-    return "{ xi = [" + ", ".join(f"{x:.6f}" for x in xi) + "], value = [" + ", ".join(f"{v:.6g}" for v in values) + "] }"
+    stations, numbers = ", ".join(f"{x:.6f}" for x in xi), ", ".join(f"{v:.6g}" for v in values)
+    return "{ xi = [" + stations + "], value = [" + numbers + "] }"
 
 
 def _problem(rng: np.random.Generator) -> str:

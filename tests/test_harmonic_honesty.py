@@ -25,7 +25,8 @@ ISSUE_BEAM = Beam.principal(
     twist="0.41691504*sin(3*pi*xi)", M="exp(-1.4598687*xi)",
 )  # fmt: skip
 ISSUE_LOADS = HarmonicLoads.of(
-    F={6: 0.01}, Fstar={2: 0.02}, P="0.3*(1 + xi)", Q="0.2*cos(pi*xi)", points=(HarmonicPoint(at=0.41, P=0.01, Q=-0.02),)
+    F={6: 0.01}, Fstar={2: 0.02}, P="0.3*(1 + xi)", Q="0.2*cos(pi*xi)",
+    points=(HarmonicPoint(at=0.41, P=0.01, Q=-0.02),),
 )
 
 
