@@ -27,6 +27,7 @@ NOT_RESULTS = {
     "took 169 s": "make test of a fresh clone",
     "itself 135 s": "the suite inside make test",
     "at most 64 MiB": "a limit on problem files",
+    "within 5 s for a Dask": "the scheduler check's deadline",
     "target was 100 ms": "the issue's target",
     "target was 0.3 s": "the issue's target",
 }
