@@ -158,16 +158,17 @@ def test_bad_tables_exit_2_with_one_line_naming_the_table(tmp_path: Path, table:
     assert_cli_rejects(["modes", str(problem)], named)
 
 
-def test_stations_far_closer_than_the_rest_are_merged_into_one_element() -> None:
+def test_stations_far_closer_than_the_rest_end_elements_of_their_own() -> None:
     """Stations 8.5e-6 apart made an element whose stiffness (~1e15) swamped double precision:
-    the frequencies were 7e-4 wrong with estimates of 1e-11.  Such stations now fall inside an
-    element, integrated piecewise, so their kinks still count."""
+    the frequencies were 7e-4 wrong with estimates of 1e-11.  Merging them into one element hid
+    that, but left the kink inside a polynomial (issue 21: p up to 901).  Every station now ends
+    an element, the short one's nodes carried as scaled differences from an anchor node."""
     x = np.array([0.0, 0.3, 0.3 + 8.5e-6, 0.6, 0.8, 0.9, 0.95, 0.97, 0.98, 0.99, 1.0])
     values = 1.0 - 0.5 * x
     values[2] *= 1 + 2e-3  # a real kink pair at the close stations
     beam = Beam.principal(B1={"xi": x, "value": values}, B2={"xi": x, "value": 20 * values}, twist=0.3)
     modes = natural_frequencies(beam, CANTILEVER, 4)
-    assert modes.resolution.startswith("9 elements")
+    assert modes.resolution.startswith("10 elements")
     roots, bracketed = refine_roots(beam, CANTILEVER.beta, modes.frequencies**2)
     assert bracketed.all()
     error = np.abs(modes.frequencies - np.sqrt(roots))

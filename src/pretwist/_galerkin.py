@@ -173,6 +173,13 @@ class ElementGroup:
     val: FloatArray
     d1: FloatArray
     d2: FloatArray
+    #: the global dofs of the local functions per plane, (n_e, slots), when they are not
+    #: ``disc.element_dofs(plane)[elements]`` (a sampling with relative nodes, :func:`node_anchors`)
+    dofs: tuple[IntArray, IntArray] | None = None
+
+    def element_dofs(self, disc: Discretisation, plane: int) -> IntArray:
+        """The global index of each local function of each element of the group, (n_e, slots)."""
+        return disc.element_dofs(plane)[self.elements] if self.dofs is None else self.dofs[plane]
 
     def basis(self, field: str) -> tuple[int, FloatArray]:
         """The plane (0: W, 1: V) and local functions of an operator field (``"W''"``, ...)."""
@@ -196,9 +203,15 @@ class SampledBeam:
     #: point stiffness and mass on the boundary quantities i = 1..8 (end masses, their spin softening)
     end_stiffness: FloatArray = field(default_factory=lambda: np.zeros(8))
     end_mass: FloatArray = field(default_factory=lambda: np.zeros(8))
+    #: with ``relative``: each node's anchor node and its dofs' scales (see :func:`node_anchors`)
+    anchor: IntArray | None = None
+    node_scale: FloatArray | None = None
 
     @classmethod
-    def of(cls, beam: Beam, disc: Discretisation) -> SampledBeam:
+    def of(cls, beam: Beam, disc: Discretisation, *, relative: bool = False) -> SampledBeam:
+        """The sampling of ``beam`` on ``disc``.  With ``relative`` the nodes of clusters of short
+        elements carry dofs relative to an anchor node (:func:`node_anchors`): the coefficient
+        vectors are then in that basis, and :meth:`to_nodal` turns them into nodal ones."""
         q = disc.p + _EXTRA_POINTS
         t, w = _gauss(q)
         edges = disc.edges
@@ -210,6 +223,7 @@ class SampledBeam:
         pieces = np.maximum(last - first, 0) + 1
         val_pow, d1_pow, d2_pow = _scaling_powers(disc.p)
         operator = BeamOperator.of(beam)
+        anchor, scale = node_anchors(edges) if relative else (None, None)
         groups = []
         for count in np.unique(pieces):
             elements = np.nonzero(pieces == count)[0]
@@ -233,6 +247,9 @@ class SampledBeam:
             val = ref_val.reshape(shape).transpose(1, 0, 2) * (he**val_pow)[:, :, None]
             d1 = ref_d1.reshape(shape).transpose(1, 0, 2) * (he**d1_pow)[:, :, None]
             d2 = ref_d2.reshape(shape).transpose(1, 0, 2) * (he**d2_pow)[:, :, None]
+            dofs = None
+            if anchor is not None and scale is not None and np.any(anchor != np.arange(anchor.size)):
+                val, d1, d2, dofs = _relative_slots(disc, elements, anchor, scale, x, val, d1, d2)
             groups.append(
                 ElementGroup(
                     elements=elements,
@@ -242,10 +259,30 @@ class SampledBeam:
                     val=val,
                     d1=d1,
                     d2=d2,
+                    dofs=dofs,
                 )
             )
         end_stiffness, end_mass = operator.end_terms()
-        return cls(disc, tuple(groups), end_stiffness, end_mass)
+        return cls(disc, tuple(groups), end_stiffness, end_mass, anchor, scale)
+
+    @property
+    def is_relative(self) -> bool:
+        return self.anchor is not None and bool(np.any(self.anchor != np.arange(self.anchor.size)))
+
+    def to_nodal(self, full: FloatArray) -> FloatArray:
+        """Coefficient rows (n, size) of this sampling's basis as nodal ones (values and slopes
+        at every node): W_k = W_A + (ξ_k − ξ_A) W'_A + s₀ δ₀, W'_k = W'_A + s₁ δ₁."""
+        if self.anchor is None or self.node_scale is None or not self.is_relative:
+            return full
+        anchor, scale, x = self.anchor, self.node_scale, self.disc.edges
+        k = np.nonzero(anchor != np.arange(anchor.size))[0]
+        a = anchor[k]
+        out = full.copy()
+        for offset in (0, self.disc.per_plane):
+            w, s = offset + 2 * a, offset + 2 * a + 1
+            out[:, offset + 2 * k] = full[:, w] + (x[k] - x[a]) * full[:, s] + scale[k, 0] * full[:, offset + 2 * k]
+            out[:, offset + 2 * k + 1] = full[:, s] + scale[k, 1] * full[:, offset + 2 * k + 1]
+        return out
 
     def softening(self) -> float:
         """c ≥ 0 with K + c M ⪰ (bending, tension and springs) on this model: the largest −k/M
@@ -278,25 +315,147 @@ class SampledBeam:
             replace(g, coefficients=coefficients(g.coefficients, h.coefficients))
             for g, h in zip(self.groups, other.groups, strict=True)
         )
-        return SampledBeam(
-            self.disc, groups, mix(self.end_stiffness, other.end_stiffness), mix(self.end_mass, other.end_mass)
+        return replace(
+            self,
+            groups=groups,
+            end_stiffness=mix(self.end_stiffness, other.end_stiffness),
+            end_mass=mix(self.end_mass, other.end_mass),
         )
 
 
 _EXTRA_POINTS = 12  # Gauss points per element beyond the degree p (more only adds round-off: measured)
 
 #: Table stations closer than this (a fraction of the span) to the previous element edge are
-#: merged into the element instead of ending one: an element of 1e-5 has a stiffness ~1e15 times
-#: the others', which spoils the eigensolution (measured: 7e-4 relative error, undetected).
-MIN_ELEMENT = 1e-3
+#: merged into the element instead of ending one (a kink that close to an edge is below
+#: round-off).  Every other station ends an element, however short: clusters of short
+#: elements carry relative dofs (:func:`node_anchors`), which keep the model conditioned.
+MIN_ELEMENT = 1e-12
+
+#: An element shorter than this fraction of a neighbour is *short* (:func:`node_anchors`).
+SHORT_RATIO = 1e-2
+#: The most elements one anchor serves (its dofs widen the band by that many elements).
+MAX_CLUSTER = 8
+
+
+def node_anchors(edges: FloatArray) -> tuple[IntArray, FloatArray]:
+    """Each node's anchor node and the scales (s₀, s₁) of its two dofs; shapes (n + 1,), (n + 1, 2).
+
+    In the nodal Hermite basis an element of length h adds B·12/h³ (W_b − W_a − h W'_a)² to K:
+    next to elements of O(1) that swamps the neighbours' stiffness at the shared nodes (at
+    h = 1e-8, 1e24 against 1: K + σM is then numerically indefinite) and the curvature on it is
+    a difference of values 1e16 times larger.  So each run of *short* elements (shorter than
+    :data:`SHORT_RATIO` of a neighbour, at most :data:`MAX_CLUSTER` of them) has an anchor
+    node A (its first node; the tip for a run that ends there, the boundary dofs stay nodal),
+    and its other nodes k carry δ₀ = (W_k − W_A − (ξ_k − ξ_A) W'_A)/s₀ and δ₁ = (W'_k − W'_A)/s₁,
+    with s₀ = h^1.5 and s₁ = h^0.5 for h the shortest element at k: every entry of K is then
+    O(B) and no curvature is a difference of large numbers.  Anchors are absolute (anchor[A] = A).
+    """
+    h = np.diff(edges)
+    n_el = h.size
+    neighbour = np.maximum(np.concatenate([[0.0], h[:-1]]), np.concatenate([h[1:], [0.0]]))
+    short = h < SHORT_RATIO * neighbour
+    anchor = np.arange(n_el + 1)
+    e = 0
+    for start in np.nonzero(short)[0]:
+        if start < e:  # inside the run already taken
+            continue
+        e = int(start)
+        while e < n_el and short[e] and e - start < MAX_CLUSTER:
+            e += 1
+        anchor[start : e + 1] = n_el if e == n_el else start
+        e += 1  # a run cut at MAX_CLUSTER leaves one short element between two anchors
+    shortest = np.minimum(np.concatenate([[np.inf], h]), np.concatenate([h, [np.inf]]))
+    scale = np.ones((n_el + 1, 2))
+    relative = anchor != np.arange(n_el + 1)
+    scale[relative, 0] = shortest[relative] ** 1.5
+    scale[relative, 1] = shortest[relative] ** 0.5
+    return anchor, scale
+
+
+def _relative_slots(
+    disc: Discretisation,
+    elements: IntArray,
+    anchor: IntArray,
+    scale: FloatArray,
+    x: FloatArray,
+    val: FloatArray,
+    d1: FloatArray,
+    d2: FloatArray,
+) -> tuple[FloatArray, FloatArray, FloatArray, tuple[IntArray, IntArray]]:
+    """The local functions of ``elements`` in the relative basis of :func:`node_anchors`.
+
+    Slots 0..p are the nodal ones (H₀..H₃, scaled by the nodes' s) and the bubbles; slots
+    p + 1, p + 2 carry the left node's anchor's (W_A, W'_A) and p + 3, p + 4 the right node's.
+    Where both nodes hang on one anchor its functions are summed analytically (1 and ξ − ξ_A,
+    whose curvature is exactly zero); unused slots are zero functions on the first dof.
+    """
+    p, edges = disc.p, disc.edges
+    left, right = elements, elements + 1
+    al, ar = anchor[left], anchor[right]
+    slots = p + 5
+    n_e, _, q = val.shape
+    ext = [np.zeros((n_e, slots, q)) for _ in range(3)]
+    for out, src in zip(ext, (val, d1, d2), strict=True):
+        out[:, : p + 1] = src
+    plain = [src[:, :4].copy() for src in (val, d1, d2)]  # H₀..H₃ unscaled
+    own = np.stack([scale[left, 0], scale[left, 1], scale[right, 0], scale[right, 1]], axis=1)
+    for out in ext:
+        out[:, :4] *= own[:, :, None]
+    a, b = edges[left][:, None], edges[right][:, None]
+
+    def put(mask: NDArray[np.bool_], slot: int, v: FloatArray, s1: FloatArray, s2: FloatArray) -> None:
+        for out, f in zip(ext, (v, s1, s2), strict=True):
+            out[mask, slot] = f[mask]
+
+    one, zero = np.ones_like(x), np.zeros_like(x)
+    xa = edges[al][:, None]
+    xb = edges[ar][:, None]
+    r_on_l, l_on_r = ar == left, al == right
+    shared = (al == ar) & (al != left) & (al != right)
+    put(r_on_l, 0, one, zero, zero)  # W_l: H₀ + H₂ = 1
+    put(r_on_l, 1, x - a, one, zero)  # W'_l: H₁ + h H₂ + H₃ = ξ − a
+    put(l_on_r, 2, one, zero, zero)
+    put(l_on_r, 3, x - b, one, zero)
+    put(shared, p + 1, one, zero, zero)
+    put(shared, p + 2, x - xa, one, zero)
+    far_l = (al != left) & (al != right) & ~shared
+    far_r = (ar != right) & (ar != left) & ~shared
+    dl = (edges[left] - edges[al])[:, None]
+    dr = (edges[right] - edges[ar])[:, None]
+    put(far_l, p + 1, *(f[:, 0] for f in plain))
+    put(far_l, p + 2, *(dl * f[:, 0] + f[:, 1] for f in plain))
+    put(far_r, p + 3, *(f[:, 2] for f in plain))
+    put(far_r, p + 4, *(dr * f[:, 2] + f[:, 3] for f in plain))
+    del xb
+    dofs = []
+    for plane in (0, 1):
+        base = disc.element_dofs(plane)[elements]
+        offset = plane * disc.per_plane
+        extra = np.repeat(base[:, :1], 4, axis=1)
+        extra[shared | far_l, 0] = offset + 2 * al[shared | far_l]
+        extra[shared | far_l, 1] = offset + 2 * al[shared | far_l] + 1
+        extra[far_r, 2] = offset + 2 * ar[far_r]
+        extra[far_r, 3] = offset + 2 * ar[far_r] + 1
+        dofs.append(np.concatenate([base, extra], axis=1))
+    return ext[0], ext[1], ext[2], (dofs[0], dofs[1])
+
+
+#: Up to this many elements every breakpoint ends one.  A longer table (a smooth law sampled
+#: at many stations) is merged into elements of at least 1/MAX_ELEMENTS of the span, whose
+#: inner stations are integrated across: the round-off floor of the model grows with the
+#: elements (6·n·ε, above 1e-11 from 7500 on) and 100,000 nodal elements of 1e-5 make K
+#: numerically indefinite (measured), while the merged model reaches 1.3e-12 in 12 s.
+MAX_ELEMENTS = 1000
 
 
 def element_edges(breakpoints: tuple[float, ...]) -> FloatArray:
-    """Element edges at the breakpoints, skipping any closer than :data:`MIN_ELEMENT` to the
-    last edge kept (and to ξ = 1); :class:`SampledBeam` integrates across the skipped ones."""
+    """Element edges at the breakpoints, skipping any closer than :data:`MIN_ELEMENT` (for more
+    than :data:`MAX_ELEMENTS` breakpoints, 1/MAX_ELEMENTS) to the last edge kept and to ξ = 1;
+    :class:`SampledBeam` integrates across the skipped ones.  Linear in the breakpoints."""
+    gap = MIN_ELEMENT if len(breakpoints) < MAX_ELEMENTS else 1.0 / MAX_ELEMENTS
     kept = [0.0]
     for x in breakpoints:
-        if x - kept[-1] >= MIN_ELEMENT and 1.0 - x >= MIN_ELEMENT:
+        if x - kept[-1] >= gap and 1.0 - x >= gap:
             kept.append(float(x))
     kept.append(1.0)
     return np.array(kept)
@@ -363,7 +522,7 @@ def assemble(sampled: SampledBeam, ends: Ends) -> tuple[Matrix, Matrix, IntArray
     blocks = []
     for group in sampled.groups:
         block_k, block_m = _element_blocks(group)
-        index = np.concatenate([disc.element_dofs(0)[group.elements], disc.element_dofs(1)[group.elements]], axis=1)
+        index = np.concatenate([group.element_dofs(disc, 0), group.element_dofs(disc, 1)], axis=1)
         blocks.append((group.elements, position[index], block_k, block_m))
     # the end springs, and the end masses with their spin softening, on the boundary quantities
     springs = [
@@ -452,10 +611,9 @@ def projected_matrices(sampled: SampledBeam, ends: Ends, vectors: FloatArray) ->
     n = vectors.shape[0]
     stiffness = np.zeros((n, n))
     mass = np.zeros((n, n))
-    dofs = (disc.element_dofs(0), disc.element_dofs(1))
     for group in sampled.groups:
-        # element coefficients (n_e, n, p + 1) times the basis (n_e, p + 1, q): fields at the points
-        coefficients = [vectors[:, d[group.elements]].transpose(1, 0, 2) for d in dofs]
+        # element coefficients (n_e, n, slots) times the basis (n_e, slots, q): fields at the points
+        coefficients = [vectors[:, group.element_dofs(disc, plane)].transpose(1, 0, 2) for plane in (0, 1)]
         c, w = group.coefficients, group.weights
         strain, kinetic = stiffness_terms(c), mass_terms(c)
         fields = {}

@@ -40,6 +40,11 @@ __all__ = ["Interpolation", "Law", "LawKind", "as_law"]
 
 FloatArray = NDArray[np.float64]
 
+#: The most stations a table law may have.  Reading, merging and solving are linear in the
+#: stations (measured: 100,000 smooth stations, 4 Galerkin modes, 7 s and 1.2 GiB, the memory
+#: growing with them); a larger table is refused at once instead of exhausting memory.
+MAX_STATIONS = 100_000
+
 
 class Interpolation(enum.Enum):
     """How a table law is read between its stations.
@@ -170,6 +175,10 @@ class Law:
         y = np.asarray(values, dtype=float)
         if x.ndim != 1 or x.size < 2:
             raise InvalidInputError(f"{field_name}.xi", x.tolist(), "a table needs at least two stations")
+        if x.size > MAX_STATIONS:
+            raise InvalidInputError(
+                f"{field_name}.xi", f"a table of {x.size} stations", f"at most MAX_STATIONS = {MAX_STATIONS} stations"
+            )
         if y.shape != x.shape:
             raise InvalidInputError(
                 f"{field_name}.value", f"{y.size} values for {x.size} stations", "one value for each station"

@@ -285,16 +285,27 @@ def _initial_degree(count: int, elements: int) -> int:
 
 
 def _galerkin_modes(
-    beam: Beam, ends: Ends, count: int, tolerance: float, start_degree: int = 0, *, max_unknowns: int = 2_000_000
+    beam: Beam,
+    ends: Ends,
+    count: int,
+    tolerance: float,
+    start_degree: int = 0,
+    *,
+    max_unknowns: int = 2_000_000,
+    edges: FloatArray | None = None,
 ) -> Modes:
     """The Galerkin solve; ``start_degree``, the finest degree that served fewer modes, makes
-    the first convergence check use it (more modes never need less)."""
-    edges = element_edges(beam.breakpoints)
+    the first convergence check use it (more modes never need less).  ``edges`` (default: the
+    breakpoints, :func:`element_edges`) are the elements; where the degree their convergence
+    needs has a round-off floor above the tolerance, every element is halved and the solve
+    starts again (up to :data:`_MAX_BISECTED` elements)."""
+    if edges is None:
+        edges = element_edges(beam.breakpoints)
     elements = edges.size - 1
     rigid = beam.rigid_body_motions(ends)
     n_rigid = sum(m.shape[0] for m in rigid.values())
     if count <= n_rigid:  # the estimate needs an elastic mode: solve for one more, keep the rigid ones
-        more = _galerkin_modes(beam, ends, n_rigid + 1, tolerance, start_degree, max_unknowns=max_unknowns)
+        more = _galerkin_modes(beam, ends, n_rigid + 1, tolerance, start_degree, max_unknowns=max_unknowns, edges=edges)
         return _first_modes(more, count)
     sigma = eigen_shift(beam)
     p_low = _initial_degree(count, elements)
@@ -315,7 +326,8 @@ def _galerkin_modes(
                 f"({elements} elements, p = {p1} needs {disc.size}); pass a looser tolerance (e.g. tolerance=1e-8, "
                 "--tolerance 1e-8)" + ("" if elements <= SPARSE_ELEMENTS else ", or GalerkinSolver(max_unknowns=...)")
             )
-        sampled = SampledBeam.of(beam, disc)
+        # relative dofs on clusters of short elements (close table stations) keep K conditioned
+        sampled = SampledBeam.of(beam, disc, relative=True)
         K, M, free = assemble(sampled, ends)
         if K.shape[0] < count + 4:
             p_low += step
@@ -325,6 +337,9 @@ def _galerkin_modes(
         if np.all(difference[n_rigid:] <= np.maximum(tolerance * freq1, 2 * floor)[n_rigid:]):
             # converged to the round-off floor; a floor above the tolerance is no answer to it
             over = (difference > tolerance * np.maximum(freq1, np.finfo(float).tiny))[n_rigid:]
+            if np.any(over) and elements < _MAX_BISECTED:  # a lower degree on halved elements
+                halved = np.sort(np.concatenate([edges, 0.5 * (edges[:-1] + edges[1:])]))
+                return _galerkin_modes(beam, ends, count, tolerance, max_unknowns=max_unknowns, edges=halved)
             if np.any(over):
                 worst = float(np.max((difference / np.maximum(freq1, np.finfo(float).tiny))[n_rigid:]))
                 raise ConvergenceError(
@@ -346,12 +361,16 @@ def _galerkin_modes(
         step = step if elements > SPARSE_ELEMENTS else 2 * step
     missed = _sturm_missed(K, M, freq1, difference)
     if missed:  # Lanczos skipped a mode (a cluster); the count is exact, so ask for enough
-        more = _galerkin_modes(beam, ends, min(count + missed + 2, MAX_MODES), tolerance, p1, max_unknowns=max_unknowns)
+        more = _galerkin_modes(
+            beam, ends, min(count + missed + 2, MAX_MODES), tolerance, p1, max_unknowns=max_unknowns, edges=edges
+        )
         return _first_modes(more, count)
-    full = full1
+    full = sampled.to_nodal(full1)  # the shapes read nodal values and slopes
     full[:n_rigid] = _rigid_coefficients(rigid, disc)
     freq1[:n_rigid] = 0.0
     error = np.where(np.arange(count) < n_rigid, 0.0, difference)
+    if sampled.is_relative:  # the mass matrix in the nodal basis too
+        _, M, free = assemble(SampledBeam.of(beam, disc), ends)
     mass = _full_mass(M, free, disc.size)
     full = _normalise(full, mass, n_rigid)
     full = _canonical_degenerate(full, freq1, error, mass, disc, n_rigid)
@@ -369,6 +388,11 @@ def _galerkin_modes(
         resolution=resolution,
         _shapes=shapes,
     )
+
+
+#: Elements below which a model whose round-off floor exceeds the tolerance is solved again
+#: with every element halved (the floor grows like p², the degree falls with the elements).
+_MAX_BISECTED = 64
 
 
 def nested_estimate(
