@@ -106,3 +106,24 @@ def test_random_close_stations_answer_or_refuse(seed: int) -> None:
         return
     gap = np.abs(modes.frequencies - reference.frequencies)
     assert np.all(gap <= modes.error_estimate + reference.error_estimate)
+
+
+def test_a_campbell_diagram_of_a_table_with_close_stations_equals_the_solve_at_each_speed() -> None:
+    """The diagram's one model carries the same relative dofs as the solve that chose it."""
+    from pretwist.campbell import campbell_diagram
+
+    x = np.array([0.0, 0.2, 0.2001, 0.6, 1.0])
+    b1 = np.array([1.0, 0.8, 0.7, 0.5, 0.3])
+    mass = np.array([1.0, 0.9, 0.85, 0.6, 0.4])
+    beam = Beam.principal(
+        B1={"xi": x, "value": b1}, B2={"xi": x, "value": 20 * b1}, twist={"xi": x, "value": 0.3 * x},
+        M={"xi": x, "value": mass},
+    )  # fmt: skip
+    cantilever = Ends.from_restraints(left="clamped", right="free")
+    eta = np.linspace(0.0, 4.0, 5)
+    diagram = campbell_diagram(beam, cantilever, eta, 4, hub_radius=0.05)
+    for k, speed in enumerate(eta):
+        alone = natural_frequencies(beam.rotating(float(speed), hub_radius=0.05), cantilever, 4)
+        order = np.argsort(diagram.frequencies[k])  # tracked order to ascending order
+        row, estimate = diagram.frequencies[k][order], diagram.error_estimate[k][order]
+        assert np.all(np.abs(row - alone.frequencies) <= estimate + alone.error_estimate)

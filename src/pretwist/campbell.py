@@ -233,13 +233,18 @@ def _shared_model(
     if not isinstance(shapes, _GalerkinShapes):  # (a Sylvester recount truncated a larger solve)
         return None
     disc, step, sigma = shapes.disc, shapes.step, eigen_shift(top)
-    base, peak = SampledBeam.of(still, disc), SampledBeam.of(top, disc)
+    # relative dofs on clusters of short elements (close table stations), as the solve that chose
+    # the model used: they keep K conditioned; shapes and masses are read in the nodal basis
+    base, peak = SampledBeam.of(still, disc, relative=True), SampledBeam.of(top, disc, relative=True)
     K0, M, free = assemble(base, ends)
     Kt, _, _ = assemble(peak, ends)
-    change, full_mass = Kt - K0, _full_mass(M, free, disc.size)
-    points = np.concatenate([g.points.ravel() for g in base.groups])
-    weights = np.concatenate([g.weights.ravel() for g in base.groups])
-    mass = np.concatenate([(g.weights * g.coefficients.M).ravel() for g in base.groups])
+    change = Kt - K0
+    nodal = SampledBeam.of(still, disc) if base.is_relative else base
+    nodal_mass, nodal_free = assemble(nodal, ends)[1:] if base.is_relative else (M, free)
+    full_mass = _full_mass(nodal_mass, nodal_free, disc.size)
+    points = np.concatenate([g.points.ravel() for g in nodal.groups])
+    weights = np.concatenate([g.weights.ravel() for g in nodal.groups])
+    mass = np.concatenate([(g.weights * g.coefficients.M).ravel() for g in nodal.groups])
     boundary = disc.boundary_dofs()
     dofs = (disc.element_dofs(0), disc.element_dofs(1))
 
@@ -247,7 +252,7 @@ def _shared_model(
         return np.concatenate(
             [
                 (full[:, dofs[plane][g.elements]].transpose(1, 0, 2) @ g.val).transpose(1, 0, 2).reshape(count, -1)
-                for g in base.groups
+                for g in nodal.groups
             ],
             axis=1,
         )
@@ -260,6 +265,7 @@ def _shared_model(
         freq, error, _, _, floor = nested_estimate(sampled, ends, full, lam, step, sigma, 0)
         if np.any(error > np.maximum(tolerance * freq, 2 * floor)) or _sturm_missed(K, M, freq, error):
             raise _ModelTooCoarseError
+        full = sampled.to_nodal(full)
         # equal frequencies (flap and edge of equal rigidities at rest): the canonical W/V split
         full = _canonical_degenerate(full, freq, error, full_mass, disc, 0)
         quadrature = ModalQuadrature(
