@@ -26,6 +26,8 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import NDArray
 
+from .errors import ConvergenceError
+
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
 
@@ -136,6 +138,11 @@ def polynomial_moments(grid: FloatArray, values: FloatArray, d: int = DEGREE) ->
     )
 
 
+#: The most Lobatto nodes of an integration grid: the forcing of every mode is held at each
+#: (complex, so 16 bytes a mode and node: 100 modes at the cap take 3.2 GB)
+MAX_GRID_NODES = 2_000_000
+
+
 def refine_grid(
     grid: FloatArray,
     forcing: Callable[[FloatArray], ComplexArray],
@@ -152,6 +159,12 @@ def refine_grid(
     theta, _ = lobatto(d)
     for remaining in range(passes, -1, -1):
         delta = np.diff(grid)
+        if delta.size * (d + 1) > MAX_GRID_NODES:
+            raise ConvergenceError(
+                f"the time integration needs more than {delta.size} intervals over tau = {grid[0]:g} to "
+                f"{grid[-1]:g} (at most {MAX_GRID_NODES // (d + 1)}); shorten the span of the instants, or pass a "
+                "looser tolerance"
+            )
         nodes = grid[:-1, None] + delta[:, None] * theta[None, :]
         flat = forcing(nodes.ravel())
         values = flat.reshape(flat.shape[0], delta.size, d + 1)

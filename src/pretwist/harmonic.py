@@ -276,8 +276,9 @@ def harmonic_response(
         if is_damped(damping):
             shown = damping.to_dict() if isinstance(damping, FamilyDamping) else np.asarray(damping).tolist()
             raise InvalidInputError("damping", shown, "the direct method is undamped; use method='modal'")
-        amplification = _resonance_refusal(beam, ends, omega, modes, _Eigen(eigensolver, mode_tolerance))
         from .transfer import harmonic_state
+
+        amplification = _resonance_refusal(beam, ends, omega, modes, _Eigen(eigensolver, mode_tolerance))
 
         evaluate, estimate = harmonic_state(beam, ends, omega**2, boundary, loads, tolerance)
         # near a resonance the shooting system's round-off is amplified by the distance to it
@@ -339,6 +340,11 @@ def _resonance_refusal(
     modes = given if isinstance(given, Modes) else None
     count = 2  # doubled until one lies above ϖ (most sweeps drive below the second mode)
     while modes is None or not (modes.frequencies[-1] > omega * (1 + 1e-3) or modes.count >= MAX_MODES):
+        if count > 32 and _count_covering(beam, ends, omega) >= MAX_MODES:  # counted before hundreds are solved
+            raise InvalidInputError(
+                "omega", omega, f"an excitation frequency below the {MAX_MODES}th natural frequency (with a margin): "
+                "above it the resonance guard cannot place the modes",
+            )  # fmt: skip
         modes = eigen.modes(beam, ends, count, modes)  # reuses the last modes' resolution
         count = min(2 * count, MAX_MODES)
     _resonance_check(modes, omega, np.zeros(modes.count))
@@ -350,9 +356,13 @@ def _resonance_refusal(
 
 def _count_covering(beam: Beam, ends: Ends, omega: float) -> int:
     """How many modes lie below 1.5 ϖ (Wittrick–Williams count), plus one."""
-    from .transfer import count_below
+    from .transfer import count_below, highest_frequency
 
-    return min(MAX_MODES, count_below(beam, ends, 1.5 * omega) + 1) if omega > 0 else 1
+    if omega <= 0:
+        return 1
+    if 1.5 * omega > highest_frequency(beam):
+        return MAX_MODES  # beyond any count the series could hold
+    return min(MAX_MODES, count_below(beam, ends, 1.5 * omega) + 1)
 
 
 def frequency_response(
@@ -443,7 +453,14 @@ def _modal(
             )  # fmt: skip
         count = fixed.count
     else:
-        count = fixed or max(12, _count_covering(beam, ends, float(np.max(omegas))) + 4)
+        covering = _count_covering(beam, ends, float(np.max(omegas)))
+        if covering >= MAX_MODES:
+            raise InvalidInputError(
+                "omega", float(np.max(omegas)),
+                f"an excitation frequency that the first {MAX_MODES} modes cover with a margin (the modal "
+                "series needs every mode below 1.5 omega); the direct method (harmonic without --band) reaches further",
+            )  # fmt: skip
+        count = fixed or min(MAX_MODES, max(12, covering + 4))
     check = np.linspace(0.0, 1.0, 41)
     static: tuple[Callable[[FloatArray], tuple[FloatArray, FloatArray]], float] | None = None
     static_w = np.zeros(check.size)

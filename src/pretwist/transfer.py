@@ -310,11 +310,29 @@ def model_for(beam: Beam, lam_max: float, points: int = _COLLOCATION) -> Transfe
     if lam_max > 0:
         h_max = min(h_max, _BETA1_CC * (bmin / mmax) ** 0.25 / np.sqrt(_MARGIN * np.sqrt(lam_max)))
     panels = sorted({0.0, 1.0, *beam.breakpoints, *beam.coefficient_panels})
+    if len(panels) + 1.0 / h_max > MAX_SUBELEMENTS:
+        raise ConvergenceError(
+            f"the frequency {np.sqrt(max(lam_max, 0.0)):.3g} needs sub-elements of {h_max:.2g} of the span, more "
+            f"than {MAX_SUBELEMENTS}: it lies beyond the transfer method's reach on this beam"
+        )
     edges = [0.0]
     for a, b in zip(panels[:-1], panels[1:], strict=True):
         pieces = max(1, int(np.ceil((b - a) / h_max)))
         edges.extend(list(a + (b - a) * np.arange(1, pieces + 1) / pieces))
     return TransferModel(beam, np.array(edges), points)
+
+
+#: The most sub-elements a transfer model may have (the multiple-shooting system is dense: 8 rows
+#: a sub-element, 1.2 GB at the cap); a frequency that needs more is out of reach.
+MAX_SUBELEMENTS = 1_500
+
+
+def highest_frequency(beam: Beam) -> float:
+    """The largest ϖ (or Λ) whose transfer model stays within :data:`MAX_SUBELEMENTS`
+    sub-elements (the inverse of :func:`model_for`'s length rule)."""
+    bmin, _, _, mmax = beam.rigidity_bounds
+    h = 1.0 / MAX_SUBELEMENTS
+    return float((_BETA1_CC * (bmin / mmax) ** 0.25 / h) ** 2 / _MARGIN)
 
 
 def count_below(beam: Beam, ends: Ends, frequency: float) -> int:
