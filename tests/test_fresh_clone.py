@@ -54,12 +54,14 @@ def _main_value(path: Path, label: str) -> float:
     raise AssertionError(f"{label} not in {path}")
 
 
-# --- nothing reads ../shared ----------------------------------------------------------------------
+# --- nothing reads the developers' folder beside the repository -----------------------------------
 
 
 def test_nothing_in_the_product_reads_beside_the_repository() -> None:
-    """src, tests, examples, benchmarks, the Makefile, .ci and the README name no ../shared."""
-    pattern = re.compile("|".join([r"\.\./" + "shared", r"[\"']" + "shared" + r"[\"']", r"/ \"" + "shared" + '"']))
+    """src, tests, examples, benchmarks, the Makefile, .ci and the README name no path into the
+    developers' folder beside the repository (spelt here in pieces, so this file does not match)."""
+    word = "sha" + "red"
+    pattern = re.compile("|".join([r"\.\./" + word, r"[\"']" + word + r"[\"']", r"/ \"" + word + '"']))
     places = [ROOT / "src", ROOT / "tests", ROOT / "examples", ROOT / "benchmarks", ROOT / ".ci"]
     generated = ("__pycache__", ".egg-info", ".pytest_cache", ".mypy_cache", ".ruff_cache")
     files = [
