@@ -543,14 +543,20 @@ def _modal(
 
 
 def _acceleration_shift(beam: Beam, ends: Ends, modes: Modes, omega: float) -> float:
-    """σ² of the mode-acceleration form: 0 (the static response) below the first elastic mode
-    of a beam without rigid motions; else max(ϖ², 1), so that no mode, rigid or near-rigid,
-    enters the exact part with a 1/Λn² that the series must cancel."""
+    """σ² of the mode-acceleration form: 0 (the static response, and the closed-form shifting
+    functions) for a beam without rigid motions whose first mode is not far below ϖ; else
+    max(ϖ², 1), so that no rigid or near-rigid mode enters the exact part with a 1/Λ1² that the
+    series must cancel.  The static form loses about (ϖ/Λ1)² of its digits that way: it is kept
+    while that is below :data:`_STATIC_LOSS` (1e3, three of the static solution's ~15 digits)."""
     elastic = modes.frequencies[modes.frequencies > 0]
     rigid = any(m.shape[0] for m in beam.rigid_body_motions(ends).values())
-    if not rigid and elastic.size and omega <= float(elastic[0]):
+    if not rigid and elastic.size and omega**2 <= _STATIC_LOSS * float(elastic[0]) ** 2:
         return 0.0
     return max(omega**2, 1.0)
+
+
+#: The most digits (as a factor) the static mode-acceleration form may lose to cancellation.
+_STATIC_LOSS = 1e3
 
 
 def _static_load_response(
