@@ -11,24 +11,12 @@ import subprocess
 import sys
 
 from conftest import assert_cli_rejects
-
-PROBLEM = """[beam]
-B1 = 1.3
-B2 = 3.1
-[ends]
-left = "clamped"
-right = "free"
-[excitation]
-F = { 2 = "0.01*(1 - cos(tau))" }
-[harmonic]
-omega = OMEGA
-P = 1.0
-"""
+from test_tolerance_floors import PROBLEM
 
 
 def _file(tmp_path, omega: str = "2.0"):
     path = tmp_path / "p.toml"
-    path.write_text(PROBLEM.replace("OMEGA", omega))
+    path.write_text(PROBLEM.replace("omega = 2.0", f"omega = {omega}"))
     return path
 
 

@@ -115,30 +115,27 @@ def _talking_server(reply: bytes | None) -> Iterator[int]:
 # --- --scheduler: addresses that are no Dask scheduler --------------------------------------------
 
 
-def test_an_http_server_as_scheduler_is_exit_2_within_10_s(tmp_path, http_server) -> None:
-    """Was: 24 s, then ``MemoryError: Unable to allocate 3.07 EiB`` (its answer read as a length)."""
-    address = f"tcp://127.0.0.1:{http_server}"
+@pytest.mark.parametrize(
+    ("scheme", "expected"),
+    [
+        # was: 24 s, then ``MemoryError: Unable to allocate 3.07 EiB`` (its answer read as a length)
+        ("tcp", ("sent no Dask greeting", "not a Dask scheduler")),
+        # was: a TypeError (distributed's connector wants an ssl_context)
+        ("tls", ("tcp://HOST:PORT", "tls://", "distributed.comm.tls")),
+    ],
+    ids=["http-server", "tls-without-settings"],
+)
+def test_an_address_that_is_no_scheduler_is_exit_2_within_10_s(tmp_path, http_server, scheme, expected) -> None:
+    """An HTTP server, or a tls:// address without Dask's TLS settings: one line in under 10 s, no file."""
+    address = f"{scheme}://127.0.0.1:{http_server}"
     started = time.monotonic()
     result = _cli("sweep", str(_problem(tmp_path)), "--what", "harmonic", "--out", str(tmp_path / "r.parquet"),
                   "--scheduler", address, timeout=30)  # fmt: skip
     assert time.monotonic() - started < 10
     assert result.returncode == 2
     line = _one_error_line(result.stderr, "--scheduler", address)
-    assert "sent no Dask greeting" in line and "not a Dask scheduler" in line
+    assert all(text in line for text in expected), line
     assert sorted(p.name for p in tmp_path.iterdir()) == ["p.toml"]  # no table, checkpoint or lock
-
-
-def test_a_tls_address_without_tls_settings_is_exit_2_within_10_s(tmp_path, http_server) -> None:
-    """Was: a TypeError (distributed's connector wants an ssl_context)."""
-    address = f"tls://127.0.0.1:{http_server}"
-    started = time.monotonic()
-    result = _cli("sweep", str(_problem(tmp_path)), "--what", "harmonic", "--out", str(tmp_path / "r.parquet"),
-                  "--scheduler", address, timeout=30)  # fmt: skip
-    assert time.monotonic() - started < 10
-    assert result.returncode == 2
-    line = _one_error_line(result.stderr, "--scheduler", address)
-    assert "tcp://HOST:PORT" in line and "tls://" in line and "distributed.comm.tls" in line
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["p.toml"]
 
 
 @pytest.mark.parametrize(

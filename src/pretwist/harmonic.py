@@ -339,8 +339,11 @@ def _resonance_refusal(
     eigen = eigen or _Eigen()
     modes = given if isinstance(given, Modes) else None
     count = 2  # doubled until one lies above ϖ (most sweeps drive below the second mode)
+    reachable: bool | None = None  # the Wittrick–Williams count, once, before hundreds of modes are solved
     while modes is None or not (modes.frequencies[-1] > omega * (1 + 1e-3) or modes.count >= MAX_MODES):
-        if count > 32 and _count_covering(beam, ends, omega) >= MAX_MODES:  # counted before hundreds are solved
+        if count > 32 and reachable is None:
+            reachable = _count_covering(beam, ends, omega) < MAX_MODES
+        if reachable is False:
             raise InvalidInputError(
                 "omega", omega, f"an excitation frequency below the {MAX_MODES}th natural frequency (with a margin): "
                 "above it the resonance guard cannot place the modes",

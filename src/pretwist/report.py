@@ -477,7 +477,9 @@ def _nrel(doc: _Document, main_file: Path) -> None:
     caption = "The root moved 0.5 m out of plane as W(0) = 0.5(1 − exp(−t²)) m: the blade in seconds and metres"
     doc.figure("nrel_transient.png", lambda p: plot_response(transient, p, scaling=scaling), caption)
     w, _ = transient.displacements(np.array([1.0]))
-    damping = problem.damping.describe() if hasattr(problem.damping, "describe") else f"damping {problem.damping}"
+    from .damping import FamilyDamping
+
+    damping = problem.damping.describe() if isinstance(problem.damping, FamilyDamping) else f"damping {problem.damping}"
     doc.paragraph(
         f"The same blade and model, parked; {damping}, as ElastoDyn damps it. "
         f"{transient.modes.count} modes, truncation estimate {transient.truncation_estimate:.1e}; the tip peaks at "
