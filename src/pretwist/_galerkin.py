@@ -30,8 +30,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .beam import Beam
-from .ends import Ends
-from .operator import BeamOperator, Coefficients, mass_terms, stiffness_terms
+from .ends import BOUNDARY_QUANTITIES, Ends
+from .operator import BeamOperator, Coefficients, PointTerms, mass_terms, stiffness_terms
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int_]
@@ -120,9 +120,10 @@ class Discretisation:
 
     def boundary_dofs(self) -> IntArray:
         """Global index of each boundary quantity i = 1..8 (W'(0), W(0), V'(0), V(0), ...)."""
-        last = 2 * self.elements
-        z, y = 0, self.per_plane
-        return np.array([z + 1, z + 0, y + 1, y + 0, z + last + 1, z + last, y + last + 1, y + last])
+        node = (0, self.elements)  # the end nodes; each node holds (value, slope) of its plane
+        return np.array(
+            [q.plane.index * self.per_plane + 2 * node[q.end] + q.kind.derivative for q in BOUNDARY_QUANTITIES]
+        )
 
 
 @lru_cache(maxsize=128)
@@ -264,6 +265,10 @@ class SampledBeam:
             )
         end_stiffness, end_mass = operator.end_terms()
         return cls(disc, tuple(groups), end_stiffness, end_mass, anchor, scale)
+
+    def point_terms(self, ends: Ends) -> PointTerms:
+        """The boundary terms of this sampling with ``ends``: its end bodies' terms with the springs."""
+        return PointTerms.of(ends, self.end_stiffness, self.end_mass)
 
     @property
     def is_relative(self) -> bool:
@@ -508,9 +513,8 @@ def assemble(sampled: SampledBeam, ends: Ends) -> tuple[Matrix, Matrix, IntArray
     n = disc.size
     boundary = disc.boundary_dofs()
     keep = np.ones(n, dtype=bool)
-    for i, beta in enumerate(ends.beta):
-        if np.isinf(beta):
-            keep[boundary[i]] = False
+    terms = sampled.point_terms(ends)
+    keep[boundary[terms.held]] = False
     free = np.nonzero(keep)[0]
     sparse = disc.elements > SPARSE_ELEMENTS
     if sparse:
@@ -525,11 +529,9 @@ def assemble(sampled: SampledBeam, ends: Ends) -> tuple[Matrix, Matrix, IntArray
         index = np.concatenate([group.element_dofs(disc, 0), group.element_dofs(disc, 1)], axis=1)
         blocks.append((group.elements, position[index], block_k, block_m))
     # the end springs, and the end masses with their spin softening, on the boundary quantities
-    springs = [
-        (int(position[boundary[i]]), float(beta) + float(sampled.end_stiffness[i]), float(sampled.end_mass[i]))
-        for i, beta in enumerate(ends.beta)
-        if np.isfinite(beta)
-    ]
+    stiffness = terms.total_stiffness
+    moving = np.flatnonzero(~terms.held)
+    springs = [(int(position[boundary[i]]), float(stiffness[i]), float(terms.mass[i])) for i in moving]
     if sparse:
         return (*_banded_csc(blocks, springs, free.size), free)
     K = np.zeros((free.size, free.size))
@@ -624,13 +626,6 @@ def projected_matrices(sampled: SampledBeam, ends: Ends, vectors: FloatArray) ->
             stiffness += _weighted_gram(fields[a], w * coefficient, fields[b])
         for coefficient, a, b in kinetic:
             mass += _weighted_gram(fields[a], w * coefficient, fields[b])
-    boundary = disc.boundary_dofs()
-    for i, beta in enumerate(ends.beta):
-        if np.isfinite(beta):
-            qi = vectors[:, boundary[i]]
-            point = (beta if beta > 0 else 0.0) + float(sampled.end_stiffness[i])
-            if point:
-                stiffness += point * np.outer(qi, qi)
-            if sampled.end_mass[i]:
-                mass += float(sampled.end_mass[i]) * np.outer(qi, qi)
-    return stiffness, mass
+    # the point terms on the boundary quantities: springs, end bodies (their Σ qᵢ² terms, Eq. 44)
+    terms, q = sampled.point_terms(ends), vectors[:, disc.boundary_dofs()]
+    return stiffness + terms.strain(q, q), mass + terms.kinetic(q, q)

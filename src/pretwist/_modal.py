@@ -19,7 +19,9 @@ from numpy.typing import ArrayLike, NDArray
 from ._values import freeze_arrays
 from .beam import Beam
 from .ends import Ends
+from .ends import end_quantities as quantities_of_states
 from .errors import InvalidInputError
+from .operator import mass_product
 from .units import Scaling, require_scaling
 
 FloatArray = NDArray[np.float64]
@@ -147,8 +149,7 @@ class Modes:
         """εn = ∫ M (Ŵn² + V̂n²) dξ (Eq. 44; 1 after normalisation), by the modal layer's
         quadrature (:class:`ModalQuadrature`, split at the beam's breakpoints)."""
         q = ModalQuadrature.of(self.beam, self)
-        span = np.sum(q.shape_w**2 * q.mass + q.shape_v**2 * q.mass, axis=1)
-        return np.asarray(span + np.diag(end_mass_gram(self, self)), dtype=float)
+        return np.asarray(np.diag(q.gram(q)), dtype=float)
 
     def to_dict(self, xi: ArrayLike) -> dict[str, object]:
         """The frequencies, their estimates and W, V at ``xi``: what ``pretwist modes --json`` prints."""
@@ -161,17 +162,9 @@ class Modes:
 def end_quantities(modes: Modes) -> FloatArray:
     """The boundary quantities i = 1..8 (W'(0), W(0), V'(0), V(0), W'(1), ...) of every mode; (n, 8)."""
     s = modes._shapes(np.array([0.0, 1.0]), derived=False)
-    left = [s.slope_W[:, 0], s.W[:, 0], s.slope_V[:, 0], s.V[:, 0]]
-    right = [s.slope_W[:, 1], s.W[:, 1], s.slope_V[:, 1], s.V[:, 1]]
-    return np.stack(left + right, axis=1)
-
-
-def end_mass_gram(a: Modes, b: Modes) -> FloatArray:
-    """Σᵢ mᵢ qᵢ(a) qᵢ(b): the end masses' share of the mass product (Eq. 44 with end terms); (n_a, n_b)."""
-    mass = a.beam.end_mass_matrix()
-    if not np.any(mass):
-        return np.zeros((a.count, b.count))
-    return np.asarray((end_quantities(a) * mass) @ end_quantities(b).T, dtype=float)
+    states = np.zeros(s.W.shape + (8,))  # (n, 2, 8): the shapes as states y at both ends
+    states[..., 0], states[..., 1], states[..., 4], states[..., 5] = s.W, s.slope_W, s.V, s.slope_V
+    return quantities_of_states(states[:, 0], states[:, 1])
 
 
 def _stations(xi: ArrayLike) -> FloatArray:
@@ -260,6 +253,14 @@ class ModalQuadrature:
         end_mass = beam.end_mass_matrix()
         end_shapes = end_quantities(modes) if np.any(end_mass) else np.zeros((modes.count, 8))
         return cls(points, weights, beam.M(points) * weights, shape_w, shape_v, end_shapes, end_mass)
+
+    def gram(self, other: ModalQuadrature) -> FloatArray:
+        """The mass products (Eq. 44, :func:`pretwist.operator.mass_product`) of these modes with
+        ``other``'s at the same points, end masses included; (n_modes, n_other)."""
+        return mass_product(
+            (self.shape_w, self.shape_v, self.end_shapes), (other.shape_w, other.shape_v, other.end_shapes),
+            self.mass, self.end_mass,
+        )  # fmt: skip
 
     def mass_projection(self, w: FloatArray, v: FloatArray, ends: FloatArray | None = None) -> FloatArray:
         """∫ M (Ŵₙ w + V̂ₙ v) dξ + Σᵢ mᵢ qᵢ(Ŵₙ) qᵢ(field) for fields w, v at the points, (n_q, ...)

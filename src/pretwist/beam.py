@@ -29,7 +29,6 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .ends import Ends, Plane
 from .errors import InvalidInputError
 from .laws import Interpolation, Law, as_law
 from .rotation import EndMass, Rotation
@@ -336,34 +335,6 @@ class Beam:
         x = np.asarray(xi, dtype=float)
         return np.zeros_like(x) if self.foundation is None else self.foundation(x)
 
-    def rigid_body_motions(self, ends: Ends) -> dict[Plane, FloatArray]:
-        """The rigid motions a + bξ of this beam with ``ends``: those the ends allow, none on a
-        foundation (it resists every motion), and only translations under a tension (it
-        resists every rotation: its energy ½∫ T b² dξ is positive)."""
-        motions = ends.rigid_body_motions()
-        if self.is_rotating:
-            translating = [p for p, basis in motions.items() if _translations(basis).shape[0]]
-            if translating:
-                raise InvalidInputError(
-                    "ends", ends.describe(), "a rotating beam must be held at the root: these ends let it translate "
-                    f"rigidly in {', '.join(p.name for p in translating)}",
-                )  # fmt: skip
-            # the tension resists every rigid rotation, but for a rotor without hub radius or
-            # precone a lag (in-plane, V) rotation about the root costs exactly what the spin
-            # softening returns (∫ T b² = η² ∫ M ξ² b²): a zero-frequency mode, as rigid as any
-            out = {plane: np.zeros((0, 2)) for plane in motions}
-            assert self.rotation is not None
-            if self.rotation.hub_radius == 0.0 and self.rotation.precone == 0.0:
-                basis = motions[Plane.Y]
-                if basis.shape[0] == 2 or (basis.shape[0] == 1 and abs(basis[0, 0]) <= 1e-12 * abs(basis[0, 1])):
-                    out[Plane.Y] = np.array([[0.0, 1.0]])
-            return out
-        if self.has_foundation:
-            return {plane: np.zeros((0, 2)) for plane in motions}
-        if self.has_tension:
-            return {plane: _translations(basis) for plane, basis in motions.items()}
-        return motions
-
     # --- evaluation ------------------------------------------------------------------------
 
     def section(self, xi: ArrayLike) -> Section:
@@ -565,15 +536,6 @@ def _first_given(value: float | None, default: float | None) -> float:
 def _optional_law(value: object, field_name: str, rule: Interpolation) -> Law | None:
     """An optional law of a constructor (None stays None: no foundation, no tension)."""
     return None if value is None else as_law(value, field_name=field_name, interpolation=rule)
-
-
-def _translations(basis: FloatArray) -> FloatArray:
-    """The motions a + bξ in the span of ``basis`` (rows (a, b)) with b = 0: (0 or 1, 2)."""
-    if basis.shape[0] == 2:
-        return np.array([[1.0, 0.0]])
-    if basis.shape[0] == 1 and abs(basis[0, 1]) <= 1e-12 * abs(basis[0, 0]):
-        return np.array([[1.0, 0.0]])
-    return np.zeros((0, 2))
 
 
 def _where(bad: NDArray[np.bool_], x: FloatArray) -> str:

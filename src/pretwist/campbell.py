@@ -41,6 +41,7 @@ from .beam import Beam
 from .ends import Ends
 from .errors import InvalidInputError
 from .identification import mode_labels, quadrature_flap_fractions
+from .operator import BeamOperator
 from .rotation import MAX_SPEED
 
 __all__ = ["Campbell", "campbell_diagram"]
@@ -119,16 +120,8 @@ def _mac(a: ModalQuadrature, b: ModalQuadrature) -> FloatArray:
     their common quadrature, end masses included."""
     if a.points.shape != b.points.shape or not np.array_equal(a.points, b.points):
         raise ValueError("the MAC needs both speeds' modes at the same quadrature points")
-
-    def gram(x: ModalQuadrature, y: ModalQuadrature) -> FloatArray:
-        return np.asarray(
-            (x.shape_w * x.mass) @ y.shape_w.T + (x.shape_v * x.mass) @ y.shape_v.T
-            + (x.end_shapes * x.end_mass) @ y.end_shapes.T
-        )  # fmt: skip
-
-    na = np.sum((a.shape_w**2 + a.shape_v**2) * a.mass, axis=1) + a.end_shapes**2 @ a.end_mass
-    nb = np.sum((b.shape_w**2 + b.shape_v**2) * b.mass, axis=1) + b.end_shapes**2 @ b.end_mass
-    return np.asarray(gram(a, b) ** 2 / np.outer(na, nb), dtype=float)
+    na, nb = np.diag(a.gram(a)), np.diag(b.gram(b))
+    return np.asarray(a.gram(b) ** 2 / np.outer(na, nb), dtype=float)
 
 
 def campbell_diagram(
@@ -227,7 +220,7 @@ def _shared_model(
     )
 
     top, still = rotating(top_speed), rotating(0.0)
-    if any(m.shape[0] for m in (*top.rigid_body_motions(ends).values(), *still.rigid_body_motions(ends).values())):
+    if BeamOperator.of(top).rigid_count(ends) or BeamOperator.of(still).rigid_count(ends):
         return None
     shapes = natural_frequencies(top, ends, count, tolerance=tolerance)._shapes
     if not isinstance(shapes, _GalerkinShapes):  # (a Sylvester recount truncated a larger solve)

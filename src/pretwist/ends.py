@@ -27,26 +27,175 @@ from numpy.typing import NDArray
 
 from .errors import InvalidInputError
 
-__all__ = ["Ends", "Restraint", "Plane", "QUANTITY_NAMES", "STATE_NAMES", "input_index"]
+__all__ = [
+    "Ends",
+    "Restraint",
+    "Plane",
+    "QuantityKind",
+    "BoundaryQuantity",
+    "BOUNDARY_QUANTITIES",
+    "QUANTITY_NAMES",
+    "STATE_NAMES",
+    "input_index",
+    "end_quantities",
+]
 
 FloatArray = NDArray[np.float64]
 
-#: Names of the eight boundary quantities, in the paper's order.
-QUANTITY_NAMES: tuple[str, ...] = (
-    "W'(0)",
-    "W(0)",
-    "V'(0)",
-    "V(0)",
-    "W'(1)",
-    "W(1)",
-    "V'(1)",
-    "V(1)",
-)
+
+class Plane(enum.Enum):
+    """A bending plane: Z carries W (β1, β2, β5, β6), Y carries V (β3, β4, β7, β8).
+
+    Examples
+    --------
+    >>> Plane.Y.offsets
+    (2, 3)
+    """
+
+    Z = "z"
+    Y = "y"
+
+    @property
+    def index(self) -> int:
+        """0 for Z (W), 1 for Y (V): the order of the planes in every array."""
+        return 0 if self is Plane.Z else 1
+
+    @property
+    def offsets(self) -> tuple[int, int]:
+        """0-based indices of (rotation, translation) at ξ = 0; add 4 for ξ = 1."""
+        rotation, translation = (q for q in BOUNDARY_QUANTITIES[:4] if q.plane is self)
+        return rotation.index - 1, translation.index - 1
+
+
+class QuantityKind(enum.Enum):
+    """What a boundary quantity is, and so what its spring, its input F and its load F* are.
+
+    Examples
+    --------
+    >>> QuantityKind.ROTATION.derivative, QuantityKind.TRANSLATION.derivative
+    (1, 0)
+    """
+
+    ROTATION = "rotation"  # a slope; a rotational spring; F prescribes the slope, F* is an end moment
+    TRANSLATION = "translation"  # a displacement; a translational spring; F* is an end force
+
+    @property
+    def derivative(self) -> int:
+        """The order of the derivative of W or V that the quantity is: 1 for a slope, 0 for a value."""
+        return 1 if self is QuantityKind.ROTATION else 0
 
 
 #: The state vector y(ξ) used for the boundary operator: displacement, slope,
 #: moment Mw = Byy W'' + Byz V'' (= −Mz), shear Sw = Mw' (= −Qz), then the y-plane twins.
 STATE_NAMES: tuple[str, ...] = ("W", "W'", "Mw", "Sw", "V", "V'", "Mv", "Sv")
+
+
+@dataclass(frozen=True)
+class BoundaryQuantity:
+    """One of the eight boundary quantities of Eqs. (5)–(12): where it is and what it is.
+
+    Attributes
+    ----------
+    index
+        i = 1..8, the paper's numbering.
+    name
+        ``"W'(0)"``, ``"W(0)"``, ...
+    end
+        0 at ξ = 0, 1 at ξ = 1 (also the station ξ of the end).
+    plane
+        The bending plane: Z for W, Y for V.
+    kind
+        A rotation (slope) or a translation (displacement).
+
+    Examples
+    --------
+    >>> q = BOUNDARY_QUANTITIES[5]
+    >>> q.name, q.end, q.plane.value, q.kind.value, STATE_NAMES[q.state], STATE_NAMES[q.conjugate], q.sign
+    ('W(1)', 1, 'z', 'translation', 'W', 'Sw', -1.0)
+    """
+
+    index: int
+    name: str
+    end: int
+    plane: Plane
+    kind: QuantityKind
+
+    @property
+    def state(self) -> int:
+        """Row of the quantity in the state y of :data:`STATE_NAMES` (W 0, W' 1, V 4, V' 5)."""
+        return 4 * self.plane.index + self.kind.derivative
+
+    @property
+    def conjugate(self) -> int:
+        """Row of its conjugate end force in y: the moment (Mw 2, Mv 6) of a slope, the shear
+        (Sw 3, Sv 7) of a displacement."""
+        return 4 * self.plane.index + 3 - self.kind.derivative
+
+    @property
+    def sign(self) -> float:
+        """The sign of γi2 × (conjugate force) in condition i: −Mw at ξ = 0 (Eq. 5), +Sw at ξ = 0
+        (Eq. 6), +Mw at ξ = 1 (Eq. 9), −Sw at ξ = 1 (Eq. 10), and the same in the y plane."""
+        return (1.0 if self.end == 1 else -1.0) * (1.0 if self.kind is QuantityKind.ROTATION else -1.0)
+
+    @property
+    def nodal(self) -> int:
+        """Its place among a node's four nodal values (W, W', V, V'), the order of the nodal
+        degrees of freedom of the element solvers."""
+        return 2 * self.plane.index + self.kind.derivative
+
+    @property
+    def load(self) -> str:
+        """What its end load F*i is: ``"moment"`` or ``"force"``."""
+        return "moment" if self.kind is QuantityKind.ROTATION else "force"
+
+
+#: The eight boundary quantities, in the paper's order: every map from i = 1..8 to an end, a plane,
+#: a state row or a degree of freedom reads this table.
+BOUNDARY_QUANTITIES: tuple[BoundaryQuantity, ...] = tuple(
+    BoundaryQuantity(
+        index=4 * end + 2 * plane.index + (1 if kind is QuantityKind.TRANSLATION else 0) + 1,
+        name=f"{'W' if plane is Plane.Z else 'V'}{chr(39) if kind is QuantityKind.ROTATION else ''}({end})",
+        end=end,
+        plane=plane,
+        kind=kind,
+    )
+    for end in (0, 1)
+    for plane in (Plane.Z, Plane.Y)
+    for kind in (QuantityKind.ROTATION, QuantityKind.TRANSLATION)
+)
+
+#: Names of the eight boundary quantities, in the paper's order.
+QUANTITY_NAMES: tuple[str, ...] = tuple(q.name for q in BOUNDARY_QUANTITIES)
+
+#: The state rows of the quantities i = 1..8 and of their conjugate forces, and the rotations.
+QUANTITY_STATES = np.array([q.state for q in BOUNDARY_QUANTITIES])
+CONJUGATE_STATES = np.array([q.conjugate for q in BOUNDARY_QUANTITIES])
+ROTATIONS = np.array([q.kind is QuantityKind.ROTATION for q in BOUNDARY_QUANTITIES])
+for _array in (QUANTITY_STATES, CONJUGATE_STATES, ROTATIONS):
+    _array.flags.writeable = False
+
+
+def end_quantities(left: FloatArray, right: FloatArray) -> FloatArray:
+    """The boundary quantities i = 1..8 of states y (…, 8) at ξ = 0 and ξ = 1; (…, 8).
+
+    Parameters
+    ----------
+    left, right
+        States y = (W, W', Mw, Sw, V, V', Mv, Sv) at ξ = 0 and at ξ = 1; (…, 8) each.
+
+    Returns
+    -------
+    FloatArray
+        W'(0), W(0), V'(0), V(0), W'(1), W(1), V'(1), V(1); (…, 8).
+
+    Examples
+    --------
+    >>> y0, y1 = np.arange(8.0), 10 + np.arange(8.0)  # (W, W', Mw, Sw, V, V', Mv, Sv)
+    >>> end_quantities(y0, y1).tolist()  # W'(0), W(0), V'(0), V(0), W'(1), ...
+    [1.0, 0.0, 5.0, 4.0, 11.0, 10.0, 15.0, 14.0]
+    """
+    left, right = np.asarray(left, dtype=float), np.asarray(right, dtype=float)
+    return np.concatenate([left[..., QUANTITY_STATES[:4]], right[..., QUANTITY_STATES[4:]]], axis=-1)
 
 
 def input_index(key: object, field_name: str) -> int:
@@ -115,24 +264,6 @@ class Restraint(enum.Enum):
         raise InvalidInputError(field_name, value, f"a restraint is one of {allowed}")
 
 
-class Plane(enum.Enum):
-    """A bending plane: Z carries W (β1, β2, β5, β6), Y carries V (β3, β4, β7, β8).
-
-    Examples
-    --------
-    >>> Plane.Y.offsets
-    (2, 3)
-    """
-
-    Z = "z"
-    Y = "y"
-
-    @property
-    def offsets(self) -> tuple[int, int]:
-        """0-based indices of (rotation, translation) at ξ = 0; add 4 for ξ = 1."""
-        return (0, 1) if self is Plane.Z else (2, 3)
-
-
 @dataclass(frozen=True, kw_only=True)
 class Ends:
     """The spring constants β1..β8 at both ends, in the paper's order.
@@ -198,10 +329,10 @@ class Ends:
         r = Restraint.parse(restraint, field_name=f"ends.{end}")
         planes = [Plane(plane)] if plane is not None else [Plane.Z, Plane.Y]
         values = list(self.beta)
-        shift = 0 if end == "left" else 4
-        for p in planes:
-            rot, trans = p.offsets
-            values[shift + rot], values[shift + trans] = r.betas
+        rotational, translational = r.betas
+        for q in BOUNDARY_QUANTITIES:
+            if q.end == (0 if end == "left" else 1) and q.plane in planes:
+                values[q.index - 1] = rotational if q.kind is QuantityKind.ROTATION else translational
         return Ends(beta=tuple(values))
 
     # --- Eq. (13) ----------------------------------------------------------------------------
@@ -249,17 +380,12 @@ class Ends:
 
         motions: dict[Plane, FloatArray] = {}
         for plane in Plane:
-            rot, trans = plane.offsets
-            rows = []
-            # quantity i of (a + b ξ): slope b, displacement a + b ξ at ξ = 0 and 1
-            if self.beta[rot] > 0:
-                rows.append([0.0, 1.0])
-            if self.beta[trans] > 0:
-                rows.append([1.0, 0.0])
-            if self.beta[4 + rot] > 0:
-                rows.append([0.0, 1.0])
-            if self.beta[4 + trans] > 0:
-                rows.append([1.0, 1.0])
+            # quantity i of (a + b ξ): the slope b, the displacement a + b ξ at its end ξ
+            rows = [
+                [0.0, 1.0] if q.kind is QuantityKind.ROTATION else [1.0, float(q.end)]
+                for q in BOUNDARY_QUANTITIES
+                if q.plane is plane and self.beta[q.index - 1] > 0
+            ]
             constraint = np.array(rows).reshape(-1, 2)
             basis = scipy.linalg.null_space(constraint) if rows else np.eye(2)
             motions[plane] = np.asarray(basis.T, dtype=float)
@@ -275,15 +401,27 @@ class Ends:
         10, 12; see the seed README).
         """
         g1, g2 = self.gamma1, self.gamma2
-        b0 = np.zeros((8, 8))
-        b1 = np.zeros((8, 8))
-        # rows 1-4 at ξ = 0, rows 5-8 at ξ = 1; each plane uses (slope, moment) and (disp, shear)
-        for base, (rot, trans) in ((0, (0, 1)), (4, (2, 3))):
-            b0[rot, base + 1], b0[rot, base + 2] = g1[rot], -g2[rot]  # (5), (7)
-            b0[trans, base + 0], b0[trans, base + 3] = g1[trans], g2[trans]  # (6), (8)
-            b1[4 + rot, base + 1], b1[4 + rot, base + 2] = g1[4 + rot], g2[4 + rot]  # (9), (11)
-            b1[4 + trans, base + 0], b1[4 + trans, base + 3] = g1[4 + trans], -g2[4 + trans]  # (10), (12)
-        return b0, b1
+        b = np.zeros((2, 8, 8))  # the rows of ξ = 0 act on y(0), those of ξ = 1 on y(1)
+        for q in BOUNDARY_QUANTITIES:
+            i = q.index - 1
+            b[q.end, i, q.state], b[q.end, i, q.conjugate] = g1[i], q.sign * g2[i]  # (5)–(12)
+        return b[0], b[1]
+
+    def boundary_inputs(self, prescribed: Mapping[int, float], loads: Mapping[int, float]) -> FloatArray:
+        """F̄ᵢ = γᵢ₁ Fᵢ + γᵢ₂ F*ᵢ (Eq. 13) of amplitudes keyed by i = 1..8; shape (8,).
+
+        Examples
+        --------
+        >>> Ends.from_betas([1.0] * 8).boundary_inputs({2: 4.0}, {2: 2.0, 8: 6.0}).tolist()
+        [0.0, 3.0, 0.0, 0.0, 0.0, 0.0, 0.0, 3.0]
+        """
+        g1, g2 = self.gamma1, self.gamma2
+        out = np.zeros(8)
+        for i, value in prescribed.items():
+            out[i - 1] += g1[i - 1] * value
+        for i, value in loads.items():
+            out[i - 1] += g2[i - 1] * value
+        return out
 
     def check_inputs(self, prescribed: Mapping[int, object], loads: Mapping[int, object], where: str) -> None:
         """Refuse boundary inputs these ends make contradictory (keys are indices 1..8).

@@ -36,6 +36,7 @@ from .ends import Ends, input_index
 from .errors import ConvergenceError, InvalidInputError, ResonanceError, check_tolerance
 from .laws import Law, as_law
 from .modes import MAX_MODES, EigenSolver, Modes, natural_frequencies
+from .operator import STATE_INDEX, BeamOperator
 from .statics import check_statically_determinate, shifting_functions
 
 __all__ = ["HarmonicLoads", "HarmonicPoint", "HarmonicResponse", "harmonic_response", "frequency_response"]
@@ -119,13 +120,7 @@ class HarmonicLoads:
     def boundary_amplitudes(self, ends: Ends) -> FloatArray:
         """F̂ᵢ = γᵢ₁ Fᵢ + γᵢ₂ F*ᵢ (Eq. 13), shape (8,); refuses contradictory inputs."""
         ends.check_inputs(dict(self.F), dict(self.Fstar), "harmonic")
-        g1, g2 = ends.gamma1, ends.gamma2
-        out = np.zeros(8)
-        for i, v in self.F.items():
-            out[i - 1] += g1[i - 1] * v
-        for i, v in self.Fstar.items():
-            out[i - 1] += g2[i - 1] * v
-        return out
+        return ends.boundary_inputs(dict(self.F), dict(self.Fstar))
 
     @property
     def has_distributed(self) -> bool:
@@ -330,7 +325,7 @@ def _resonance_refusal(
     both sides: ϖ = Λn(1 ∓ 1e-10) is refused and Λn(1 ∓ 1e-6) is not.
     """
     if omega == 0.0:
-        if any(m.shape[0] for m in beam.rigid_body_motions(ends).values()):
+        if BeamOperator.of(beam).rigid_count(ends) > 0:
             raise ResonanceError(
                 "omega = 0 with ends that allow rigid-body motion (Lambda = 0): a static load has no "
                 "steady solution; restrain the beam or give omega > 0"
@@ -552,7 +547,7 @@ def _acceleration_shift(beam: Beam, ends: Ends, modes: Modes, omega: float) -> f
     series must cancel.  The static form loses about (ϖ/Λ1)² of its digits that way: it is kept
     while that is below :data:`_STATIC_LOSS` (1e3, three of the static solution's ~15 digits)."""
     elastic = modes.frequencies[modes.frequencies > 0]
-    rigid = any(m.shape[0] for m in beam.rigid_body_motions(ends).values())
+    rigid = BeamOperator.of(beam).rigid_count(ends) > 0
     if not rigid and elastic.size and omega**2 <= _STATIC_LOSS * float(elastic[0]) ** 2:
         return 0.0
     return max(omega**2, 1.0)
@@ -599,7 +594,7 @@ class _BoundaryField:
                 v = shifting.evaluate(x)
                 rows = [v.g, v.slope, v.gbar, v.slope_bar]
                 out = np.zeros((8, np.size(x)))
-                out[[0, 1, 4, 5]] = [boundary @ r for r in rows]
+                out[[STATE_INDEX[name] for name in ("W", "W'", "V", "V'")]] = [boundary @ r for r in rows]
                 return out
 
             return cls(states, float(shifting.error_estimate) * float(np.max(np.abs(boundary))))

@@ -24,7 +24,7 @@ from numpy.typing import NDArray
 
 from ._modal import ModalQuadrature, Modes
 from .elastodyn import POLYNOMIAL_BLOCKS, BladeFile, mode_polynomial
-from .ends import Ends
+from .ends import BOUNDARY_QUANTITIES, Ends, Plane, QuantityKind
 from .errors import InvalidInputError
 from .laws import Law
 from .units import Scaling
@@ -74,15 +74,18 @@ def quadrature_flap_fractions(q: ModalQuadrature, twist: Law | None) -> FloatArr
     """
     theta = twist(q.points) if twist is not None else np.zeros_like(q.points)
     flap = q.shape_w * np.cos(theta) - q.shape_v * np.sin(theta)
-    total = np.sum((q.shape_w**2 + q.shape_v**2) * q.mass, axis=1)
+    total = np.diag(q.gram(q))
     flap_energy = np.sum(flap**2 * q.mass, axis=1)
     if np.any(q.end_mass):
-        total = total + q.end_shapes**2 @ q.end_mass
-        for base, at in ((0, 0.0), (4, 1.0)):
-            angle = float(twist(np.array([at]))[0]) if twist is not None else 0.0
+        for end in (0, 1):
+            angle = float(twist(np.array([float(end)]))[0]) if twist is not None else 0.0
             c, s = np.cos(angle), np.sin(angle)
-            # (rotation W', V'), then (translation W, V): the boundary quantities base + 0..3
-            for along_w, along_v in ((base, base + 2), (base + 1, base + 3)):
+            # the rotations (W', V') of the end, then its translations (W, V)
+            for kind in QuantityKind:
+                along_w, along_v = (
+                    next(x.index - 1 for x in BOUNDARY_QUANTITIES if (x.end, x.kind, x.plane) == (end, kind, plane))
+                    for plane in (Plane.Z, Plane.Y)
+                )
                 a, b = q.end_shapes[:, along_w], q.end_shapes[:, along_v]
                 mass_w, mass_v = q.end_mass[along_w], q.end_mass[along_v]
                 flap_energy = flap_energy + (c * a - s * b) * (c * mass_w * a - s * mass_v * b)

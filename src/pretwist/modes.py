@@ -136,7 +136,7 @@ class TransferSolver:
     def __call__(self, beam: Beam, ends: Ends, count: int, tolerance: float) -> Modes:
         from .transfer import transfer_modes
 
-        rigid = sum(m.shape[0] for m in beam.rigid_body_motions(ends).values())
+        rigid = BeamOperator.of(beam).rigid_count(ends)
         if count < rigid:  # the shapes come as a rigid basis: solve for all of it, keep ``count``
             return _first_modes(transfer_modes(beam, ends, rigid, tolerance), count)
         return transfer_modes(beam, ends, count, tolerance)
@@ -302,7 +302,7 @@ def _galerkin_modes(
     if edges is None:
         edges = element_edges(beam.breakpoints)
     elements = edges.size - 1
-    rigid = beam.rigid_body_motions(ends)
+    rigid = BeamOperator.of(beam).rigid_motions(ends)
     n_rigid = sum(m.shape[0] for m in rigid.values())
     if count <= n_rigid:  # the estimate needs an elastic mode: solve for one more, keep the rigid ones
         more = _galerkin_modes(beam, ends, n_rigid + 1, tolerance, start_degree, max_unknowns=max_unknowns, edges=edges)

@@ -49,8 +49,13 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .beam import Beam
+from .ends import BOUNDARY_QUANTITIES, Ends, Plane, QuantityKind
+from .errors import InvalidInputError
 
-__all__ = ["BeamOperator", "Coefficients", "stiffness_terms", "mass_terms", "state_matrix", "shears"]
+__all__ = [
+    "BeamOperator", "Coefficients", "PointTerms", "mass_product", "stiffness_terms", "mass_terms", "state_matrix",
+    "shears",
+]  # fmt: skip
 
 FloatArray = NDArray[np.float64]
 
@@ -180,18 +185,169 @@ class BeamOperator:
         return scale
 
     def end_terms(self) -> tuple[FloatArray, FloatArray]:
-        """Point terms on the boundary quantities i = 1..8: stiffness (the spin softening of the
-        end masses, −η² μ on V and −η² μ sin²βp on W) and mass (μ, j); two arrays of shape (8,)."""
+        """Point terms of the beam's end bodies on the boundary quantities i = 1..8: stiffness
+        (the spin softening of the end masses, −η² μ on V and −η² μ sin²βp on W) and mass (μ, j);
+        two arrays of shape (8,).  With the springs of some ends they make :meth:`point_terms`."""
         mass = self.beam.end_mass_matrix()
         stiffness = np.zeros(8)
         rotation = self.beam.rotation
         if rotation is not None and not rotation.is_zero:
             eta2, sin2 = rotation.speed**2, math.sin(rotation.precone) ** 2
-            for i in (2, 6):  # W(0), W(1)
-                stiffness[i - 1] = -eta2 * sin2 * mass[i - 1]
-            for i in (4, 8):  # V(0), V(1)
-                stiffness[i - 1] = -eta2 * mass[i - 1]
+            for q in BOUNDARY_QUANTITIES:
+                if q.kind is QuantityKind.TRANSLATION:  # the end mass spins: −η² μ in plane, −η² μ sin²βp out
+                    stiffness[q.index - 1] = -eta2 * (sin2 if q.plane is Plane.Z else 1.0) * mass[q.index - 1]
         return stiffness, mass
+
+    def point_terms(self, ends: Ends) -> PointTerms:
+        """The boundary terms of this beam with ``ends``: Σ βᵢ qᵢ² with the end bodies (Eq. 44)."""
+        stiffness, mass = self.end_terms()
+        return PointTerms.of(ends, stiffness, mass)
+
+    def rigid_motions(self, ends: Ends) -> dict[Plane, FloatArray]:
+        """The rigid motions a + bξ of this beam with ``ends``, per plane: rows (a, b) of shape (k, 2).
+
+        Those the ends allow (:meth:`Ends.rigid_body_motions`), none on a foundation (it resists
+        every motion), and only translations under a tension (it resists every rotation: its
+        energy ½∫ T b² dξ is positive).  A rotating beam must be held at the root; for a rotor
+        without hub radius or precone a lag rotation about the root costs exactly what the spin
+        softening returns (∫ T b² = η² ∫ M ξ² b²): a zero-frequency mode, as rigid as any.
+        Computed once per (beam, ends)."""
+        return {plane: basis.copy() for plane, basis in _rigid_motions(self.beam, ends).items()}
+
+    def rigid_count(self, ends: Ends) -> int:
+        """How many rigid motions the beam has with ``ends`` (the leading zero-frequency modes)."""
+        return sum(basis.shape[0] for basis in _rigid_motions(self.beam, ends).values())
+
+
+@dataclass(frozen=True)
+class PointTerms:
+    """The operator's point terms on the boundary quantities i = 1..8, for one beam and its ends::
+
+        2U ⊃ Σᵢ (βᵢ + kᵢ) qᵢ²,    2T/λ ⊃ Σᵢ mᵢ qᵢ²
+
+    with βᵢ the end springs (Eqs. 5–12 in energy form; a held quantity, βᵢ = ∞, is removed
+    instead), kᵢ the end bodies' spin softening and mᵢ their masses and rotary inertias.  Every
+    solver adds its ends through this one value.
+
+    Attributes
+    ----------
+    springs
+        βᵢ where finite, 0 where the quantity is held; (8,).
+    stiffness
+        kᵢ, the end bodies' stiffness (spin softening); (8,).
+    mass
+        mᵢ, the end bodies' mass or rotary inertia on each quantity; (8,).
+    held
+        βᵢ = ∞: the quantity is prescribed and its degree of freedom removed; (8,).
+
+    Examples
+    --------
+    >>> from pretwist.ends import Ends
+    >>> terms = PointTerms.of(Ends.from_betas([1, 2, 3, 4, np.inf, 0, 0, 0]), np.zeros(8), np.ones(8))
+    >>> terms.total_stiffness.tolist(), terms.dynamic(2.0)[:2].tolist()
+    ([1.0, 2.0, 3.0, 4.0, 0.0, 0.0, 0.0, 0.0], [-1.0, 0.0])
+    """
+
+    springs: FloatArray
+    stiffness: FloatArray
+    mass: FloatArray
+    held: NDArray[np.bool_]
+
+    @staticmethod
+    def of(ends: Ends, stiffness: FloatArray, mass: FloatArray) -> PointTerms:
+        """The terms of ``ends``'s springs with the end bodies' ``stiffness`` and ``mass`` (8,)."""
+        beta = np.array(ends.beta)
+        held = np.isinf(beta)
+        return PointTerms(np.where(held, 0.0, beta), np.asarray(stiffness, float), np.asarray(mass, float), held)
+
+    @property
+    def total_stiffness(self) -> FloatArray:
+        """βᵢ + kᵢ on the quantities that move, 0 on the held ones; (8,)."""
+        return np.asarray(np.where(self.held, 0.0, self.springs + self.stiffness), dtype=float)
+
+    def dynamic(self, lam: float) -> FloatArray:
+        """βᵢ + kᵢ − λ mᵢ on the quantities that move, 0 on the held ones; (8,)."""
+        return np.asarray(np.where(self.held, 0.0, self.springs + self.stiffness - lam * self.mass), dtype=float)
+
+    @property
+    def has_mass(self) -> bool:
+        return bool(np.any(self.mass))
+
+    def strain(self, qa: FloatArray, qb: FloatArray) -> FloatArray:
+        """Σᵢ (βᵢ + kᵢ) qᵢ(a) qᵢ(b) of end quantities (n_a, 8), (n_b, 8); (n_a, n_b)."""
+        return np.asarray((qa * self.total_stiffness) @ qb.T, dtype=float)
+
+    def kinetic(self, qa: FloatArray, qb: FloatArray) -> FloatArray:
+        """Σᵢ mᵢ qᵢ(a) qᵢ(b): the end bodies' share of the mass product (Eq. 44); (n_a, n_b)."""
+        return np.asarray((qa * np.where(self.held, 0.0, self.mass)) @ qb.T, dtype=float)
+
+
+def mass_product(
+    a: tuple[FloatArray, FloatArray, FloatArray], b: tuple[FloatArray, FloatArray, FloatArray],
+    weighted_mass: FloatArray, end_mass: FloatArray,
+) -> FloatArray:  # fmt: skip
+    """The mass inner product of Eq. (44), ∫ M (Wₐ W_b + Vₐ V_b) dξ + Σᵢ mᵢ qᵢ(a) qᵢ(b), written once.
+
+    Parameters
+    ----------
+    a, b
+        Fields (W, V, q): W and V at the quadrature points, (n, n_q) each, and the boundary
+        quantities i = 1..8, (n, 8) (ignored without end masses).
+    weighted_mass
+        M times the quadrature weights at the points; (n_q,).
+    end_mass
+        The end bodies' masses and inertias on the quantities; (8,).
+
+    Returns
+    -------
+    FloatArray
+        The Gram matrix; (n_a, n_b).
+
+    Examples
+    --------
+    >>> w = np.array([[1.0, 2.0]])
+    >>> mass_product((w, 0 * w, np.zeros((1, 8))), (w, w, np.zeros((1, 8))), np.array([0.5, 0.5]), np.zeros(8))
+    array([[2.5]])
+    """
+    wa, va, qa = a
+    wb, vb, qb = b
+    out = (wa * weighted_mass) @ wb.T + (va * weighted_mass) @ vb.T
+    if np.any(end_mass):
+        out = out + (qa * end_mass) @ qb.T
+    return np.asarray(out, dtype=float)
+
+
+@lru_cache(maxsize=256)
+def _rigid_motions(beam: Beam, ends: Ends) -> dict[Plane, FloatArray]:
+    motions = ends.rigid_body_motions()
+    if beam.is_rotating:
+        translating = [p for p, basis in motions.items() if _translations(basis).shape[0]]
+        if translating:
+            raise InvalidInputError(
+                "ends", ends.describe(), "a rotating beam must be held at the root: these ends let it translate "
+                f"rigidly in {', '.join(p.name for p in translating)}",
+            )  # fmt: skip
+        out = {plane: np.zeros((0, 2)) for plane in motions}
+        assert beam.rotation is not None
+        if beam.rotation.hub_radius == 0.0 and beam.rotation.precone == 0.0:
+            basis = motions[Plane.Y]
+            if basis.shape[0] == 2 or (basis.shape[0] == 1 and abs(basis[0, 0]) <= 1e-12 * abs(basis[0, 1])):
+                out[Plane.Y] = np.array([[0.0, 1.0]])
+        return out
+    if beam.has_foundation:
+        return {plane: np.zeros((0, 2)) for plane in motions}
+    if beam.has_tension:
+        return {plane: _translations(basis) for plane, basis in motions.items()}
+    return motions
+
+
+def _translations(basis: FloatArray) -> FloatArray:
+    """The motions a + bξ in the span of ``basis`` (rows (a, b)) with b = 0: (0 or 1, 2)."""
+    if basis.shape[0] == 2:
+        return np.array([[1.0, 0.0]])
+    if basis.shape[0] == 1 and abs(basis[0, 1]) <= 1e-12 * abs(basis[0, 0]):
+        return np.array([[1.0, 0.0]])
+    return np.zeros((0, 2))
 
 
 @lru_cache(maxsize=32)

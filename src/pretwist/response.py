@@ -28,7 +28,7 @@ comparison.  Sampled inputs are never differentiated.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -39,10 +39,11 @@ from ._modal import ModalQuadrature
 from ._values import freeze_arrays
 from .beam import Beam
 from .damping import FamilyDamping, modal_damping
-from .ends import Ends
+from .ends import ROTATIONS, Ends, end_quantities
 from .errors import ConvergenceError, InvalidInputError, check_tolerance
 from .excitation import Excitation, InitialConditions
 from .modes import MAX_MODES, EigenSolver, Modes, ModeShapes, natural_frequencies
+from .operator import BeamOperator
 from .statics import (
     STATIC_TOLERANCE,
     Shifting,
@@ -214,12 +215,8 @@ class Transient:
         slope for a series, and the given derivative for a callable.
         """
         x = _stations(xi)
-        rate = np.zeros((self.tau.size, self.quasi_static_shapes.columns))
-        for i, g1, f, g2, fstar in self.input_functions:
-            if f is not None:
-                rate[:, i - 1] += g1 * f.derivative(1, self.tau)
-            if fstar is not None:
-                rate[:, i - 1] += g2 * fstar.derivative(1, self.tau)
+        columns = self.quasi_static_shapes.columns
+        rate = _combined_inputs(self.input_functions, lambda f: f.derivative(1, self.tau), columns, self.tau.size).T
         w, v = self.modes.displacements(x)
         modal_rate = self.projection_rate - rate @ self.participation.T
         wd, vd = modal_rate @ w, modal_rate @ v
@@ -383,10 +380,27 @@ def transient_response(
         count = _next_count(history, target)
 
 
+_InputSpec = tuple[int, float, TimeFunction | None, float, TimeFunction | None]
+
+
+def _combined_inputs(
+    specs: Sequence[_InputSpec], value: Callable[[TimeFunction], FloatArray], columns: int, n: int
+) -> FloatArray:
+    """F̄ᵢ = γᵢ₁ Fᵢ + γᵢ₂ F*ᵢ (Eq. 13) of the inputs (i, γᵢ₁, Fᵢ, γᵢ₂, F*ᵢ), each function read
+    through ``value`` (its values or its rate at n instants); (columns, n)."""
+    out = np.zeros((columns, n))
+    for i, g1, f, g2, fstar in specs:
+        if f is not None:
+            out[i - 1] += g1 * value(f)
+        if fstar is not None:
+            out[i - 1] += g2 * value(fstar)
+    return out
+
+
 def _quasi_static(beam: Beam, ends: Ends, excitation: Excitation, shifting: Shifting | None) -> QuasiStatic:
     """The shifting functions and, unless the beam can move rigidly (no static response),
     the static responses to unit point loads in z and y at each point load's station."""
-    if not excitation.points or any(m.shape[0] for m in beam.rigid_body_motions(ends).values()):
+    if not excitation.points or BeamOperator.of(beam).rigid_count(ends):
         return QuasiStatic(shifting=shifting)
     from .transfer import static_point_states
 
@@ -408,15 +422,16 @@ def _initial_end_values(beam: Beam, initial: InitialConditions, *, rate: bool) -
     if not beam.has_end_masses:
         return None
     w, v = (initial.W0_rate, initial.V0_rate) if rate else (initial.W0, initial.V0)
-    inertia = beam.end_mass_matrix()[[0, 2, 4, 6]]
+    inertia = beam.end_mass_matrix()[ROTATIONS]
     if np.any(inertia) and not (w.is_zero and v.is_zero):
         raise InvalidInputError(
             "initial", "with rotary end inertias", "initial conditions on a beam whose end masses have rotary "
             "inertia are not taken yet (their slopes would be needed); give inertia = 0 or start at rest",
         )  # fmt: skip
-    ends = np.array([0.0, 1.0])
-    wv, vv = w(ends), v(ends)
-    return np.array([0.0, wv[0], 0.0, vv[0], 0.0, wv[1], 0.0, vv[1]])
+    at = np.array([0.0, 1.0])
+    states = np.zeros((2, 8))  # the fields as states y (W, ·, ·, ·, V, ...) at both ends; slopes not taken
+    states[:, 0], states[:, 4] = w(at), v(at)
+    return end_quantities(states[0], states[1])
 
 
 def _predicted_count(history: list[tuple[int, float]], target: float) -> int:
@@ -514,13 +529,7 @@ def _solve(
 
     def inputs(s: FloatArray) -> FloatArray:
         """F̄ᵢ(s) of Eq. (13), then the point loads; (columns, n_s)."""
-        out = np.zeros((columns, s.size))
-        for i, g1, f, g2, fstar in specs:
-            if f is not None:
-                out[i - 1] += g1 * f(s)
-            if fstar is not None:
-                out[i - 1] += g2 * fstar(s)
-        return out
+        return _combined_inputs(specs, lambda f: f(s), columns, s.size)
 
     a_boundary = a[:, :8]  # the damping of (46) acts on w̄: only the boundary inputs' terms carry it
 

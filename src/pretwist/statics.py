@@ -40,7 +40,7 @@ from numpy.typing import ArrayLike, NDArray
 from ._chebyshev import PiecewiseChebyshev, fit
 from ._values import freeze_arrays
 from .beam import Beam
-from .ends import Ends, Plane
+from .ends import Ends, Plane, end_quantities
 from .errors import StaticallySingularError
 from .operator import BeamOperator
 
@@ -179,9 +179,11 @@ def end_values(values: ShiftingValues) -> FloatArray:
     >>> np.abs(np.round(end_values(s.evaluate(np.array([0.0, 1.0])))[1], 12))  # g2: unit W(0), nothing else
     array([0., 1., 0., 0., 0., 0., 0., 0.])
     """
-    left = [values.slope[:, 0], values.g[:, 0], values.slope_bar[:, 0], values.gbar[:, 0]]
-    right = [values.slope[:, 1], values.g[:, 1], values.slope_bar[:, 1], values.gbar[:, 1]]
-    return np.stack(left + right)
+    # the shifting values as states y = (W, W', ·, ·, V, V', ·, ·) at both ends: (columns, 2, 8)
+    states = np.zeros(values.g.shape + (8,))
+    states[..., 0], states[..., 1] = values.g, values.slope
+    states[..., 4], states[..., 5] = values.gbar, values.slope_bar
+    return end_quantities(states[:, 0], states[:, 1]).T
 
 
 class _ShiftingMethods:
@@ -335,7 +337,7 @@ def check_statically_determinate(ends: Ends, beam: Beam | None = None) -> None:
     >>> check_statically_determinate(Ends.from_restraints(left="clamped", right="free"))  # no rigid motion: passes
     """
     problems = []
-    motions_of = ends.rigid_body_motions() if beam is None else beam.rigid_body_motions(ends)
+    motions_of = ends.rigid_body_motions() if beam is None else BeamOperator.of(beam).rigid_motions(ends)
     for plane, motions in motions_of.items():
         if motions.shape[0] == 0:
             continue

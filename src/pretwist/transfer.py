@@ -43,7 +43,7 @@ with the Galerkin solver.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property, lru_cache
 from typing import TYPE_CHECKING
 
@@ -54,9 +54,9 @@ from numpy.typing import NDArray
 
 from ._modal import _SIGN_GRID, Modes, ModeShapes, _same_frequency, _Shapes
 from .beam import Beam
-from .ends import Ends, Plane
+from .ends import BOUNDARY_QUANTITIES, Ends, Plane, QuantityKind, end_quantities
 from .errors import ConvergenceError, UnstableError
-from .operator import STATE_INDEX, BeamOperator, mass_terms, state_matrix, stiffness_terms
+from .operator import STATE_INDEX, BeamOperator, PointTerms, mass_product, state_matrix, stiffness_terms
 
 if TYPE_CHECKING:
     from .harmonic import HarmonicLoads
@@ -73,10 +73,12 @@ _MARGIN = 1.5
 _HARMONIC_PASSES = 6  # halvings of the direct harmonic solver's sub-elements before it gives up
 _REFUSAL = 1e-9  # a transfer root whose relative estimate (on Λ) exceeds this raises ConvergenceError
 _ROUNDOFF = 2e-11  # relative floor of a transfer root's error estimate (see _rayleigh_refined)
-# displacement and conjugate-force rows of the state, per end (see module docstring)
-_DISPLACEMENT = np.array([0, 1, 4, 5])
-# state index of each boundary quantity i = 1..8: W'(0), W(0), V'(0), V(0), then the same at ξ = 1
-_QUANTITY_STATE = (1, 0, 5, 4, 1, 0, 5, 4)
+# the quantities of each end in the order of a node's nodal values (W, W', V, V')
+_NODAL = tuple(sorted(BOUNDARY_QUANTITIES[:4], key=lambda q: q.nodal)), tuple(
+    sorted(BOUNDARY_QUANTITIES[4:], key=lambda q: q.nodal)
+)
+# the state rows of a node's nodal values (W, W', V, V')
+_DISPLACEMENT = np.array([q.state for q in _NODAL[0]])
 
 
 @lru_cache(maxsize=8)
@@ -123,6 +125,8 @@ class TransferModel:
     beam: Beam
     edges: FloatArray  # (n_sub + 1,)
     points: int
+    #: what solvers derive from the model and keep on it (its static scale per ends)
+    cache: dict[object, FloatArray] = field(default_factory=dict, compare=False, repr=False)
 
     @property
     def elements(self) -> int:
@@ -217,9 +221,12 @@ def _element_stiffness(T: FloatArray) -> FloatArray:
     n_sub = T.shape[0]
     eye = np.eye(8)
     G = np.concatenate([np.broadcast_to(eye[_DISPLACEMENT], (n_sub, 4, 8)), T[:, _DISPLACEMENT, :]], axis=1)
-    left = np.zeros((4, 8))
-    left[0, 3], left[1, 2], left[2, 7], left[3, 6] = 1.0, -1.0, 1.0, -1.0  # Sw, −Mw, Sv, −Mv
-    right = -left  # −Sw, Mw, −Sv, Mv
+    # the conjugate end forces with the signs of Eqs. (5)–(12): Sw, −Mw, Sv, −Mv at the left,
+    # −Sw, Mw, −Sv, Mv at the right
+    left, right = np.zeros((4, 8)), np.zeros((4, 8))
+    for forces, quantities in ((left, _NODAL[0]), (right, _NODAL[1])):
+        for q in quantities:
+            forces[q.nodal, q.conjugate] = q.sign
     F = np.concatenate([np.broadcast_to(left, (n_sub, 4, 8)), right @ T], axis=1)
     Dyn = F @ np.linalg.inv(G)
     return np.asarray(0.5 * (Dyn + np.swapaxes(Dyn, 1, 2)), dtype=float)
@@ -234,66 +241,52 @@ def _global_stiffness(model: TransferModel, ends: Ends, lam: float) -> FloatArra
     keeps the inertia (Sylvester) and the monotone eigenvalue branches, and makes
     the branch that crosses zero far less sensitive to round-off.
     """
-    K, _ = _assembled(model.fundamental(lam), ends, model.elements + 1, _end_point_terms(model.beam, lam))
+    K, _ = _assembled(model.fundamental(lam), BeamOperator.of(model.beam).point_terms(ends), lam, model.elements + 1)
     scale = _static_scale(model, ends)
     return np.asarray(K * scale[:, None] * scale[None, :], dtype=float)
 
 
-_SCALE_CACHE: dict[tuple[int, tuple[float, ...]], tuple[TransferModel, FloatArray]] = {}
-
-
 def _static_scale(model: TransferModel, ends: Ends) -> FloatArray:
-    key = (id(model), ends.beta)
-    hit = _SCALE_CACHE.get(key)
-    if hit is not None and hit[0] is model:
-        return hit[1]
-    K, _ = _assembled(model.fundamental(0.0), Ends(beta=(0.0,) * 8), model.elements + 1)
-    keep = _assembled_keep(ends, model.elements + 1)
+    """The congruence scale S of :func:`_global_stiffness`, kept on the model per ends."""
+    hit = model.cache.get(("static scale", ends.beta))
+    if hit is not None:
+        return hit
+    free = PointTerms.of(Ends(beta=(0.0,) * 8), np.zeros(8), np.zeros(8))
+    K, _ = _assembled(model.fundamental(0.0), free, 0.0, model.elements + 1)
+    keep = np.ones(K.shape[0], dtype=bool)
+    keep[_boundary_dofs(model.elements + 1)[np.isinf(ends.beta)]] = False
     scale = 1.0 / np.sqrt(np.abs(np.diag(K))[keep])
-    if len(_SCALE_CACHE) > 16:
-        _SCALE_CACHE.clear()
-    _SCALE_CACHE[key] = (model, scale)
+    model.cache[("static scale", ends.beta)] = scale
     return scale
 
 
-def _end_point_terms(beam: Beam, lam: float) -> FloatArray | None:
-    """k − λ m on the boundary quantities of the beam's end masses (None without them)."""
-    if not beam.end_masses:
-        return None
-    stiffness, mass = BeamOperator.of(beam).end_terms()
-    return np.asarray(stiffness - lam * mass, dtype=float)
-
-
-def _assembled_keep(ends: Ends, n_nodes: int) -> NDArray[np.bool_]:
-    keep = np.ones(4 * n_nodes, dtype=bool)
-    keep[_boundary_dofs(n_nodes)[list(ends.rigid)]] = False
-    return keep
-
-
-def _assembled(
-    Y: FloatArray, ends: Ends, n_nodes: int, point: FloatArray | None = None
-) -> tuple[FloatArray, NDArray[np.bool_]]:
-    """The global dynamic stiffness with the end springs and ``point`` terms (8,) on the boundary
-    quantities (an end mass's k − λm), rigid dofs removed."""
+def _assembled(Y: FloatArray, terms: PointTerms, lam: float, n_nodes: int) -> tuple[FloatArray, NDArray[np.bool_]]:
+    """The global dynamic stiffness at λ with the point terms on the boundary quantities (the
+    springs and the end bodies' k − λm), held dofs removed."""
     k = _element_stiffness(Y[:, -1])
     K = np.zeros((4 * n_nodes, 4 * n_nodes))
     for e in range(n_nodes - 1):
         s = slice(4 * e, 4 * e + 8)
         K[s, s] += k[e]
     dofs = _boundary_dofs(n_nodes)
+    K[dofs, dofs] += terms.dynamic(lam)
     keep = np.ones(K.shape[0], dtype=bool)
-    for i, beta in enumerate(ends.beta):
-        if np.isinf(beta):
-            keep[dofs[i]] = False
-        else:
-            K[dofs[i], dofs[i]] += beta + (0.0 if point is None else point[i])
+    keep[dofs[terms.held]] = False
     return K[np.ix_(keep, keep)], keep
 
 
+def _end_point_terms(beam: Beam, lam: float) -> FloatArray | None:
+    """k − λ m on the boundary quantities of the beam's end bodies (None without them)."""
+    if not beam.end_masses:
+        return None
+    stiffness, mass = BeamOperator.of(beam).end_terms()
+    return np.asarray(stiffness - lam * mass, dtype=float)
+
+
 def _boundary_dofs(n_nodes: int) -> NDArray[np.int_]:
-    last = 4 * (n_nodes - 1)
-    # i = 1..8: W'(0), W(0), V'(0), V(0), W'(1), W(1), V'(1), V(1)
-    return np.array([1, 0, 3, 2, last + 1, last + 0, last + 3, last + 2])
+    """Global index of each boundary quantity i = 1..8: the end node's nodal value (W, W', V, V')."""
+    node = (0, n_nodes - 1)
+    return np.array([4 * node[q.end] + q.nodal for q in BOUNDARY_QUANTITIES])
 
 
 def model_for(beam: Beam, lam_max: float, points: int = _COLLOCATION) -> TransferModel:
@@ -366,7 +359,7 @@ def count_below_zero(beam: Beam, ends: Ends) -> int:
     """Number of modes with Λ² < 0 (Wittrick–Williams at λ = 0: the static stiffness's negative
     eigenvalues; no sub-element has a clamped–clamped mode below 0)."""
     model = model_for(beam, 1.0)
-    K, _ = _assembled(model.fundamental(0.0), ends, model.elements + 1, _end_point_terms(model.beam, 0.0))
+    K, _ = _assembled(model.fundamental(0.0), BeamOperator.of(beam).point_terms(ends), 0.0, model.elements + 1)
     scale = _static_scale(model, ends)
     values = np.linalg.eigvalsh(K * scale[:, None] * scale[None, :])
     return int(np.sum(values < -1e-10 * np.max(np.abs(values))))  # zero modes' round-off is not negative
@@ -394,7 +387,7 @@ def transfer_roots(beam: Beam, ends: Ends, count: int) -> tuple[FloatArray, Tran
     soft springs put roots of 1e-8) until each bracket holds one root, or
     holds a cluster narrower than 1e-13 relative (an exact degeneracy).
     """
-    rigid = sum(m.shape[0] for m in beam.rigid_body_motions(ends).values())
+    rigid = BeamOperator.of(beam).rigid_count(ends)
     hi = _upper_bound(beam, count)
     if count_below(beam, ends, np.sqrt(hi)) < count:
         raise ConvergenceError(f"transfer-matrix count found fewer than {count} modes below the bound {hi:g}")
@@ -482,7 +475,7 @@ def transfer_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mode
     >>> np.round(modes.frequencies, 8)
     array([3.51601527, 3.51601527])
     """
-    rigid = sum(m.shape[0] for m in beam.rigid_body_motions(ends).values())
+    rigid = BeamOperator.of(beam).rigid_count(ends)
     if beam.is_rotating and count_below_zero(beam, ends) > 0:  # only spin softening can make it indefinite
         raise UnstableError(
             "the beam is statically unstable: its dynamic stiffness at Lambda = 0 has a negative eigenvalue "
@@ -559,21 +552,17 @@ def _rayleigh_ritz(model: TransferModel, ends: Ends, lam: FloatArray) -> FloatAr
     strain_terms = [
         (weight * c, STATE_INDEX[a], STATE_INDEX[b]) for c, a, b in stiffness_terms(coefficients, bending="moment")
     ]
-    kinetic_terms = [(weight * c, STATE_INDEX[a], STATE_INDEX[b]) for c, a, b in mass_terms(coefficients)]
-    finite = [i for i, b in enumerate(ends.beta) if 0.0 < b < np.inf]
+    terms = BeamOperator.of(model.beam).point_terms(ends)
+    weighted_mass = (weight * m_xi).ravel()
     bmin, _, _, mmax = model.beam.rigidity_bounds
     near_rigid = 5.0 * bmin / mmax  # 1% of the free-free beam's first elastic λ (≥ 500 bmin/mmax)
-    motions = model.beam.rigid_body_motions(ends)
+    motions = BeamOperator.of(model.beam).rigid_motions(ends)
     rigid = rigid_states(model, motions) if any(m.shape[0] for m in motions.values()) else np.zeros((0,))
 
-    end_stiffness, end_mass = BeamOperator.of(model.beam).end_terms()
 
     def mass_product(a: FloatArray, b: FloatArray) -> FloatArray:
-        """∫ M (Wₐ W_b + Vₐ V_b) dξ + Σ mᵢ qᵢ(a) qᵢ(b) of states (m, n_sub, points, 8); (m_a, m_b) (Eq. 44)."""
-        out = _energy_gram(kinetic_terms, a, b)
-        if np.any(end_mass):
-            out = out + (_end_quantities(a) * end_mass) @ _end_quantities(b).T
-        return out
+        """Eq. (44)'s product of states (m, n_sub, points, 8); (m_a, m_b)."""
+        return _state_mass_product(a, b, weighted_mass, terms)
 
     if rigid.shape[0]:
         rigid_inverse_gram = np.linalg.inv(mass_product(rigid, rigid))
@@ -599,22 +588,18 @@ def _rayleigh_ritz(model: TransferModel, ends: Ends, lam: FloatArray) -> FloatAr
             forcing[..., 3, :] = np.moveaxis(states[..., 0] * m_xi, 0, -1)
             forcing[..., 7, :] = np.moveaxis(states[..., 4] * m_xi, 0, -1)
             # an end mass's share of M y₀ is an end force mᵢ qᵢ(y₀), seen through its spring (Eq. 13)
-            end_forces = (ends.gamma2 * end_mass)[:, None] * _end_quantities(states).T
+            end_forces = (ends.gamma2 * terms.mass)[:, None] * _end_quantities(states).T
             try:
-                point = end_stiffness - shift * end_mass
+                point = terms.stiffness - shift * terms.mass
                 states = _shooting_solve(model, ends, shift, forcing, end_forces, point=point)
             except np.linalg.LinAlgError:  # the shift is a root of the discrete model to the last bit
                 nudged = shift * (1.0 - 1e-9)  # (inverse iteration still amplifies the mode 1e9-fold)
-                point = end_stiffness - nudged * end_mass
+                point = terms.stiffness - nudged * terms.mass
                 states = _shooting_solve(model, ends, nudged, forcing, end_forces, point=point)
             orthonormal = np.linalg.inv(np.linalg.cholesky(mass_product(states, states)))
             states = np.einsum("ij,jspk->ispk", orthonormal, states)
-        strain = _energy_gram(strain_terms, states, states)
         ends_q = _end_quantities(states)  # (m, 8)
-        for i in finite:
-            strain += ends.beta[i] * np.outer(ends_q[:, i], ends_q[:, i])
-        if np.any(end_stiffness):  # the end masses' spin softening
-            strain += (ends_q * end_stiffness) @ ends_q.T
+        strain = _energy_gram(strain_terms, states, states) + terms.strain(ends_q, ends_q)
         kinetic = mass_product(states, states)
         if stop - start == 1:
             out[start] = strain[0, 0] / kinetic[0, 0]
@@ -633,17 +618,26 @@ def _energy_gram(terms: Sequence[tuple[FloatArray, int, int]], a: FloatArray, b:
 
 
 def _end_quantities(states: FloatArray) -> FloatArray:
-    """W'(0), W(0), V'(0), V(0), W'(1), W(1), V'(1), V(1) of states (m, n_sub, points, 8); (m, 8)."""
-    left, right = states[:, 0, 0], states[:, -1, -1]
-    columns = [left[:, 1], left[:, 0], left[:, 5], left[:, 4], right[:, 1], right[:, 0], right[:, 5], right[:, 4]]
-    return np.stack(columns, axis=1)
+    """The boundary quantities i = 1..8 of states (m, n_sub, points, 8); (m, 8)."""
+    return end_quantities(states[:, 0, 0], states[:, -1, -1])
+
+
+def _state_mass_product(a: FloatArray, b: FloatArray, weighted_mass: FloatArray, terms: PointTerms) -> FloatArray:
+    """The mass product of Eq. (44) (:func:`pretwist.operator.mass_product`) of states
+    (m, n_sub, points, 8) at the collocation stations, with M times the weights (n_sub·points,)."""
+
+    def fields(y: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        flat = y.reshape(y.shape[0], -1, 8)
+        return flat[..., 0], flat[..., 4], _end_quantities(y)
+
+    return mass_product(fields(a), fields(b), weighted_mass, np.where(terms.held, 0.0, terms.mass))
 
 
 def null_states(model: TransferModel, ends: Ends, lam: float, multiplicity: int) -> FloatArray:
     """States y at the collocation stations of the modes at ``lam``; (m, n_sub, points, 8)."""
     Y = model.fundamental(lam)
     n_nodes = model.elements + 1
-    reduced, keep = _assembled(Y, ends, n_nodes, _end_point_terms(model.beam, lam))
+    reduced, keep = _assembled(Y, BeamOperator.of(model.beam).point_terms(ends), lam, n_nodes)
     # null vectors of the scaled S K S (balanced, so "smallest eigenvalue" means "null"), d = S u
     scale = _static_scale(model, ends)
     w, v = np.linalg.eigh(reduced * scale[:, None] * scale[None, :])
@@ -665,7 +659,8 @@ def rigid_states(model: TransferModel, motions: dict[Plane, FloatArray]) -> Floa
     """States of the rigid motions a + bξ; (n_rigid, n_sub, points, 8)."""
     xi = model.stations()
     rows = []
-    for plane, offset in ((Plane.Z, 0), (Plane.Y, 4)):
+    for plane in (Plane.Z, Plane.Y):
+        offset = 4 * plane.index  # the plane's (value, slope) rows of the state
         basis = motions[plane]
         for a, b in basis if basis.shape[0] < 2 else np.eye(2):
             y = np.zeros(xi.shape + (8,))
@@ -761,10 +756,11 @@ def _point_loads(
     g2 = ends.gamma2
     jumps = []
     for at, p_w, q_v in points:
-        if at in (0.0, 1.0):
-            w, v = (1, 3) if at == 0.0 else (5, 7)
-            rhs_boundary[w] += g2[w] * p_w
-            rhs_boundary[v] += g2[v] * q_v
+        if at in (0.0, 1.0):  # the end forces: F* on the translations W(end), V(end)
+            for q in BOUNDARY_QUANTITIES:
+                if q.end == at and q.kind is QuantityKind.TRANSLATION:
+                    i = q.index - 1
+                    rhs_boundary[i] += g2[i] * (p_w if q.plane is Plane.Z else q_v)
         else:
             jumps.append((at, p_w, q_v))
     return rhs_boundary, jumps
@@ -918,8 +914,8 @@ def _shooting_solve(
     if point is not None:  # a point stiffness on quantity i joins its spring: γ1 q + γ2 k q − γ2 force
         b0, b1 = b0.copy(), b1.copy()
         g2 = ends.gamma2
-        for i, state in enumerate(_QUANTITY_STATE):
-            (b0 if i < 4 else b1)[i, state] += g2[i] * point[i]
+        for q in BOUNDARY_QUANTITIES:
+            (b0, b1)[q.end][q.index - 1, q.state] += g2[q.index - 1] * point[q.index - 1]
     rows = slice(8 * n, 8 * n + 8)
     A[rows, 0:8] = b0
     A[rows, 8 * n : 8 * n + 8] = b1
@@ -939,7 +935,7 @@ def transfer_shapes(ends: Ends, lam: FloatArray, error: FloatArray, model: Trans
     blocks: list[FloatArray] = []
     clusters: list[tuple[int, int]] = []
     if rigid:
-        blocks.append(rigid_states(model, model.beam.rigid_body_motions(ends)))
+        blocks.append(rigid_states(model, BeamOperator.of(model.beam).rigid_motions(ends)))
     freq = np.sqrt(np.maximum(lam, 0.0))
     i = rigid
     while i < lam.size:
@@ -952,17 +948,16 @@ def transfer_shapes(ends: Ends, lam: FloatArray, error: FloatArray, model: Trans
         i = j
     states = np.concatenate(blocks, axis=0)  # (n, n_sub, points, 8)
     # the mass product of the operator (Eq. 44), at the collocation stations
-    kinetic = [(quadrature_weights(model) * c, STATE_INDEX[a], STATE_INDEX[b])
-               for c, a, b in mass_terms(BeamOperator.of(model.beam).at(model.stations()))]  # fmt: skip
-
-    _, end_mass = BeamOperator.of(model.beam).end_terms()
+    operator = BeamOperator.of(model.beam)
+    weighted_mass = (quadrature_weights(model) * operator.at(model.stations()).M).ravel()
+    terms = operator.point_terms(ends)
 
     def mass_gram(block: FloatArray) -> FloatArray:  # with the end masses' terms (Eq. 44 with them)
-        q = _end_quantities(block)
-        return _energy_gram(kinetic, block, block) + (q * end_mass) @ q.T
+        return _state_mass_product(block, block, weighted_mass, terms)
 
     def share_w(block: FloatArray) -> FloatArray:  # ∫ M Wₐ W_b: the W plane's share
-        return _energy_gram([t for t in kinetic if t[1] == 0], block, block)
+        w = block.reshape(block.shape[0], -1, 8)[..., 0]
+        return np.asarray((w * weighted_mass) @ w.T, dtype=float)
 
     # mass-orthonormalise: rigid motions among themselves, each cluster among itself, scale the rest
     groups = ([(0, rigid)] if rigid else []) + clusters
