@@ -227,7 +227,8 @@ def test_check_reports_how_far_the_files_polynomials_are_from_the_shapes(capsys)
     """Each deviation is recomputed here from the file's coefficients and the mode shapes."""
     from pretwist import Ends, natural_frequencies
     from pretwist.elastodyn import blade_beam, read_blade_file
-    from pretwist.identification import FIT_STATIONS, flap_fractions, mode_labels
+    from pretwist.identification import flap_fractions, mode_labels
+    from pretwist.polynomials import FIT_STATIONS
 
     check = _json(["elastodyn", str(DATA), "--length", "61.5", "--check", "--json"], capsys)["check"]
     blade = read_blade_file(DATA)

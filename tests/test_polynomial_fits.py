@@ -15,7 +15,7 @@ import pytest
 
 from pretwist import Beam, Ends, natural_frequencies
 from pretwist.cli import main
-from pretwist.identification import elastodyn_polynomials
+from pretwist.polynomials import elastodyn_polynomials
 
 CANTILEVER = Ends.from_restraints(left="clamped", right="free")
 

@@ -16,7 +16,8 @@ from nrel_blade import DATA, MAIN, nrel_columns
 from pretwist import Beam, Ends, natural_frequencies
 from pretwist.cli import main
 from pretwist.elastodyn import blade_beam, mode_polynomial, read_blade_file, read_main_file
-from pretwist.identification import FIT_STATIONS, flap_fractions, mode_labels
+from pretwist.identification import flap_fractions, mode_labels
+from pretwist.polynomials import FIT_STATIONS
 
 CANTILEVER = Ends.from_restraints(left="clamped", right="free")
 # cantilever roots βL of cos βL cosh βL = −1

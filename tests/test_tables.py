@@ -18,7 +18,7 @@ from conftest import assert_cli_rejects
 from nrel_blade import dimensionless, nrel_columns, resampled
 from pretwist import Beam, Ends, InvalidInputError, natural_frequencies, shifting_functions
 from pretwist._galerkin import Discretisation, SampledBeam, assemble
-from pretwist.modes import _sturm_missed
+from pretwist._galerkin_modes import sturm_missed as _sturm_missed
 from shooting_reference import refine_roots, static_states
 
 FLOOR = 2e-14  # the shooting reference moves by < 1e-15 between rtol 1e-12 and 3e-14 (measured); 20x that

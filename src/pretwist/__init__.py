@@ -20,9 +20,9 @@ from .errors import (
     ResonanceError,
     StaticallySingularError,
 )
-from .excitation import Excitation, InitialConditions, PointLoad
+from .excitation import Excitation, HarmonicLoads, HarmonicPoint, InitialConditions, PointLoad
 from .expressions import Expression, parse_expression
-from .harmonic import HarmonicLoads, HarmonicPoint, HarmonicResponse, frequency_response, harmonic_response
+from .harmonic import HarmonicResponse, frequency_response, harmonic_response
 from .laws import Interpolation, Law, LawKind, as_law
 from .modes import MAX_MODES, EigenSolver, GalerkinSolver, Modes, ModeShapes, TransferSolver, natural_frequencies
 from .problems import HarmonicProblem, ModalProblem, TransientProblem

@@ -276,3 +276,28 @@ class ModalQuadrature:
     def load_projection(self, p: FloatArray, q: FloatArray) -> FloatArray:
         """∫ (Ŵₙ p + V̂ₙ q) dξ for loads p, q at the points, (n_q, ...) → (n_modes, ...)."""
         return np.asarray((self.shape_w * self.weights) @ p + (self.shape_v * self.weights) @ q)
+
+
+def first_modes(modes: Modes, count: int) -> Modes:
+    """The first ``count`` of ``modes``."""
+    return Modes(
+        beam=modes.beam,
+        ends=modes.ends,
+        frequencies=modes.frequencies[:count].copy(),
+        error_estimate=modes.error_estimate[:count].copy(),
+        rigid_body_modes=min(modes.rigid_body_modes, count),
+        method=modes.method,
+        resolution=modes.resolution,
+        _shapes=_TruncatedShapes(modes._shapes, count),
+    )
+
+
+@dataclass(frozen=True)
+class _TruncatedShapes:
+    shapes: _Shapes
+    count: int
+
+    def __call__(self, xi: FloatArray, derived: bool = True) -> ModeShapes:
+        full = self.shapes(xi, derived)
+        return ModeShapes(*(field[: self.count] for field in full))
+

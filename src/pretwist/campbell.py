@@ -38,6 +38,7 @@ from ._galerkin import SampledBeam, assemble
 from ._modal import ModalQuadrature
 from ._values import freeze_arrays
 from .beam import Beam
+from .defaults import MODE_TOLERANCE
 from .ends import Ends
 from .errors import InvalidInputError
 from .identification import mode_labels, quadrature_flap_fractions
@@ -133,7 +134,7 @@ def campbell_diagram(
     hub_radius: float = 0.0,
     precone: float = 0.0,
     method: str = "galerkin",
-    tolerance: float = 1e-11,
+    tolerance: float = MODE_TOLERANCE,
     progress: Callable[[int], object] | None = None,
 ) -> Campbell:
     """The first ``count`` modes of ``beam`` tracked across the rotor ``speeds`` η (increasing).
@@ -208,22 +209,22 @@ def _shared_model(
     """Solver of any speed η ≤ ``top_speed`` on the Galerkin model converged at the top speed,
     assembled once; None where one model cannot serve every speed (zero-frequency modes,
     whose number changes with the speed)."""
-    from .modes import (
-        _canonical_degenerate,
-        _full_mass,
-        _GalerkinShapes,
-        _sturm_missed,
+    from ._galerkin_modes import (
+        GalerkinShapes,
+        canonical_degenerate,
         eigen_shift,
-        natural_frequencies,
+        full_mass,
         nested_estimate,
         stable_modes,
+        sturm_missed,
     )
+    from .modes import natural_frequencies
 
     top, still = rotating(top_speed), rotating(0.0)
     if BeamOperator.of(top).rigid_count(ends) or BeamOperator.of(still).rigid_count(ends):
         return None
     shapes = natural_frequencies(top, ends, count, tolerance=tolerance)._shapes
-    if not isinstance(shapes, _GalerkinShapes):  # (a Sylvester recount truncated a larger solve)
+    if not isinstance(shapes, GalerkinShapes):  # (a Sylvester recount truncated a larger solve)
         return None
     disc, step, sigma = shapes.disc, shapes.step, eigen_shift(top)
     # relative dofs on clusters of short elements (close table stations), as the solve that chose
@@ -234,7 +235,7 @@ def _shared_model(
     change = Kt - K0
     nodal = SampledBeam.of(still, disc) if base.is_relative else base
     nodal_mass, nodal_free = assemble(nodal, ends)[1:] if base.is_relative else (M, free)
-    full_mass = _full_mass(nodal_mass, nodal_free, disc.size)
+    mass_matrix = full_mass(nodal_mass, nodal_free, disc.size)
     points = np.concatenate([g.points.ravel() for g in nodal.groups])
     weights = np.concatenate([g.weights.ravel() for g in nodal.groups])
     mass = np.concatenate([(g.weights * g.coefficients.M).ravel() for g in nodal.groups])
@@ -256,11 +257,11 @@ def _shared_model(
         K = K0 + fraction * change
         lam, full = stable_modes(rotating(speed), sampled, ends, K, M, free, count, sigma, 0)
         freq, error, _, _, floor = nested_estimate(sampled, ends, full, lam, step, sigma, 0)
-        if np.any(error > np.maximum(tolerance * freq, 2 * floor)) or _sturm_missed(K, M, freq, error):
+        if np.any(error > np.maximum(tolerance * freq, 2 * floor)) or sturm_missed(K, M, freq, error):
             raise _ModelTooCoarseError
         full = sampled.to_nodal(full)
         # equal frequencies (flap and edge of equal rigidities at rest): the canonical W/V split
-        full = _canonical_degenerate(full, freq, error, full_mass, disc, 0)
+        full = canonical_degenerate(full, freq, error, mass_matrix, disc, 0)
         quadrature = ModalQuadrature(
             points, weights, mass, displacements(full, 0), displacements(full, 1), full[:, boundary], sampled.end_mass
         )

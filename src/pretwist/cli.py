@@ -24,11 +24,13 @@ from . import __version__
 from ._cli_support import check_output, format_table, parse_grid, progress_bar, to_json, write_atomically
 from .beam import Beam
 from .control import control, search_controls
+from .defaults import HARMONIC_TOLERANCE, MODE_TOLERANCE, TRANSIENT_TOLERANCE
 from .ends import QUANTITY_NAMES, Ends
 from .errors import ConvergenceError, InvalidInputError, PretwistError
 from .harmonic import frequency_response
-from .identification import flap_fractions, modal_report, mode_labels
+from .identification import flap_fractions, mode_labels
 from .modes import MAX_MODES, Modes, natural_frequencies
+from .polynomials import modal_report
 from .problem import Problem, load_problem
 from .problems import ModalProblem
 from .statics import shifting_functions, stiffness_matrix
@@ -79,7 +81,10 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--count", default="6", help=f"number of modes, 1..{MAX_MODES} (default 6)")
     p.add_argument("--xi", default="0:1:0.1", help="stations: a list 0,0.5,1 or a range start:stop:step")
     p.add_argument("--method", default="galerkin", choices=["galerkin", "transfer"], help="eigen-solver")
-    p.add_argument("--tolerance", default="1e-11", help="relative accuracy of each frequency (default 1e-11)")
+    p.add_argument(
+        "--tolerance", default=f"{MODE_TOLERANCE:g}",
+        help=f"relative accuracy of each frequency (default {MODE_TOLERANCE:g})",
+    )  # fmt: skip
     p.add_argument("--plot", metavar="PNG", help="draw W and V of each mode to this PNG file")
     p.add_argument("--csv", metavar="CSV", help="write the shapes (span position, W, V, slopes) of every mode")
     p.add_argument(
@@ -118,7 +123,11 @@ def _build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--tau", default="0:5:0.5", help="response: instants (seconds for SI problems), list or range")
     p.add_argument("--method", help="modes: galerkin or transfer; harmonic: direct or modal")
-    p.add_argument("--tolerance", help="relative accuracy (defaults: modes 1e-11, harmonic 1e-8, response 1e-6)")
+    p.add_argument(
+        "--tolerance",
+        help=f"relative accuracy (defaults: modes {MODE_TOLERANCE:g}, harmonic {HARMONIC_TOLERANCE:g}, "
+        f"response {TRANSIENT_TOLERANCE:g})",
+    )
     p.add_argument("--modes", default=None, help="harmonic (modal), response: number of modes")
     p.add_argument("--scheduler", metavar="tcp://HOST:8786", help="run on this Dask scheduler (default: local workers)")
     p.add_argument("--workers", default=None, help="local worker processes (default: one per core)")
@@ -161,7 +170,10 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--xi", default="0:1:0.1", help="stations: a list or a range start:stop:step")
     p.add_argument("--tau", default="0:5:0.05", help="instants: a list or a range start:stop:step")
     p.add_argument("--modes", default=None, help="number of modes (default: chosen to meet --tolerance)")
-    p.add_argument("--tolerance", default="1e-6", help="relative truncation tolerance (default 1e-6)")
+    p.add_argument(
+        "--tolerance", default=f"{TRANSIENT_TOLERANCE:g}",
+        help=f"relative truncation tolerance (default {TRANSIENT_TOLERANCE:g})",
+    )  # fmt: skip
     _damping_argument(p)
     _eigen_arguments(p, method="--method")
     p.add_argument("--plot", metavar="PNG", help="draw W and V over (xi, tau) to this PNG file")
@@ -174,7 +186,10 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--xi", default="0:1:0.1", help="stations: a list or a range start:stop:step")
     p.add_argument("--method", default="direct", choices=["direct", "modal"], help="direct BVP (exact) or modal series")
     p.add_argument("--modes", default=None, help="modal series: number of modes (default: chosen to meet --tolerance)")
-    p.add_argument("--tolerance", default="1e-8", help="relative accuracy of the amplitudes (default 1e-8)")
+    p.add_argument(
+        "--tolerance", default=f"{HARMONIC_TOLERANCE:g}",
+        help=f"relative accuracy of the amplitudes (default {HARMONIC_TOLERANCE:g})",
+    )  # fmt: skip
     _damping_argument(p)
     _eigen_arguments(p, method="--eigensolver")
     p.add_argument("--band", help="sweep omega over a list or range start:stop:step (modal series)")
@@ -190,7 +205,10 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--xi", default="0:1:0.1", help="stations of the controlled response")
     p.add_argument("--method", default="direct", choices=["direct", "modal"], help="direct BVP (exact) or modal series")
     p.add_argument("--modes", default=None, help="modal series: number of modes (default: chosen to meet --tolerance)")
-    p.add_argument("--tolerance", default="1e-8", help="relative accuracy of the amplitudes (default 1e-8)")
+    p.add_argument(
+        "--tolerance", default=f"{HARMONIC_TOLERANCE:g}",
+        help=f"relative accuracy of the amplitudes (default {HARMONIC_TOLERANCE:g})",
+    )  # fmt: skip
     _eigen_arguments(p, method="--eigensolver")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=_run_control)
@@ -250,7 +268,8 @@ def _eigen_arguments(p: argparse.ArgumentParser, *, method: str) -> None:
         help="eigen-solver of the modes (default galerkin)",
     )  # fmt: skip
     p.add_argument(
-        "--mode-tolerance", default="1e-11", help="relative accuracy of each natural frequency (default 1e-11)"
+        "--mode-tolerance", default=f"{MODE_TOLERANCE:g}",
+        help=f"relative accuracy of each natural frequency (default {MODE_TOLERANCE:g})",
     )
 
 
@@ -617,7 +636,7 @@ def _run_report(args: argparse.Namespace) -> str:
 
 def _run_elastodyn(args: argparse.Namespace) -> str:
     from .elastodyn import blade_beam, polynomial_text, read_blade_file, write_polynomials
-    from .identification import elastodyn_polynomials, modes_for_polynomials, polynomial_check
+    from .polynomials import elastodyn_polynomials, modes_for_polynomials, polynomial_check
 
     out = args.blade if args.in_place and not args.out else args.out
     if not (out or args.check or args.diff):
@@ -786,7 +805,7 @@ def _run_harmonic(args: argparse.Namespace) -> str:
         band = parse_grid(args.band, field="--band", lower=0.0, upper=None)
         hertz = band
         if scaling is not None:  # an SI problem: --band is in Hz
-            band = 2 * np.pi * band * scaling.time
+            band = scaling.frequency(band)
         w, v = frequency_response(
             problem.beam, ends, band, problem.harmonic, xi, damping=problem.damping, tolerance=tolerance, modes=modes,
             **_eigen_options(args),  # type: ignore[arg-type]
@@ -828,7 +847,7 @@ def _run_harmonic(args: argparse.Namespace) -> str:
             payload.update({"x": xi * unit, "W": w.real * unit, "V": v.real * unit, "units": "SI (m)"})
             if np.any(w.imag) or np.any(v.imag):
                 payload.update({"W_cos": w.imag * unit, "V_cos": v.imag * unit})
-            payload["frequency_hz"] = omega / (2 * np.pi * scaling.time)
+            payload["frequency_hz"] = float(scaling.hertz(omega))
         return to_json(payload)
     head = (
         f"steady harmonic response at omega = {omega:g} ({r.method}, error estimate {r.truncation_estimate:.2g}); "

@@ -31,7 +31,8 @@ from ._values import freeze_arrays
 from .beam import Beam
 from .ends import Ends
 from .errors import InvalidInputError
-from .harmonic import HarmonicLoads, HarmonicResponse, _ModalEvaluator, harmonic_response
+from .excitation import HarmonicLoads
+from .harmonic import HarmonicResponse, _ModalEvaluator, harmonic_response
 
 __all__ = ["Control", "control", "search_controls"]
 

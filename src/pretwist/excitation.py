@@ -14,6 +14,7 @@ act at any ξ0 with their own time functions.  Initial conditions are laws of ξ
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
@@ -25,7 +26,7 @@ from .errors import InvalidInputError
 from .laws import Law, as_law
 from .timefunctions import SpaceTimeFunction, TimeFunction, as_space_time_function, as_time_function
 
-__all__ = ["Excitation", "PointLoad", "InitialConditions"]
+__all__ = ["Excitation", "PointLoad", "InitialConditions", "HarmonicLoads", "HarmonicPoint"]
 
 FloatArray = NDArray[np.float64]
 
@@ -156,3 +157,89 @@ class InitialConditions:
     def is_zero(self) -> bool:
         laws = (self.W0, self.V0, self.W0_rate, self.V0_rate)
         return all(law.is_zero for law in laws)
+
+
+# --- the steady harmonic loads (Eqs. 56–63): amplitudes of e^{iϖτ} ---------------------------
+
+
+@dataclass(frozen=True, kw_only=True)
+class HarmonicPoint:
+    """Point load amplitudes P̂ (z) and Q̂ (y) at ``at``.
+
+    Examples
+    --------
+    >>> HarmonicPoint(at=0.5, P=0.003).Q
+    0.0
+    """
+
+    at: float
+    P: float = 0.0
+    Q: float = 0.0
+
+    def __post_init__(self) -> None:
+        if isinstance(self.at, bool) or not isinstance(self.at, int | float) or not 0.0 <= float(self.at) <= 1.0:
+            raise InvalidInputError("harmonic.point.at", self.at, "a station in [0, 1]")
+        for name in ("P", "Q"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(float(v)):
+                raise InvalidInputError(f"harmonic.point.{name}", v, "a finite amplitude")
+
+
+def _amplitudes(values: Mapping[object, object] | None, name: str) -> dict[int, float]:
+    out: dict[int, float] = {}
+    for key, value in (values or {}).items():
+        i = input_index(key, f"harmonic.{name}")
+        if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(float(value)):
+            raise InvalidInputError(f"harmonic.{name}.{i}", value, "a finite amplitude")
+        if float(value) != 0.0:
+            out[i] = float(value)
+    return out
+
+
+@dataclass(frozen=True, kw_only=True)
+class HarmonicLoads:
+    """Amplitudes of everything that drives the steady response at ϖ.
+
+    ``F``, ``Fstar``: amplitudes of Fᵢ and F*ᵢ (keys 1..8); ``P``, ``Q``: distributed
+    amplitude laws of ξ; ``points``: point loads.
+
+    Examples
+    --------
+    >>> loads = HarmonicLoads.of(F={2: 1e-3}, points=(HarmonicPoint(at=0.5, P=0.003),))
+    >>> len(loads.points), loads.F
+    (1, {2: 0.001})
+    """
+
+    F: Mapping[int, float] = field(default_factory=dict)
+    Fstar: Mapping[int, float] = field(default_factory=dict)
+    P: Law = field(default_factory=lambda: Law.constant(0.0))
+    Q: Law = field(default_factory=lambda: Law.constant(0.0))
+    points: tuple[HarmonicPoint, ...] = ()
+
+    @classmethod
+    def of(
+        cls,
+        *,
+        F: Mapping[object, object] | None = None,
+        Fstar: Mapping[object, object] | None = None,
+        P: object = 0.0,
+        Q: object = 0.0,
+        points: tuple[HarmonicPoint, ...] = (),
+    ) -> HarmonicLoads:
+        return cls(
+            F=_amplitudes(F, "F"),
+            Fstar=_amplitudes(Fstar, "Fstar"),
+            P=as_law(P, field_name="harmonic.P"),
+            Q=as_law(Q, field_name="harmonic.Q"),
+            points=tuple(points),
+        )
+
+    def boundary_amplitudes(self, ends: Ends) -> FloatArray:
+        """F̂ᵢ = γᵢ₁ Fᵢ + γᵢ₂ F*ᵢ (Eq. 13), shape (8,); refuses contradictory inputs."""
+        ends.check_inputs(dict(self.F), dict(self.Fstar), "harmonic")
+        return ends.boundary_inputs(dict(self.F), dict(self.Fstar))
+
+    @property
+    def has_distributed(self) -> bool:
+        return not (self.P.is_zero and self.Q.is_zero)
+

@@ -22,7 +22,7 @@ and W = Ŵ sin ϖτ, the paper's amplitude.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -32,9 +32,10 @@ from ._modal import ModalQuadrature
 from ._values import freeze_arrays
 from .beam import Beam
 from .damping import FamilyDamping, is_damped, modal_damping
-from .ends import Ends, input_index
+from .defaults import HARMONIC_TOLERANCE, MODE_TOLERANCE
+from .ends import Ends
 from .errors import ConvergenceError, InvalidInputError, ResonanceError, check_tolerance
-from .laws import Law, as_law
+from .excitation import HarmonicLoads, HarmonicPoint
 from .modes import MAX_MODES, EigenSolver, Modes, natural_frequencies
 from .operator import STATE_INDEX, BeamOperator
 from .statics import check_statically_determinate, shifting_functions
@@ -45,86 +46,10 @@ FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
 
 
-@dataclass(frozen=True, kw_only=True)
-class HarmonicPoint:
-    """Point load amplitudes P̂ (z) and Q̂ (y) at ``at``.
-
-    Examples
-    --------
-    >>> HarmonicPoint(at=0.5, P=0.003).Q
-    0.0
-    """
-
-    at: float
-    P: float = 0.0
-    Q: float = 0.0
-
-    def __post_init__(self) -> None:
-        if isinstance(self.at, bool) or not isinstance(self.at, int | float) or not 0.0 <= float(self.at) <= 1.0:
-            raise InvalidInputError("harmonic.point.at", self.at, "a station in [0, 1]")
-        for name in ("P", "Q"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(float(v)):
-                raise InvalidInputError(f"harmonic.point.{name}", v, "a finite amplitude")
 
 
-def _amplitudes(values: Mapping[object, object] | None, name: str) -> dict[int, float]:
-    out: dict[int, float] = {}
-    for key, value in (values or {}).items():
-        i = input_index(key, f"harmonic.{name}")
-        if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(float(value)):
-            raise InvalidInputError(f"harmonic.{name}.{i}", value, "a finite amplitude")
-        if float(value) != 0.0:
-            out[i] = float(value)
-    return out
 
 
-@dataclass(frozen=True, kw_only=True)
-class HarmonicLoads:
-    """Amplitudes of everything that drives the steady response at ϖ.
-
-    ``F``, ``Fstar``: amplitudes of Fᵢ and F*ᵢ (keys 1..8); ``P``, ``Q``: distributed
-    amplitude laws of ξ; ``points``: point loads.
-
-    Examples
-    --------
-    >>> loads = HarmonicLoads.of(F={2: 1e-3}, points=(HarmonicPoint(at=0.5, P=0.003),))
-    >>> len(loads.points), loads.F
-    (1, {2: 0.001})
-    """
-
-    F: Mapping[int, float] = field(default_factory=dict)
-    Fstar: Mapping[int, float] = field(default_factory=dict)
-    P: Law = field(default_factory=lambda: Law.constant(0.0))
-    Q: Law = field(default_factory=lambda: Law.constant(0.0))
-    points: tuple[HarmonicPoint, ...] = ()
-
-    @classmethod
-    def of(
-        cls,
-        *,
-        F: Mapping[object, object] | None = None,
-        Fstar: Mapping[object, object] | None = None,
-        P: object = 0.0,
-        Q: object = 0.0,
-        points: tuple[HarmonicPoint, ...] = (),
-    ) -> HarmonicLoads:
-        return cls(
-            F=_amplitudes(F, "F"),
-            Fstar=_amplitudes(Fstar, "Fstar"),
-            P=as_law(P, field_name="harmonic.P"),
-            Q=as_law(Q, field_name="harmonic.Q"),
-            points=tuple(points),
-        )
-
-    def boundary_amplitudes(self, ends: Ends) -> FloatArray:
-        """F̂ᵢ = γᵢ₁ Fᵢ + γᵢ₂ F*ᵢ (Eq. 13), shape (8,); refuses contradictory inputs."""
-        ends.check_inputs(dict(self.F), dict(self.Fstar), "harmonic")
-        return ends.boundary_inputs(dict(self.F), dict(self.Fstar))
-
-    @property
-    def has_distributed(self) -> bool:
-        return not (self.P.is_zero and self.Q.is_zero)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -211,10 +136,10 @@ def harmonic_response(
     *,
     method: str = "direct",
     damping: float | ArrayLike | FamilyDamping = 0.0,
-    tolerance: float = 1e-8,
+    tolerance: float = HARMONIC_TOLERANCE,
     modes: int | Modes | None = None,
     eigensolver: str | EigenSolver = "galerkin",
-    mode_tolerance: float = 1e-11,
+    mode_tolerance: float = MODE_TOLERANCE,
 ) -> HarmonicResponse:
     """The steady response to ``loads`` at excitation frequency ``omega`` (Eqs. 60–63).
 
@@ -271,7 +196,7 @@ def harmonic_response(
         if is_damped(damping):
             shown = damping.to_dict() if isinstance(damping, FamilyDamping) else np.asarray(damping).tolist()
             raise InvalidInputError("damping", shown, "the direct method is undamped; use method='modal'")
-        from .transfer import harmonic_state
+        from ._collocation import harmonic_state
 
         amplification = _resonance_refusal(beam, ends, omega, modes, _Eigen(eigensolver, mode_tolerance))
 
@@ -296,7 +221,7 @@ class _Eigen:
     """The eigen-solver options of the modal paths: natural_frequencies' method and tolerance."""
 
     method: str | EigenSolver = "galerkin"
-    tolerance: float = 1e-11
+    tolerance: float = MODE_TOLERANCE
 
     def modes(self, beam: Beam, ends: Ends, count: int, start: Modes | None = None) -> Modes:
         return natural_frequencies(beam, ends, count, method=self.method, tolerance=self.tolerance, start=start)
@@ -354,7 +279,8 @@ def _resonance_refusal(
 
 def _count_covering(beam: Beam, ends: Ends, omega: float) -> int:
     """How many modes lie below 1.5 ϖ (Wittrick–Williams count), plus one."""
-    from .transfer import count_below, highest_frequency
+    from ._collocation import highest_frequency
+    from .transfer import count_below
 
     if omega <= 0:
         return 1
@@ -371,10 +297,10 @@ def frequency_response(
     xi: ArrayLike,
     *,
     damping: float | ArrayLike | FamilyDamping = 0.0,
-    tolerance: float = 1e-8,
+    tolerance: float = HARMONIC_TOLERANCE,
     modes: int | Modes | None = None,
     eigensolver: str | EigenSolver = "galerkin",
-    mode_tolerance: float = 1e-11,
+    mode_tolerance: float = MODE_TOLERANCE,
 ) -> tuple[ComplexArray, ComplexArray]:
     """Complex amplitudes Ŵ, V̂ over a band of ϖ by the modal series: (n_omega, n_xi) each.
 
@@ -571,7 +497,7 @@ def _static_load_response(
     their 1/Λ² ~ 1e8, which the series must then cancel to the last digits (it was 26% off);
     at σ² = max(ϖ², 1) the operator K + σ²M is positive definite, and nothing is cancelled.
     """
-    from .transfer import harmonic_state
+    from ._collocation import harmonic_state
 
     return harmonic_state(beam, ends, -shift2, np.zeros(8), loads, 1e-2 * tolerance)
 
@@ -598,7 +524,7 @@ class _BoundaryField:
                 return out
 
             return cls(states, float(shifting.error_estimate) * float(np.max(np.abs(boundary))))
-        from .transfer import boundary_states
+        from ._collocation import boundary_states
 
         evaluate, estimate = boundary_states(beam, ends, -shift2, boundary, 1e-2 * tolerance)
         return cls(evaluate, estimate)

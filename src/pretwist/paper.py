@@ -24,7 +24,7 @@ from .beam import Beam
 from .ends import Ends
 
 if TYPE_CHECKING:
-    from .harmonic import HarmonicLoads
+    from .excitation import HarmonicLoads
     from .response import Transient
 
 __all__ = [
@@ -142,7 +142,7 @@ EXAMPLE3_PRINTED = {
 
 
 def _fig2_load() -> HarmonicLoads:
-    from .harmonic import HarmonicLoads, HarmonicPoint
+    from .excitation import HarmonicLoads, HarmonicPoint
 
     return HarmonicLoads.of(points=(HarmonicPoint(at=0.5, P=0.003),))
 

@@ -23,9 +23,10 @@ import numpy as np
 from ._modal import Modes
 from .beam import Beam
 from .damping import FamilyDamping
+from .defaults import HARMONIC_TOLERANCE, MODE_TOLERANCE, TRANSIENT_TOLERANCE
 from .ends import Ends
-from .excitation import Excitation, InitialConditions
-from .harmonic import HarmonicLoads, HarmonicResponse, harmonic_response
+from .excitation import Excitation, HarmonicLoads, InitialConditions
+from .harmonic import HarmonicResponse, harmonic_response
 from .modes import EigenSolver, natural_frequencies
 from .response import Transient, transient_response
 
@@ -47,7 +48,7 @@ class ModalProblem:
     ends: Ends
     count: int = 10
     method: str | EigenSolver = "galerkin"
-    tolerance: float = 1e-11
+    tolerance: float = MODE_TOLERANCE
 
     def solve(self) -> Modes:
         return natural_frequencies(self.beam, self.ends, self.count, method=self.method, tolerance=self.tolerance)
@@ -73,9 +74,9 @@ class TransientProblem:
     initial: InitialConditions | None = None
     damping: float | tuple[float, ...] | FamilyDamping = 0.0
     modes: int | None = None
-    tolerance: float = 1e-6
+    tolerance: float = TRANSIENT_TOLERANCE
     eigensolver: str | EigenSolver = "galerkin"
-    mode_tolerance: float = 1e-11
+    mode_tolerance: float = MODE_TOLERANCE
 
     def solve(self) -> Transient:
         return transient_response(
@@ -109,10 +110,10 @@ class HarmonicProblem:
     loads: HarmonicLoads
     method: str = "direct"
     damping: float | tuple[float, ...] | FamilyDamping = 0.0
-    tolerance: float = 1e-8
+    tolerance: float = HARMONIC_TOLERANCE
     modes: int | None = None
     eigensolver: str | EigenSolver = "galerkin"
-    mode_tolerance: float = 1e-11
+    mode_tolerance: float = MODE_TOLERANCE
 
     def solve(self) -> HarmonicResponse:
         return harmonic_response(

@@ -39,6 +39,7 @@ from ._modal import ModalQuadrature
 from ._values import freeze_arrays
 from .beam import Beam
 from .damping import FamilyDamping, modal_damping
+from .defaults import MODE_TOLERANCE, TRANSIENT_TOLERANCE
 from .ends import ROTATIONS, Ends, end_quantities
 from .errors import ConvergenceError, InvalidInputError, check_tolerance
 from .excitation import Excitation, InitialConditions
@@ -285,10 +286,10 @@ def transient_response(
     *,
     initial: InitialConditions | None = None,
     modes: int | Modes | None = None,
-    tolerance: float = 1e-6,
+    tolerance: float = TRANSIENT_TOLERANCE,
     damping: float | ArrayLike | FamilyDamping = 0.0,
     eigensolver: str | EigenSolver = "galerkin",
-    mode_tolerance: float = 1e-11,
+    mode_tolerance: float = MODE_TOLERANCE,
 ) -> Transient:
     """Solve the forced vibration problem (3)–(14) at the instants ``tau``.
 
@@ -402,7 +403,7 @@ def _quasi_static(beam: Beam, ends: Ends, excitation: Excitation, shifting: Shif
     the static responses to unit point loads in z and y at each point load's station."""
     if not excitation.points or BeamOperator.of(beam).rigid_count(ends):
         return QuasiStatic(shifting=shifting)
-    from .transfer import static_point_states
+    from ._collocation import static_point_states
 
     units = [(p.at, 1.0, 0.0) if plane == 0 else (p.at, 0.0, 1.0) for p in excitation.points for plane in (0, 1)]
     states, estimate = static_point_states(beam, ends, units, _STATIC_TOLERANCE)

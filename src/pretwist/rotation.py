@@ -23,6 +23,7 @@ import math
 from dataclasses import dataclass
 
 from ._numbers import MAX_SQUARABLE
+from .ends import BOUNDARY_QUANTITIES, Plane, QuantityKind
 from .errors import InvalidInputError
 
 __all__ = ["Rotation", "MAX_SPEED"]
@@ -91,5 +92,9 @@ class EndMass:
 
     def quantities(self) -> tuple[tuple[int, float], ...]:
         """(paper index i of the boundary quantity, its mass): W'·j_W, W·μ, V'·j_V, V·μ at this end."""
-        base = 0 if self.at == 0 else 4
-        return ((base + 1, self.inertia_W), (base + 2, self.mass), (base + 3, self.inertia_V), (base + 4, self.mass))
+        inertia = {Plane.Z: self.inertia_W, Plane.Y: self.inertia_V}
+        return tuple(
+            (q.index, inertia[q.plane] if q.kind is QuantityKind.ROTATION else self.mass)
+            for q in BOUNDARY_QUANTITIES
+            if q.end == self.at
+        )

@@ -407,7 +407,7 @@ def shifting_functions(
     """
     check_statically_determinate(ends, beam)
     if general or not BeamOperator.of(beam).is_classical:
-        from .transfer import static_states  # here: the collocation solvers import scipy.optimize
+        from ._collocation import static_states  # here: the collocation solvers import scipy.optimize
 
         states, estimate, end_error = static_states(beam, ends, np.eye(8), STATIC_TOLERANCE)
         return GeneralShiftingFunctions(

@@ -33,7 +33,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .errors import InvalidInputError
 
-__all__ = ["Scaling", "require_scaling"]
+__all__ = ["Scaling", "require_scaling", "rpm_to_hertz", "rpm_to_rad_per_s"]
 
 FloatArray = NDArray[np.float64]
 
@@ -85,6 +85,15 @@ class Scaling:
         """Dimensionless frequencies Λ in Hz: Λ / (2π t_ref)."""
         return np.asarray(frequency, dtype=float) / (2 * math.pi * self.time)
 
+    def frequency(self, hertz: ArrayLike) -> FloatArray:
+        """Frequencies in Hz as dimensionless Λ (or ϖ): 2π f t_ref, the inverse of :meth:`hertz`.
+
+        >>> s = Scaling(length=2.0, rigidity=4.2e4, mass=15.7)
+        >>> bool(np.isclose(s.hertz(s.frequency(3.5)), 3.5))
+        True
+        """
+        return np.asarray(hertz, dtype=float) * (2 * math.pi * self.time)
+
     def seconds(self, tau: ArrayLike) -> FloatArray:
         return np.asarray(tau, dtype=float) * self.time
 
@@ -131,7 +140,7 @@ class Scaling:
         >>> round(Scaling(length=61.5, rigidity=1.811e10, mass=678.935).eta(12.1), 6)
         0.927938
         """
-        return float(rpm) * 2 * math.pi / 60 * self.time
+        return float(rpm_to_rad_per_s(rpm)) * self.time
 
     def hub_radius(self, metres: float) -> float:
         """δ of a hub radius R [m]: δ = R / L (lengths scale by L, ξ = x / L)."""
@@ -202,3 +211,45 @@ def require_scaling(
             f"beam.with_scaling(Scaling(length=L, rigidity=EI_ref, mass=m_ref)); {instead}",
         )  # fmt: skip
     return scaling
+
+
+def rpm_to_hertz(rpm: ArrayLike) -> FloatArray:
+    """A rotor speed in rpm as a frequency in Hz (revolutions per second; the 1P line).
+
+    Parameters
+    ----------
+    rpm
+        Rotor speeds [rpm].
+
+    Returns
+    -------
+    FloatArray
+        rpm / 60 [Hz].
+
+    Examples
+    --------
+    >>> float(rpm_to_hertz(12.1))
+    0.20166666666666666
+    """
+    return np.asarray(rpm, dtype=float) / 60.0
+
+
+def rpm_to_rad_per_s(rpm: ArrayLike) -> FloatArray:
+    """A rotor speed in rpm as Ω in rad/s: 2π rpm / 60.
+
+    Parameters
+    ----------
+    rpm
+        Rotor speeds [rpm].
+
+    Returns
+    -------
+    FloatArray
+        Ω [rad/s].
+
+    Examples
+    --------
+    >>> round(float(rpm_to_rad_per_s(60.0)), 12)
+    6.283185307179
+    """
+    return np.asarray(rpm, dtype=float) * (2 * math.pi / 60.0)
