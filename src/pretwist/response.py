@@ -510,136 +510,50 @@ def _solve(
     count = modes.count
     zeta = modal_damping(damping, modes)
     freq = modes.frequencies
-    rigid = freq == 0.0
     # split at the point loads too: their static responses have a kink in the third derivative there
     quadrature = ModalQuadrature.of(beam, modes, tuple(p.at for p in excitation.points))
-    xq = quadrature.points
-    # aₙᵢ = ∫ M (Ŵₙ gᵢ + V̂ₙ ḡᵢ) dξ  (Eq. 63 without ϖ²), and the same of the point loads' statics
-    shifting = quasi.shifting
+    a, specs = _participations(ends, excitation, quasi, quadrature, count)
     columns = quasi.columns
-    if shifting is not None or quasi.point_count:
-        g = quasi.evaluate(xq)
-        a = quadrature.mass_projection(g.g.T, g.gbar.T, _end_values(quasi))  # (n_modes, columns)
-    else:
-        a = np.zeros((count, columns))
-    boundary = excitation.boundary(ends)
-    specs = [(i, *spec) for i, spec in boundary.items()]
-    if quasi.point_count:  # the point loads as inputs of their static shapes, columns 9, 10, ...
-        for k, p in enumerate(excitation.points):
-            specs += [(9 + 2 * k, 1.0, p.P, 0.0, None), (10 + 2 * k, 1.0, p.Q, 0.0, None)]
 
     def inputs(s: FloatArray) -> FloatArray:
         """F̄ᵢ(s) of Eq. (13), then the point loads; (columns, n_s)."""
         return _combined_inputs(specs, lambda f: f(s), columns, s.size)
 
     a_boundary = a[:, :8]  # the damping of (46) acts on w̄: only the boundary inputs' terms carry it
-
     lam = -zeta * freq + 1j * freq * np.sqrt(1 - zeta**2)
     kappa = freq**2 + 2 * zeta * freq * lam  # coefficient of aF̄ in the complex forcing
-    stations = np.array([p.at for p in excitation.points])
-    point_w, point_v = (d.T for d in modes.displacements(stations)) if stations.size else (np.zeros((0, count)),) * 2
-
-    def load_projection(s: FloatArray) -> FloatArray:
-        """fₙ(s): distributed and point loads projected on the modes; (n_modes, n_s)."""
-        out = np.zeros((count, s.size))
-        if not (excitation.P.is_zero and excitation.Q.is_zero):
-            out += quadrature.load_projection(
-                excitation.P(xq[:, None], s[None, :]), excitation.Q(xq[:, None], s[None, :])
-            )
-        for k, p in enumerate(excitation.points):
-            if not p.P.is_zero:
-                out += point_w[k][:, None] * p.P(s)[None, :]
-            if not p.Q.is_zero:
-                out += point_v[k][:, None] * p.Q(s)[None, :]
-        return out
+    loads = _load_projection(excitation, modes, quadrature)
 
     def forcing(s: FloatArray) -> NDArray[np.complex128]:
-        return np.asarray(load_projection(s) + (kappa[:, None] * (a_boundary @ inputs(s)[:8])), dtype=complex)
+        return np.asarray(loads(s) + (kappa[:, None] * (a_boundary @ inputs(s)[:8])), dtype=complex)
 
-    # integration grid: the output instants, every sample of a series, and a fine base grid
-    end = float(t[-1])
-    base = np.linspace(0.0, end, 201)  # a floor of 200 intervals; refine_grid splits where needed
-    samples = np.array([b for b in excitation.breakpoints() if 0.0 < b < end])
-    grid = np.unique(np.concatenate([[0.0], t, base, samples]))
+    xq = quadrature.points
     u0 = quadrature.mass_projection(initial.W0(xq), initial.V0(xq), _initial_end_values(beam, initial, rate=False))
     v0 = quadrature.mass_projection(
         initial.W0_rate(xq), initial.V0_rate(xq), _initial_end_values(beam, initial, rate=True)
     )
-    U = np.zeros((count, t.size))
-    Ur = np.zeros((count, t.size))
-    integration = np.zeros(count)
-    if grid.size > 1:
-        target = 1e-2 * tolerance if grid_tolerance is None else grid_tolerance
-        grid, values = _duhamel.refine_grid(grid, forcing, target, passes=_REFINEMENT_PASSES)
-        c, tail = _duhamel.interval_integrals(lam, grid, values)
-        index = np.searchsorted(grid, t)
-        elastic = ~rigid
-        if np.any(elastic):
-            I = _duhamel.accumulate(lam[elastic], grid, c[elastic])[:, index]
-            U[elastic] = I.imag / lam[elastic].imag[:, None]
-            # dI/dτ = G(τ) + λI, and Im G = 2ζΛΛd Σ a F̄ (the damping term's share)
-            Ur[elastic] = (lam[elastic][:, None] * I).imag / lam[elastic].imag[:, None]
-            integration[elastic] = np.sum(tail[elastic], axis=1) / lam[elastic].imag
-        if np.any(rigid):
-            j0, j1 = _duhamel.polynomial_moments(grid, values[rigid].real)
-            U[rigid] = t[None, :] * j0[:, index] - j1[:, index]
-            Ur[rigid] = j0[:, index]
-            integration[rigid] = np.sum(tail[rigid], axis=1) * max(end, 1.0)
-    # homogeneous part and the damping term's boundary value, −2ζΛ a F̄(0) h(τ)
-    decay = np.exp(np.outer(-zeta * freq, t))
-    wd = freq * np.sqrt(1 - zeta**2)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        h = np.where(rigid[:, None], t[None, :], decay * np.sin(np.outer(wd, t)) / np.where(rigid, 1.0, wd)[:, None])
-    cos = decay * np.cos(np.outer(wd, t))
-    homogeneous = np.where(
-        rigid[:, None],
-        u0[:, None] + v0[:, None] * t[None, :],
-        u0[:, None] * cos + (v0 + zeta * freq * u0)[:, None] * h,
-    )
+    target = 1e-2 * tolerance if grid_tolerance is None else grid_tolerance
+    U, Ur, integration, grid = _duhamel_integrals(excitation, t, lam, freq == 0.0, forcing, target)
     fbar0 = a_boundary @ inputs(np.zeros(1))[:8, 0]
-    U = U + homogeneous - (2 * zeta * freq * fbar0)[:, None] * h
-    fbar = inputs(t)  # (8, n_tau)
-    # rates: U_h', h' and the damping share of Im G
-    sin = decay * np.sin(np.outer(wd, t))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ratio = np.where(rigid, 0.0, zeta * freq / np.where(rigid, 1.0, wd))
-        h_rate = np.where(rigid[:, None], 1.0, cos - ratio[:, None] * sin)
-        stiff = np.where(rigid, 0.0, (zeta * freq * v0 + freq**2 * u0) / np.where(rigid, 1.0, wd))
-    homogeneous_rate = np.where(rigid[:, None], v0[:, None], v0[:, None] * cos - stiff[:, None] * sin)
-    Ur = Ur + homogeneous_rate - (2 * zeta * freq * fbar0)[:, None] * h_rate
-    Ur = Ur + (2 * zeta * freq)[:, None] * (a_boundary @ fbar[:8])
-    T = U - a @ fbar
-    modal = T.T
-    # error estimates on the check grid
-    check_w, check_v = modes.displacements(_CHECK)
-    peak = np.maximum(np.max(np.abs(check_w), axis=1), np.max(np.abs(check_v), axis=1))
-    quarter = max(2, count // 4) if count >= 4 else count
-    tail_w = modal[:, -quarter:] @ check_w[-quarter:]
-    tail_v = modal[:, -quarter:] @ check_v[-quarter:]
-    # twice the last quarter's contribution: the remainder of a series whose terms fall like
-    # n⁻⁴ is about 2.3 times the last quarter's share
-    truncation = 2 * float(max(np.max(np.abs(tail_w)), np.max(np.abs(tail_v))))
-    if quasi.point_count:  # the static responses' own error, times the loads
-        truncation += quasi.error_estimate * float(np.sum(np.max(np.abs(fbar[8:]), axis=1)))
-    integration_estimate = float(np.sum(integration * peak))
-    total_w, total_v = modal @ check_w, modal @ check_v
-    if shifting is not None or quasi.point_count:
-        q = quasi.evaluate(_CHECK)
-        total_w, total_v = total_w + fbar.T @ q.g, total_v + fbar.T @ q.gbar
-    scale = max(float(np.max(np.abs(total_w))), float(np.max(np.abs(total_v))))
+    fbar = inputs(t)  # (columns, n_tau)
+    free, free_rate = _free_vibration(t, freq, zeta, u0, v0, fbar0)
+    U = U + free
+    Ur = Ur + free_rate + (2 * zeta * freq)[:, None] * (a_boundary @ fbar[:8])
+    modal = (U - a @ fbar).T
+    truncation, integration_estimate, scale = _estimates(modes, quasi, modal, fbar, integration)
     wanted = 1e-2 * tolerance * max(scale, np.finfo(float).tiny)
     if integration_estimate > wanted:
-        current = 1e-2 * tolerance if grid_tolerance is None else grid_tolerance
-        if current > 1e-15:  # the grid's target was relative to the forcing: tighten it in proportion
+        if target > 1e-15:  # the grid's target was relative to the forcing: tighten it in proportion
             # at least 100x: below the grid floor (200 intervals and the instants) a small step
             # leaves the grid as it is, and the solve is repeated for nothing
-            tighter = max(current * min(wanted / (4 * integration_estimate), 1e-2), 1e-15)
+            tighter = max(target * min(wanted / (4 * integration_estimate), 1e-2), 1e-15)
             return _solve(beam, ends, excitation, initial, t, modes, quasi, tolerance, damping, history, tighter)
         raise ConvergenceError(
             f"the time integration reached {integration_estimate:.3g} (of a response of {scale:.3g}), "
             f"above the target {1e-2 * tolerance:g} relative, after {_REFINEMENT_PASSES} halvings of "
             f"{grid.size - 1} intervals; pass a looser tolerance, or instants of a shorter span"
         )
+    shifting = quasi.shifting
     return Transient(
         beam=beam,
         ends=ends,
@@ -656,5 +570,133 @@ def _solve(
         truncation_estimate=truncation,
         integration_estimate=integration_estimate,
         convergence=history + ((count, truncation),),
-        grid_tolerance=1e-2 * tolerance if grid_tolerance is None else grid_tolerance,
+        grid_tolerance=target,
     )
+
+
+def _participations(
+    ends: Ends, excitation: Excitation, quasi: QuasiStatic, quadrature: ModalQuadrature, count: int
+) -> tuple[FloatArray, list[_InputSpec]]:
+    """aₙᵢ = ∫ M (Ŵₙ gᵢ + V̂ₙ ḡᵢ) dξ (Eq. 63 without ϖ²), and the same of the point loads' static
+    shapes, (n_modes, columns); and the inputs (i, γᵢ₁, Fᵢ, γᵢ₂, F*ᵢ) of every column."""
+    if quasi.shifting is not None or quasi.point_count:
+        g = quasi.evaluate(quadrature.points)
+        a = quadrature.mass_projection(g.g.T, g.gbar.T, _end_values(quasi))  # (n_modes, columns)
+    else:
+        a = np.zeros((count, quasi.columns))
+    specs: list[_InputSpec] = [(i, *spec) for i, spec in excitation.boundary(ends).items()]
+    if quasi.point_count:  # the point loads as inputs of their static shapes, columns 9, 10, ...
+        for k, p in enumerate(excitation.points):
+            specs += [(9 + 2 * k, 1.0, p.P, 0.0, None), (10 + 2 * k, 1.0, p.Q, 0.0, None)]
+    return a, specs
+
+
+def _load_projection(
+    excitation: Excitation, modes: Modes, quadrature: ModalQuadrature
+) -> Callable[[FloatArray], FloatArray]:
+    """s ↦ fₙ(s): the distributed and point loads projected on the modes; (n_modes, n_s)."""
+    xq = quadrature.points
+    stations = np.array([p.at for p in excitation.points])
+    count = modes.count
+    point_w, point_v = (d.T for d in modes.displacements(stations)) if stations.size else (np.zeros((0, count)),) * 2
+
+    def projection(s: FloatArray) -> FloatArray:
+        out = np.zeros((count, s.size))
+        if not (excitation.P.is_zero and excitation.Q.is_zero):
+            out += quadrature.load_projection(
+                excitation.P(xq[:, None], s[None, :]), excitation.Q(xq[:, None], s[None, :])
+            )
+        for k, p in enumerate(excitation.points):
+            if not p.P.is_zero:
+                out += point_w[k][:, None] * p.P(s)[None, :]
+            if not p.Q.is_zero:
+                out += point_v[k][:, None] * p.Q(s)[None, :]
+        return out
+
+    return projection
+
+
+def _duhamel_integrals(
+    excitation: Excitation, t: FloatArray, lam: NDArray[np.complex128], rigid: NDArray[np.bool_],
+    forcing: Callable[[FloatArray], NDArray[np.complex128]], target: float,
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:  # fmt: skip
+    """Duhamel's integral of the modal forcing (Eq. 50) and its rate at the instants ``t``, on a
+    grid refined to ``target``; returns U, U' (n_modes, n_tau), each mode's integration error
+    estimate (n_modes,) and the grid.  Rigid modes (λ = 0) integrate twice exactly."""
+    count = lam.size
+    # integration grid: the output instants, every sample of a series, and a fine base grid
+    end = float(t[-1])
+    base = np.linspace(0.0, end, 201)  # a floor of 200 intervals; refine_grid splits where needed
+    samples = np.array([b for b in excitation.breakpoints() if 0.0 < b < end])
+    grid = np.unique(np.concatenate([[0.0], t, base, samples]))
+    U = np.zeros((count, t.size))
+    Ur = np.zeros((count, t.size))
+    integration = np.zeros(count)
+    if grid.size > 1:
+        grid, values = _duhamel.refine_grid(grid, forcing, target, passes=_REFINEMENT_PASSES)
+        c, tail = _duhamel.interval_integrals(lam, grid, values)
+        index = np.searchsorted(grid, t)
+        elastic = ~rigid
+        if np.any(elastic):
+            I = _duhamel.accumulate(lam[elastic], grid, c[elastic])[:, index]
+            U[elastic] = I.imag / lam[elastic].imag[:, None]
+            # dI/dτ = G(τ) + λI, and Im G = 2ζΛΛd Σ a F̄ (the damping term's share)
+            Ur[elastic] = (lam[elastic][:, None] * I).imag / lam[elastic].imag[:, None]
+            integration[elastic] = np.sum(tail[elastic], axis=1) / lam[elastic].imag
+        if np.any(rigid):
+            j0, j1 = _duhamel.polynomial_moments(grid, values[rigid].real)
+            U[rigid] = t[None, :] * j0[:, index] - j1[:, index]
+            Ur[rigid] = j0[:, index]
+            integration[rigid] = np.sum(tail[rigid], axis=1) * max(end, 1.0)
+    return U, Ur, integration, grid
+
+
+def _free_vibration(
+    t: FloatArray, freq: FloatArray, zeta: FloatArray, u0: FloatArray, v0: FloatArray, fbar0: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """The homogeneous part from U(0) = u0, U'(0) = v0 and the damping term's boundary value
+    −2ζΛ a F̄(0) h(τ), and their rates; (n_modes, n_tau) each."""
+    rigid = freq == 0.0
+    decay = np.exp(np.outer(-zeta * freq, t))
+    wd = freq * np.sqrt(1 - zeta**2)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        h = np.where(rigid[:, None], t[None, :], decay * np.sin(np.outer(wd, t)) / np.where(rigid, 1.0, wd)[:, None])
+    cos = decay * np.cos(np.outer(wd, t))
+    homogeneous = np.where(
+        rigid[:, None],
+        u0[:, None] + v0[:, None] * t[None, :],
+        u0[:, None] * cos + (v0 + zeta * freq * u0)[:, None] * h,
+    )
+    # rates: U_h', h'
+    sin = decay * np.sin(np.outer(wd, t))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.where(rigid, 0.0, zeta * freq / np.where(rigid, 1.0, wd))
+        h_rate = np.where(rigid[:, None], 1.0, cos - ratio[:, None] * sin)
+        stiff = np.where(rigid, 0.0, (zeta * freq * v0 + freq**2 * u0) / np.where(rigid, 1.0, wd))
+    homogeneous_rate = np.where(rigid[:, None], v0[:, None], v0[:, None] * cos - stiff[:, None] * sin)
+    damping_term = (2 * zeta * freq * fbar0)[:, None]
+    return homogeneous - damping_term * h, homogeneous_rate - damping_term * h_rate
+
+
+def _estimates(
+    modes: Modes, quasi: QuasiStatic, modal: FloatArray, fbar: FloatArray, integration: FloatArray
+) -> tuple[float, float, float]:
+    """The truncation and integration error estimates on the check grid, and the response's peak."""
+    count = modes.count
+    check_w, check_v = modes.displacements(_CHECK)
+    peak = np.maximum(np.max(np.abs(check_w), axis=1), np.max(np.abs(check_v), axis=1))
+    quarter = max(2, count // 4) if count >= 4 else count
+    tail_w = modal[:, -quarter:] @ check_w[-quarter:]
+    tail_v = modal[:, -quarter:] @ check_v[-quarter:]
+    # twice the last quarter's contribution: the remainder of a series whose terms fall like
+    # n⁻⁴ is about 2.3 times the last quarter's share
+    truncation = 2 * float(max(np.max(np.abs(tail_w)), np.max(np.abs(tail_v))))
+    if quasi.point_count:  # the static responses' own error, times the loads
+        truncation += quasi.error_estimate * float(np.sum(np.max(np.abs(fbar[8:]), axis=1)))
+    integration_estimate = float(np.sum(integration * peak))
+    total_w, total_v = modal @ check_w, modal @ check_v
+    if quasi.shifting is not None or quasi.point_count:
+        q = quasi.evaluate(_CHECK)
+        total_w, total_v = total_w + fbar.T @ q.g, total_v + fbar.T @ q.gbar
+    scale = max(float(np.max(np.abs(total_w))), float(np.max(np.abs(total_v))))
+    return truncation, integration_estimate, scale
