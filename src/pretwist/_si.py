@@ -191,51 +191,12 @@ def _elastodyn_beam(
 def parse_si_beam(table: Mapping[str, Any], base: Path | None) -> tuple[Beam, Scaling, FamilyDamping | None]:
     """The beam and scaling of an SI ``[beam]`` table (see the module docstring), and the modal
     damping of an ElastoDyn deck's blade file (None for other beams)."""
-    unknown = set(table) - SI_BEAM_KEYS - {"units_of"}
-    if unknown:
-        key = sorted(unknown)[0]
-        raise InvalidInputError(
-            f"beam.{key}", table[key], f"unknown key; an SI beam law is one of {', '.join(sorted(SI_BEAM_KEYS))}"
-        )
-    if "length" not in table:
-        raise InvalidInputError("beam.length", None, 'an SI beam needs its length in metres (units = "SI")')
-    length = _positive(table["length"], "beam.length")
+    length = _si_length(table)
     if "elastodyn" in table:
         return _elastodyn_beam(table, length, base)
     if "structural_twist" in table:
         raise InvalidInputError("beam.structural_twist", table["structural_twist"], "only with elastodyn = ...")
-    laws: dict[str, _Law] = {}
-    if "table" in table:
-        laws.update(_csv_laws(table["table"], length, base, table.get("units_of", {})))
-    for name in ("EI1", "EI2", "mass"):
-        if name in table:
-            laws[name] = _Law(table[name], f"beam.{name}", length)
-    if "E" in table:
-        for name in ("I1", "I2"):
-            if name not in table:
-                raise InvalidInputError(f"beam.{name}", None, "E needs both I1 and I2 (m^4)")
-        e = _Law(table["E"], "beam.E", length)
-        laws["EI1"] = _product(e, _Law(table["I1"], "beam.I1", length), "beam.EI1")
-        laws["EI2"] = _product(e, _Law(table["I2"], "beam.I2", length), "beam.EI2")
-    if "rho" in table:
-        if "area" not in table:
-            raise InvalidInputError("beam.area", None, "rho needs the section area (m^2)")
-        laws["mass"] = _product(
-            _Law(table["rho"], "beam.rho", length), _Law(table["area"], "beam.area", length), "beam.mass"
-        )
-    if "twist" in table and "twist_deg" in table:
-        raise InvalidInputError("beam.twist", table["twist"], "give twist (rad) or twist_deg (deg), not both")
-    if "twist" in table:
-        laws["twist"] = _Law(table["twist"], "beam.twist", length)
-    if "twist_deg" in table:
-        laws["twist"] = _Law(table["twist_deg"], "beam.twist_deg", length, unit=math.pi / 180)
-    for name, what in (
-        ("EI1", "EI1 (N m^2), or E and I1"),
-        ("EI2", "EI2 (N m^2), or E and I2"),
-        ("mass", "mass (kg/m), or rho and area"),
-    ):
-        if name not in laws:
-            raise InvalidInputError(f"beam.{name}", None, f"an SI beam needs {what}")
+    laws = _si_laws(table, length, base)
     twist = laws.get("twist")
     if twist is not None and twist.kind == "table" and np.max(np.abs(twist.values)) > 2 * math.pi:
         raise InvalidInputError(
@@ -249,15 +210,7 @@ def parse_si_beam(table: Mapping[str, Any], base: Path | None) -> tuple[Beam, Sc
             "beam.EI1" if rigidity <= 0 else "beam.mass", min(rigidity, mass), "positive at the root (the reference)"
         )
     scaling = Scaling(length=length, rigidity=rigidity, mass=mass)
-    try:
-        beam = Beam.principal(
-            B1=laws["EI1"].scaled(rigidity), B2=laws["EI2"].scaled(rigidity),
-            twist=twist.scaled(1.0) if twist is not None else 0.0, M=laws["mass"].scaled(mass),
-            interpolation=table.get("interpolation", "linear"),
-        )  # fmt: skip
-    except InvalidInputError as exc:  # the dimensionless beam's names, B1 and M, are not what the file says
-        named = {"B1": laws["EI1"], "B2": laws["EI2"], "M": laws["mass"], **({"twist": twist} if twist else {})}
-        raise _as_written(exc, {f"beam.{k}": law.field for k, law in named.items()}) from None
+    beam = _si_principal(table, laws, rigidity, mass)
     if twist is not None and twist.kind != "table":
         theta = np.abs(beam.twist(np.linspace(0, 1, 201))) if beam.twist is not None else np.zeros(1)
         if np.max(theta) > 2 * math.pi:
@@ -267,6 +220,79 @@ def parse_si_beam(table: Mapping[str, Any], base: Path | None) -> tuple[Beam, Sc
                 "twist in radians, |twist| <= 2 pi (these look like degrees: give twist_deg)",
             )
     return beam.with_scaling(scaling), scaling, None
+
+
+def _si_length(table: Mapping[str, Any]) -> float:
+    """The length [m] of an SI ``[beam]`` table, once its keys are known ones."""
+    unknown = set(table) - SI_BEAM_KEYS - {"units_of"}
+    if unknown:
+        key = sorted(unknown)[0]
+        raise InvalidInputError(
+            f"beam.{key}", table[key], f"unknown key; an SI beam law is one of {', '.join(sorted(SI_BEAM_KEYS))}"
+        )
+    if "length" not in table:
+        raise InvalidInputError("beam.length", None, 'an SI beam needs its length in metres (units = "SI")')
+    return _positive(table["length"], "beam.length")
+
+
+def _si_laws(table: Mapping[str, Any], length: float, base: Path | None) -> dict[str, _Law]:
+    """The SI laws EI1, EI2, mass (required) and twist of a ``[beam]`` table: from its CSV table,
+    its own keys, E·I and ρ·A, and twist or twist_deg."""
+    laws: dict[str, _Law] = {}
+    if "table" in table:
+        laws.update(_csv_laws(table["table"], length, base, table.get("units_of", {})))
+    for name in ("EI1", "EI2", "mass"):
+        if name in table:
+            laws[name] = _Law(table[name], f"beam.{name}", length)
+    laws.update(_product_laws(table, length))
+    if "twist" in table and "twist_deg" in table:
+        raise InvalidInputError("beam.twist", table["twist"], "give twist (rad) or twist_deg (deg), not both")
+    if "twist" in table:
+        laws["twist"] = _Law(table["twist"], "beam.twist", length)
+    if "twist_deg" in table:
+        laws["twist"] = _Law(table["twist_deg"], "beam.twist_deg", length, unit=math.pi / 180)
+    for name, what in (
+        ("EI1", "EI1 (N m^2), or E and I1"),
+        ("EI2", "EI2 (N m^2), or E and I2"),
+        ("mass", "mass (kg/m), or rho and area"),
+    ):
+        if name not in laws:
+            raise InvalidInputError(f"beam.{name}", None, f"an SI beam needs {what}")
+    return laws
+
+
+def _product_laws(table: Mapping[str, Any], length: float) -> dict[str, _Law]:
+    """EI1 = E·I1 and EI2 = E·I2 when ``E`` is given, and mass = ρ·A when ``rho`` is."""
+    laws: dict[str, _Law] = {}
+    if "E" in table:
+        for name in ("I1", "I2"):
+            if name not in table:
+                raise InvalidInputError(f"beam.{name}", None, "E needs both I1 and I2 (m^4)")
+        e = _Law(table["E"], "beam.E", length)
+        laws["EI1"] = _product(e, _Law(table["I1"], "beam.I1", length), "beam.EI1")
+        laws["EI2"] = _product(e, _Law(table["I2"], "beam.I2", length), "beam.EI2")
+    if "rho" in table:
+        if "area" not in table:
+            raise InvalidInputError("beam.area", None, "rho needs the section area (m^2)")
+        laws["mass"] = _product(
+            _Law(table["rho"], "beam.rho", length), _Law(table["area"], "beam.area", length), "beam.mass"
+        )
+    return laws
+
+
+def _si_principal(table: Mapping[str, Any], laws: Mapping[str, _Law], rigidity: float, mass: float) -> Beam:
+    """The dimensionless principal beam of the SI ``laws``, over the root's ``rigidity`` and ``mass``;
+    an error names the field as the file wrote it."""
+    twist = laws.get("twist")
+    try:
+        return Beam.principal(
+            B1=laws["EI1"].scaled(rigidity), B2=laws["EI2"].scaled(rigidity),
+            twist=twist.scaled(1.0) if twist is not None else 0.0, M=laws["mass"].scaled(mass),
+            interpolation=table.get("interpolation", "linear"),
+        )  # fmt: skip
+    except InvalidInputError as exc:  # the dimensionless beam's names, B1 and M, are not what the file says
+        named = {"B1": laws["EI1"], "B2": laws["EI2"], "M": laws["mass"], **({"twist": twist} if twist else {})}
+        raise _as_written(exc, {f"beam.{k}": law.field for k, law in named.items()}) from None
 
 
 def _as_written(exc: InvalidInputError, names: Mapping[str, str]) -> InvalidInputError:
@@ -279,64 +305,15 @@ def _as_written(exc: InvalidInputError, names: Mapping[str, str]) -> InvalidInpu
     return exc
 
 
+#: A CSV column: (quantity, name, factor to SI).
+_Column = tuple[str, str, float]
+
+
 def _csv_laws(name: Any, length: float, base: Path | None, units_of: Any) -> dict[str, _Law]:
     """The laws of a CSV table: a header row of names (units in brackets), then numbers."""
-    if not isinstance(name, str):
-        raise InvalidInputError("beam.table", name, "the name of a CSV file")
-    if not isinstance(units_of, Mapping):
-        raise InvalidInputError("beam.units_of", units_of, 'a table of column units: { twist = "deg" }')
-    path = (base / name) if base is not None and not Path(name).is_absolute() else Path(name)
-    if not path.is_file():
-        raise InvalidInputError("beam.table", name, f"an existing CSV file ({path} is missing)")
-    if path.stat().st_size > 16 * 1024 * 1024:
-        raise InvalidInputError("beam.table", name, "a CSV of at most 16 MiB")
-    text = path.read_text(encoding="utf-8", errors="replace")
-    rows = [r for r in csv.reader(io.StringIO(text)) if r and any(c.strip() for c in r)]
-    if len(rows) < 3:
-        raise InvalidInputError(f"{path}:1", len(rows), "a header row and at least two stations")
-    columns: list[tuple[str, str, float]] = []  # (quantity, name, factor)
-    span = None
-    for j, cell in enumerate(rows[0]):
-        label, _, unit = cell.strip().partition("[")
-        label, unit = label.strip(), unit.rstrip("]").strip()
-        quantity = _SPAN_COLUMNS.get(label) or _PROPERTY_COLUMNS.get(label)
-        if quantity is None:
-            raise InvalidInputError(
-                f"{path}:1", cell, f"a known column name ({', '.join([*_SPAN_COLUMNS, *_PROPERTY_COLUMNS])})"
-            )
-        unit = unit or str(units_of.get(label, _DEFAULT_UNITS[quantity]))
-        factors = _UNITS[quantity]
-        if unit not in factors:
-            raise InvalidInputError(f"{path}:1", cell, f"a unit of {quantity}: {', '.join(u for u in factors if u)}")
-        if label in _SPAN_COLUMNS:
-            if span is not None:
-                raise InvalidInputError(
-                    f"{path}:1", cell, f"one span column (column {span + 1}, {rows[0][span].strip()}, is one already)"
-                )
-            span = j
-        else:
-            earlier = next((k for k, c in enumerate(columns) if c[0] == quantity and k != span), None)
-            if earlier is not None:  # a second EI1 column silently replaced the first
-                raise InvalidInputError(
-                    f"{path}:1",
-                    cell,
-                    f"one column per property (column {earlier + 1}, {rows[0][earlier].strip()!r}, is {quantity} "
-                    f"already; a second would replace it)",
-                )
-        columns.append((quantity, label, factors[unit]))
-    if span is None:
-        raise InvalidInputError(f"{path}:1", ",".join(rows[0]), "a span column: x [m] or xi / BlFract (fraction)")
-    data = np.empty((len(rows) - 1, len(columns)))
-    for i, row in enumerate(rows[1:], start=2):
-        if len(row) != len(columns):
-            raise InvalidInputError(f"{path}:{i}", ",".join(row), f"{len(columns)} values, one per column")
-        for j, cell in enumerate(row):
-            try:
-                data[i - 2, j] = float(cell)
-            except ValueError:
-                raise InvalidInputError(f"{path}:{i}", cell, f"a number in column {columns[j][1]}") from None
-            if not math.isfinite(data[i - 2, j]):  # nan, inf, or 1e400
-                raise InvalidInputError(f"{path}:{i}", cell.strip(), f"a finite number in column {columns[j][1]}")
+    path, rows = _csv_rows(name, base, units_of)
+    columns, span = _csv_columns(path, rows[0], units_of)
+    data = _csv_numbers(path, rows[1:], columns)
     quantity, _, factor = columns[span]
     x = data[:, span] * (length if quantity == "fraction" else factor)
     bad = np.nonzero(np.diff(x) <= 0)[0]
@@ -354,6 +331,77 @@ def _csv_laws(name: Any, length: float, base: Path | None, units_of: Any) -> dic
             raise InvalidInputError(f"{path}:{i + 2}", float(data[i, j]), f"{label}: a positive value")
         laws[quantity] = _Law({"x": x, "value": values}, f"{path}:{label}", length)
     return laws
+
+
+def _csv_rows(name: Any, base: Path | None, units_of: Any) -> tuple[Path, list[list[str]]]:
+    """The CSV file named ``name`` (beside the problem file) and its non-blank rows, at least three."""
+    if not isinstance(name, str):
+        raise InvalidInputError("beam.table", name, "the name of a CSV file")
+    if not isinstance(units_of, Mapping):
+        raise InvalidInputError("beam.units_of", units_of, 'a table of column units: { twist = "deg" }')
+    path = (base / name) if base is not None and not Path(name).is_absolute() else Path(name)
+    if not path.is_file():
+        raise InvalidInputError("beam.table", name, f"an existing CSV file ({path} is missing)")
+    if path.stat().st_size > 16 * 1024 * 1024:
+        raise InvalidInputError("beam.table", name, "a CSV of at most 16 MiB")
+    text = path.read_text(encoding="utf-8", errors="replace")
+    rows = [r for r in csv.reader(io.StringIO(text)) if r and any(c.strip() for c in r)]
+    if len(rows) < 3:
+        raise InvalidInputError(f"{path}:1", len(rows), "a header row and at least two stations")
+    return path, rows
+
+
+def _csv_columns(path: Path, header: list[str], units_of: Mapping[str, Any]) -> tuple[list[_Column], int]:
+    """The (quantity, name, factor to SI) of each header cell, and the index of the one span column."""
+    columns: list[_Column] = []
+    span = None
+    for j, cell in enumerate(header):
+        label, _, unit = cell.strip().partition("[")
+        label, unit = label.strip(), unit.rstrip("]").strip()
+        quantity = _SPAN_COLUMNS.get(label) or _PROPERTY_COLUMNS.get(label)
+        if quantity is None:
+            raise InvalidInputError(
+                f"{path}:1", cell, f"a known column name ({', '.join([*_SPAN_COLUMNS, *_PROPERTY_COLUMNS])})"
+            )
+        unit = unit or str(units_of.get(label, _DEFAULT_UNITS[quantity]))
+        factors = _UNITS[quantity]
+        if unit not in factors:
+            raise InvalidInputError(f"{path}:1", cell, f"a unit of {quantity}: {', '.join(u for u in factors if u)}")
+        if label in _SPAN_COLUMNS:
+            if span is not None:
+                raise InvalidInputError(
+                    f"{path}:1", cell, f"one span column (column {span + 1}, {header[span].strip()}, is one already)"
+                )
+            span = j
+        else:
+            earlier = next((k for k, c in enumerate(columns) if c[0] == quantity and k != span), None)
+            if earlier is not None:  # a second EI1 column silently replaced the first
+                raise InvalidInputError(
+                    f"{path}:1",
+                    cell,
+                    f"one column per property (column {earlier + 1}, {header[earlier].strip()!r}, is {quantity} "
+                    f"already; a second would replace it)",
+                )
+        columns.append((quantity, label, factors[unit]))
+    if span is None:
+        raise InvalidInputError(f"{path}:1", ",".join(header), "a span column: x [m] or xi / BlFract (fraction)")
+    return columns, span
+
+
+def _csv_numbers(path: Path, rows: list[list[str]], columns: list[_Column]) -> np.ndarray:
+    """The station rows below the header as numbers, one per column, each finite (``path:line`` in errors)."""
+    data = np.empty((len(rows), len(columns)))
+    for i, row in enumerate(rows, start=2):
+        if len(row) != len(columns):
+            raise InvalidInputError(f"{path}:{i}", ",".join(row), f"{len(columns)} values, one per column")
+        for j, cell in enumerate(row):
+            try:
+                data[i - 2, j] = float(cell)
+            except ValueError:
+                raise InvalidInputError(f"{path}:{i}", cell, f"a number in column {columns[j][1]}") from None
+            if not math.isfinite(data[i - 2, j]):  # nan, inf, or 1e400
+                raise InvalidInputError(f"{path}:{i}", cell.strip(), f"a finite number in column {columns[j][1]}")
+    return data
 
 
 def parse_si_ends(table: Mapping[str, Any], scaling: Scaling, spring: Any, restraints: Any) -> Ends:
@@ -421,7 +469,7 @@ def _rewrite(value: Any, field: str, scaling: Scaling, factor: float, variables:
             raise InvalidInputError(
                 f"{field}.value", f"{samples.size} values for {t.size} instants", "one value for each instant t"
             )
-        return {"tau": (t / scaling.time).tolist(), "value": (samples * factor).tolist()}
+        return {"tau": scaling.tau(t).tolist(), "value": (samples * factor).tolist()}
     raise InvalidInputError(
         field, value, "in SI: a number, an expression in x and t (s), or {t = [...], value = [...]}"
     )

@@ -190,6 +190,22 @@ def read_blade_file(path: str | os.PathLike[str], *, field: str = "--blade") -> 
     for label, (value, k) in adjust.items():
         if not (0 < value < math.inf):
             raise InvalidInputError(f"{name}:{k + 1}", value, f"{label}: a positive factor")
+    header, columns = _header(lines, name)
+    first = header + 2  # the line after the units line
+    data = _station_table(lines, name, columns, first, count, at)
+    _check_stations(lines, name, data, first, count, at)
+    damping = _damping(lines, name)
+    polynomials, polynomial_lines = _polynomials(lines, name)
+    return BladeFile(
+        path=name, fraction=data["BlFract"], twist_deg=data["StrcTwst"], mass=data["BMassDen"],
+        flap=data["FlpStff"], edge=data["EdgStff"], adjust_mass=adjust["AdjBlMs"][0],
+        adjust_flap=adjust["AdjFlSt"][0], adjust_edge=adjust["AdjEdSt"][0],
+        polynomials=polynomials, polynomial_lines=polynomial_lines, damping_percent=damping,
+    )  # fmt: skip
+
+
+def _header(lines: list[str], name: str) -> tuple[int, list[str]]:
+    """The 0-based line of the station table's header (the one naming BlFract) and its column names."""
     header = next((k for k, line in enumerate(lines) if "BlFract" in line.split()), None)
     if header is None:
         raise InvalidInputError("--blade", name, "an ElastoDyn blade file with a BlFract header (not found)")
@@ -201,7 +217,13 @@ def read_blade_file(path: str | os.PathLike[str], *, field: str = "--blade") -> 
                 " ".join(columns),
                 f"a {required} column (the header names {', '.join(_REQUIRED)})",
             )
-    first = header + 2  # the line after the units line
+    return header, columns
+
+
+def _station_table(
+    lines: list[str], name: str, columns: list[str], first: int, count: int, at: int
+) -> dict[str, FloatArray]:
+    """The ``count`` station rows from line ``first``, by column name; ``at`` is the NBlInpSt line."""
     rows = []
     for k in range(first, first + count):
         # a line of dashes, a label or the end of the file: the table is shorter than NBlInpSt says
@@ -221,7 +243,11 @@ def read_blade_file(path: str | os.PathLike[str], *, field: str = "--blade") -> 
             )
         rows.append([_number(t, f"{name}:{k + 1}", columns[j]) for j, t in enumerate(tokens[: len(columns)])])
     table = np.array(rows)
-    data = {c: table[:, j] for j, c in enumerate(columns)}
+    return {c: table[:, j] for j, c in enumerate(columns)}
+
+
+def _check_stations(lines: list[str], name: str, data: dict[str, FloatArray], first: int, count: int, at: int) -> None:
+    """BlFract rises strictly from 0 to 1 over exactly NBlInpSt rows, and the mass and stiffnesses are positive."""
     fraction = data["BlFract"]
     bad = np.nonzero(np.diff(fraction) <= 0)[0]
     if bad.size:
@@ -241,6 +267,10 @@ def read_blade_file(path: str | os.PathLike[str], *, field: str = "--blade") -> 
         if np.any(~np.isfinite(values) | (values <= 0)):
             i = int(np.argmax(~np.isfinite(values) | (values <= 0)))
             raise InvalidInputError(f"{name}:{first + i + 1}", float(values[i]), f"{column}: a positive {what}")
+
+
+def _damping(lines: list[str], name: str) -> tuple[float, float, float]:
+    """BldFlDmp(1), BldFlDmp(2) and BldEdDmp(1) in percent of critical (0 where absent), each in [0, 100)."""
     flap1, flap2, edge1 = (_optional_scalar(lines, label, name) for label in _DAMPING)
     damping = (flap1, flap2, edge1)
     for label, value in zip(_DAMPING, damping, strict=True):
@@ -248,18 +278,18 @@ def read_blade_file(path: str | os.PathLike[str], *, field: str = "--blade") -> 
             located = _find(lines, label)
             where = f"{name}:{located[1] + 1}" if located else name
             raise InvalidInputError(where, value, f"{label}: a damping ratio in percent of critical, 0 to 100")
+    return damping
+
+
+def _polynomials(lines: list[str], name: str) -> tuple[dict[str, tuple[float, ...]], dict[str, tuple[int, ...]]]:
+    """The coefficients c2 … c6 of each mode-shape block, and the 0-based line of each."""
     polynomials: dict[str, tuple[float, ...]] = {}
     polynomial_lines: dict[str, tuple[int, ...]] = {}
     for block in POLYNOMIAL_BLOCKS:
         found = [_scalar(lines, "--blade", f"{block}({power})", name) for power in range(2, 7)]
         polynomials[block] = tuple(v for v, _ in found)
         polynomial_lines[block] = tuple(k for _, k in found)
-    return BladeFile(
-        path=name, fraction=fraction, twist_deg=data["StrcTwst"], mass=data["BMassDen"],
-        flap=data["FlpStff"], edge=data["EdgStff"], adjust_mass=adjust["AdjBlMs"][0],
-        adjust_flap=adjust["AdjFlSt"][0], adjust_edge=adjust["AdjEdSt"][0],
-        polynomials=polynomials, polynomial_lines=polynomial_lines, damping_percent=damping,
-    )  # fmt: skip
+    return polynomials, polynomial_lines
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -23,7 +23,7 @@ from ._modal import ModalQuadrature, Modes
 from .ends import BOUNDARY_QUANTITIES, Plane, QuantityKind
 from .laws import Law
 
-__all__ = ["flap_fractions", "quadrature_flap_fractions", "mode_labels"]  # fmt: skip
+__all__ = ["flap_fractions", "mode_labels"]  # fmt: skip
 
 FloatArray = NDArray[np.float64]
 

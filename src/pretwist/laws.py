@@ -306,33 +306,46 @@ def as_law(value: object, *, field_name: str = "law", interpolation: Interpolati
     if isinstance(value, str):
         return Law.expression(value, field_name=field_name)
     if isinstance(value, Mapping):
-        keys = set(value)
-        if not {"xi", "value"} <= keys <= {"xi", "value", "interpolation"}:
-            raise InvalidInputError(
-                field_name,
-                sorted(keys),
-                "a table is {xi = [...], value = [...]} with an optional interpolation = 'linear' or 'pchip'",
-            )
-        return Law.table(
-            _numbers(value["xi"], f"{field_name}.xi"),
-            _numbers(value["value"], f"{field_name}.value"),
-            interpolation=value.get("interpolation", interpolation),
-            field_name=field_name,
-        )
+        return _mapping_law(value, field_name, interpolation)
     if callable(value):
         return Law.from_callable(value)
     if isinstance(value, Sequence):
-        try:
-            pairs = np.asarray(value, dtype=float)
-        except (TypeError, ValueError):
-            pairs = np.empty((0,))
-        if pairs.ndim == 2 and pairs.shape[1] == 2:
-            return Law.table(pairs[:, 0], pairs[:, 1], interpolation=interpolation, field_name=field_name)
+        law = _pairs_law(value, field_name, interpolation)
+        if law is not None:
+            return law
     raise InvalidInputError(
         field_name,
         value,
         "a law is a number, an expression in xi, a callable, or a table of (xi, value) stations",
     )
+
+
+def _mapping_law(value: Mapping[Any, Any], field_name: str, interpolation: Interpolation | str) -> Law:
+    """The table law of ``{"xi": [...], "value": [...]}``, read by its ``"interpolation"`` or ``interpolation``."""
+    keys = set(value)
+    if not {"xi", "value"} <= keys <= {"xi", "value", "interpolation"}:
+        raise InvalidInputError(
+            field_name,
+            sorted(keys),
+            "a table is {xi = [...], value = [...]} with an optional interpolation = 'linear' or 'pchip'",
+        )
+    return Law.table(
+        _numbers(value["xi"], f"{field_name}.xi"),
+        _numbers(value["value"], f"{field_name}.value"),
+        interpolation=value.get("interpolation", interpolation),
+        field_name=field_name,
+    )
+
+
+def _pairs_law(value: Sequence[Any], field_name: str, interpolation: Interpolation | str) -> Law | None:
+    """The table law of a sequence of ``(xi, value)`` pairs, or None when ``value`` is not one."""
+    try:
+        pairs = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        pairs = np.empty((0,))
+    if pairs.ndim == 2 and pairs.shape[1] == 2:
+        return Law.table(pairs[:, 0], pairs[:, 1], interpolation=interpolation, field_name=field_name)
+    return None
 
 
 def _numbers(values: object, field_name: str) -> FloatArray:

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, NamedTuple
 
@@ -136,35 +137,55 @@ def plot_response(result: Transient, path: str | Path, *, stations: int = 101, s
     xi = np.linspace(0.0, 1.0, stations)
     w, v = result.displacements(xi)
     qw, qv = result.quasi_static(xi)
-    unit = 1.0 if scaling is None else scaling.length
-    position = xi * unit
-    time = result.tau if scaling is None else scaling.seconds(result.tau)
-    w, v, qw, qv = w * unit, v * unit, qw * unit, qv * unit
-    x_label, t_label = ("ξ", "τ") if scaling is None else ("x (m)", "t (s)")
-    suffix = "" if scaling is None else " (m)"
+    position, time = xi, result.tau
+    si = scaling is not None
+    if scaling is not None:  # metres and seconds
+        position, time = scaling.metres(xi), scaling.seconds(result.tau)
+        w, v, qw, qv = (scaling.metres(a) for a in (w, v, qw, qv))
     figure, axes = plt.subplots(2, 2, figsize=(10, 6.5), gridspec_kw={"height_ratios": [3, 2]})
-    for ax, field, name in ((axes[0, 0], w, "W (z)"), (axes[0, 1], v, "V (y)")):
-        limit = float(np.max(np.abs(field))) or 1.0
-        image = ax.pcolormesh(position, time, field, shading="auto", cmap="RdBu_r", vmin=-limit, vmax=limit)
-        figure.colorbar(image, ax=ax)
-        ax.set_xlabel(x_label)
-        ax.set_ylabel(t_label)
-        ax.set_title(name + suffix)
-    for ax, field, quasi, name in ((axes[1, 0], w, qw, "W"), (axes[1, 1], v, qv, "V")):
-        # the station where the dynamic part (total minus quasi-static) is largest
-        k = int(np.argmax(np.max(np.abs(field - quasi), axis=0)))
-        ax.plot(time, field[:, k], label="total")
-        ax.plot(time, quasi[:, k], "--", label="quasi-static (shifting functions)")
-        ax.set_xlabel(t_label)
-        where = f"ξ = {xi[k]:.2f}" if scaling is None else f"x = {position[k]:.3g} m"
-        ax.set_title(f"{name}({where}){suffix}", fontsize=9)
-        ax.legend(fontsize=8)
+    _response_maps(figure, axes[0], position, time, (w, v), si)
+    _tip_histories(axes[1], xi, position, time, (w, v), (qw, qv), si)
     figure.suptitle(
         f"transient response, {result.modes.count} modes (truncation estimate {result.truncation_estimate:.1e})",
         fontsize=10,
     )
     figure.tight_layout()
     _save(figure, path)
+
+
+def _response_maps(
+    figure: Any, axes: Any, position: np.ndarray, time: np.ndarray, fields: tuple[np.ndarray, np.ndarray], si: bool
+) -> None:
+    """W and V over (position, time) as colour maps on the two ``axes``, symmetric about 0."""
+    x_label, t_label = ("x (m)", "t (s)") if si else ("ξ", "τ")
+    suffix = " (m)" if si else ""
+    for ax, field, name in ((axes[0], fields[0], "W (z)"), (axes[1], fields[1], "V (y)")):
+        limit = float(np.max(np.abs(field))) or 1.0
+        image = ax.pcolormesh(position, time, field, shading="auto", cmap="RdBu_r", vmin=-limit, vmax=limit)
+        figure.colorbar(image, ax=ax)
+        ax.set_xlabel(x_label)
+        ax.set_ylabel(t_label)
+        ax.set_title(name + suffix)
+
+
+def _tip_histories(
+    axes: Any, xi: np.ndarray, position: np.ndarray, time: np.ndarray, fields: tuple[np.ndarray, np.ndarray],
+    quasi_static: tuple[np.ndarray, np.ndarray], si: bool,
+) -> None:  # fmt: skip
+    """W and V against time on the two ``axes``, total and quasi-static, each at the station where
+    the dynamic part is largest."""
+    t_label = "t (s)" if si else "τ"
+    suffix = " (m)" if si else ""
+    panels = ((axes[0], fields[0], quasi_static[0], "W"), (axes[1], fields[1], quasi_static[1], "V"))
+    for ax, field, quasi, name in panels:
+        # the station where the dynamic part (total minus quasi-static) is largest
+        k = int(np.argmax(np.max(np.abs(field - quasi), axis=0)))
+        ax.plot(time, field[:, k], label="total")
+        ax.plot(time, quasi[:, k], "--", label="quasi-static (shifting functions)")
+        ax.set_xlabel(t_label)
+        where = f"x = {position[k]:.3g} m" if si else f"ξ = {xi[k]:.2f}"
+        ax.set_title(f"{name}({where}){suffix}", fontsize=9)
+        ax.legend(fontsize=8)
 
 
 class CampbellCrossing(NamedTuple):
@@ -393,23 +414,70 @@ def plot_campbell(
     True
     """
     plt = _pyplot()
+    d = _campbell_layout(speeds, frequencies, labels, si, rated)
+    figure, ax = plt.subplots(figsize=(7.5, 5))
+    _draw_campbell(ax, d.speeds, d.frequencies, d.labels, d.harmonics, d.crossings, d.right, d.y_top, si, d.rated)
+    points = _dress_campbell(plt, figure, ax, d)
+    obstacles = [] if rated is None else [_label_rated(ax, d, rated, points)]
+    if d.needed > _MOST_HARMONICS:
+        _zoom(plt, ax, d, points, obstacles)
+    _label_lines(ax, d.harmonics, d.right, d.y_top, si, points, inside=False)
+    _save(figure, path)
+    return d.crossings
+
+
+@dataclass(frozen=True)
+class _Campbell:
+    """A Campbell diagram's data and extent: the modes, the lines nP drawn (1P…``harmonics[-1]``P of the
+    ``needed``), the crossings, the axes [0, ``right``] × [0, ``y_top``], 1P at the right edge and the
+    rated speed."""
+
+    speeds: np.ndarray
+    frequencies: np.ndarray
+    labels: list[str]
+    si: bool
+    harmonics: list[int]
+    needed: int
+    crossings: list[CampbellCrossing]
+    right: float
+    y_top: float
+    one_p: float
+    rated: float | None
+
+    def samples(self, line_weight: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+        """:func:`_diagram_samples` of this diagram."""
+        return _diagram_samples(self.speeds, self.frequencies, self.harmonics, self.crossings, self.right,
+                                self.y_top, self.si, line_weight)  # fmt: skip
+
+
+def _campbell_layout(
+    speeds: np.ndarray, frequencies: np.ndarray, labels: Sequence[str], si: bool, rated: float | None
+) -> _Campbell:
+    """The lines nP needed to reach the highest frequency at the top speed (at most 30), their
+    crossings with the modes, and the axes' extent."""
     speeds = np.asarray(speeds, dtype=float).ravel()
     frequencies = np.asarray(frequencies, dtype=float).reshape(speeds.size, -1)
-    labels = [str(label) for label in labels]
+    names = [str(label) for label in labels]
     top = float(speeds[-1]) if rated is None else float(rated)
     right = max(float(speeds[-1]), top) or 1.0  # (a diagram at rest only: an axis to 1)
     shown = frequencies[np.isfinite(frequencies)]
     highest = float(shown.max()) if shown.size else 1.0
     needed = _harmonics_needed(highest, float(_excitation(1, np.array(top), si)))
     harmonics = list(range(1, min(needed, _MOST_HARMONICS) + 1))
-    crossings = _campbell_crossings(speeds, frequencies, labels, len(harmonics), top, si)
+    crossings = _campbell_crossings(speeds, frequencies, names, len(harmonics), top, si)
     y_top = 1.05 * highest if highest > 0 else 1.0
     one_p = float(_excitation(1, np.array(right), si))  # 1P at the right edge
+    return _Campbell(
+        speeds=speeds, frequencies=frequencies, labels=names, si=si, harmonics=harmonics, needed=needed,
+        crossings=crossings, right=right, y_top=y_top, one_p=one_p, rated=rated,
+    )  # fmt: skip
 
-    figure, ax = plt.subplots(figsize=(7.5, 5))
-    _draw_campbell(ax, speeds, frequencies, labels, harmonics, crossings, right, y_top, si, rated)
-    ax.set_xlabel("rotor speed (rpm)" if si else "η")
-    ax.set_ylabel("frequency (Hz)" if si else "Λ")
+
+def _dress_campbell(plt: Any, figure: Any, ax: Any, d: _Campbell) -> tuple[float, float]:
+    """The axis labels, the grid, the legend below the axes and the title naming the lines drawn; then
+    the layout, with a margin on the right for the lines' labels.  Returns the axes' size in points."""
+    ax.set_xlabel("rotor speed (rpm)" if d.si else "η")
+    ax.set_ylabel("frequency (Hz)" if d.si else "Λ")
     ax.grid(True, alpha=0.3)
     handles, _ = ax.get_legend_handles_labels()
     handles += [
@@ -418,49 +486,56 @@ def plot_campbell(
     ]  # fmt: skip
     ax.legend(handles=handles, fontsize=8, ncol=min(len(handles), 4), loc="upper center",
               bbox_to_anchor=(0.5, -0.11), frameon=False)  # fmt: skip
-    shown_lines = "line 1P" if len(harmonics) == 1 else f"lines 1P–{harmonics[-1]}P"
-    if needed > len(harmonics):
-        shown_lines += f" of the {needed} needed"
-    on_top = harmonics[-1] * one_p > y_top  # a label above the axes
+    shown_lines = "line 1P" if len(d.harmonics) == 1 else f"lines 1P–{d.harmonics[-1]}P"
+    if d.needed > len(d.harmonics):
+        shown_lines += f" of the {d.needed} needed"
+    on_top = d.harmonics[-1] * d.one_p > d.y_top  # a label above the axes
     ax.set_title(f"Campbell diagram (tracked by MAC), {shown_lines}", fontsize=10, pad=14 if on_top else 6)
     figure.tight_layout(rect=(0.0, 0.0, 1.0 - 0.4 / 7.5, 1.0))  # the lines' labels are put in this margin
     box = ax.get_window_extent()
-    points = (box.width * 72.0 / figure.dpi, box.height * 72.0 / figure.dpi)
-    xy, weight = _diagram_samples(speeds, frequencies, harmonics, crossings, right, y_top, si)
-    obstacles: list[tuple[float, float, float, float]] = []
-    if rated is not None:  # its label left of its line, at the height where it hides least
-        text = f"rated {rated:g}" + (" rpm" if si else "")
-        w, h = (0.55 * 8 * len(text) + 6) / points[0], 11 / points[1]
-        x1 = min(rated / right, 1.0) - 3 / points[0]
-        heights = np.linspace(0.99, 0.15, 43)  # near the top, off the modes (text on a dotted line reads well)
-        faint = _diagram_samples(speeds, frequencies, harmonics, crossings, right, y_top, si, line_weight=0.1)
-        y1 = float(heights[_least_hidden(*faint, [(x1 - w, y - h, x1, y) for y in heights], penalty=200.0)])
-        ax.annotate(text, (rated, y1 * y_top), fontsize=8, ha="right", va="top", xytext=(-3, 0),
-                    textcoords="offset points", zorder=6)  # fmt: skip
-        obstacles.append((x1 - w, y1 - h, x1, y1))
-    if needed > _MOST_HARMONICS:  # an inset on the low-frequency region, where it hides least
-        lowest = min(float(f[np.isfinite(f)].max(initial=0.0)) for f in frequencies.T)  # the lowest mode's top
-        zoom_top = min(1.1 * max(_ZOOM_HARMONICS * one_p, lowest), 0.5 * y_top)
-        zoom_lines = [n for n in harmonics if n * one_p <= zoom_top]
-        size = (0.44, 0.3)
-        room = (0.07, 0.06, 0.01, 0.045)  # left, bottom, right, top: for its ticks' labels and title
-        for obstacle in obstacles:
-            more = _box_samples(obstacle, 30.0)
-            xy, weight = np.concatenate([xy, more[0]]), np.concatenate([weight, more[1]])
-        spots = [(float(x0), float(y0)) for y0 in np.linspace(1.0 - size[1] - room[3], room[1] + 0.01, 40)
-                 for x0 in np.linspace(room[0] + 0.01, 0.99 - size[0], 40)]  # fmt: skip
-        boxes = [(x0 - room[0], y0 - room[1], x0 + size[0] + room[2], y0 + size[1] + room[3]) for x0, y0 in spots]
-        zoom = ax.inset_axes((*spots[_least_hidden(xy, weight, boxes)], *size))
-        inside = [c for c in crossings if c.n in zoom_lines and c.frequency <= zoom_top]
-        _draw_campbell(zoom, speeds, frequencies, labels, zoom_lines, inside, right, zoom_top, si, rated)
-        zoom.tick_params(labelsize=6, length=2, pad=1)
-        zoom.grid(True, alpha=0.3)
-        zoom.set_title(f"zoom: 1P–{zoom_lines[-1]}P", fontsize=7, pad=2)
-        ax.add_patch(plt.Rectangle((0.0, 0.0), right, zoom_top, fill=False, ec="0.35", lw=0.8, ls="--", zorder=5))
-        _label_lines(zoom, zoom_lines, right, zoom_top, si, (points[0] * size[0], points[1] * size[1]), inside=True)
-    _label_lines(ax, harmonics, right, y_top, si, points, inside=False)
-    _save(figure, path)
-    return crossings
+    return (box.width * 72.0 / figure.dpi, box.height * 72.0 / figure.dpi)
+
+
+def _label_rated(ax: Any, d: _Campbell, rated: float, points: tuple[float, float]) -> tuple[float, float, float, float]:
+    """The rated speed's label, left of its line at the height where it hides least; returns its box
+    (axes fraction), an obstacle for the zoom."""
+    text = f"rated {rated:g}" + (" rpm" if d.si else "")
+    w, h = (0.55 * 8 * len(text) + 6) / points[0], 11 / points[1]
+    x1 = min(rated / d.right, 1.0) - 3 / points[0]
+    heights = np.linspace(0.99, 0.15, 43)  # near the top, off the modes (text on a dotted line reads well)
+    faint = d.samples(line_weight=0.1)
+    y1 = float(heights[_least_hidden(*faint, [(x1 - w, y - h, x1, y) for y in heights], penalty=200.0)])
+    ax.annotate(text, (rated, y1 * d.y_top), fontsize=8, ha="right", va="top", xytext=(-3, 0),
+                textcoords="offset points", zorder=6)  # fmt: skip
+    return (x1 - w, y1 - h, x1, y1)
+
+
+def _zoom(
+    plt: Any, ax: Any, d: _Campbell, points: tuple[float, float], obstacles: Sequence[tuple[float, float, float, float]]
+) -> None:
+    """An inset on the low-frequency region (1P…6P and the lowest mode), where it hides least of the
+    diagram and of the ``obstacles``, with its region outlined on ``ax``."""
+    xy, weight = d.samples()
+    lowest = min(float(f[np.isfinite(f)].max(initial=0.0)) for f in d.frequencies.T)  # the lowest mode's top
+    zoom_top = min(1.1 * max(_ZOOM_HARMONICS * d.one_p, lowest), 0.5 * d.y_top)
+    zoom_lines = [n for n in d.harmonics if n * d.one_p <= zoom_top]
+    size = (0.44, 0.3)
+    room = (0.07, 0.06, 0.01, 0.045)  # left, bottom, right, top: for its ticks' labels and title
+    for obstacle in obstacles:
+        more = _box_samples(obstacle, 30.0)
+        xy, weight = np.concatenate([xy, more[0]]), np.concatenate([weight, more[1]])
+    spots = [(float(x0), float(y0)) for y0 in np.linspace(1.0 - size[1] - room[3], room[1] + 0.01, 40)
+             for x0 in np.linspace(room[0] + 0.01, 0.99 - size[0], 40)]  # fmt: skip
+    boxes = [(x0 - room[0], y0 - room[1], x0 + size[0] + room[2], y0 + size[1] + room[3]) for x0, y0 in spots]
+    zoom = ax.inset_axes((*spots[_least_hidden(xy, weight, boxes)], *size))
+    inside = [c for c in d.crossings if c.n in zoom_lines and c.frequency <= zoom_top]
+    _draw_campbell(zoom, d.speeds, d.frequencies, d.labels, zoom_lines, inside, d.right, zoom_top, d.si,
+                   d.rated)  # fmt: skip
+    zoom.tick_params(labelsize=6, length=2, pad=1)
+    zoom.grid(True, alpha=0.3)
+    zoom.set_title(f"zoom: 1P–{zoom_lines[-1]}P", fontsize=7, pad=2)
+    ax.add_patch(plt.Rectangle((0.0, 0.0), d.right, zoom_top, fill=False, ec="0.35", lw=0.8, ls="--", zorder=5))
+    _label_lines(zoom, zoom_lines, d.right, zoom_top, d.si, (points[0] * size[0], points[1] * size[1]), inside=True)
 
 
 def plot_frf(
@@ -496,7 +571,7 @@ def plot_frf(
     if scaling is None:
         x, unit, where = omega, 1.0, f"ξ = {xi[-1]:g}"
     else:
-        x, unit, where = omega / (2 * np.pi * scaling.time), scaling.length, f"x = {scaling.length * xi[-1]:g} m"
+        x, unit, where = scaling.hertz(omega), scaling.length, f"x = {scaling.length * xi[-1]:g} m"
     ax.semilogy(x, unit * np.abs(w[:, -1]) + 1e-300, label=f"|W({where})|")
     ax.semilogy(x, unit * np.abs(v[:, -1]) + 1e-300, "--", label=f"|V({where})|")
     ax.set_xlabel("ϖ" if scaling is None else "frequency (Hz)")

@@ -36,6 +36,7 @@ from typing import TYPE_CHECKING, Any
 from ._numbers import MAX_SQUARABLE, number_array, refuse_huge_integers
 from .beam import Beam
 from .damping import FamilyDamping, is_damped
+from .defaults import HARMONIC_TOLERANCE, MODE_TOLERANCE, TRANSIENT_TOLERANCE
 from .ends import Ends, Restraint
 from .errors import InvalidInputError
 from .excitation import Excitation, InitialConditions, PointLoad
@@ -97,15 +98,15 @@ class Problem:
             raise InvalidInputError("ends", None, "this command needs an [ends] table (beta = [...] or left/right)")
         return self.ends
 
-    def modal_problem(self, count: int, *, method: str = "galerkin", tolerance: float = 1e-11) -> ModalProblem:
+    def modal_problem(self, count: int, *, method: str = "galerkin", tolerance: float = MODE_TOLERANCE) -> ModalProblem:
         """The modes of this beam with its ends, as a typed problem."""
         from .problems import ModalProblem
 
         return ModalProblem(beam=self.beam, ends=self.require_ends(), count=count, method=method, tolerance=tolerance)
 
     def harmonic_problem(
-        self, *, method: str = "direct", tolerance: float = 1e-8, modes: int | None = None,
-        eigensolver: str = "galerkin", mode_tolerance: float = 1e-11,
+        self, *, method: str = "direct", tolerance: float = HARMONIC_TOLERANCE, modes: int | None = None,
+        eigensolver: str = "galerkin", mode_tolerance: float = MODE_TOLERANCE,
     ) -> HarmonicProblem:  # fmt: skip
         """[harmonic] as a typed problem.  Modal damping exists only in the modal series
         (Eqs. 61–63), so a damped problem uses it whatever ``method`` says."""
@@ -118,8 +119,8 @@ class Problem:
         )  # fmt: skip
 
     def transient_problem(
-        self, tau: tuple[float, ...], *, tolerance: float = 1e-6, modes: int | None = None,
-        eigensolver: str = "galerkin", mode_tolerance: float = 1e-11,
+        self, tau: tuple[float, ...], *, tolerance: float = TRANSIENT_TOLERANCE, modes: int | None = None,
+        eigensolver: str = "galerkin", mode_tolerance: float = MODE_TOLERANCE,
     ) -> TransientProblem:  # fmt: skip
         """[excitation], [initial] and [damping] at the instants ``tau`` (dimensionless), as a typed problem."""
         from .problems import TransientProblem
@@ -236,29 +237,8 @@ def parse_problem(data: Mapping[str, Any], *, with_ends: bool = True, base: Path
     title = data.get("title", "")
     if not isinstance(title, str):
         raise InvalidInputError("title", title, "a string")
-    scaling = None
-    deck_damping: FamilyDamping | None = None
-    sections: Mapping[str, Any] = data
-    if "units" in beam_table:
-        from ._si import parse_si_beam, parse_si_ends, si_sections
-
-        if beam_table["units"] != "SI":
-            raise InvalidInputError("beam.units", beam_table["units"], '"SI" (or no units: the dimensionless form)')
-        beam, scaling, deck_damping = parse_si_beam(beam_table, base)
-        given = with_ends and "ends" in data
-        ends_table = {k: v for k, v in _table(data["ends"], "ends").items() if k != "mass"} if given else {}
-        ends = parse_si_ends(ends_table, scaling, _spring, _parse_ends) if given else None
-        sections = si_sections(data, scaling)
-    else:
-        beam = _parse_beam(beam_table)
-        given = with_ends and "ends" in data
-        ends = _parse_ends({k: v for k, v in _table(data["ends"], "ends").items() if k != "mass"}) if given else None
-    if "ends" in data:
-        for mass in _parse_end_masses(_table(data["ends"], "ends"), scaling):
-            beam = replace(beam, end_masses=(*beam.end_masses, mass))
-    rotation = _parse_rotation(_table(data.get("rotation", {}), "rotation"), scaling)
-    if rotation is not None:
-        beam = beam.rotating(rotation.speed, hub_radius=rotation.hub_radius, precone=rotation.precone)
+    beam, ends, scaling, deck_damping, sections = _beam_and_ends(data, beam_table, with_ends, base)
+    beam = _with_operation(beam, data, scaling)
     excitation = _parse_excitation(_table(sections.get("excitation", {}), "excitation"), base)
     initial = _parse_initial(_table(sections.get("initial", {}), "initial"))
     damping: float | tuple[float, ...] | FamilyDamping = _parse_damping(_table(data.get("damping", {}), "damping"))
@@ -269,6 +249,45 @@ def parse_problem(data: Mapping[str, Any], *, with_ends: bool = True, base: Path
         beam=beam, ends=ends, title=title, excitation=excitation, initial=initial,
         damping=damping, omega=omega, harmonic=harmonic, scaling=scaling,
     )  # fmt: skip
+
+
+def _beam_and_ends(
+    data: Mapping[str, Any], beam_table: Mapping[str, Any], with_ends: bool, base: Path | None
+) -> tuple[Beam, Ends | None, Scaling | None, FamilyDamping | None, Mapping[str, Any]]:
+    """The beam and ends (None without an [ends] table or ``with_ends``), with the SI scaling, a deck's
+    damping and the sections read in the dimensionless form (translated from SI, or ``data``)."""
+    if "units" in beam_table:
+        return _si_beam_and_ends(data, beam_table, with_ends, base)
+    beam = _parse_beam(beam_table)
+    given = with_ends and "ends" in data
+    ends = _parse_ends({k: v for k, v in _table(data["ends"], "ends").items() if k != "mass"}) if given else None
+    return beam, ends, None, None, data
+
+
+def _si_beam_and_ends(
+    data: Mapping[str, Any], beam_table: Mapping[str, Any], with_ends: bool, base: Path | None
+) -> tuple[Beam, Ends | None, Scaling | None, FamilyDamping | None, Mapping[str, Any]]:
+    """:func:`_beam_and_ends` of a ``units = "SI"`` beam, read by :mod:`pretwist._si`."""
+    from ._si import parse_si_beam, parse_si_ends, si_sections
+
+    if beam_table["units"] != "SI":
+        raise InvalidInputError("beam.units", beam_table["units"], '"SI" (or no units: the dimensionless form)')
+    beam, scaling, deck_damping = parse_si_beam(beam_table, base)
+    given = with_ends and "ends" in data
+    ends_table = {k: v for k, v in _table(data["ends"], "ends").items() if k != "mass"} if given else {}
+    ends = parse_si_ends(ends_table, scaling, _spring, _parse_ends) if given else None
+    return beam, ends, scaling, deck_damping, si_sections(data, scaling)
+
+
+def _with_operation(beam: Beam, data: Mapping[str, Any], scaling: Scaling | None) -> Beam:
+    """``beam`` with the end masses of [[ends.mass]] and the rotation of [rotation], if any."""
+    if "ends" in data:
+        for mass in _parse_end_masses(_table(data["ends"], "ends"), scaling):
+            beam = replace(beam, end_masses=(*beam.end_masses, mass))
+    rotation = _parse_rotation(_table(data.get("rotation", {}), "rotation"), scaling)
+    if rotation is not None:
+        beam = beam.rotating(rotation.speed, hub_radius=rotation.hub_radius, precone=rotation.precone)
+    return beam
 
 
 _MASS_KEYS = {"at", "mass", "inertia", "inertia_W", "inertia_V"}
@@ -300,22 +319,21 @@ def _parse_end_masses(table: Mapping[str, Any], scaling: Scaling | None) -> list
         elif scaling is not None and isinstance(at, int | float) and not isinstance(at, bool):
             at = at / scaling.length if at != 0 else 0.0
             at = 1.0 if abs(at - 1.0) < 1e-12 else at
-        mass_scale = 1.0 if scaling is None else scaling.mass * scaling.length
-        inertia_scale = 1.0 if scaling is None else scaling.mass * scaling.length**3
         values = {}
         for key in ("mass", "inertia", "inertia_W", "inertia_V"):
             v = entry.get(key, 0.0)
             if isinstance(v, bool) or not isinstance(v, int | float):
                 raise InvalidInputError(f"{where}.{key}", v, "a number >= 0")
             values[key] = float(v)
-        try:
-            out.append(
-                EndMass(
-                    at=at, mass=values["mass"] / mass_scale,
-                    inertia_W=(values["inertia"] or values["inertia_W"]) / inertia_scale,
-                    inertia_V=(values["inertia"] or values["inertia_V"]) / inertia_scale,
-                )
+        mass, inertia_W, inertia_V = (
+            values["mass"], values["inertia"] or values["inertia_W"], values["inertia"] or values["inertia_V"]
+        )  # fmt: skip
+        if scaling is not None:  # SI: kg and kg m^2
+            mass, inertia_W, inertia_V = (
+                scaling.end_mass(mass), scaling.end_inertia(inertia_W), scaling.end_inertia(inertia_V)
             )  # fmt: skip
+        try:
+            out.append(EndMass(at=at, mass=mass, inertia_W=inertia_W, inertia_V=inertia_V))
         except InvalidInputError as exc:
             raise InvalidInputError(f"{where}.{exc.field.split('.')[-1]}", exc.value, exc.allowed) from None
     return out
@@ -343,9 +361,8 @@ def _parse_rotation(table: Mapping[str, Any], scaling: Scaling | None) -> Rotati
     speed = values.get("speed", 0.0)
     hub = values.get("hub_radius", 0.0)
     if scaling is not None:  # SI: rad/s or rpm, and metres
-        omega = values["rpm"] * 2 * math.pi / 60 if "rpm" in values else speed
-        speed = omega * scaling.time
-        hub = hub / scaling.length
+        speed = scaling.eta(values["rpm"]) if "rpm" in values else speed * scaling.time
+        hub = scaling.hub_radius(hub)
     for key, value in (("rpm" if "rpm" in values else "speed", values.get("rpm", values.get("speed", 0.0))),
                        ("hub_radius", values.get("hub_radius", 0.0))):  # fmt: skip
         if value < 0:

@@ -25,13 +25,18 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ._cli_support import SilentBar, progress_bar, write_atomically
 from .ends import Ends
 from .errors import InvalidInputError
+
+if TYPE_CHECKING:
+    from .beam import Beam
+    from .elastodyn import MainFile
+    from .units import Scaling
 
 __all__ = ["build_report", "ReportFiles", "FIGURES"]
 
@@ -178,6 +183,23 @@ def build_report(
     folder = Path(out)
     if folder.exists() and not folder.is_dir():
         raise InvalidInputError("--out", str(out), "a folder for report.html, report.md and images/")
+    main_file = _main_file(elastodyn)
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "images").mkdir(exist_ok=True)
+    doc = _Document(folder / "images")
+    doc.heading("pretwist: the paper reproduced, a real blade analysed, and the evidence", 1)
+    doc.paragraph(
+        "S. M. Lin, 'Pretwisted nonuniform beams with time-dependent elastic boundary conditions' (AIAA J.). "
+        "Every number below was computed when this report was built, except the paper's printed values."
+    )
+    _build_sections(doc, _sections(main_file, bench), progress)
+    doc.paragraph(f"Built in {time.perf_counter() - started:.1f} s with pretwist {_version()}.")
+    html_path, md_path = _write_pages(doc, folder)
+    return ReportFiles(html_path, md_path, tuple(doc.written), time.perf_counter() - started)
+
+
+def _main_file(elastodyn: str | Path | None) -> Path:
+    """The ElastoDyn main file of the NREL section: ``elastodyn``, or the copy shipped with pretwist."""
     if elastodyn is None:
         from .datasets import nrel_5mw
 
@@ -186,20 +208,23 @@ def build_report(
         main_file = Path(elastodyn)
     if not main_file.is_file():  # a section is never dropped: a missing input is the user's error
         raise InvalidInputError("--elastodyn", str(main_file), "an existing ElastoDyn main file")
-    folder.mkdir(parents=True, exist_ok=True)
-    (folder / "images").mkdir(exist_ok=True)
-    doc = _Document(folder / "images")
-    steps: list[tuple[str, Callable[[_Document], None]]] = [
+    return main_file
+
+
+def _sections(main_file: Path, bench: str | Path | None) -> list[tuple[str, Callable[[_Document], None]]]:
+    """The report's sections in order: each name (shown in the progress) and what writes it."""
+    return [
         ("Table 1", _table1), ("Example 2", _example2), ("Figs. 2 and 3", _figures_2_3),
         ("Example 3", _example3), ("misprints", _misprints),
         ("NREL 5-MW blade", lambda d: _nrel(d, main_file)), ("evidence", _evidence),
         ("benchmarks", lambda d: _benchmarks(d, Path(bench) if bench is not None else Path("benchmarks/results"))),
     ]  # fmt: skip
-    doc.heading("pretwist: the paper reproduced, a real blade analysed, and the evidence", 1)
-    doc.paragraph(
-        "S. M. Lin, 'Pretwisted nonuniform beams with time-dependent elastic boundary conditions' (AIAA J.). "
-        "Every number below was computed when this report was built, except the paper's printed values."
-    )
+
+
+def _build_sections(
+    doc: _Document, steps: Sequence[tuple[str, Callable[[_Document], None]]], progress: bool | None
+) -> None:
+    """Write each section into ``doc``, showing progress: a bar on a terminal, else a line per section."""
     with progress_bar(len(steps), unit="section", show=progress, desc="report") as bar:
         lines = progress is None and isinstance(bar, SilentBar)  # not a terminal: a line per section
         for k, (name, step) in enumerate(steps, start=1):
@@ -210,7 +235,10 @@ def build_report(
             if lines:
                 sys.stderr.write(f"report [{k}/{len(steps)}] {name}: {time.perf_counter() - begun:.1f} s\n")
                 sys.stderr.flush()
-    doc.paragraph(f"Built in {time.perf_counter() - started:.1f} s with pretwist {_version()}.")
+
+
+def _write_pages(doc: _Document, folder: Path) -> tuple[Path, Path]:
+    """``report.html`` (styles and images inline) and ``report.md`` in ``folder``, each atomically."""
     page = (
         '<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><title>pretwist report</title>'
         f"<style>{_STYLE}</style><script>{_SCRIPT}</script></head><body>" + "\n".join(doc.html) + "</body></html>"
@@ -218,7 +246,7 @@ def build_report(
     html_path, md_path = folder / "report.html", folder / "report.md"
     for path, text in ((html_path, page), (md_path, "\n".join(doc.markdown))):
         write_atomically(path, _text_writer(text))
-    return ReportFiles(html_path, md_path, tuple(doc.written), time.perf_counter() - started)
+    return html_path, md_path
 
 
 def _text_writer(text: str) -> Callable[[Path], None]:
@@ -408,24 +436,29 @@ def _misprints(doc: _Document) -> None:
 
 def _nrel(doc: _Document, main_file: Path) -> None:
     doc.heading("A real blade: the NREL 5-MW")
-    from .campbell import campbell_diagram
     from .elastodyn import blade_beam, read_blade_file, read_main_file
-    from .identification import modal_report
-    from .modes import natural_frequencies
-    from .plotting import plot_campbell
-    from .problem import parse_problem
 
     files = read_main_file(main_file)
     blade = read_blade_file(files.blade_file)
     beam, scaling = blade_beam(blade, files.length)
-    modes = natural_frequencies(beam, _CANTILEVER, 6)
-    report = modal_report(modes, scaling)
     model = "with its structural twist, clamped at the root, parked (0 rpm)"
     doc.paragraph(
         f"Read from {main_file.name} and {Path(files.blade_file).name}: a {files.length:g} m blade (TipRad − HubRad), "
         f"{blade.fraction.size} stations. One model throughout this section, as `pretwist modes --elastodyn` "
         f"computes it by default: the blade {model}; the Campbell diagram spins the same blade."
     )
+    _nrel_modes(doc, beam, scaling, model)
+    _nrel_campbell(doc, files, beam, scaling)
+    _nrel_transient(doc, files, scaling)
+
+
+def _nrel_modes(doc: _Document, beam: Beam, scaling: Scaling, model: str) -> None:
+    """The blade's six modes: frequencies with labels, ElastoDyn polynomials, and the mode shapes."""
+    from .modes import natural_frequencies
+    from .polynomials import modal_report
+
+    modes = natural_frequencies(beam, _CANTILEVER, 6)
+    report = modal_report(modes, scaling)
     doc.table(
         ["mode", "label", "flap fraction", "frequency (Hz)", "error estimate (Hz)"],
         [[k + 1, report["labels"][k], float(report["flap_fraction"][k]), float(report["frequencies_hz"][k]),
@@ -441,10 +474,17 @@ def _nrel(doc: _Document, main_file: Path) -> None:
     )  # fmt: skip
     doc.figure("nrel_modes.png", lambda p: _plot_nrel_modes(modes, report["labels"], scaling, p),
                "The first four mode shapes, in metres per metre of tip motion, against x in metres")  # fmt: skip
+
+
+def _nrel_campbell(doc: _Document, files: MainFile, beam: Beam, scaling: Scaling) -> None:
+    """The Campbell diagram of the spinning blade to rated speed, and its crossings with 1P–6P."""
+    from .campbell import campbell_diagram
+    from .plotting import plot_campbell
+
     rated = files.rotor_speed_rpm or 12.1
     rpm = np.linspace(0.0, rated, 25)
     diagram = campbell_diagram(
-        beam, _CANTILEVER, rpm * 2 * math.pi / 60 * scaling.time, 6, hub_radius=files.hub_radius / files.length,
+        beam, _CANTILEVER, np.array([scaling.eta(r) for r in rpm]), 6, hub_radius=scaling.hub_radius(files.hub_radius),
         precone=math.radians(files.precone_deg or 0.0),
     )  # fmt: skip
     hz = scaling.hertz(diagram.frequencies)
@@ -466,24 +506,28 @@ def _nrel(doc: _Document, main_file: Path) -> None:
         + ("; ".join(f"{c.label} with {c.n}P at {c.speed:.2f} rpm ({c.frequency:.3f} Hz)" for c in low) or "none")
         + f" ({len(crossings)} crossings with all the lines drawn)."
     )
+
+
+def _nrel_transient(doc: _Document, files: MainFile, scaling: Scaling) -> None:
+    """The parked blade's response to a root moved out of plane, in seconds and metres."""
+    from .damping import FamilyDamping
+    from .plotting import plot_response
+    from .problem import parse_problem
+
     problem = parse_problem({
         "beam": {"units": "SI", "length": files.length, "elastodyn": str(Path(files.blade_file).resolve())},
         "ends": {"left": "clamped", "right": "free"}, "excitation": {"F": {"2": "0.5*(1 - exp(-t**2))"}},
     })  # fmt: skip
     seconds = np.linspace(0.0, 12.0, 241)
     transient = problem.transient_problem(tuple(scaling.tau(seconds).tolist())).solve()
-    from .plotting import plot_response
-
     caption = "The root moved 0.5 m out of plane as W(0) = 0.5(1 − exp(−t²)) m: the blade in seconds and metres"
     doc.figure("nrel_transient.png", lambda p: plot_response(transient, p, scaling=scaling), caption)
     w, _ = transient.displacements(np.array([1.0]))
-    from .damping import FamilyDamping
-
     damping = problem.damping.describe() if isinstance(problem.damping, FamilyDamping) else f"damping {problem.damping}"
     doc.paragraph(
         f"The same blade and model, parked; {damping}, as ElastoDyn damps it. "
         f"{transient.modes.count} modes, truncation estimate {transient.truncation_estimate:.1e}; the tip peaks at "
-        f"{float(np.max(w)) * scaling.length:.3f} m and rings about 0.5 m at the first flap frequency, decaying slowly."
+        f"{float(scaling.metres(np.max(w))):.3f} m and rings about 0.5 m at the first flap frequency, decaying slowly."
     )
 
 

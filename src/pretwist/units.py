@@ -249,7 +249,7 @@ def rpm_to_rad_per_s(rpm: ArrayLike) -> FloatArray:
 
     Examples
     --------
-    >>> round(float(rpm_to_rad_per_s(60.0)), 12)
-    6.283185307179
+    >>> round(float(rpm_to_rad_per_s(60.0)), 10)
+    6.2831853072
     """
     return np.asarray(rpm, dtype=float) * (2 * math.pi / 60.0)
