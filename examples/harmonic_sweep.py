@@ -16,7 +16,8 @@ import sys
 import numpy as np
 
 from pretwist import Ends, natural_frequencies
-from pretwist.harmonic import HarmonicLoads, HarmonicPoint, frequency_response, harmonic_response
+from pretwist.excitation import HarmonicLoads, HarmonicPoint
+from pretwist.harmonic import frequency_response, harmonic_response
 from pretwist.paper import fig2_blade
 
 ENDS = Ends.from_restraints(left="clamped", right="free")

@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from pretwist import Beam, Ends, InvalidInputError, natural_frequencies
-from pretwist.excitation import Excitation, InitialConditions
-from pretwist.harmonic import HarmonicLoads, HarmonicPoint, harmonic_response
+from pretwist.excitation import Excitation, HarmonicLoads, HarmonicPoint, InitialConditions
+from pretwist.harmonic import harmonic_response
 from pretwist.response import transient_response
 
 K = 37.0

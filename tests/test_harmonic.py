@@ -11,7 +11,8 @@ import scipy.linalg
 
 from pretwist import Beam, Ends, InvalidInputError, ResonanceError, natural_frequencies, shifting_functions
 from pretwist.control import control, search_controls
-from pretwist.harmonic import HarmonicLoads, HarmonicPoint, frequency_response, harmonic_response
+from pretwist.excitation import HarmonicLoads, HarmonicPoint
+from pretwist.harmonic import frequency_response, harmonic_response
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 from _fe_hermite import _hermite, matrices  # noqa: E402

@@ -16,7 +16,8 @@ import numpy as np
 import pytest
 
 from pretwist import Beam, Ends, natural_frequencies
-from pretwist.harmonic import HarmonicLoads, HarmonicPoint, harmonic_response
+from pretwist.excitation import HarmonicLoads, HarmonicPoint
+from pretwist.harmonic import harmonic_response
 from shooting_reference import solve_states
 
 XI = np.linspace(0.0, 1.0, 41)

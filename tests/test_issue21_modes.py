@@ -11,7 +11,8 @@ import pytest
 
 from pretwist import Beam, Ends, natural_frequencies
 from pretwist.errors import PretwistError, UnstableError
-from pretwist.harmonic import HarmonicLoads, HarmonicPoint, harmonic_response
+from pretwist.excitation import HarmonicLoads, HarmonicPoint
+from pretwist.harmonic import harmonic_response
 from pretwist.identification import flap_fractions, mode_labels
 from pretwist.laws import Law
 

@@ -16,8 +16,7 @@ import pytest
 
 from direct_modal import assert_direct_equals_modal
 from pretwist import Beam, Ends, GeneralShiftingFunctions, natural_frequencies, shifting_functions, stiffness_matrix
-from pretwist.excitation import Excitation
-from pretwist.harmonic import HarmonicLoads, HarmonicPoint
+from pretwist.excitation import Excitation, HarmonicLoads, HarmonicPoint
 from pretwist.operator import BeamOperator
 from pretwist.paper import fig2_blade
 from pretwist.response import transient_response

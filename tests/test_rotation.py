@@ -318,7 +318,7 @@ def test_a_rotating_harmonic_root_motion_direct_and_modal_agree() -> None:
     """The Fig. 2 blade at η = 4, hub radius 0.1, precone 0.1, root displacement amplitudes in both
     planes at ϖ = 0.6 Λ1: the direct solver (collocation of the strong form) and the modal series
     (Galerkin modes of the weak form, with the general static path's shifting functions)."""
-    from pretwist.harmonic import HarmonicLoads
+    from pretwist.excitation import HarmonicLoads
 
     beam = fig2_blade().rotating(4.0, hub_radius=0.1, precone=0.1)
     loads = HarmonicLoads.of(F={2: 0.01, 4: 0.004})
@@ -370,7 +370,7 @@ def test_a_harmonic_response_with_an_end_mass_direct_and_modal_agree() -> None:
     """A tip mass with rotary inertias on the rotating Fig. 2 blade, a tip force and a root motion:
     the direct solver (the end mass's −ϖ²m in its boundary rows) and the modal series (its end
     terms in the mass product) agree within the modal estimate."""
-    from pretwist.harmonic import HarmonicLoads, HarmonicPoint
+    from pretwist.excitation import HarmonicLoads, HarmonicPoint
 
     beam = fig2_blade().with_end_mass(1.0, 0.2, inertia_W=0.005, inertia_V=0.002).rotating(3.0, hub_radius=0.1)
     loads = HarmonicLoads.of(F={2: 0.01}, points=(HarmonicPoint(at=1.0, P=0.02, Q=0.01),))

@@ -10,8 +10,8 @@ import pytest
 
 from conftest import assert_cli_rejects
 from pretwist import Beam, Ends, InvalidInputError, natural_frequencies
-from pretwist.excitation import Excitation
-from pretwist.harmonic import HarmonicLoads, harmonic_response
+from pretwist.excitation import Excitation, HarmonicLoads
+from pretwist.harmonic import harmonic_response
 from pretwist.response import transient_response
 
 CANTILEVER = Ends.from_restraints(left="clamped", right="free")

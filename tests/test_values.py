@@ -83,8 +83,8 @@ def test_results_have_to_dict_with_the_cli_json_keys() -> None:
     from pretwist import shifting_functions, stiffness_matrix
     from pretwist._cli_support import to_json
     from pretwist.control import control
-    from pretwist.excitation import Excitation
-    from pretwist.harmonic import HarmonicLoads, harmonic_response
+    from pretwist.excitation import Excitation, HarmonicLoads
+    from pretwist.harmonic import harmonic_response
     from pretwist.response import transient_response
 
     beam, ends = fig2_blade(), Ends.from_restraints(left="clamped", right="free")
@@ -140,7 +140,8 @@ def test_results_are_keyword_only_with_read_only_arrays() -> None:
     from dataclasses import fields
 
     from pretwist import shifting_functions, stiffness_matrix
-    from pretwist.harmonic import HarmonicLoads, HarmonicResponse, harmonic_response
+    from pretwist.excitation import HarmonicLoads
+    from pretwist.harmonic import HarmonicResponse, harmonic_response
     from pretwist.statics import StiffnessMatrix
 
     beam, ends = fig2_blade(), Ends.from_restraints(left="clamped", right="free")
@@ -157,8 +158,8 @@ def test_results_are_keyword_only_with_read_only_arrays() -> None:
 
 
 def test_typed_problems_know_their_solver_and_are_values() -> None:
-    from pretwist.excitation import Excitation
-    from pretwist.harmonic import HarmonicLoads, HarmonicPoint, harmonic_response
+    from pretwist.excitation import Excitation, HarmonicLoads, HarmonicPoint
+    from pretwist.harmonic import harmonic_response
     from pretwist.problems import HarmonicProblem, ModalProblem, TransientProblem
     from pretwist.response import transient_response
 

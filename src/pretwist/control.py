@@ -59,7 +59,7 @@ class Control:
 
     Examples
     --------
-    >>> from pretwist.harmonic import HarmonicLoads, HarmonicPoint
+    >>> from pretwist.excitation import HarmonicLoads, HarmonicPoint
     >>> tip = HarmonicLoads.of(points=(HarmonicPoint(at=1.0, P=1.0),))
     >>> c = control(Beam.uniform(), Ends.from_restraints(left="clamped", right="free"), 1.0, tip, [1.0], [2, 4])
     >>> sorted(c.inputs), bool(abs(c.amplitudes([1.0])[0][0]) < 1e-12)
@@ -168,7 +168,7 @@ def control(
     still, a little under the static tip deflection 1/3 that a rigid translation would cancel (V is
     not loaded, so F̂4 = 0).
 
-    >>> from pretwist.harmonic import HarmonicLoads, HarmonicPoint
+    >>> from pretwist.excitation import HarmonicLoads, HarmonicPoint
     >>> tip = HarmonicLoads.of(points=(HarmonicPoint(at=1.0, P=1.0),))
     >>> c = control(Beam.uniform(), Ends.from_restraints(left="clamped", right="free"), 1.0, tip, [1.0], [2, 4])
     >>> round(c.inputs[2], 6), round(c.inputs[4], 12)
@@ -292,7 +292,7 @@ def search_controls(
 
     Examples
     --------
-    >>> from pretwist.harmonic import HarmonicLoads, HarmonicPoint
+    >>> from pretwist.excitation import HarmonicLoads, HarmonicPoint
     >>> tip = HarmonicLoads.of(points=(HarmonicPoint(at=1.0, P=1.0),))
     >>> best = search_controls(Beam.uniform(), Ends.from_restraints(left="clamped", right="free"), 1.0, tip, [1.0])[0]
     >>> sorted(best.inputs), round(best.inputs[2], 6)  # F̂3 = 0: the V plane is not loaded

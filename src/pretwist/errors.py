@@ -89,7 +89,8 @@ class ResonanceError(PretwistError, ArithmeticError):
     >>> import numpy as np
     >>> from pretwist import Ends
     >>> from pretwist.beam import Beam
-    >>> from pretwist.harmonic import HarmonicLoads, HarmonicPoint, harmonic_response
+    >>> from pretwist.excitation import HarmonicLoads, HarmonicPoint
+    >>> from pretwist.harmonic import harmonic_response
     >>> tip = HarmonicLoads.of(points=(HarmonicPoint(at=1.0, P=1.0),))
     >>> cantilever = Ends.from_restraints(left="clamped", right="free")
     >>> try:

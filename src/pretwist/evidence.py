@@ -161,7 +161,8 @@ def table1_hinge() -> Evidence:
 
 
 def harmonic_two_methods() -> Evidence:
-    from .harmonic import HarmonicLoads, HarmonicPoint, harmonic_response
+    from .excitation import HarmonicLoads, HarmonicPoint
+    from .harmonic import harmonic_response
     from .paper import fig2_blade
 
     loads = HarmonicLoads.of(points=(HarmonicPoint(at=0.5, P=0.003),), F={2: 1e-4})
@@ -176,7 +177,8 @@ def harmonic_two_methods() -> Evidence:
 
 
 def harmonic_static_limit() -> Evidence:
-    from .harmonic import HarmonicLoads, HarmonicPoint, harmonic_response
+    from .excitation import HarmonicLoads, HarmonicPoint
+    from .harmonic import harmonic_response
 
     a = 0.6
     loads = HarmonicLoads.of(points=(HarmonicPoint(at=a, P=1.0),))
@@ -187,7 +189,8 @@ def harmonic_static_limit() -> Evidence:
 
 def control_holds_the_tip() -> Evidence:
     from .control import control
-    from .harmonic import HarmonicLoads, HarmonicPoint, harmonic_response
+    from .excitation import HarmonicLoads, HarmonicPoint
+    from .harmonic import harmonic_response
     from .paper import fig2_blade
 
     loads = HarmonicLoads.of(points=(HarmonicPoint(at=0.5, P=0.003),))

@@ -35,12 +35,12 @@ from .damping import FamilyDamping, is_damped, modal_damping
 from .defaults import HARMONIC_TOLERANCE, MODE_TOLERANCE
 from .ends import Ends
 from .errors import ConvergenceError, InvalidInputError, ResonanceError, check_tolerance
-from .excitation import HarmonicLoads, HarmonicPoint
+from .excitation import HarmonicLoads
 from .modes import MAX_MODES, EigenSolver, Modes, natural_frequencies
 from .operator import STATE_INDEX, BeamOperator
 from .statics import check_statically_determinate, shifting_functions
 
-__all__ = ["HarmonicLoads", "HarmonicPoint", "HarmonicResponse", "harmonic_response", "frequency_response"]
+__all__ = ["HarmonicResponse", "harmonic_response", "frequency_response"]
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]

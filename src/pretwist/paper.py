@@ -201,7 +201,8 @@ def example3() -> dict[str, dict[str, object]]:
     (-0.0002287664, -0.04757)
     """
     from .control import control
-    from .harmonic import HarmonicLoads, harmonic_response
+    from .excitation import HarmonicLoads
+    from .harmonic import harmonic_response
 
     beam, loads = fig2_blade(), _fig2_load()
     base = harmonic_response(beam, _CANTILEVER, 1.0, loads, method="modal")

@@ -39,8 +39,7 @@ from .damping import FamilyDamping, is_damped
 from .defaults import HARMONIC_TOLERANCE, MODE_TOLERANCE, TRANSIENT_TOLERANCE
 from .ends import Ends, Restraint
 from .errors import InvalidInputError
-from .excitation import Excitation, InitialConditions, PointLoad
-from .harmonic import HarmonicLoads, HarmonicPoint
+from .excitation import Excitation, HarmonicLoads, HarmonicPoint, InitialConditions, PointLoad
 from .rotation import EndMass, Rotation
 from .timefunctions import as_time_function
 from .units import Scaling

@@ -96,7 +96,7 @@ class HarmonicProblem:
 
     Examples
     --------
-    >>> from pretwist.harmonic import HarmonicPoint
+    >>> from pretwist.excitation import HarmonicPoint
     >>> tip = HarmonicLoads.of(points=(HarmonicPoint(at=1.0, P=1.0),))
     >>> r = HarmonicProblem(beam=Beam.uniform(), ends=Ends.from_restraints(left="clamped", right="free"), omega=0.0,
     ...                     loads=tip).solve()

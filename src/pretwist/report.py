@@ -372,7 +372,8 @@ def _plot_fig2_modes(angles: Sequence[float], modes: Sequence[Any], path: Path) 
 
 
 def _example3(doc: _Document) -> None:
-    from .harmonic import HarmonicLoads, HarmonicPoint, harmonic_response
+    from .excitation import HarmonicLoads, HarmonicPoint
+    from .harmonic import harmonic_response
     from .paper import example3, fig2_blade
 
     results = example3()
