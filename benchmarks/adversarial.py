@@ -2,9 +2,9 @@
 
 Usage: python benchmarks/adversarial.py [--cases N] [--first SEED] --json
 
-For each random case (tests/adversarial.py) it compares the Galerkin and transfer
+For each random case (tests/reference/adversarial.py) it compares the Galerkin and transfer
 frequencies, the shifting functions, and the direct and modal harmonic responses
-with tests/shooting_reference.py, and prints, per method, the worst relative
+with tests/reference/shooting_reference.py, and prints, per method, the worst relative
 error, the worst ratio of true error to error estimate (true error less the
 reference's own floor of 5e-13; a ratio above 1 would be a dishonest estimate),
 and how many cases the method refused with a ConvergenceError.
@@ -21,7 +21,6 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
-from adversarial import case  # noqa: E402
 from pretwist import (  # noqa: E402
     ConvergenceError,
     HarmonicLoads,
@@ -31,7 +30,8 @@ from pretwist import (  # noqa: E402
     natural_frequencies,
     shifting_functions,
 )
-from shooting_reference import refine_roots, solve_states, static_states  # noqa: E402
+from reference.adversarial import case  # noqa: E402
+from reference.shooting_reference import refine_roots, solve_states, static_states  # noqa: E402
 
 FLOOR = 2e-14  # the reference moves by < 1e-15 between rtol 1e-12 and 3e-14 (measured)
 

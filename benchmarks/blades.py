@@ -8,7 +8,7 @@ Compares, in one run and on process CPU time with one BLAS thread (medians):
 * pybmodes (the bench extra) on its usual uniform meshes of 20 to 160 elements.
 
 Errors are against the independent multiple-shooting reference of the tests
-(tests/shooting_reference.py, DOP853 at rtol 1e-13, good to ~2e-14).  Then station
+(tests/reference/shooting_reference.py, DOP853 at rtol 1e-13, good to ~2e-14).  Then station
 scaling: the NREL properties resampled at 10 to 1000 stations, each size solved in a
 fresh process (time, peak traced allocations, and the growth of the peak resident set),
 with the fitted time exponent from 100 to 1000 stations; the shifting functions of the
@@ -41,7 +41,7 @@ from _pybmodes import cantilever_solver  # noqa: E402
 from _timing import cpu_median  # noqa: E402
 from nrel_blade import MAIN, dimensionless, nrel_columns, resampled  # noqa: E402
 from pretwist import Beam, Ends, natural_frequencies, shifting_functions  # noqa: E402
-from shooting_reference import refine_roots  # noqa: E402
+from reference.shooting_reference import refine_roots  # noqa: E402
 
 COUNT = 10
 CANTILEVER = Ends.from_restraints(left="clamped", right="free")
@@ -62,7 +62,7 @@ def no_twist_hz(table: dict[str, np.ndarray]) -> dict[str, object]:
     """The NREL blade read from its ElastoDyn main file with --no-twist, in Hz, against pybmodes
     on the same untwisted blade (40, 80, 160 elements): both tools' times, the digits on which
     they agree and the digits pybmodes itself converges to (80 against 160 elements)."""
-    from pretwist.elastodyn import blade_beam, read_blade_file, read_main_file
+    from pretwist.io.elastodyn import blade_beam, read_blade_file, read_main_file
 
     main_file = read_main_file(MAIN)
     beam, scale = blade_beam(read_blade_file(main_file.blade_file), main_file.length, twist=False)
@@ -185,7 +185,7 @@ def main() -> dict[str, object]:
     statics = {"stations": 1000, "seconds": cpu_median(lambda: shifting_functions(big, CANTILEVER), 5)}
     return {
         "problem": "NREL 5-MW blade, 49 stations read linearly, clamped-free, first 10 frequencies",
-        "reference": "multiple shooting, DOP853 rtol 1e-13 (tests/shooting_reference.py)",
+        "reference": "multiple shooting, DOP853 rtol 1e-13 (tests/reference/shooting_reference.py)",
         "pretwist": pretwist,
         "fe_sparse_hermite": fe,
         "pybmodes": peer,
@@ -199,8 +199,8 @@ def main() -> dict[str, object]:
 
 def transient(beam: Beam) -> dict[str, object]:
     """W(0) = 0.02 (1 - cos 2 tau), V(0) = 0.01 sin^2(1.5 tau) prescribed; 1001 instants, 101 stations."""
-    from pretwist.excitation import Excitation
-    from pretwist.response import transient_response
+    from pretwist.model.excitation import Excitation
+    from pretwist.responses.transient import transient_response
 
     inf = float("inf")
     ends = Ends(beta=(inf, inf, inf, inf, 0.0, 0.0, 0.0, 0.0))

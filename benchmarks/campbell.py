@@ -29,8 +29,8 @@ from _pybmodes import cantilever_solver  # noqa: E402
 from _timing import cpu_median  # noqa: E402
 from nrel_blade import DATA, nrel_columns  # noqa: E402
 from pretwist import Ends  # noqa: E402
-from pretwist.campbell import campbell_diagram  # noqa: E402
-from pretwist.elastodyn import blade_beam, read_blade_file  # noqa: E402
+from pretwist.io.elastodyn import blade_beam, read_blade_file  # noqa: E402
+from pretwist.responses.campbell import campbell_diagram  # noqa: E402
 
 RPM = np.linspace(0.0, 12.0, 25)
 COUNT = 6

@@ -26,7 +26,7 @@ from _fe_hermite import cantilever_frequencies  # noqa: E402
 from _pybmodes import cantilever_solver  # noqa: E402
 from _timing import cpu_median  # noqa: E402
 from pretwist import Beam, Ends, natural_frequencies  # noqa: E402
-from pretwist.paper import fig2_blade  # noqa: E402
+from pretwist.io.paper import fig2_blade  # noqa: E402
 
 COUNT = 10
 

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from pretwist.report import _ratios  # the ratios of the report's benchmark table, by the same keys
+from pretwist.report.document import _ratios  # the ratios of the report's benchmark table, by the same keys
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "benchmarks" / "results"

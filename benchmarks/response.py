@@ -37,9 +37,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _fe_newmark import response as newmark_response  # noqa: E402
 from _timing import cpu_median  # noqa: E402
 from pretwist import Ends  # noqa: E402
-from pretwist.excitation import Excitation  # noqa: E402
-from pretwist.paper import fig2_blade  # noqa: E402
-from pretwist.response import transient_response  # noqa: E402
+from pretwist.io.paper import fig2_blade  # noqa: E402
+from pretwist.model.excitation import Excitation  # noqa: E402
+from pretwist.responses.transient import transient_response  # noqa: E402
 
 INF = float("inf")
 TAU = np.linspace(0.0, 10.0, 1001)

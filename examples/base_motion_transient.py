@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pretwist.problem import load_problem
+from pretwist.io.problem_file import load_problem
 
 PROBLEM = Path(__file__).resolve().parent / "problems" / "nrel_root_motion.toml"
 
@@ -30,7 +30,7 @@ def main(plot: str | None = None) -> dict[str, float]:
     w, _ = result.displacements(np.array([1.0]))
     tip = w[:, 0] * scaling.length  # metres
     if plot:
-        from pretwist.plotting import plot_response
+        from pretwist.report.plotting import plot_response
 
         plot_response(result, plot, scaling=scaling)
     late = seconds > 4.0  # the root has arrived (1 - exp(-16) of the way): free vibration about 0.5 m

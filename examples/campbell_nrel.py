@@ -16,9 +16,9 @@ import sys
 import numpy as np
 
 from pretwist import Ends
-from pretwist.campbell import campbell_diagram
 from pretwist.datasets import nrel_5mw
-from pretwist.elastodyn import blade_beam, read_blade_file, read_main_file
+from pretwist.io.elastodyn import blade_beam, read_blade_file, read_main_file
+from pretwist.responses.campbell import campbell_diagram
 
 MAIN = nrel_5mw().main  # the NREL 5-MW files shipped with pretwist (OpenFAST r-test)
 RATED_RPM = 12.1
@@ -35,7 +35,7 @@ def main(plot: str | None = None) -> dict[str, object]:
     )  # fmt: skip
     hz = scaling.hertz(diagram.frequencies)
     if plot:
-        from pretwist.plotting import plot_campbell
+        from pretwist.report.plotting import plot_campbell
 
         plot_campbell(rpm, hz, diagram.labels, plot, si=True, rated=RATED_RPM)
     for label, start, end in zip(diagram.labels, hz[0], hz[-1], strict=True):

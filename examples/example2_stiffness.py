@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from pretwist import Beam, Ends, shifting_functions, stiffness_matrix
-from pretwist.paper import fig2_blade as paper_fig2_blade
+from pretwist.io.paper import fig2_blade as paper_fig2_blade
 
 
 def fig2_blade() -> Beam:

@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pretwist.paper import example3, fig2_curves, fig3_cases
+from pretwist.io.paper import example3, fig2_curves, fig3_cases
 
 
 def main() -> dict[str, float]:
@@ -47,7 +47,7 @@ def main() -> dict[str, float]:
 
 
 if __name__ == "__main__":
-    from pretwist.plotting import plot_fig2, plot_fig3
+    from pretwist.report.plotting import plot_fig2, plot_fig3
 
     folder = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(".")
     folder.mkdir(parents=True, exist_ok=True)

@@ -16,9 +16,9 @@ import sys
 import numpy as np
 
 from pretwist import Ends, natural_frequencies
-from pretwist.excitation import HarmonicLoads, HarmonicPoint
-from pretwist.harmonic import frequency_response, harmonic_response
-from pretwist.paper import fig2_blade
+from pretwist.io.paper import fig2_blade
+from pretwist.model.excitation import HarmonicLoads, HarmonicPoint
+from pretwist.responses.harmonic import frequency_response, harmonic_response
 
 ENDS = Ends.from_restraints(left="clamped", right="free")
 TIP_FORCE = HarmonicLoads.of(points=(HarmonicPoint(at=1.0, P=1.0),))
@@ -32,7 +32,7 @@ def main(plot: str | None = None) -> dict[str, object]:
     peaks = band[1:-1][(amplitude[1:-1] > amplitude[:-2]) & (amplitude[1:-1] > amplitude[2:])]
     lam = natural_frequencies(beam, ENDS, 4).frequencies
     if plot:
-        from pretwist.plotting import plot_frf
+        from pretwist.report.plotting import plot_frf
 
         plot_frf(band, np.array([1.0]), w, v, plot)
     # undamped: the modal series against the direct solution, between the resonances

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from pretwist import Ends, natural_frequencies
-from pretwist.paper import fig2_blade
+from pretwist.io.paper import fig2_blade
 
 
 def main() -> dict[str, float]:

@@ -13,9 +13,9 @@ from __future__ import annotations
 
 from pretwist import Ends, natural_frequencies
 from pretwist.datasets import nrel_5mw
-from pretwist.elastodyn import blade_beam, read_blade_file, read_main_file
-from pretwist.identification import flap_fractions, mode_labels
-from pretwist.polynomials import modal_report
+from pretwist.io.elastodyn import blade_beam, read_blade_file, read_main_file
+from pretwist.io.polynomials import modal_report
+from pretwist.solvers.identification import flap_fractions, mode_labels
 
 MAIN = nrel_5mw().main  # the NREL 5-MW files shipped with pretwist (OpenFAST r-test)
 

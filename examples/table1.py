@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pretwist.paper import TABLE1_PRINTED, TABLE1_TAU, TABLE1_XI, table1
+from pretwist.io.paper import TABLE1_PRINTED, TABLE1_TAU, TABLE1_XI, table1
 
 XI = list(TABLE1_XI)
 TAU = list(TABLE1_TAU)

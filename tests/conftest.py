@@ -11,7 +11,7 @@ import pytest
 import scipy.integrate
 
 from pretwist import Beam
-from pretwist.paper import fig2_blade as paper_fig2_blade
+from pretwist.io.paper import fig2_blade as paper_fig2_blade
 
 
 @pytest.fixture
@@ -37,7 +37,7 @@ def shoot_static(beam: Beam, ends_beta: np.ndarray, xi: np.ndarray) -> tuple[np.
 def shoot_static_states(beam: Beam, ends_beta: np.ndarray, xi: np.ndarray) -> np.ndarray:
     """Shifting functions by shooting: integrate the first-order static system with DOP853.
 
-    Shares no code with pretwist.statics: the state (W, W', Mw, Sw, V, V', Mv, Sv)
+    Shares no code with pretwist.solvers.statics: the state (W, W', Mw, Sw, V, V', Mv, Sv)
     obeys W'' = (Bzz Mw - Byz Mv)/D, Mw' = Sw, Sw' = 0 (and the y twins), and the
     eight boundary conditions (18)-(25) are imposed on the propagated fundamental
     matrix.  Returns the states (W, W', Mw, Sw, V, V', Mv, Sv) of each g_i: (8, 8, n_xi).

@@ -11,14 +11,15 @@ import pretwist
 
 
 def _public_objects():
-    for info in pkgutil.iter_modules(pretwist.__path__):
-        if info.name.startswith("_"):
+    for info in pkgutil.walk_packages(pretwist.__path__, "pretwist."):
+        short = info.name.removeprefix("pretwist.")
+        if any(part.startswith("_") for part in short.split(".")):
             continue
-        module = importlib.import_module(f"pretwist.{info.name}")
+        module = importlib.import_module(info.name)
         for name in getattr(module, "__all__", ()):
             obj = getattr(module, name)
-            if inspect.isfunction(obj) or inspect.isclass(obj):
-                yield f"{info.name}.{name}", obj
+            if (inspect.isfunction(obj) or inspect.isclass(obj)) and obj.__module__ == info.name:
+                yield f"{short}.{name}", obj
 
 
 def test_every_public_function_with_parameters_documents_them_numpydoc_style() -> None:

@@ -70,7 +70,7 @@ def test_every_example_problem_file_loads_and_runs(path: Path, capsys) -> None:
     import json
 
     from pretwist.cli import main
-    from pretwist.problem import load_problem
+    from pretwist.io.problem_file import load_problem
 
     if "[sweep]" in path.read_text():  # a sweep: its first and last cases validate and solve
         from pretwist.sweep import load_sweep_job, solve_case

@@ -7,6 +7,7 @@ ElastoDyn spellings: ``BldFile1``, ``BldFlDmp1`` and a blade path with ``../``.
 
 from __future__ import annotations
 
+import importlib
 import io
 import json
 import math
@@ -86,7 +87,7 @@ def test_nothing_in_the_product_reads_beside_the_repository() -> None:
 def test_the_shipped_deck_is_nrels_own_and_its_main_file_names_its_blade_and_tower() -> None:
     deck = nrel_5mw()
     assert all(p.is_file() for p in deck.files)
-    from pretwist.elastodyn import read_main_file
+    from pretwist.io.elastodyn import read_main_file
 
     files = read_main_file(deck.main)
     assert Path(files.blade_file) == deck.blade.resolve() and Path(files.tower_file or "") == deck.tower.resolve()
@@ -154,7 +155,7 @@ def test_rated_speed_is_the_last_row_of_the_decks_campbell_diagram(deck, capsys)
     assert np.allclose(diagram["frequencies"][-1], spinning["frequencies_hz"], rtol=1e-9, atol=0)
     # and by hand: the same blade spun through the Python API with the main file's values
     from pretwist import Beam, Ends, natural_frequencies  # noqa: F401
-    from pretwist.elastodyn import blade_beam, read_blade_file, read_main_file
+    from pretwist.io.elastodyn import blade_beam, read_blade_file, read_main_file
 
     files = read_main_file(deck)
     beam, scaling = blade_beam(read_blade_file(files.blade_file), files.length)
@@ -181,14 +182,14 @@ def test_a_range_always_ends_at_its_stop(capsys) -> None:
     argv = ["campbell", "--elastodyn", str(MAIN), "--count", "2", "--speeds", "0:12.1:0.5", "--json"]
     diagram = _json(argv, capsys)
     assert diagram["speeds"][-2:] == [12.0, 12.1] and len(diagram["speeds"]) == 26
-    from pretwist._cli_support import parse_grid
+    from pretwist.io.output import parse_grid
 
     assert parse_grid("0:1:0.25", field="--xi").tolist() == [0.0, 0.25, 0.5, 0.75, 1.0]  # divides: unchanged
     assert parse_grid("0:1:0.3", field="--xi").tolist()[-2:] == [pytest.approx(0.9), 1.0]
 
 
 def test_sweep_spells_stations_xi_and_keeps_at() -> None:
-    from pretwist.cli import _build_parser
+    from pretwist.cli.commands import _build_parser
 
     parser = _build_parser()
     common = ["sweep", "p.toml", "--what", "harmonic", "--out", "r.parquet"]
@@ -217,7 +218,8 @@ def test_elastodyn_refuses_to_overwrite_its_input_unless_in_place(tmp_path, caps
     assert after.count(b"\r\n") == before.count(b"\r\n")  # CRLF kept
     old, new = before.decode().splitlines(), after.decode().splitlines()
     assert [k for k, (a, b) in enumerate(zip(old, new, strict=True)) if a != b] == sorted(
-        k for lines in __import__("pretwist.elastodyn", fromlist=["x"]).read_blade_file(blade).polynomial_lines.values()
+        k
+        for lines in importlib.import_module("pretwist.io.elastodyn").read_blade_file(blade).polynomial_lines.values()
         for k in lines
     )
     assert float(new[66].split()[0]) == pytest.approx(payload["elastodyn"]["BldFl1Sh"][0], abs=1e-7)
@@ -226,9 +228,9 @@ def test_elastodyn_refuses_to_overwrite_its_input_unless_in_place(tmp_path, caps
 def test_check_reports_how_far_the_files_polynomials_are_from_the_shapes(capsys) -> None:
     """Each deviation is recomputed here from the file's coefficients and the mode shapes."""
     from pretwist import Ends, natural_frequencies
-    from pretwist.elastodyn import blade_beam, read_blade_file
-    from pretwist.identification import flap_fractions, mode_labels
-    from pretwist.polynomials import FIT_STATIONS
+    from pretwist.io.elastodyn import blade_beam, read_blade_file
+    from pretwist.io.polynomials import FIT_STATIONS
+    from pretwist.solvers.identification import flap_fractions, mode_labels
 
     check = _json(["elastodyn", str(DATA), "--length", "61.5", "--check", "--json"], capsys)["check"]
     blade = read_blade_file(DATA)
@@ -310,7 +312,7 @@ def test_a_decks_response_uses_its_damping_and_says_so(tmp_path, capsys) -> None
 def test_family_damping_follows_the_labels() -> None:
     """flap k and edge k take their family's ratios, higher modes the family's last."""
     from pretwist import Beam, Ends, natural_frequencies
-    from pretwist.damping import FamilyDamping
+    from pretwist.responses.damping import FamilyDamping
 
     cantilever = Ends.from_restraints(left="clamped", right="free")
     modes = natural_frequencies(Beam.principal(B1=1.0, B2=2.3), cantilever, 6)

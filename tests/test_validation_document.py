@@ -29,7 +29,11 @@ def test_every_test_named_in_validation_exists() -> None:
     assert len(named) > 100  # the document names its tests
     missing = []
     for number, file, test in named:
-        path = ROOT / "tests" / file if not file.startswith(("tests/", "benchmarks/")) else ROOT / file
+        # a bare file name is a test of tests/ or of one of its folders (the names are unique)
+        if file.startswith(("tests/", "benchmarks/")):
+            path = ROOT / file
+        else:
+            path = next((ROOT / "tests").rglob(file), ROOT / "tests" / file)
         if not path.exists() or not re.search(rf"^def {test}\(", path.read_text(), flags=re.M):
             missing.append(f"VALIDATION.md:{number}: {file}::{test}")
     assert not missing, "\n".join(missing)

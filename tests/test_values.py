@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from pretwist import Beam, Ends, natural_frequencies
-from pretwist.laws import Law, as_law
-from pretwist.paper import fig2_blade
+from pretwist.io.paper import fig2_blade
+from pretwist.model.laws import Law, as_law
 
 
 def root_taper(xi: np.ndarray) -> np.ndarray:
@@ -81,11 +81,11 @@ def test_results_have_to_dict_with_the_cli_json_keys() -> None:
     import json
 
     from pretwist import shifting_functions, stiffness_matrix
-    from pretwist._cli_support import to_json
-    from pretwist.control import control
-    from pretwist.excitation import Excitation, HarmonicLoads
-    from pretwist.harmonic import harmonic_response
-    from pretwist.response import transient_response
+    from pretwist.io.output import to_json
+    from pretwist.model.excitation import Excitation, HarmonicLoads
+    from pretwist.responses.control import control
+    from pretwist.responses.harmonic import harmonic_response
+    from pretwist.responses.transient import transient_response
 
     beam, ends = fig2_blade(), Ends.from_restraints(left="clamped", right="free")
     xi = np.array([0.5, 1.0])
@@ -140,9 +140,9 @@ def test_results_are_keyword_only_with_read_only_arrays() -> None:
     from dataclasses import fields
 
     from pretwist import shifting_functions, stiffness_matrix
-    from pretwist.excitation import HarmonicLoads
-    from pretwist.harmonic import HarmonicResponse, harmonic_response
-    from pretwist.statics import StiffnessMatrix
+    from pretwist.model.excitation import HarmonicLoads
+    from pretwist.responses.harmonic import HarmonicResponse, harmonic_response
+    from pretwist.solvers.statics import StiffnessMatrix
 
     beam, ends = fig2_blade(), Ends.from_restraints(left="clamped", right="free")
     modes = natural_frequencies(beam, ends, 3)
@@ -158,10 +158,10 @@ def test_results_are_keyword_only_with_read_only_arrays() -> None:
 
 
 def test_typed_problems_know_their_solver_and_are_values() -> None:
-    from pretwist.excitation import Excitation, HarmonicLoads, HarmonicPoint
-    from pretwist.harmonic import harmonic_response
-    from pretwist.problems import HarmonicProblem, ModalProblem, TransientProblem
-    from pretwist.response import transient_response
+    from pretwist.model.excitation import Excitation, HarmonicLoads, HarmonicPoint
+    from pretwist.responses.harmonic import harmonic_response
+    from pretwist.responses.problems import HarmonicProblem, ModalProblem, TransientProblem
+    from pretwist.responses.transient import transient_response
 
     beam, ends = fig2_blade(), Ends.from_restraints(left="clamped", right="free")
     modal = ModalProblem(beam=beam, ends=ends, count=3)
@@ -182,9 +182,9 @@ def test_typed_problems_know_their_solver_and_are_values() -> None:
 
 
 def test_time_functions_and_transient_problems_pickle_and_compare_by_data() -> None:
-    from pretwist.excitation import Excitation
-    from pretwist.problems import TransientProblem
-    from pretwist.timefunctions import TimeFunction, as_space_time_function
+    from pretwist.model.excitation import Excitation
+    from pretwist.model.timefunctions import TimeFunction, as_space_time_function
+    from pretwist.responses.problems import TransientProblem
 
     series = TimeFunction.samples([0, 1, 2], [0, 1, 0])
     assert round_trip(series) == series and series != TimeFunction.samples([0, 1, 2], [0, 1, 0.5])
@@ -214,7 +214,7 @@ def test_the_modal_layer_projections_are_orthonormality_and_the_closed_form() ->
     """ModalQuadrature, the one place of the mass product (Eq. 44) and the load projection:
     the modes of a table blade are mass-orthonormal under it, and on a uniform hinged-hinged
     beam (Wn = sqrt(2) sin n pi xi) a unit load projects to sqrt(2) (1 - cos n pi)/(n pi)."""
-    from pretwist._modal import ModalQuadrature
+    from pretwist.solvers.modes import ModalQuadrature
 
     x = np.linspace(0.0, 1.0, 25)
     table = Beam.principal(

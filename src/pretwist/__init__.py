@@ -9,9 +9,6 @@ harmonic response, and boundary vibration control.
 
 # first: Ctrl-C while the command line imports the rest ends in one line, not a traceback
 from . import _startup  # noqa: F401
-from .beam import Beam, Section
-from .control import Control, control, search_controls
-from .ends import QUANTITY_NAMES, STATE_NAMES, Ends, Plane, Restraint
 from .errors import (
     ConvergenceError,
     ExpressionError,
@@ -20,14 +17,26 @@ from .errors import (
     ResonanceError,
     StaticallySingularError,
 )
-from .excitation import Excitation, HarmonicLoads, HarmonicPoint, InitialConditions, PointLoad
-from .expressions import Expression, parse_expression
-from .harmonic import HarmonicResponse, frequency_response, harmonic_response
-from .laws import Interpolation, Law, LawKind, as_law
-from .modes import MAX_MODES, EigenSolver, GalerkinSolver, Modes, ModeShapes, TransferSolver, natural_frequencies
-from .problems import HarmonicProblem, ModalProblem, TransientProblem
-from .response import ResponseFields, Transient, transient_response
-from .statics import (
+from .model.beam import Beam, Section
+from .model.ends import QUANTITY_NAMES, STATE_NAMES, Ends, Plane, Restraint
+from .model.excitation import Excitation, HarmonicLoads, HarmonicPoint, InitialConditions, PointLoad
+from .model.expressions import Expression, parse_expression
+from .model.laws import Interpolation, Law, LawKind, as_law
+from .model.timefunctions import SpaceTimeFunction, TimeFunction
+from .responses.control import Control, control, search_controls
+from .responses.harmonic import HarmonicResponse, frequency_response, harmonic_response
+from .responses.problems import HarmonicProblem, ModalProblem, TransientProblem
+from .responses.transient import ResponseFields, Transient, transient_response
+from .solvers.frequencies import (
+    MAX_MODES,
+    EigenSolver,
+    GalerkinSolver,
+    Modes,
+    ModeShapes,
+    TransferSolver,
+    natural_frequencies,
+)
+from .solvers.statics import (
     SYMMETRIC_DOFS,
     GeneralShiftingFunctions,
     IntegralFunctions,
@@ -38,7 +47,6 @@ from .statics import (
     shifting_functions,
     stiffness_matrix,
 )
-from .timefunctions import SpaceTimeFunction, TimeFunction
 
 __all__ = [
     "Beam",

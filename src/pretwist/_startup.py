@@ -18,7 +18,7 @@ import signal
 import sys
 from types import FrameType
 
-_ARGS = ("pretwist.cli",)
+_ARGS = ("pretwist.cli", "pretwist.cli.commands")
 
 
 def _is_command_line() -> bool:

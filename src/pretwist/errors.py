@@ -57,7 +57,7 @@ class ExpressionError(InvalidInputError):
 
     Examples
     --------
-    >>> from pretwist.expressions import parse_expression
+    >>> from pretwist.model.expressions import parse_expression
     >>> try:
     ...     parse_expression("__import__('os')")
     ... except ExpressionError as exc:
@@ -72,7 +72,7 @@ class StaticallySingularError(PretwistError, ValueError):
     Examples
     --------
     >>> from pretwist import Ends, shifting_functions
-    >>> from pretwist.beam import Beam
+    >>> from pretwist.model.beam import Beam
     >>> try:
     ...     shifting_functions(Beam.uniform(), Ends.from_restraints(left="free", right="free"))
     ... except StaticallySingularError:
@@ -88,9 +88,9 @@ class ResonanceError(PretwistError, ArithmeticError):
     --------
     >>> import numpy as np
     >>> from pretwist import Ends
-    >>> from pretwist.beam import Beam
-    >>> from pretwist.excitation import HarmonicLoads, HarmonicPoint
-    >>> from pretwist.harmonic import harmonic_response
+    >>> from pretwist.model.beam import Beam
+    >>> from pretwist.model.excitation import HarmonicLoads, HarmonicPoint
+    >>> from pretwist.responses.harmonic import harmonic_response
     >>> tip = HarmonicLoads.of(points=(HarmonicPoint(at=1.0, P=1.0),))
     >>> cantilever = Ends.from_restraints(left="clamped", right="free")
     >>> try:
@@ -130,7 +130,7 @@ class UnstableError(PretwistError, ValueError):
     Examples
     --------
     >>> from pretwist import Ends, natural_frequencies
-    >>> from pretwist.beam import Beam
+    >>> from pretwist.model.beam import Beam
     >>> beam = Beam.principal(B1="1 - 0.3*xi", B2="2.186*(1 - 0.3*xi)", twist="5.7388*xi", M="1 - 0.3*xi")
     >>> beam = beam.with_end_mass(1.0, 0.9, inertia=0.03).rotating(18.3127, hub_radius=0.0467, precone=-0.4697)
     >>> try:  # soft root springs: the spin softening of the coned rotor exceeds the stiffness

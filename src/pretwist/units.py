@@ -13,12 +13,12 @@ a dimensionless displacement W is w = W · L metres.  Springs, loads and tension
 by the powers of L that make them dimensionless (:class:`Scaling`); W (z) is the
 flapwise displacement and V (y) the edgewise one, so W goes with EI1 at zero twist.
 
-The operating condition and the end masses scale the same way (:mod:`pretwist.rotation`)::
+The operating condition and the end masses scale the same way (:mod:`pretwist.model.rotation`)::
 
     η = Ω t_ref,  Ω = 2π rpm / 60 rad/s      δ = R / L  (hub radius R [m])
     μ = m / (m_ref L)  (end mass m [kg])     j = J / (m_ref L³)  (rotary inertia J [kg m²])
 
-A :class:`~pretwist.beam.Beam` can carry its scaling (``beam.with_scaling(scaling)``): it then
+A :class:`~pretwist.model.beam.Beam` can carry its scaling (``beam.with_scaling(scaling)``): it then
 takes these quantities in SI (``beam.rotating(rpm=...)``, ``beam.with_end_mass(mass_kg=...)``).
 The scaling does not enter the numerics.
 """
@@ -135,7 +135,7 @@ class Scaling:
         """η of a rotor speed in rpm: η = Ω t_ref with Ω = 2π rpm / 60 [rad/s].
 
         Time is τ = t / t_ref, so a speed of Ω rad/s turns Ω t_ref radians per unit of τ:
-        η = Ω √(m_ref L⁴ / EI_ref), the speed of :class:`~pretwist.rotation.Rotation`.
+        η = Ω √(m_ref L⁴ / EI_ref), the speed of :class:`~pretwist.model.rotation.Rotation`.
 
         >>> round(Scaling(length=61.5, rigidity=1.811e10, mass=678.935).eta(12.1), 6)
         0.927938
@@ -150,7 +150,7 @@ class Scaling:
         """μ of a concentrated end mass m [kg]: μ = m / (m_ref L).
 
         The end's shear balances the mass's inertia force, EI w''' = m ẅ at the end (the
-        boundary equations of :class:`~pretwist.rotation.EndMass`).  With x = L ξ, w = L W,
+        boundary equations of :class:`~pretwist.model.rotation.EndMass`).  With x = L ξ, w = L W,
         t = t_ref τ and EI = EI_ref B this is (EI_ref / L²) B W''' = (m L / t_ref²) Ẅ, so
         B W''' = μ Ẅ with μ = m L³ / (EI_ref t_ref²) = m / (m_ref L): the mass over the
         reference mass of the beam, m_ref L.

@@ -65,7 +65,7 @@ def nrel_5mw() -> Deck:
 
     Examples
     --------
-    >>> from pretwist.elastodyn import read_main_file
+    >>> from pretwist.io.elastodyn import read_main_file
     >>> main = read_main_file(nrel_5mw().main)
     >>> main.length, main.rotor_speed_rpm
     (61.5, 12.1)

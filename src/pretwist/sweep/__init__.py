@@ -14,7 +14,7 @@ takes them side by side (equal lengths).  Each case binds the names by substitut
 in the file's strings: a string that *is* a name becomes its value (so numeric fields such
 as ``[rotation] rpm = "rpm"`` take a number), and a name inside an expression becomes
 ``(value)``.  The text is never evaluated: the bound problem goes through the same
-validation as any problem file (:func:`pretwist.problem.parse_problem`).
+validation as any problem file (:func:`pretwist.io.problem_file.parse_problem`).
 
 Cases run on Dask (:mod:`distributed`): by default on a :class:`~distributed.LocalCluster`
 of worker processes on this machine (with no dashboard), or on an existing scheduler, whose

@@ -12,12 +12,12 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import ConvergenceError, InvalidInputError, PretwistError
-from ..problem import Problem, parse_problem, read_problem_data
+from ..io.problem_file import Problem, parse_problem, read_problem_data
 from ..units import Scaling
 from .kinds import KINDS, Columns, Kind, Rows
 from .parameters import Sweep, bind_parameters, parse_sweep
 
-__all__ = ["AUDIT_ENV", "SweepJob", "CaseTask", "CaseOutcome", "solve_case", "load_sweep_job"]
+__all__ = ["AUDIT_ENV", "SweepJob"]  # the rest serve the package: run.py imports them by name
 
 #: Environment variable naming a file to which every computed case appends its key (auditing).
 AUDIT_ENV = "PRETWIST_SWEEP_AUDIT"
@@ -77,7 +77,7 @@ class SweepJob:
 class CaseTask:
     """One case as it travels to a worker: the bound problem data and what to compute.
 
-    The worker validates it (:func:`pretwist.problem.parse_problem`), so the client only
+    The worker validates it (:func:`pretwist.io.problem_file.parse_problem`), so the client only
     substitutes parameters; a file that it reads (a ``table = "blade.csv"``) must be readable
     at the same path on the workers.
     """

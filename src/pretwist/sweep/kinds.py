@@ -14,7 +14,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from ..defaults import MODE_TOLERANCE
-from ..problem import Problem
+from ..io.problem_file import Problem
 from ..units import Scaling
 
 __all__ = ["Kind", "KINDS", "Rows", "Columns"]
@@ -90,7 +90,7 @@ def _transient_problem(problem: Problem, task: CaseTask) -> Any:
 
 def _mode_rows(task: CaseTask, result: Any, scaling: Scaling | None) -> Rows:
     """One row a mode: number, label, flap fraction, frequency and its estimate (Λ, or Hz)."""
-    from ..identification import flap_fractions, mode_labels
+    from ..solvers.identification import flap_fractions, mode_labels
 
     fractions = flap_fractions(result)
     labels = mode_labels(fractions)

@@ -7,7 +7,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from .._cli_support import write_atomically
+from ..io.output import write_atomically
 from .cases import CaseOutcome, SweepJob
 
 __all__: list[str] = []

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InvalidInputError
-from ..expressions import FUNCTIONS
+from ..model.expressions import FUNCTIONS
 
 __all__ = ["Value", "MAX_CASES", "Sweep", "parse_sweep", "bind_parameters"]
 

@@ -7,8 +7,8 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from .._cli_support import check_output, progress_bar
 from ..errors import InvalidInputError
+from ..io.output import check_output, progress_bar
 from .cases import CaseOutcome, SweepJob
 from .checkpoint import _Checkpoint, _CheckpointLock, _read_checkpoint, checkpoint_path
 from .output import _twin_paths, _write_table

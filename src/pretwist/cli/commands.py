@@ -1,0 +1,1006 @@
+"""The ``pretwist`` command line.
+
+Every invalid input ends with exit status 2 and a single line on stderr that
+begins ``error:`` and names the field and the value; a solver that cannot meet
+its tolerance (:class:`~pretwist.errors.ConvergenceError`) ends with status 3
+and one such line.  No traceback is shown and no output file is touched (files
+are written to a temporary name and renamed).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import sys
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any, NoReturn
+
+import numpy as np
+
+from .. import __version__
+from ..defaults import HARMONIC_TOLERANCE, MODE_TOLERANCE, TRANSIENT_TOLERANCE
+from ..errors import ConvergenceError, InvalidInputError, PretwistError
+from ..io.output import check_output, format_table, parse_grid, progress_bar, to_json, write_atomically
+from ..io.polynomials import modal_report
+from ..io.problem_file import Problem, load_problem
+from ..model.beam import Beam
+from ..model.ends import QUANTITY_NAMES, Ends
+from ..responses.control import control, search_controls
+from ..responses.harmonic import frequency_response
+from ..responses.problems import ModalProblem
+from ..solvers.frequencies import MAX_MODES, Modes, natural_frequencies
+from ..solvers.identification import flap_fractions, mode_labels
+from ..solvers.statics import shifting_functions, stiffness_matrix
+from ..units import Scaling
+
+__all__ = ["main"]
+
+EXIT_USAGE = 2
+EXIT_NOT_CONVERGED = 3
+#: Lengths [m] and first natural frequencies [Hz] of the beams pretwist is for: compressor and
+#: propeller blades of a centimetre to towers of a few hundred metres; a floating tower's platform
+#: modes of a few mHz to a small compressor blade's tens of kHz.  Outside, a warning is printed.
+PLAUSIBLE_LENGTH_M = (0.005, 500.0)
+PLAUSIBLE_FIRST_HZ = (1e-3, 1e5)
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, but a usage mistake is one ``error:`` line and exit status 2."""
+
+    def error(self, message: str) -> NoReturn:
+        sys.stderr.write(f"error: {message} (see 'pretwist --help')\n")
+        raise SystemExit(EXIT_USAGE)
+
+
+def _build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="pretwist", description="Dynamics of pretwisted nonuniform beams (Lin, AIAA J.)")
+    parser.add_argument("--version", action="version", version=f"pretwist {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    p = sub.add_parser("shifting", help="shifting functions g_i and gbar_i (Eqs. 16-25, A1-A8)")
+    p.add_argument("problem")
+    p.add_argument("--xi", default="0:1:0.1", help="stations: a list 0,0.5,1 or a range start:stop:step")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=_run_shifting)
+
+    p = sub.add_parser("modes", help="natural frequencies and mode shapes (Eqs. 38-44)")
+    p.add_argument("problem", nargs="?", help="a problem file (or give --elastodyn, or --blade with --length)")
+    p.add_argument(
+        "--elastodyn", metavar="MAIN.dat", help="an OpenFAST ElastoDyn main file and the blade file it names"
+    )
+    p.add_argument("--blade", metavar="BLADE.dat", help="an ElastoDyn blade file alone (with --length)")
+    p.add_argument("--length", help="the blade length in metres (with --blade)")
+    p.add_argument("--no-twist", action="store_true", help="drop the structural twist (ElastoDyn practice)")
+    p.add_argument(
+        "--rpm", metavar="N|rated",
+        help="with --elastodyn or --blade: the rotor speed in rpm, or 'rated' (the main file's RotSpeed), default 0",
+    )  # fmt: skip
+    p.add_argument("--count", default="6", help=f"number of modes, 1..{MAX_MODES} (default 6)")
+    p.add_argument("--xi", default="0:1:0.1", help="stations: a list 0,0.5,1 or a range start:stop:step")
+    p.add_argument("--method", default="galerkin", choices=["galerkin", "transfer"], help="eigen-solver")
+    p.add_argument(
+        "--tolerance", default=f"{MODE_TOLERANCE:g}",
+        help=f"relative accuracy of each frequency (default {MODE_TOLERANCE:g})",
+    )  # fmt: skip
+    p.add_argument("--plot", metavar="PNG", help="draw W and V of each mode to this PNG file")
+    p.add_argument("--csv", metavar="CSV", help="write the shapes (span position, W, V, slopes) of every mode")
+    p.add_argument(
+        "--polynomials", action=argparse.BooleanOptionalAction, default=None,
+        help="fit the ElastoDyn mode-shape polynomials (default: for blades in SI units and ElastoDyn decks)",
+    )  # fmt: skip
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=_run_modes)
+
+    p = sub.add_parser("campbell", help="Campbell diagram: frequencies against rotor speed, modes tracked")
+    p.add_argument(
+        "problem", nargs="?", help="a problem file; [rotation] gives hub_radius and precone (or give --elastodyn)"
+    )
+    p.add_argument(
+        "--elastodyn", metavar="MAIN.dat", help="an ElastoDyn main file: its blade, HubRad, PreCone(1) and RotSpeed"
+    )
+    p.add_argument("--no-twist", action="store_true", help="with --elastodyn: drop the structural twist")
+    p.add_argument(
+        "--speeds", help="rotor speeds: eta, or rpm for an SI problem (list or start:stop:step, which ends at stop); "
+        "with --elastodyn the default is 0 to RotSpeed in 24 steps",
+    )  # fmt: skip
+    p.add_argument("--count", default="6", help="number of tracked modes (default 6)")
+    p.add_argument("--method", default="galerkin", choices=["galerkin", "transfer"], help="eigen-solver")
+    p.add_argument("--plot", metavar="PNG", help="draw the tracked modes and the 1P-6P lines")
+    p.add_argument("--csv", metavar="CSV", help="write speed, mode, label and frequency rows")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=_run_campbell)
+
+    p = sub.add_parser("sweep", help="a parameter study: every case of the problem's [sweep] table, on Dask")
+    p.add_argument("problem", help="a problem file with a [sweep] table naming the parameters")
+    p.add_argument("--what", required=True, choices=["modes", "harmonic", "response"], help="what each case computes")
+    p.add_argument("--out", required=True, metavar="results.parquet", help="the table (Parquet, and a CSV twin)")
+    p.add_argument("--count", default="6", help="modes: number of frequencies per case (default 6)")
+    p.add_argument(
+        "--xi", "--at", dest="xi", default="1", help="harmonic, response: stations xi, a list or range (default 1)"
+    )
+    p.add_argument("--tau", default="0:5:0.5", help="response: instants (seconds for SI problems), list or range")
+    p.add_argument("--method", help="modes: galerkin or transfer; harmonic: direct or modal")
+    p.add_argument(
+        "--tolerance",
+        help=f"relative accuracy (defaults: modes {MODE_TOLERANCE:g}, harmonic {HARMONIC_TOLERANCE:g}, "
+        f"response {TRANSIENT_TOLERANCE:g})",
+    )
+    p.add_argument("--modes", default=None, help="harmonic (modal), response: number of modes")
+    p.add_argument("--scheduler", metavar="tcp://HOST:8786", help="run on this Dask scheduler (default: local workers)")
+    p.add_argument("--workers", default=None, help="local worker processes (default: one per core)")
+    p.add_argument("--fresh", action="store_true", help="discard the checkpoint and compute every case")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar, even on a terminal")
+    p.add_argument("--json", action="store_true", help="print the run's summary as JSON")
+    p.set_defaults(run=_run_sweep)
+
+    p = sub.add_parser("report", help="the paper reproduced, the NREL blade analysed, the evidence: HTML + Markdown")
+    p.add_argument(
+        "--out", required=True, dest="folder", metavar="DIR", help="the folder for report.html, report.md and images/"
+    )
+    p.add_argument(
+        "--elastodyn", metavar="MAIN.dat", help="the NREL 5-MW ElastoDyn main file (default: the copy shipped)"
+    )
+    p.add_argument("--bench", metavar="DIR", help="benchmark JSON files (default benchmarks/results)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar, even on a terminal")
+    p.set_defaults(run=_run_report)
+
+    p = sub.add_parser("elastodyn", help="ElastoDyn mode-shape polynomials of a blade file, written into a copy")
+    p.add_argument("blade", metavar="BLADE.dat", help="an ElastoDyn blade file")
+    p.add_argument("--length", required=True, help="the blade length in metres (TipRad - HubRad)")
+    p.add_argument("--out", metavar="NEW.dat", help="the copy, with the three blocks replaced")
+    p.add_argument("--in-place", action="store_true", help="rewrite BLADE.dat itself (or allow --out BLADE.dat)")
+    p.add_argument(
+        "--check", action="store_true", help="how far the file's polynomials are from the computed mode shapes"
+    )
+    p.add_argument("--diff", action="store_true", help="show what --out would change, as a unified diff")
+    p.add_argument("--no-twist", action="store_true", help="drop the structural twist (ElastoDyn practice)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=_run_elastodyn)
+
+    p = sub.add_parser("datasets", help="the decks shipped with pretwist (the NREL 5-MW ElastoDyn files)")
+    p.add_argument("--copy", metavar="DIR", help="copy every deck into DIR, keeping its folder layout")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=_run_datasets)
+
+    p = sub.add_parser("response", help="forced vibration under time-dependent boundary conditions (Eqs. 15-49)")
+    p.add_argument("problem")
+    p.add_argument("--xi", default="0:1:0.1", help="stations: a list or a range start:stop:step")
+    p.add_argument("--tau", default="0:5:0.05", help="instants: a list or a range start:stop:step")
+    p.add_argument("--modes", default=None, help="number of modes (default: chosen to meet --tolerance)")
+    p.add_argument(
+        "--tolerance", default=f"{TRANSIENT_TOLERANCE:g}",
+        help=f"relative truncation tolerance (default {TRANSIENT_TOLERANCE:g})",
+    )  # fmt: skip
+    _damping_argument(p)
+    _eigen_arguments(p, method="--method")
+    p.add_argument("--plot", metavar="PNG", help="draw W and V over (xi, tau) to this PNG file")
+    p.add_argument("--csv", metavar="FILE", help="write a tidy table tau, xi, W, V, quasi-static W, V")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=_run_response)
+
+    p = sub.add_parser("harmonic", help="steady harmonic response (Eqs. 60-63)")
+    p.add_argument("problem")
+    p.add_argument("--xi", default="0:1:0.1", help="stations: a list or a range start:stop:step")
+    p.add_argument("--method", default="direct", choices=["direct", "modal"], help="direct BVP (exact) or modal series")
+    p.add_argument("--modes", default=None, help="modal series: number of modes (default: chosen to meet --tolerance)")
+    p.add_argument(
+        "--tolerance", default=f"{HARMONIC_TOLERANCE:g}",
+        help=f"relative accuracy of the amplitudes (default {HARMONIC_TOLERANCE:g})",
+    )  # fmt: skip
+    _damping_argument(p)
+    _eigen_arguments(p, method="--eigensolver")
+    p.add_argument("--band", help="sweep omega over a list or range start:stop:step (modal series)")
+    p.add_argument("--plot", metavar="PNG", help="with --band: draw the frequency response at the last station")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=_run_harmonic)
+
+    p = sub.add_parser("control", help="boundary inputs that hold stations still (Eqs. 64-66)")
+    p.add_argument("problem")
+    p.add_argument("--zero-at", required=True, help="one to four stations, e.g. 1.0 or 0.3,1.0")
+    p.add_argument("--inputs", help="input indices 1..8, e.g. 2,4 (omit with --search)")
+    p.add_argument("--search", action="store_true", help="rank every admissible input subset by effort")
+    p.add_argument("--xi", default="0:1:0.1", help="stations of the controlled response")
+    p.add_argument("--method", default="direct", choices=["direct", "modal"], help="direct BVP (exact) or modal series")
+    p.add_argument("--modes", default=None, help="modal series: number of modes (default: chosen to meet --tolerance)")
+    p.add_argument(
+        "--tolerance", default=f"{HARMONIC_TOLERANCE:g}",
+        help=f"relative accuracy of the amplitudes (default {HARMONIC_TOLERANCE:g})",
+    )  # fmt: skip
+    _eigen_arguments(p, method="--eigensolver")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=_run_control)
+
+    p = sub.add_parser("stiffness", help="exact 8x8 element stiffness matrix (Eqs. 57-58)")
+    p.add_argument("problem")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=_run_stiffness)
+    return parser
+
+
+def _damping_argument(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--damping", metavar="ZETA|none",
+        help="modal damping ratio of every mode, or 'none' (default: the problem's [damping]; for an ElastoDyn "
+        "deck, its BldFlDmp and BldEdDmp)",
+    )  # fmt: skip
+
+
+def _with_damping(problem: Problem, text: str | None) -> Problem:
+    """The problem with ``--damping``: one ratio for every mode, or ``none`` (ζ = 0)."""
+    if text is None:
+        return problem
+    if text.strip().lower() == "none":
+        return replace(problem, damping=0.0)
+    try:
+        zeta = float(text)
+    except ValueError:
+        zeta = float("nan")
+    if not 0 <= zeta < 1:
+        raise InvalidInputError("--damping", text, "a modal damping ratio in [0, 1) (0.01 is 1% of critical), or none")
+    return replace(problem, damping=zeta)
+
+
+def _damping_note(damping: object) -> str:
+    """How the response was damped, for the text output."""
+    from ..responses.damping import FamilyDamping
+
+    if isinstance(damping, FamilyDamping):
+        return damping.describe()
+    values = np.atleast_1d(np.asarray(damping, dtype=float))
+    if not np.any(values):
+        return "undamped"
+    return f"modal damping {', '.join(f'{100 * z:g}%' for z in values)} of critical"
+
+
+def _damping_payload(damping: object) -> object:
+    from ..responses.damping import FamilyDamping
+
+    return damping.to_dict() if isinstance(damping, FamilyDamping) else damping
+
+
+def _eigen_arguments(p: argparse.ArgumentParser, *, method: str) -> None:
+    """The eigen-solver options of a modal command (``method`` is the option's name)."""
+    p.add_argument(
+        method, dest="eigensolver", default="galerkin", choices=["galerkin", "transfer"],
+        help="eigen-solver of the modes (default galerkin)",
+    )  # fmt: skip
+    p.add_argument(
+        "--mode-tolerance", default=f"{MODE_TOLERANCE:g}",
+        help=f"relative accuracy of each natural frequency (default {MODE_TOLERANCE:g})",
+    )
+
+
+def _eigen_options(args: argparse.Namespace) -> dict[str, object]:
+    return {
+        "eigensolver": args.eigensolver,
+        "mode_tolerance": _parse_tolerance(args.mode_tolerance, "--mode-tolerance", args.eigensolver),
+    }
+
+
+def _run_shifting(args: argparse.Namespace) -> str:
+    problem = load_problem(args.problem)
+    xi = parse_grid(args.xi, field="--xi", lower=0.0, upper=1.0)
+    sf = shifting_functions(problem.beam, problem.require_ends())
+    values = sf.evaluate(xi)
+    if args.json:
+        return to_json(sf.to_dict(xi))
+    condition = "" if sf.condition_number is None else f"condition number {sf.condition_number:.3g}, "
+    lines = [f"shifting functions ({condition}error estimate {sf.error_estimate:.2g})"]
+    header = ["xi"] + [f"g{i}" for i in range(1, 9)]
+    lines += ["", format_table(header, [[x, *values.g[:, k]] for k, x in enumerate(xi)])]
+    header = ["xi"] + [f"gbar{i}" for i in range(1, 9)]
+    lines += ["", format_table(header, [[x, *values.gbar[:, k]] for k, x in enumerate(xi)])]
+    return "\n".join(lines)
+
+
+def _parse_count(text: str, *, field: str = "--count") -> int:
+    try:
+        count = int(text)
+    except ValueError:
+        raise InvalidInputError(field, text, f"a whole number of modes from 1 to {MAX_MODES}") from None
+    if not 1 <= count <= MAX_MODES:
+        raise InvalidInputError(field, count, f"a whole number of modes from 1 to {MAX_MODES}")
+    return count
+
+
+@dataclass(frozen=True)
+class _Source:
+    """What ``modes`` and ``campbell`` solve: the beam (rotating at ``rpm`` where SI), its ends,
+    its SI scaling (None for a dimensionless problem), and, for a deck, its main file."""
+
+    beam: Beam
+    ends: Ends
+    scaling: Scaling | None
+    name: str
+    main: Any = None  # pretwist.io.elastodyn.MainFile of --elastodyn
+    rpm: float | None = None  # the rotor speed solved at, for an SI source
+
+
+def _modal_source(args: argparse.Namespace) -> _Source:
+    """The beam, ends and SI scaling of ``modes``: a problem file, an ElastoDyn main file, or
+    a blade file with its length (clamped at the root, free at the tip), at ``--rpm``."""
+    given = [name for name in ("problem", "elastodyn", "blade") if getattr(args, name, None)]
+    if len(given) != 1:
+        raise InvalidInputError(
+            args.command,
+            " and ".join(given) or "nothing",
+            "one of a problem file, --elastodyn MAIN.dat or --blade BLADE.dat",
+        )
+    rpm_text = getattr(args, "rpm", None)
+    if args.problem:
+        for option, value in (("--length", getattr(args, "length", None)), ("--no-twist", args.no_twist),
+                              ("--rpm", rpm_text)):  # fmt: skip
+            if value:
+                raise InvalidInputError(
+                    option, value, "only with --blade or --elastodyn (a problem file has [rotation])"
+                )
+        problem = load_problem(args.problem)
+        scaling, rotation = problem.scaling, problem.beam.rotation
+        rpm = None
+        if scaling is not None:
+            rpm = 0.0 if rotation is None else rotation.speed / scaling.eta(1.0)
+        return _Source(problem.beam, problem.require_ends(), scaling, args.problem, rpm=rpm)
+    from ..io.elastodyn import blade_beam, read_blade_file, read_main_file
+
+    cantilever = Ends.from_restraints(left="clamped", right="free")
+    main = None
+    if args.elastodyn:
+        if getattr(args, "length", None):
+            raise InvalidInputError("--length", args.length, "not with --elastodyn (its length is TipRad - HubRad)")
+        main = read_main_file(args.elastodyn)
+        blade_file, length = main.blade_file, main.length
+        hub_radius, precone_deg = main.hub_radius, main.precone_deg
+    else:
+        if not args.length:
+            raise InvalidInputError("--length", None, "the blade length in metres, with --blade")
+        blade_file, length = args.blade, _parse_positive(args.length, "--length")
+        hub_radius = precone_deg = 0.0
+    beam, scaling = blade_beam(read_blade_file(blade_file), length, twist=not args.no_twist)
+    rpm = _parse_rpm(rpm_text, main)
+    if rpm > 0:
+        beam = beam.rotating(
+            scaling.eta(rpm), hub_radius=hub_radius / length, precone=math.radians(precone_deg)
+        )
+    return _Source(beam, cantilever, scaling, blade_file, main=main, rpm=rpm)
+
+
+def _parse_rpm(text: str | None, main: Any) -> float:
+    """``--rpm``: a speed in rpm, or ``rated`` (the main file's RotSpeed); none is 0 (parked)."""
+    if text is None:
+        return 0.0
+    if text.strip().lower() == "rated":
+        if main is None:
+            raise InvalidInputError("--rpm", text, "a speed in rpm ('rated' needs --elastodyn, whose RotSpeed it is)")
+        return float(main.rotor_speed_rpm)
+    try:
+        rpm = float(text)
+    except ValueError:
+        raise InvalidInputError("--rpm", text, "a rotor speed in rpm, 0 or more, or 'rated'") from None
+    if not 0 <= rpm < 1e6:
+        raise InvalidInputError("--rpm", text, "a rotor speed in rpm, 0 or more and below 1e6, or 'rated'")
+    return rpm
+
+
+def _parse_positive(text: str, field: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise InvalidInputError(field, text, "a positive number") from None
+    if not (0 < value < float("inf")):
+        raise InvalidInputError(field, text, "a positive, finite number")
+    return value
+
+
+def _run_modes(args: argparse.Namespace) -> str:
+    count = _parse_count(args.count)
+    xi = parse_grid(args.xi, field="--xi", lower=0.0, upper=1.0)
+    source = _modal_source(args)
+    beam, ends, scaling = source.beam, source.ends, source.scaling
+    tolerance = _parse_tolerance(args.tolerance, solver=args.method)
+    modes = ModalProblem(beam=beam, ends=ends, count=count, method=args.method, tolerance=tolerance).solve()
+    shapes = modes.shapes(xi)
+    report: dict[str, Any] = modal_report(modes, scaling, polynomials=args.polynomials)
+    if scaling is not None:
+        warn_implausible(scaling, float(report["frequencies_hz"][0]))
+    if args.csv:
+        write_mode_csv(args.csv, modes, scaling)
+    if args.plot:
+        from ..report.plotting import plot_modes
+
+        plot_modes(modes, args.plot, scaling=scaling)
+    speed = {} if source.rpm is None else {"rpm": source.rpm}
+    if args.json:
+        return to_json({**modes.to_dict(xi), **report, **speed})
+    lines = [f"natural frequencies ({modes.method}, {modes.resolution}); shapes have eps_n = 1"]
+    if source.rpm is not None:
+        lines.append(_speed_line(source))
+    lines.append("")
+    header = ["mode", "label", "flap frac.", "Lambda", "error est."] + (["f (Hz)"] if scaling else [])
+    rows: list[list[float | str]] = []
+    for k in range(count):
+        row: list[float | str] = [str(k + 1), report["labels"][k], float(report["flap_fraction"][k])]
+        row += [float(modes.frequencies[k]), float(modes.error_estimate[k])]
+        if scaling:
+            row.append(float(report["frequencies_hz"][k]))
+        rows.append(row)
+    lines.append(format_table(header, rows, width=14))
+    polynomials = report.get("elastodyn")
+    if isinstance(polynomials, dict):
+        lines += ["", "ElastoDyn mode-shape polynomials (x^2..x^6, sum 1; residual = max deviation)"]
+        for block in ("BldFl1Sh", "BldFl2Sh", "BldEdgSh"):
+            if block in polynomials["absent"]:
+                lines.append(f"  {block}: absent ({polynomials['absent'][block]})")
+                continue
+            numbers = "  ".join(f"{c: .7e}" for c in polynomials[block])
+            lines.append(f"  {block}: {numbers}   residual {polynomials['residual'][block]:.2e}")
+    for k in range(count):
+        position = "x (m)" if scaling else "xi"
+        at = scaling.length * xi if scaling else xi
+        lines += [
+            "",
+            f"mode {k + 1} ({report['labels'][k]})",
+            format_table([position, "W", "V"], [[x, shapes.W[k, j], shapes.V[k, j]] for j, x in enumerate(at)]),
+        ]
+    return "\n".join(lines)
+
+
+def _speed_line(source: _Source) -> str:
+    """Which rotor speed was solved, and where the rated speed would come from."""
+    if source.rpm:
+        text = f"rotor speed {source.rpm:g} rpm"
+        if source.main is not None:
+            main = source.main
+            text += f" (hub radius {main.hub_radius:g} m, precone {main.precone_deg:g} deg, from the main file)"
+        return text
+    text = "rotor speed 0 rpm (parked)"
+    if source.main is not None and source.main.rotor_speed_rpm:
+        text += f"; the main file's RotSpeed is {source.main.rotor_speed_rpm:g} rpm: give --rpm rated for it"
+    return text
+
+
+def warn_implausible(scaling: Scaling, first_hz: float | None = None) -> None:
+    """One ``warning:`` line on stderr when an SI length or first frequency lies far outside the
+    range of the beams pretwist is for (:data:`PLAUSIBLE_LENGTH_M`, :data:`PLAUSIBLE_FIRST_HZ`):
+    a length typed in millimetres runs, but is almost certainly a mistake."""
+    low, high = PLAUSIBLE_LENGTH_M
+    if not low <= scaling.length <= high:
+        sys.stderr.write(
+            f"warning: the length {scaling.length:g} m lies outside {low:g} to {high:g} m, the range of the "
+            "blades and towers pretwist is for; is it in the right unit?\n"
+        )
+        return
+    low, high = PLAUSIBLE_FIRST_HZ
+    if first_hz is not None and first_hz > 0 and not low <= first_hz <= high:
+        sys.stderr.write(
+            f"warning: the first natural frequency {first_hz:.3g} Hz lies outside {low:g} to {high:g} Hz, the range "
+            "of the blades and towers pretwist is for; are the section properties in SI units?\n"
+        )
+
+
+def write_mode_csv(path: str | Path, modes: Modes, scaling: Scaling | None, points: int = 101) -> None:
+    """The shapes of every mode on ``points`` stations: mode, label, span position (ξ, and x in
+    metres for an SI problem), W, V and their slopes, one row per (mode, station), atomically."""
+    xi = np.linspace(0.0, 1.0, points)
+    shapes = modes.shapes(xi)
+    labels = mode_labels(flap_fractions(modes))
+
+    def write(tmp: Path) -> None:
+        with tmp.open("w", encoding="utf-8", newline="") as handle:
+            head = ["mode", "label", "xi"] + (["x_m"] if scaling is not None else [])
+            handle.write(",".join([*head, "W", "V", "slope_W", "slope_V"]) + "\n")
+            for k in range(modes.count):
+                for j, x in enumerate(xi):
+                    row = [str(k + 1), labels[k], repr(float(x))]
+                    if scaling is not None:
+                        row.append(repr(float(scaling.length * x)))
+                    row += [repr(float(f[k, j])) for f in (shapes.W, shapes.V, shapes.slope_W, shapes.slope_V)]
+                    handle.write(",".join(row) + "\n")
+
+    write_atomically(path, write)
+
+
+def _run_campbell(args: argparse.Namespace) -> str:
+    from ..responses.campbell import campbell_diagram
+
+    count = _parse_count(args.count)
+    given = [name for name in ("problem", "elastodyn") if getattr(args, name)]
+    if len(given) != 1:
+        raise InvalidInputError("campbell", " and ".join(given) or "nothing", "a problem file or --elastodyn MAIN.dat")
+    if args.problem:
+        if args.no_twist:
+            raise InvalidInputError("--no-twist", True, "only with --elastodyn")
+        problem = load_problem(args.problem)
+        scaling, ends, rotation = problem.scaling, problem.require_ends(), problem.beam.rotation
+        beam = replace(problem.beam, rotation=None)
+        hub_radius = rotation.hub_radius if rotation else 0.0
+        precone = rotation.precone if rotation else 0.0
+        if args.speeds is None:
+            raise InvalidInputError("--speeds", None, "the rotor speeds to sweep (eta, or rpm for an SI problem)")
+        default_speeds: float | None = None
+    else:
+        from ..io.elastodyn import blade_beam, read_blade_file, read_main_file
+
+        main = read_main_file(args.elastodyn)
+        beam, deck_scaling = blade_beam(read_blade_file(main.blade_file), main.length, twist=not args.no_twist)
+        scaling, ends = deck_scaling, Ends.from_restraints(left="clamped", right="free")
+        hub_radius, precone = main.hub_radius / main.length, math.radians(main.precone_deg)
+        default_speeds = main.rotor_speed_rpm
+        if args.speeds is None and not default_speeds > 0:
+            raise InvalidInputError("--speeds", None, f"rotor speeds in rpm ({main.path} has RotSpeed = 0)")
+    if args.speeds is None:
+        speeds = np.linspace(0.0, float(default_speeds or 0.0), 25)
+    else:
+        speeds = parse_grid(args.speeds, field="--speeds", lower=0.0, upper=None)
+    if speeds.size > 1 and np.any(np.diff(speeds) <= 0):
+        raise InvalidInputError("--speeds", args.speeds, "speeds must increase strictly")
+    # SI: rpm in, Hz out; otherwise eta in, Lambda out
+    eta = scaling.eta(1.0) * speeds if scaling is not None else speeds
+    with progress_bar(eta.size, unit="speed", leave=False) as bar:
+        diagram = campbell_diagram(
+            beam, ends, eta, count, method=args.method, hub_radius=hub_radius, precone=precone, progress=bar.update,
+        )  # fmt: skip
+    frequencies = diagram.frequencies if scaling is None else scaling.hertz(diagram.frequencies)
+    if scaling is not None:
+        warn_implausible(scaling, float(np.min(frequencies[0])))
+    if args.csv:
+        write_campbell_csv(args.csv, speeds, frequencies, diagram.labels, scaling is not None)
+    if args.plot:
+        from ..report.plotting import plot_campbell
+
+        rated = float(default_speeds) if default_speeds else None
+        plot_campbell(speeds, frequencies, diagram.labels, args.plot, si=scaling is not None, rated=rated)
+    if args.json:
+        payload = {**diagram.to_dict(), "speeds": speeds, "frequencies": frequencies}
+        if scaling is not None:
+            payload.update({"units": "SI (rpm, Hz)", "eta": eta, "Lambda": diagram.frequencies, "rpm": speeds})
+        return to_json(payload)
+    unit = ("rpm", "Hz") if scaling is not None else ("eta", "Lambda")
+    header = [unit[0], *[f"{label} ({unit[1]})" for label in diagram.labels]]
+    rows = [[float(s), *map(float, f)] for s, f in zip(speeds, frequencies, strict=True)]
+    lines = [f"Campbell diagram: {count} tracked modes, smallest MAC between neighbours {diagram.min_mac:.3f}"]
+    return "\n".join([*lines, "", format_table(header, rows, width=14)])
+
+
+def write_campbell_csv(path: str, speeds: np.ndarray, frequencies: np.ndarray, labels: Sequence[str], si: bool) -> None:
+    """One row per (speed, tracked mode), atomically."""
+
+    def write(tmp: Path) -> None:
+        with tmp.open("w", encoding="utf-8", newline="") as handle:
+            handle.write(("rpm,mode,label,frequency_hz" if si else "eta,mode,label,Lambda") + "\n")
+            for s, row in zip(speeds, frequencies, strict=True):
+                for j, f in enumerate(row):
+                    handle.write(f"{float(s)!r},{j + 1},{labels[j]},{float(f)!r}\n")
+
+    write_atomically(path, write)
+
+
+def _run_sweep(args: argparse.Namespace) -> str:
+    from ..sweep import load_sweep_job, run_sweep
+
+    settings: dict[str, Any] = {}
+    options: dict[str, Any] = {}
+    methods = {"modes": ("galerkin", "transfer"), "harmonic": ("direct", "modal"), "response": ()}[args.what]
+    if args.method is not None:
+        if args.method not in methods:
+            allowed = f"for --what {args.what}: " + (" or ".join(methods) if methods else "no --method")
+            raise InvalidInputError("--method", args.method, allowed)
+        options["method"] = args.method
+    if args.tolerance is not None:
+        options["tolerance"] = _parse_tolerance(args.tolerance)
+    if args.what == "modes":
+        settings["count"] = _parse_count(args.count)
+    else:
+        settings["stations"] = tuple(parse_grid(args.xi, field="--xi", lower=0.0, upper=1.0).tolist())
+        if args.modes is not None:
+            options["modes"] = _parse_count(args.modes, field="--modes")
+    if args.what == "response":
+        tau = parse_grid(args.tau, field="--tau", lower=0.0, upper=None)
+        if tau.size > 1 and np.any(np.diff(tau) <= 0):
+            raise InvalidInputError("--tau", args.tau, "instants must increase strictly")
+        settings["times"] = tuple(tau.tolist())
+    workers = None
+    if args.workers is not None:
+        text = args.workers.strip()
+        workers = int(text) if text.isascii() and text.isdigit() else 0  # "²".isdigit() is True, int("²") fails
+        if not 1 <= workers <= 256:
+            raise InvalidInputError("--workers", args.workers, "a whole number of local worker processes, 1 to 256")
+    job = load_sweep_job(args.problem, args.what, options=options, **settings)
+    report = run_sweep(
+        job, args.out, scheduler=args.scheduler, workers=workers, progress=False if args.no_progress else None,
+        fresh=args.fresh,
+    )  # fmt: skip
+    if args.json:
+        return to_json(report.to_dict())
+    where = args.scheduler or f"{report.workers} local worker{'s' if report.workers != 1 else ''}"
+    return (
+        f"{report.cases} cases: {report.computed} computed on {where}, {report.resumed} from the checkpoint, "
+        f"{report.failed} failed, in {report.seconds:.1f} s; wrote {' and '.join(report.outputs)}"
+    )
+
+
+def _run_report(args: argparse.Namespace) -> str:
+    import importlib.util
+
+    from ..report.document import build_report
+
+    if importlib.util.find_spec("matplotlib") is None:
+        raise InvalidInputError("report", "matplotlib", "the report's figures need pip install 'pretwist[report]'")
+    files = build_report(
+        args.folder, elastodyn=args.elastodyn, bench=args.bench, progress=False if args.no_progress else None
+    )
+    return f"wrote {files.html} and {files.markdown} ({len(files.images)} images) in {files.seconds:.1f} s"
+
+
+def _run_elastodyn(args: argparse.Namespace) -> str:
+    from ..io.elastodyn import blade_beam, polynomial_text, read_blade_file, write_polynomials
+    from ..io.polynomials import elastodyn_polynomials, modes_for_polynomials, polynomial_check
+
+    out = args.blade if args.in_place and not args.out else args.out
+    if not (out or args.check or args.diff):
+        raise InvalidInputError("elastodyn", args.blade, "an action: --out NEW.dat, --in-place, --check or --diff")
+    if out and _same_file(out, args.blade) and not args.in_place:
+        raise InvalidInputError(
+            "--out", out, "a new file, not the input deck itself (give --in-place to rewrite BLADE.dat)"
+        )
+    length = _parse_positive(args.length, "--length")
+    blade = read_blade_file(args.blade)
+    beam, _ = blade_beam(blade, length, twist=not args.no_twist)
+    cantilever = Ends.from_restraints(left="clamped", right="free")
+    modes = modes_for_polynomials(natural_frequencies(beam, cantilever, 6))
+    polynomials = elastodyn_polynomials(modes)
+    absent: dict[str, str] = polynomials["absent"]  # type: ignore[assignment]
+    if absent:
+        block, reason = next(iter(absent.items()))
+        raise InvalidInputError(args.blade, block, f"a blade whose modes give all three blocks ({reason})")
+    blocks = {k: polynomials[k] for k in ("BldFl1Sh", "BldFl2Sh", "BldEdgSh")}
+    payload: dict[str, Any] = {"elastodyn": polynomials}
+    lines: list[str] = []
+    if args.check:
+        check = polynomial_check(blade, modes)
+        payload["check"] = check
+        lines.append(f"{args.blade}: the file's polynomials against the computed mode shapes")
+        lines.append(format_table(
+            ["block", "file vs shape", "new fit vs shape", "file coefficients"],
+            [[b, check[b]["file_deviation"], check[b]["fit_residual"],
+              " ".join(f"{c:.4g}" for c in blade.polynomials[b])] for b in blocks],
+            width=16,
+        ))  # fmt: skip
+    if args.diff:
+        import difflib
+
+        old = polynomial_text(blade, {})
+        new = polynomial_text(blade, blocks)  # type: ignore[arg-type]
+        diff = "".join(difflib.unified_diff(old, new, fromfile=args.blade, tofile=out or "(new)"))
+        payload["diff"] = diff
+        lines.append(diff.rstrip("\n") or "(no change)")
+    if out:
+        write_polynomials(blade, blocks, out)  # type: ignore[arg-type]
+        payload["out"] = out
+        lines.append(f"wrote {out}: the three mode-shape blocks of {args.blade} replaced")
+        for block in blocks:
+            numbers = "  ".join(f"{c: .7e}" for c in polynomials[block])  # type: ignore[attr-defined]
+            lines.append(f"  {block}: {numbers}   residual {polynomials['residual'][block]:.2e}")  # type: ignore[index]
+    if args.json:
+        return to_json(payload)
+    return "\n".join(lines)
+
+
+def _same_file(a: str, b: str) -> bool:
+    """Whether two paths name one file (a symlink or ``./`` included)."""
+    try:
+        return Path(a).resolve() == Path(b).resolve() or (Path(a).exists() and os.path.samefile(a, b))
+    except OSError:
+        return False
+
+
+def _run_datasets(args: argparse.Namespace) -> str:
+    from ..datasets import DECKS, copy_deck
+
+    decks = [make() for make in DECKS.values()]
+    if args.copy:
+        decks = [copy_deck(deck, Path(args.copy) / deck.name) for deck in decks]
+    if args.json:
+        return to_json({"datasets": [deck.to_dict() for deck in decks]})
+    lines = []
+    for deck in decks:
+        lines += [f"{deck.name}: {deck.description}", f"  main   {deck.main}", f"  blade  {deck.blade}",
+                  f"  tower  {deck.tower}", f"  source {deck.notice}"]  # fmt: skip
+    if args.copy:
+        lines.append(f"copied into {args.copy}")
+    return "\n".join(lines)
+
+
+def _run_response(args: argparse.Namespace) -> str:
+    xi = parse_grid(args.xi, field="--xi", lower=0.0, upper=1.0)
+    tau = parse_grid(args.tau, field="--tau", lower=0.0, upper=None)
+    if tau.size > 1 and np.any(np.diff(tau) <= 0):
+        raise InvalidInputError("--tau", args.tau, "instants must increase strictly")
+    modes = None if args.modes is None else _parse_count(args.modes, field="--modes")
+    tolerance = _parse_tolerance(args.tolerance, solver="transient")
+    problem = _with_damping(load_problem(args.problem), args.damping)
+    scaling = problem.scaling
+    seconds = tau
+    if scaling is not None:  # an SI problem: --tau is in seconds
+        tau = scaling.tau(seconds)
+    result = problem.transient_problem(
+        tuple(tau.tolist()),
+        modes=modes,
+        tolerance=tolerance,
+        **_eigen_options(args),  # type: ignore[arg-type]
+    ).solve()
+    w, v = result.displacements(xi)
+    qw, qv = result.quasi_static(xi)
+    # an SI problem answers in seconds and metres
+    unit = 1.0 if scaling is None else scaling.length
+    if args.csv:
+        from ..io.output import write_csv
+
+        columns = {"W": w * unit, "V": v * unit, "W_quasi_static": qw * unit, "V_quasi_static": qv * unit}
+        write_csv(args.csv, seconds, xi * unit, columns, names=("tau", "xi") if scaling is None else ("t_s", "x_m"))
+    if args.plot:
+        from ..report.plotting import plot_response
+
+        plot_response(result, args.plot, scaling=scaling)
+    if args.json:
+        payload = {**result.to_dict(xi), "damping": _damping_payload(problem.damping)}
+        if scaling is not None:
+            payload.update({"t": seconds, "x": xi * unit, "W": w * unit, "V": v * unit, "units": "SI (s, m)"})
+        return to_json(payload)
+    lines = [
+        f"transient response: {result.modes.count} modes, truncation estimate {result.truncation_estimate:.2g}, "
+        f"time-integration estimate {result.integration_estimate:.2g}",
+        _damping_note(problem.damping),
+        "",
+    ]
+    rows = [[t, x * unit, w[i, j] * unit, v[i, j] * unit] for i, t in enumerate(seconds) for j, x in enumerate(xi)]
+    header = ["tau", "xi", "W", "V"] if scaling is None else ["t (s)", "x (m)", "W (m)", "V (m)"]
+    lines.append(format_table(header, rows))
+    return "\n".join(lines)
+
+
+def _parse_tolerance(text: str, field: str = "--tolerance", solver: str | None = None) -> float:
+    """A relative tolerance in (0, 1), at or above the floor of ``solver`` (a key of
+    :func:`_tolerance_floors`), refused at once below it rather than refined for ever."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not 0 < value < 1:
+        raise InvalidInputError(field, text, "a relative tolerance in (0, 1)")
+    if solver is not None:
+        from ..errors import check_tolerance
+
+        floor, name = _tolerance_floors()[solver]
+        check_tolerance(value, floor, name, field)
+    return value
+
+
+def _tolerance_floors() -> dict[str, tuple[float, str]]:
+    """Each method's smallest reachable relative tolerance, where the library states it."""
+    from ..responses.harmonic import _DIRECT_FLOOR, _PROJECTION_FLOOR
+    from ..responses.transient import TRANSIENT_TOLERANCE_FLOOR
+    from ..solvers.frequencies import GalerkinSolver, TransferSolver
+
+    return {
+        "galerkin": (GalerkinSolver.tolerance_floor, "the Galerkin solver"),
+        "transfer": (TransferSolver.tolerance_floor, "the transfer method"),
+        "direct": (_DIRECT_FLOOR, "the direct solver"),
+        "modal": (_PROJECTION_FLOOR, "the modal series"),
+        "transient": (TRANSIENT_TOLERANCE_FLOOR, "the transient series"),
+    }
+
+
+def _run_harmonic(args: argparse.Namespace) -> str:
+    xi = parse_grid(args.xi, field="--xi", lower=0.0, upper=1.0)
+    modes = None if args.modes is None else _parse_count(args.modes, field="--modes")
+    tolerance = _parse_tolerance(args.tolerance, solver="modal" if args.band or args.method == "modal" else "direct")
+    problem = _with_damping(load_problem(args.problem), args.damping)
+    ends = problem.require_ends()
+    scaling = problem.scaling
+    unit = 1.0 if scaling is None else scaling.length
+    if args.band:
+        band = parse_grid(args.band, field="--band", lower=0.0, upper=None)
+        hertz = band
+        if scaling is not None:  # an SI problem: --band is in Hz
+            band = scaling.frequency(band)
+        w, v = frequency_response(
+            problem.beam, ends, band, problem.harmonic, xi, damping=problem.damping, tolerance=tolerance, modes=modes,
+            **_eigen_options(args),  # type: ignore[arg-type]
+        )  # fmt: skip
+        if args.plot:
+            from ..report.plotting import plot_frf
+
+            plot_frf(band, xi, w, v, args.plot, scaling=scaling)
+        payload: dict[str, object] = {
+            "omega": band, "xi": xi, "W": w.real * unit, "V": v.real * unit,
+            "damping": _damping_payload(problem.damping),
+        }  # fmt: skip
+        if np.any(w.imag) or np.any(v.imag):
+            payload.update({"W_cos": w.imag * unit, "V_cos": v.imag * unit})
+        if scaling is not None:
+            payload.update({"frequency_hz": hertz, "x": xi * unit, "units": "SI (Hz, m)"})
+        if args.json:
+            return to_json(payload)
+        rows = [
+            [o, x * unit, unit * abs(w[i, j]), unit * abs(v[i, j])]
+            for i, o in enumerate(hertz)
+            for j, x in enumerate(xi)
+        ]
+        header = ["omega", "xi", "|W|", "|V|"] if scaling is None else ["f (Hz)", "x (m)", "|W| (m)", "|V| (m)"]
+        return _damping_note(problem.damping) + "\n\n" + format_table(header, rows)
+    if args.plot:
+        raise InvalidInputError("--plot", args.plot, "harmonic plots draw a frequency response: give --band too")
+    omega = problem.require_omega()
+    r = problem.harmonic_problem(
+        method=args.method,
+        tolerance=tolerance,
+        modes=modes,
+        **_eigen_options(args),  # type: ignore[arg-type]
+    ).solve()
+    w, v = r.amplitudes(xi)
+    if args.json:
+        payload = {**r.to_dict(xi), "damping": _damping_payload(problem.damping)}
+        if scaling is not None:
+            payload.update({"x": xi * unit, "W": w.real * unit, "V": v.real * unit, "units": "SI (m)"})
+            if np.any(w.imag) or np.any(v.imag):
+                payload.update({"W_cos": w.imag * unit, "V_cos": v.imag * unit})
+            payload["frequency_hz"] = float(scaling.hertz(omega))
+        return to_json(payload)
+    head = (
+        f"steady harmonic response at omega = {omega:g} ({r.method}, error estimate {r.truncation_estimate:.2g}); "
+        f"W(tau) = W sin + W_cos cos; {_damping_note(problem.damping)}"
+    )
+    rows = [[x * unit, w[j].real * unit, v[j].real * unit] for j, x in enumerate(xi)]
+    header = ["xi", "W", "V"] if scaling is None else ["x (m)", "W (m)", "V (m)"]
+    return head + "\n\n" + format_table(header, rows)
+
+
+def _run_control(args: argparse.Namespace) -> str:
+    stations = parse_grid(args.zero_at, field="--zero-at", lower=0.0, upper=1.0)
+    xi = parse_grid(args.xi, field="--xi", lower=0.0, upper=1.0)
+    if len(set(stations.tolist())) != stations.size:
+        raise InvalidInputError("--zero-at", args.zero_at, "stations must be distinct")
+    if stations.size > 4:
+        raise InvalidInputError("--zero-at", args.zero_at, "at most four stations (eight inputs)")
+    options = {
+        "method": args.method, "tolerance": _parse_tolerance(args.tolerance, solver=args.method),
+        "modes": None if args.modes is None else _parse_count(args.modes, field="--modes"), **_eigen_options(args),
+    }  # fmt: skip
+    problem = load_problem(args.problem)
+    ends = problem.require_ends()
+    omega = problem.require_omega()
+    if args.search:
+        ranked = search_controls(problem.beam, ends, omega, problem.harmonic, stations, **options)
+        if not ranked:
+            raise InvalidInputError(
+                "--zero-at", args.zero_at,
+                f"no subset of {2 * stations.size} inputs can hold these stations (every one is refused as "
+                "unable to act or ill-conditioned); try fewer or other stations",
+            )  # fmt: skip
+        if args.json:
+            return to_json({"ranking": [
+                {"inputs": {str(i): v for i, v in c.inputs.items()}, "effort": c.effort,
+                 "condition_number": c.condition_number} for c in ranked
+            ]})  # fmt: skip
+        rows: list[list[float | str]] = [[",".join(map(str, c.inputs)), c.effort, c.condition_number] for c in ranked]
+        return format_table(["inputs", "effort", "condition"], rows, width=16)
+    if not args.inputs:
+        raise InvalidInputError("--inputs", None, "give the inputs to use, e.g. --inputs 2,4 (or --search)")
+    try:
+        chosen = [int(t) for t in args.inputs.split(",")]
+    except ValueError:
+        raise InvalidInputError("--inputs", args.inputs, "input indices 1..8 separated by commas") from None
+    c = control(problem.beam, ends, omega, problem.harmonic, stations, chosen, **options)
+    w, v = c.amplitudes(xi)
+    if args.json:
+        return to_json(c.to_dict(xi))
+    lines = [f"control at omega = {omega:g}: {c.kind}, condition number {c.condition_number:.4g}, "
+             f"residual {c.residual:.2g}"]  # fmt: skip
+    lines += [f"  F^{i} = {value:.10g}" for i, value in c.inputs.items()]
+    lines += ["", format_table(["xi", "W", "V"], [[x, w[j], v[j]] for j, x in enumerate(xi)])]
+    return "\n".join(lines)
+
+
+def _run_stiffness(args: argparse.Namespace) -> str:
+    problem = load_problem(args.problem, with_ends=False)
+    k = stiffness_matrix(problem.beam)
+    if args.json:
+        return to_json(k.to_dict())
+    rows_paper = ["-Qz(0)", "Mz(0)", "Qz(1)", "-Mz(1)", "-Qy(0)", "My(0)", "Qy(1)", "-My(1)"]
+    lines = [f"element stiffness matrix, Eq. (57) order (error estimate {k.error_estimate:.2g})", ""]
+    lines.append(format_table(["", *QUANTITY_NAMES], [[r, *k.paper[i]] for i, r in enumerate(rows_paper)]))
+    lines += ["", "symmetric (energy-consistent) order", ""]
+    lines.append(format_table(["", *k.dofs], [[d, *k.symmetric[i]] for i, d in enumerate(k.dofs)]))
+    return "\n".join(lines)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``pretwist`` command; returns the exit status.
+
+    Parameters
+    ----------
+    argv
+        The arguments after ``pretwist`` (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit status: 0, 2 for invalid input, 3 for a solver that could not meet its tolerance.
+
+    Examples
+    --------
+    >>> main(["modes", "--count", "0"])  # a bad count: one error line on stderr, status 2
+    2
+    """
+    from .._startup import restore_interrupt
+    from ..io.output import StdoutError, as_option, output_options, print_output, system_error
+
+    args: argparse.Namespace | None = None
+    try:
+        restore_interrupt()  # Ctrl-C is a KeyboardInterrupt again from here (one line while importing)
+        args = _build_parser().parse_args(argv)
+        _check_outputs(args)
+        with np.errstate(all="ignore"):
+            output = args.run(args)
+        if output:
+            print_output(output)
+    except InvalidInputError as exc:
+        return _fail(str(as_option(exc, output_options(args))))
+    except ConvergenceError as exc:  # "not converged" is not "your input is wrong"
+        return _fail(str(exc), status=EXIT_NOT_CONVERGED)
+    except PretwistError as exc:
+        return _fail(str(exc))
+    except KeyboardInterrupt as exc:
+        return _fail(str(exc) or "interrupted", status=130)
+    except StdoutError as exc:  # a closed stdout, a pipe whose reader has gone (| head), a full disk
+        return _fail(str(exc))
+    except OSError as exc:  # the system refused a path the user gave (a folder as a checkpoint, a read-only disk)
+        return _fail(str(system_error(exc, output_options(args))))
+    except Exception as exc:  # a bug: still one line, but not status 2, and a way to see it
+        if os.environ.get("PRETWIST_DEBUG"):
+            raise
+        return _fail(f"internal error ({type(exc).__name__}: {exc}); set PRETWIST_DEBUG=1 for details", status=1)
+    return 0
+
+
+def _check_outputs(args: argparse.Namespace) -> None:
+    """Every output path is checked before anything is solved or written, so a bad second
+    output (``--csv ok.csv --plot nodir/x.png``) leaves no first file behind."""
+    for option in ("csv", "plot", "out"):
+        value = getattr(args, option, None)
+        if value:
+            check_output(value, f"--{option}")
+    if getattr(args, "plot", None):
+        import importlib.util
+
+        if importlib.util.find_spec("matplotlib") is None:
+            raise InvalidInputError("--plot", args.plot, "plotting needs matplotlib: pip install 'pretwist[plot]'")
+
+
+#: The library's keyword spellings in messages, and the CLI's options that set the same thing.
+_CLI_SPELLING = (
+    ("pass modes= or", "pass --modes N or"),
+    ("(e.g. tolerance=1e-8, --tolerance 1e-8)", "(e.g. --tolerance 1e-8)"),
+    ("use method='galerkin'", "use --method galerkin"),
+    ("use method='modal'", "use --method modal"),
+)
+
+
+def _fail(message: str, *, status: int = EXIT_USAGE) -> int:
+    """One ``error:`` line, in the CLI's spelling of options (``--modes``, not ``modes=``)."""
+    import contextlib
+
+    text = " ".join(message.split())
+    for library, command in _CLI_SPELLING:
+        text = text.replace(library, command)
+    with contextlib.suppress(OSError, AttributeError):  # a closed stderr (2>&-): the status still tells
+        sys.stderr.write("error: " + text + "\n")
+        sys.stderr.flush()
+    return status
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,1 @@
+"""Reading and writing: problem files, SI tables, ElastoDyn decks and polynomials, the paper's cases, output."""

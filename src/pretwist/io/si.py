@@ -1,0 +1,576 @@
+"""SI problem files: ``[beam] units = "SI"`` with laws in the span coordinate x [m].
+
+The laws are converted to the paper's dimensionless form by :class:`~pretwist.units.Scaling`
+(reference: the flapwise rigidity and the mass per length at the root):
+
+* ``EI1``, ``EI2`` [N m²] (flapwise and edgewise), or ``E`` [Pa] with ``I1``, ``I2`` [m⁴];
+* ``mass`` [kg/m], or ``rho`` [kg/m³] with ``area`` [m²];
+* ``twist`` [rad] or ``twist_deg`` [deg];
+* ``table = "blade.csv"``: a CSV with a header naming span position and properties, with
+  units in brackets (``x [m]``, ``EI1 [N m^2]``, ``twist [deg]``) or in ``[beam.units]``;
+* or ``elastodyn = "blade.dat"``: an OpenFAST ElastoDyn blade file, with ``length`` (TipRad −
+  HubRad) and ``structural_twist = false`` to drop StrcTwst.
+
+Each law is a number, an expression in ``x`` (whitelisted, never evaluated as code), or a
+table ``{ x = [...], value = [...] }``.  An expression in x becomes the expression in ξ
+``(text with x → (xi*L)) / reference``, so it keeps comparing and pickling by its text.
+End springs are in N/m and N m/rad: ``beta = [...]`` or by name, ``root.flap_rotation``,
+``tip.edge_translation``, ... (flap is W, the z plane; edge is V, the y plane).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import tokenize
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .._numbers import MAX_SQUARABLE, as_float, number_array
+from ..errors import InvalidInputError
+from ..model.beam import Beam
+from ..model.ends import Ends
+from ..model.expressions import parse_expression
+from ..responses.damping import FamilyDamping
+from ..units import Scaling
+
+FloatArray = np.ndarray
+
+SI_BEAM_KEYS = {
+    "units", "length", "EI1", "EI2", "E", "I1", "I2", "mass", "rho", "area", "twist", "twist_deg",
+    "table", "interpolation", "elastodyn", "structural_twist",
+}  # fmt: skip
+#: The keys of a beam read from an OpenFAST ElastoDyn blade file.
+_ELASTODYN_KEYS = {"units", "length", "elastodyn", "structural_twist"}
+
+#: Span-position column names of a CSV table, with what they measure.
+_SPAN_COLUMNS = {"x": "length", "span": "length", "r": "length", "xi": "fraction", "BlFract": "fraction"}
+#: Property column names and the quantity each is.
+_PROPERTY_COLUMNS = {
+    "EI1": "EI1", "flap_stiffness": "EI1", "FlpStff": "EI1",
+    "EI2": "EI2", "edge_stiffness": "EI2", "EdgStff": "EI2",
+    "mass": "mass", "BMassDen": "mass",
+    "twist": "twist", "StrcTwst": "twist",
+}  # fmt: skip
+#: Units each quantity may be given in, and the factor to SI.
+_UNITS: dict[str, dict[str, float]] = {
+    "length": {"m": 1.0, "mm": 1e-3, "cm": 1e-2},
+    "fraction": {"-": 1.0, "": 1.0},
+    "EI1": {"N m^2": 1.0, "Nm^2": 1.0, "N*m^2": 1.0, "N m2": 1.0, "kN m^2": 1e3, "MN m^2": 1e6, "GN m^2": 1e9},
+    "mass": {"kg/m": 1.0, "g/m": 1e-3, "t/m": 1e3},
+    "twist": {"rad": 1.0, "deg": math.pi / 180},
+}
+_UNITS["EI2"] = _UNITS["EI1"]
+_DEFAULT_UNITS = {"length": "m", "fraction": "-", "EI1": "N m^2", "EI2": "N m^2", "mass": "kg/m", "twist": "rad"}
+_DEGREES = "twist in radians, |twist| <= 2 pi (these look like degrees: give twist_deg, or [deg] in the header)"
+_SPRINGS = {
+    "root.flap_rotation": 1, "root.flap_translation": 2, "root.edge_rotation": 3, "root.edge_translation": 4,
+    "tip.flap_rotation": 5, "tip.flap_translation": 6, "tip.edge_rotation": 7, "tip.edge_translation": 8,
+}  # fmt: skip
+
+
+def _positive(value: Any, field: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float) or not (0 < as_float(value, field) < math.inf):
+        raise InvalidInputError(field, value, "a positive, finite number (SI units)")
+    return float(value)
+
+
+def _substituted(text: str, names: Mapping[str, str], field: str) -> str:
+    """``text`` with each variable token replaced by its dimensionless spelling (x → (xi*L),
+    t → (tau*t_ref)), after the whitelist check in the SI variables; never evaluated."""
+    parse_expression(text, variables=tuple(names), field=field)
+    try:
+        tokens = list(tokenize.generate_tokens(io.StringIO(text).readline))
+    except (tokenize.TokenError, SyntaxError):
+        raise InvalidInputError(field, text, f"an expression in {', '.join(names)}") from None
+    parts = [names.get(t.string, t.string) if t.type == tokenize.NAME else t.string for t in tokens]
+    return " ".join(p for p in parts if p.strip())
+
+
+def _in_xi(text: str, length: float, divide: float, field: str) -> str:
+    """The expression ``text`` in x [m] as an expression in ξ, divided by ``divide``."""
+    return f"({_substituted(text, {'x': f'(xi*{length!r})'}, field)})/{divide!r}"
+
+
+class _Law:
+    """One SI law before scaling: a number, an expression in x, or stations and values."""
+
+    def __init__(self, value: Any, field: str, length: float, unit: float = 1.0) -> None:
+        self.field, self.length = field, length
+        if isinstance(value, bool):
+            raise InvalidInputError(field, value, "a number, an expression in x, or a table {x = [...], value = [...]}")
+        if isinstance(value, int | float):
+            if not math.isfinite(as_float(value, field)):
+                raise InvalidInputError(field, value, "a finite number (SI units)")
+            self.kind, self.constant = "constant", float(value) * unit
+        elif isinstance(value, str):
+            self.kind, self.text, self.unit = "expression", value, unit
+            self.expression = parse_expression(value, variables=("x",), field=field)
+        elif isinstance(value, Mapping):
+            keys = set(value)
+            if keys - {"x", "value", "interpolation"} or not {"x", "value"} <= keys:
+                raise InvalidInputError(field, dict(value), "a table {x = [...], value = [...]} in metres")
+            x = number_array(value["x"], f"{field}.x", what="stations in metres: a list of numbers")
+            if x.ndim != 1 or x.size < 2 or np.any(np.diff(x) <= 0) or abs(x[0]) > 1e-12 * length:
+                raise InvalidInputError(f"{field}.x", value["x"], "stations in metres, from 0, increasing")
+            if abs(x[-1] - length) > 1e-9 * length:
+                raise InvalidInputError(f"{field}.x", value["x"], f"stations that end at the length, {length:g} m")
+            self.kind, self.x = "table", x
+            self.values = number_array(value["value"], f"{field}.value") * unit
+            self.interpolation = value.get("interpolation")
+            if self.values.shape != x.shape:
+                raise InvalidInputError(f"{field}.value", value["value"], f"{x.size} values, one per station")
+        else:
+            raise InvalidInputError(field, value, "a number, an expression in x, or a table {x = [...], value = [...]}")
+
+    def at_root(self) -> float:
+        if self.kind == "constant":
+            return self.constant
+        if self.kind == "expression":
+            return float(self.expression(x=np.array([0.0]))[0]) * self.unit
+        return float(self.values[0])
+
+    def scaled(self, divide: float) -> object:
+        """The law in ξ, divided by ``divide``: what :meth:`Beam.principal` takes."""
+        if self.kind == "constant":
+            return self.constant / divide
+        if self.kind == "expression":
+            return _in_xi(self.text, self.length, divide / self.unit, self.field)
+        table: dict[str, Any] = {"xi": self.x / self.length, "value": self.values / divide}
+        table["xi"][-1] = 1.0
+        if self.interpolation is not None:
+            table["interpolation"] = self.interpolation
+        return table
+
+
+def _product(a: _Law, b: _Law, field: str) -> _Law:
+    """E·I or ρ·A as one law (numbers or tables at the same stations; expressions multiply)."""
+    if a.kind == "constant" and b.kind == "constant":
+        return _Law(a.constant * b.constant, field, a.length)
+    if a.kind == "table" and b.kind == "table" and np.array_equal(a.x, b.x):
+        return _Law({"x": a.x, "value": a.values * b.values}, field, a.length)
+    texts = [str(f.constant) if f.kind == "constant" else f"({f.text})*{f.unit!r}" for f in (a, b) if f.kind != "table"]
+    if len(texts) == 2:
+        return _Law(f"{texts[0]}*{texts[1]}", field, a.length)
+    raise InvalidInputError(
+        field, "a table times another law", "give the product as one law, or both as tables at the same x"
+    )
+
+
+def _elastodyn_beam(
+    table: Mapping[str, Any], length: float, base: Path | None
+) -> tuple[Beam, Scaling, FamilyDamping | None]:
+    """``elastodyn = "blade.dat"`` (beside the problem file), ``length`` = TipRad − HubRad in m, and
+    ``structural_twist`` (default true; false drops StrcTwst, as ElastoDyn's own modes do); with
+    the file's BldFlDmp(1), BldFlDmp(2) and BldEdDmp(1) (None where all three are 0)."""
+    from .elastodyn import blade_beam, read_blade_file
+
+    extra = set(table) - _ELASTODYN_KEYS
+    if extra:
+        key = sorted(extra)[0]
+        allowed = f"a beam read from an ElastoDyn file takes only {', '.join(sorted(_ELASTODYN_KEYS))}"
+        raise InvalidInputError(f"beam.{key}", table[key], allowed)
+    name, twist = table["elastodyn"], table.get("structural_twist", True)
+    if not isinstance(name, str) or not name.strip():
+        raise InvalidInputError("beam.elastodyn", name, "the path of an ElastoDyn blade file")
+    if not isinstance(twist, bool):
+        raise InvalidInputError("beam.structural_twist", twist, "true or false")
+    path = Path(name) if base is None or Path(name).is_absolute() else base / name
+    blade = read_blade_file(path, field="beam.elastodyn")
+    beam, scaling = blade_beam(blade, length, twist=twist, field="beam.length")
+    damping = None
+    if any(blade.damping_percent):
+        damping = FamilyDamping.from_elastodyn(blade.damping_percent, source=f"{Path(name).name} (BldFlDmp, BldEdDmp)")
+    return beam, scaling, damping
+
+
+def parse_si_beam(table: Mapping[str, Any], base: Path | None) -> tuple[Beam, Scaling, FamilyDamping | None]:
+    """The beam and scaling of an SI ``[beam]`` table (see the module docstring), and the modal
+    damping of an ElastoDyn deck's blade file (None for other beams)."""
+    length = _si_length(table)
+    if "elastodyn" in table:
+        return _elastodyn_beam(table, length, base)
+    if "structural_twist" in table:
+        raise InvalidInputError("beam.structural_twist", table["structural_twist"], "only with elastodyn = ...")
+    laws = _si_laws(table, length, base)
+    twist = laws.get("twist")
+    if twist is not None and twist.kind == "table" and np.max(np.abs(twist.values)) > 2 * math.pi:
+        raise InvalidInputError(
+            twist.field,
+            float(np.max(np.abs(twist.values))),
+            "twist in radians, |twist| <= 2 pi (these look like degrees: give twist_deg)",
+        )
+    rigidity, mass = laws["EI1"].at_root(), laws["mass"].at_root()
+    if not (rigidity > 0 and mass > 0):
+        raise InvalidInputError(
+            "beam.EI1" if rigidity <= 0 else "beam.mass", min(rigidity, mass), "positive at the root (the reference)"
+        )
+    scaling = Scaling(length=length, rigidity=rigidity, mass=mass)
+    beam = _si_principal(table, laws, rigidity, mass)
+    if twist is not None and twist.kind != "table":
+        theta = np.abs(beam.twist(np.linspace(0, 1, 201))) if beam.twist is not None else np.zeros(1)
+        if np.max(theta) > 2 * math.pi:
+            raise InvalidInputError(
+                twist.field,
+                float(np.max(theta)),
+                "twist in radians, |twist| <= 2 pi (these look like degrees: give twist_deg)",
+            )
+    return beam.with_scaling(scaling), scaling, None
+
+
+def _si_length(table: Mapping[str, Any]) -> float:
+    """The length [m] of an SI ``[beam]`` table, once its keys are known ones."""
+    unknown = set(table) - SI_BEAM_KEYS - {"units_of"}
+    if unknown:
+        key = sorted(unknown)[0]
+        raise InvalidInputError(
+            f"beam.{key}", table[key], f"unknown key; an SI beam law is one of {', '.join(sorted(SI_BEAM_KEYS))}"
+        )
+    if "length" not in table:
+        raise InvalidInputError("beam.length", None, 'an SI beam needs its length in metres (units = "SI")')
+    return _positive(table["length"], "beam.length")
+
+
+def _si_laws(table: Mapping[str, Any], length: float, base: Path | None) -> dict[str, _Law]:
+    """The SI laws EI1, EI2, mass (required) and twist of a ``[beam]`` table: from its CSV table,
+    its own keys, E·I and ρ·A, and twist or twist_deg."""
+    laws: dict[str, _Law] = {}
+    if "table" in table:
+        laws.update(_csv_laws(table["table"], length, base, table.get("units_of", {})))
+    for name in ("EI1", "EI2", "mass"):
+        if name in table:
+            laws[name] = _Law(table[name], f"beam.{name}", length)
+    laws.update(_product_laws(table, length))
+    if "twist" in table and "twist_deg" in table:
+        raise InvalidInputError("beam.twist", table["twist"], "give twist (rad) or twist_deg (deg), not both")
+    if "twist" in table:
+        laws["twist"] = _Law(table["twist"], "beam.twist", length)
+    if "twist_deg" in table:
+        laws["twist"] = _Law(table["twist_deg"], "beam.twist_deg", length, unit=math.pi / 180)
+    for name, what in (
+        ("EI1", "EI1 (N m^2), or E and I1"),
+        ("EI2", "EI2 (N m^2), or E and I2"),
+        ("mass", "mass (kg/m), or rho and area"),
+    ):
+        if name not in laws:
+            raise InvalidInputError(f"beam.{name}", None, f"an SI beam needs {what}")
+    return laws
+
+
+def _product_laws(table: Mapping[str, Any], length: float) -> dict[str, _Law]:
+    """EI1 = E·I1 and EI2 = E·I2 when ``E`` is given, and mass = ρ·A when ``rho`` is."""
+    laws: dict[str, _Law] = {}
+    if "E" in table:
+        for name in ("I1", "I2"):
+            if name not in table:
+                raise InvalidInputError(f"beam.{name}", None, "E needs both I1 and I2 (m^4)")
+        e = _Law(table["E"], "beam.E", length)
+        laws["EI1"] = _product(e, _Law(table["I1"], "beam.I1", length), "beam.EI1")
+        laws["EI2"] = _product(e, _Law(table["I2"], "beam.I2", length), "beam.EI2")
+    if "rho" in table:
+        if "area" not in table:
+            raise InvalidInputError("beam.area", None, "rho needs the section area (m^2)")
+        laws["mass"] = _product(
+            _Law(table["rho"], "beam.rho", length), _Law(table["area"], "beam.area", length), "beam.mass"
+        )
+    return laws
+
+
+def _si_principal(table: Mapping[str, Any], laws: Mapping[str, _Law], rigidity: float, mass: float) -> Beam:
+    """The dimensionless principal beam of the SI ``laws``, over the root's ``rigidity`` and ``mass``;
+    an error names the field as the file wrote it."""
+    twist = laws.get("twist")
+    try:
+        return Beam.principal(
+            B1=laws["EI1"].scaled(rigidity), B2=laws["EI2"].scaled(rigidity),
+            twist=twist.scaled(1.0) if twist is not None else 0.0, M=laws["mass"].scaled(mass),
+            interpolation=table.get("interpolation", "linear"),
+        )  # fmt: skip
+    except InvalidInputError as exc:  # the dimensionless beam's names, B1 and M, are not what the file says
+        named = {"B1": laws["EI1"], "B2": laws["EI2"], "M": laws["mass"], **({"twist": twist} if twist else {})}
+        raise _as_written(exc, {f"beam.{k}": law.field for k, law in named.items()}) from None
+
+
+def _as_written(exc: InvalidInputError, names: Mapping[str, str]) -> InvalidInputError:
+    """``exc`` with its field in the SI file's spelling: ``beam.B1.value`` becomes ``beam.EI1.value``
+    (``xi`` becomes ``x``), or the CSV column ``blade.csv:EI1``."""
+    for inner, written in names.items():
+        if exc.field == inner or exc.field.startswith((inner + ".", inner + " ")):
+            rest = exc.field[len(inner) :].replace(".xi", ".x", 1)
+            return InvalidInputError(written + rest, exc.value, exc.allowed)
+    return exc
+
+
+#: A CSV column: (quantity, name, factor to SI).
+_Column = tuple[str, str, float]
+
+
+def _csv_laws(name: Any, length: float, base: Path | None, units_of: Any) -> dict[str, _Law]:
+    """The laws of a CSV table: a header row of names (units in brackets), then numbers."""
+    path, rows = _csv_rows(name, base, units_of)
+    columns, span = _csv_columns(path, rows[0], units_of)
+    data = _csv_numbers(path, rows[1:], columns)
+    quantity, _, factor = columns[span]
+    x = data[:, span] * (length if quantity == "fraction" else factor)
+    bad = np.nonzero(np.diff(x) <= 0)[0]
+    if bad.size:
+        raise InvalidInputError(
+            f"{path}:{int(bad[0]) + 3}", float(data[bad[0] + 1, span]), "span positions must increase strictly"
+        )
+    laws = {}
+    for j, (quantity, label, factor) in enumerate(columns):
+        if j == span:
+            continue
+        values = data[:, j] * factor
+        if quantity != "twist" and np.any(values <= 0):
+            i = int(np.argmax(values <= 0))
+            raise InvalidInputError(f"{path}:{i + 2}", float(data[i, j]), f"{label}: a positive value")
+        laws[quantity] = _Law({"x": x, "value": values}, f"{path}:{label}", length)
+    return laws
+
+
+def _csv_rows(name: Any, base: Path | None, units_of: Any) -> tuple[Path, list[list[str]]]:
+    """The CSV file named ``name`` (beside the problem file) and its non-blank rows, at least three."""
+    if not isinstance(name, str):
+        raise InvalidInputError("beam.table", name, "the name of a CSV file")
+    if not isinstance(units_of, Mapping):
+        raise InvalidInputError("beam.units_of", units_of, 'a table of column units: { twist = "deg" }')
+    path = (base / name) if base is not None and not Path(name).is_absolute() else Path(name)
+    if not path.is_file():
+        raise InvalidInputError("beam.table", name, f"an existing CSV file ({path} is missing)")
+    if path.stat().st_size > 16 * 1024 * 1024:
+        raise InvalidInputError("beam.table", name, "a CSV of at most 16 MiB")
+    text = path.read_text(encoding="utf-8", errors="replace")
+    rows = [r for r in csv.reader(io.StringIO(text)) if r and any(c.strip() for c in r)]
+    if len(rows) < 3:
+        raise InvalidInputError(f"{path}:1", len(rows), "a header row and at least two stations")
+    return path, rows
+
+
+def _csv_columns(path: Path, header: list[str], units_of: Mapping[str, Any]) -> tuple[list[_Column], int]:
+    """The (quantity, name, factor to SI) of each header cell, and the index of the one span column."""
+    columns: list[_Column] = []
+    span = None
+    for j, cell in enumerate(header):
+        label, _, unit = cell.strip().partition("[")
+        label, unit = label.strip(), unit.rstrip("]").strip()
+        quantity = _SPAN_COLUMNS.get(label) or _PROPERTY_COLUMNS.get(label)
+        if quantity is None:
+            raise InvalidInputError(
+                f"{path}:1", cell, f"a known column name ({', '.join([*_SPAN_COLUMNS, *_PROPERTY_COLUMNS])})"
+            )
+        unit = unit or str(units_of.get(label, _DEFAULT_UNITS[quantity]))
+        factors = _UNITS[quantity]
+        if unit not in factors:
+            raise InvalidInputError(f"{path}:1", cell, f"a unit of {quantity}: {', '.join(u for u in factors if u)}")
+        if label in _SPAN_COLUMNS:
+            if span is not None:
+                raise InvalidInputError(
+                    f"{path}:1", cell, f"one span column (column {span + 1}, {header[span].strip()}, is one already)"
+                )
+            span = j
+        else:
+            earlier = next((k for k, c in enumerate(columns) if c[0] == quantity and k != span), None)
+            if earlier is not None:  # a second EI1 column silently replaced the first
+                raise InvalidInputError(
+                    f"{path}:1",
+                    cell,
+                    f"one column per property (column {earlier + 1}, {header[earlier].strip()!r}, is {quantity} "
+                    f"already; a second would replace it)",
+                )
+        columns.append((quantity, label, factors[unit]))
+    if span is None:
+        raise InvalidInputError(f"{path}:1", ",".join(header), "a span column: x [m] or xi / BlFract (fraction)")
+    return columns, span
+
+
+def _csv_numbers(path: Path, rows: list[list[str]], columns: list[_Column]) -> np.ndarray:
+    """The station rows below the header as numbers, one per column, each finite (``path:line`` in errors)."""
+    data = np.empty((len(rows), len(columns)))
+    for i, row in enumerate(rows, start=2):
+        if len(row) != len(columns):
+            raise InvalidInputError(f"{path}:{i}", ",".join(row), f"{len(columns)} values, one per column")
+        for j, cell in enumerate(row):
+            try:
+                data[i - 2, j] = float(cell)
+            except ValueError:
+                raise InvalidInputError(f"{path}:{i}", cell, f"a number in column {columns[j][1]}") from None
+            if not math.isfinite(data[i - 2, j]):  # nan, inf, or 1e400
+                raise InvalidInputError(f"{path}:{i}", cell.strip(), f"a finite number in column {columns[j][1]}")
+    return data
+
+
+def parse_si_ends(table: Mapping[str, Any], scaling: Scaling, spring: Any, restraints: Any) -> Ends:
+    """The ends of an SI problem: restraints as usual, and springs in N/m (translation) and
+    N m/rad (rotation), as ``beta = [...]`` or by name (``root.flap_rotation = 1e9``).
+    ``spring`` and ``restraints`` are the dimensionless reader's parsers of one spring value
+    and of left/right restraints."""
+    named = {k: v for k, v in table.items() if k in ("root", "tip")}
+    rest = {k: v for k, v in table.items() if k not in ("root", "tip")}
+    if "beta" in rest:
+        values = rest["beta"]
+        if not isinstance(values, list) or len(values) != 8:
+            raise InvalidInputError(
+                "ends.beta", values, "eight springs: N m/rad for i = 1, 3, 5, 7 and N/m for 2, 4, 6, 8"
+            )
+        beta = [_si_spring(v, i, f"ends.beta[{i}]", scaling, spring) for i, v in enumerate(values, start=1)]
+        ends = Ends(beta=tuple(beta))
+    elif "left" in rest or "right" in rest:
+        ends = restraints(rest)  # the dimensionless reader's left/right (restraints have no units)
+    else:
+        ends = Ends.from_restraints(left="clamped", right="free") if named else None  # type: ignore[assignment]
+        if ends is None:
+            raise InvalidInputError("ends", dict(table), "beta = [...], left/right, or springs by name")
+    for end, springs in named.items():
+        if not isinstance(springs, Mapping):
+            raise InvalidInputError(f"ends.{end}", springs, "a table of springs: { flap_rotation = 1e9 }")
+        for key, value in springs.items():
+            name = f"{end}.{key}"
+            if name not in _SPRINGS:
+                raise InvalidInputError(f"ends.{name}", value, f"a spring name: {', '.join(_SPRINGS)}")
+            i = _SPRINGS[name]
+            ends = ends.with_spring(i, _si_spring(value, i, f"ends.{name}", scaling, spring))
+    return ends
+
+
+def _si_spring(value: Any, i: int, field: str, scaling: Scaling, spring: Any) -> float:
+    k = float(spring(value, field))
+    if math.isinf(k):
+        return k
+    return scaling.rotational_spring(k) if i % 2 == 1 else scaling.translational_spring(k)
+
+
+# --- loads, inputs, initial conditions and the harmonic frequency in SI --------------------------
+
+_SI_EXCITATION_KEYS = {"F", "Fstar", "P", "Q", "point"}
+_SI_HARMONIC_KEYS = {"omega", "frequency_hz", "F", "Fstar", "P", "Q", "point"}
+_SI_INITIAL_KEYS = {"W0", "V0", "W0_rate", "V0_rate"}
+
+
+def _rewrite(value: Any, field: str, scaling: Scaling, factor: float, variables: tuple[str, ...]) -> Any:
+    """An SI value (number, expression in x and t, or series {t = [...], value = [...]}) as the
+    dimensionless one times ``factor``: x → ξL, t → τ t_ref."""
+    if isinstance(value, bool):
+        raise InvalidInputError(field, value, "a number, an expression, or a series")
+    if isinstance(value, int | float):
+        return float(value) * factor
+    if isinstance(value, str):
+        spelled = {"x": f"(xi*{scaling.length!r})", "t": f"(tau*{scaling.time!r})"}
+        names = {v: spelled[v] for v in variables}
+        return f"({_substituted(value, names, field)})*{factor!r}"
+    if isinstance(value, Mapping) and set(value) == {"t", "value"} and "t" in variables:
+        t = number_array(value["t"], f"{field}.t", what="instants in seconds: a list of numbers")
+        samples = number_array(value["value"], f"{field}.value")
+        if samples.size != t.size:
+            raise InvalidInputError(
+                f"{field}.value", f"{samples.size} values for {t.size} instants", "one value for each instant t"
+            )
+        return {"tau": scaling.tau(t).tolist(), "value": (samples * factor).tolist()}
+    raise InvalidInputError(
+        field, value, "in SI: a number, an expression in x and t (s), or {t = [...], value = [...]}"
+    )
+
+
+def _input_factor(kind: str, i: int, scaling: Scaling) -> float:
+    """F_i: a slope (rad, i odd) or a displacement (m, i even); F*_i: a moment (N m) or a shear (N)."""
+    if kind == "F":
+        return 1.0 if i % 2 == 1 else 1.0 / scaling.length
+    return float(scaling.moment(1.0)) if i % 2 == 1 else float(scaling.force(1.0))
+
+
+def _loads(table: Mapping[str, Any], section: str, scaling: Scaling, variables: tuple[str, ...]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for kind in ("F", "Fstar"):
+        if kind in table:
+            inputs = table[kind]
+            if not isinstance(inputs, Mapping):
+                raise InvalidInputError(f"{section}.{kind}", inputs, "a table of inputs: { 6 = 0.01 }")
+            converted = {}
+            for key, value in inputs.items():
+                try:
+                    i = int(key)
+                except ValueError:
+                    raise InvalidInputError(f"{section}.{kind}.{key}", value, "an input index 1..8") from None
+                field = f"{section}.{kind}.{key}"
+                converted[key] = _rewrite(value, field, scaling, _input_factor(kind, i, scaling), variables)
+            out[kind] = converted
+    distributed = float(scaling.distributed_load(1.0))
+    for name in ("P", "Q"):
+        if name in table:
+            out[name] = _rewrite(table[name], f"{section}.{name}", scaling, distributed, ("x", *variables[1:]))
+    if "point" in table:
+        points = table["point"]
+        if not isinstance(points, list):
+            raise InvalidInputError(f"{section}.point", points, f"an array of tables [[{section}.point]]")
+        converted_points = []
+        for k, point in enumerate(points, start=1):
+            where = f"{section}.point[{k}]"
+            if not isinstance(point, Mapping):
+                raise InvalidInputError(where, point, "a point load table")
+            p = dict(point)
+            if "at" in p:
+                at = _positive(p["at"], f"{where}.at") if p["at"] != 0 else 0.0
+                if at > scaling.length * (1 + 1e-12):
+                    raise InvalidInputError(f"{where}.at", p["at"], f"a station in metres, 0 to {scaling.length:g}")
+                p["at"] = min(at / scaling.length, 1.0)
+            for name in ("P", "Q"):
+                if name in p:
+                    p[name] = _rewrite(p[name], f"{where}.{name}", scaling, float(scaling.force(1.0)), variables[1:])
+            converted_points.append(p)
+        out["point"] = converted_points
+    return out
+
+
+def si_sections(data: Mapping[str, Any], scaling: Scaling) -> dict[str, Any]:
+    """[excitation], [harmonic] and [initial] of an SI problem, translated to the dimensionless
+    tables that the problem reader validates: inputs in m, rad, N and N m, loads in N/m and N,
+    stations in m, time in s (expressions in t), ``omega`` in rad/s or ``frequency_hz``."""
+    out: dict[str, Any] = {}
+    if "excitation" in data:
+        table = data["excitation"]
+        if not isinstance(table, Mapping):
+            raise InvalidInputError("excitation", table, "a TOML table")
+        _known(table, _SI_EXCITATION_KEYS, "excitation")
+        out["excitation"] = _loads(table, "excitation", scaling, ("x", "t"))
+    if "harmonic" in data:
+        table = data["harmonic"]
+        if not isinstance(table, Mapping):
+            raise InvalidInputError("harmonic", table, "a TOML table")
+        _known(table, _SI_HARMONIC_KEYS, "harmonic")
+        converted = _loads(table, "harmonic", scaling, ("x",))
+        if "omega" in table and "frequency_hz" in table:
+            raise InvalidInputError("harmonic.omega", table["omega"], "give omega (rad/s) or frequency_hz, not both")
+        if "omega" in table or "frequency_hz" in table:
+            key = "omega" if "omega" in table else "frequency_hz"
+            value = table[key]
+            if isinstance(value, bool) or not isinstance(value, int | float) or not 0 <= value < math.inf:
+                raise InvalidInputError(f"harmonic.{key}", value, "a finite excitation frequency >= 0")
+            omega = float(value) * (2 * math.pi if key == "frequency_hz" else 1.0)
+            if not omega * scaling.time <= MAX_SQUARABLE:  # the solvers square it
+                allowed = f"an excitation frequency up to {MAX_SQUARABLE:g} in the problem's time unit (its square)"
+                raise InvalidInputError(f"harmonic.{key}", value, allowed)
+            converted["omega"] = omega * scaling.time
+        out["harmonic"] = converted
+    if "initial" in data:
+        table = data["initial"]
+        if not isinstance(table, Mapping):
+            raise InvalidInputError("initial", table, "a TOML table")
+        _known(table, _SI_INITIAL_KEYS, "initial")
+        initial = {}
+        for name, value in table.items():
+            factor = scaling.time / scaling.length if name.endswith("_rate") else 1.0 / scaling.length
+            initial[name] = _rewrite(value, f"initial.{name}", scaling, factor, ("x",))
+        out["initial"] = initial
+    return out
+
+
+def _known(table: Mapping[str, Any], allowed: set[str], where: str) -> None:
+    for key in table:
+        if key not in allowed:
+            raise InvalidInputError(
+                f"{where}.{key}", table[key], f"unknown key; in SI one of {', '.join(sorted(allowed))}"
+            )

@@ -1,0 +1,487 @@
+"""The beam operator, written once: its coefficients, its energies, its state equation.
+
+Every solver of pretwist discretises the same operator (Eqs. 3–4 with the terms
+that rotation and foundations add)::
+
+    (Byy W'' + Byz V'')'' − (T W')' + kW W + M Ẅ = P
+    (Bzz V'' + Byz W'')'' − (T V')' + kV V + M V̈ = Q
+
+with the rigidity matrix B(ξ) = [[Byy, Byz], [Byz, Bzz]], the mass M(ξ), an axial
+tension T(ξ) ≥ 0 and a distributed spring k(ξ) ≥ 0 in each plane (a Winkler
+foundation, or the spin softening of a rotating blade with the opposite sign).
+This module states it as small functions of ξ, and the two forms the solvers
+need come from here:
+
+* **the weak form** (the energies, for the Galerkin and Rayleigh–Ritz solvers):
+  :func:`stiffness_terms` and :func:`mass_terms`, lists of bilinear terms
+  (coefficient, field, field) that a solver sums with its own quadrature::
+
+      2U = ∫ [W'' V''] B [W'' V'']ᵀ + T (W'² + V'²) + kW W² + kV V² dξ + Σ βᵢ qᵢ²
+      2T = ∫ M (Ẇ² + V̇²) dξ
+
+* **the strong form** (the first-order state equation, for the transfer and
+  direct solvers): :func:`state_matrix`, for y = (W, W', Mw, Sw, V, V', Mv, Sv)
+  of :data:`~pretwist.model.ends.STATE_NAMES`::
+
+      W'' = Czz Mw + Cyz Mv,   Mw' = Sw + T W',   Sw' = λ M W − kW W
+
+  and the twins in y (C = B⁻¹, λ = Λ²).  The shear is **Sw = Mw' − T W'**
+  (:func:`shears`), the force conjugate to W at an end, so the boundary rows
+  (5)–(12) of :meth:`~pretwist.model.ends.Ends.boundary_matrices`, which act on the
+  state, carry the tension without change.
+
+Adding a term here changes every solver at once: the Winkler foundation
+(``beam.foundation``) and the tension (``beam.tension``) enter only through
+:class:`Coefficients`.  The closed forms (A9)–(A13) of :mod:`pretwist.solvers.statics`
+hold for T = 0 and k = 0 (:attr:`BeamOperator.is_classical`); otherwise the
+static solutions come from the general boundary-value path of
+:func:`pretwist.solvers.transfer.static_states`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property, lru_cache
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..errors import InvalidInputError
+from .beam import Beam
+from .ends import BOUNDARY_QUANTITIES, Ends, Plane, QuantityKind
+
+__all__ = [
+    "BeamOperator", "Coefficients", "PointTerms", "mass_product", "stiffness_terms", "mass_terms", "state_matrix",
+    "shears",
+]  # fmt: skip
+
+FloatArray = NDArray[np.float64]
+
+_TENSION_POINTS = 48  # Gauss points of the centrifugal tension on each piece (M smooth there)
+
+#: Field names of the bilinear terms: values, slopes and curvatures in each plane.
+FIELDS: tuple[str, ...] = ("W", "V", "W'", "V'", "W''", "V''")
+
+
+class Coefficients(NamedTuple):
+    """The operator's coefficient functions at an array of stations (each of its shape).
+
+    ``Czz, Cyz, Cyy`` is B⁻¹, formed as :meth:`Beam.compliance` forms it (exact to
+    rounding for principal beams however stiff B2/B1 is).
+
+    Examples
+    --------
+    >>> c = BeamOperator.of(Beam.principal(B1=1.0, B2=4.0)).at(np.array([0.5]))
+    >>> float(c.Byy[0]), float(c.Czz[0])
+    (1.0, 1.0)
+    """
+
+    Byy: FloatArray
+    Bzz: FloatArray
+    Byz: FloatArray
+    Czz: FloatArray
+    Cyz: FloatArray
+    Cyy: FloatArray
+    M: FloatArray
+    T: FloatArray
+    kW: FloatArray
+    kV: FloatArray
+
+
+@dataclass(frozen=True)
+class BeamOperator:
+    """The operator of a beam: its coefficient functions and what they imply.
+
+    Examples
+    --------
+    >>> c = BeamOperator.of(Beam.uniform().rotating(2.0)).at(np.array([0.0, 1.0]))
+    >>> c.T, c.kV  # T = η²(1 − ξ²)/2, spin softening −η² M in plane
+    (array([2., 0.]), array([-4., -4.]))
+    """
+
+    beam: Beam
+
+    @staticmethod
+    def of(beam: Beam) -> BeamOperator:
+        """The operator of ``beam``, one per beam value (its derived scales are kept on it)."""
+        return _operator_of(beam)
+
+    def at(self, xi: ArrayLike) -> Coefficients:
+        """All coefficients at the stations ``xi`` (any shape)."""
+        x = np.asarray(xi, dtype=float)
+        section = self.beam.section(x)
+        czz, cyz, cyy = self.beam.compliance(x)
+        k = self.beam.foundation_stiffness(x)
+        tension = self.beam.tension_force(x)
+        kW, kV = k, k
+        rotation = self.beam.rotation
+        if rotation is not None and not rotation.is_zero:
+            # centrifugal tension, and spin softening: −η² M V in plane, −η² M sin²βp W out of it
+            eta2, sin2 = rotation.speed**2, math.sin(rotation.precone) ** 2
+            tension = tension + self.centrifugal_tension(x)
+            kW, kV = k - eta2 * sin2 * section.M, k - eta2 * section.M
+        return Coefficients(
+            Byy=section.Byy, Bzz=section.Bzz, Byz=section.Byz, Czz=czz, Cyz=cyz, Cyy=cyy,
+            M=section.M, T=tension, kW=kW, kV=kV,
+        )  # fmt: skip
+
+    def centrifugal_tension(self, xi: ArrayLike) -> FloatArray:
+        """T(ξ) = η² ∫ξ¹ M(s) (δ + s cos βp) cos βp ds + η² μ (δ + cos βp) cos βp (a tip mass μ).
+
+        Gauss–Legendre on [ξ, b] inside the panel of ξ (between the beam's breakpoints, where M
+        is smooth) plus the panels' exact sums beyond it: rounding-level for smooth M."""
+        x = np.asarray(xi, dtype=float)
+        rotation = self.beam.rotation
+        if rotation is None or rotation.is_zero:
+            return np.zeros_like(x)
+        c, delta = math.cos(rotation.precone), rotation.hub_radius
+        t, w = np.polynomial.legendre.leggauss(_TENSION_POINTS)
+
+        def integral(a: FloatArray, b: FloatArray) -> FloatArray:
+            s = 0.5 * (a + b)[..., None] + 0.5 * (b - a)[..., None] * t
+            integrand = self.beam.M(s) * (delta + s * c) * c
+            return np.asarray(0.5 * (b - a) * (integrand @ w), dtype=float)
+
+        edges = np.array([0.0, *self.beam.breakpoints, 1.0])
+        panels = integral(edges[:-1], edges[1:])
+
+        beyond = np.concatenate([np.cumsum(panels[::-1])[::-1], [0.0]])  # ∫ from edge j to 1
+        flat = x.ravel()
+        j = np.clip(np.searchsorted(edges, flat, side="right") - 1, 0, edges.size - 2)
+        tip = sum(m.mass for m in self.beam.end_masses if m.at == 1)  # a tip mass pulls on the whole span
+        out = integral(flat, edges[j + 1]) + beyond[j + 1] + tip * (delta + c) * c
+        return np.asarray(rotation.speed**2 * out.reshape(x.shape), dtype=float)
+
+    @property
+    def has_tension(self) -> bool:
+        return self.beam.has_tension
+
+    @property
+    def has_springs(self) -> bool:
+        return self.beam.has_foundation or self.beam.is_rotating
+
+    @property
+    def is_classical(self) -> bool:
+        """T = 0 and k = 0: the operator of Eqs. (3)–(4), for which (A9)–(A13) are exact."""
+        return not (self.has_tension or self.has_springs)
+
+    @cached_property
+    def boundary_layer(self) -> float:
+        """The shortest length on which a static solution varies, ≤ 1: √(Bmin/Tmax) for a
+        tension and (Bmin/kmax)^(1/4) for a spring (the decay lengths of their boundary
+        layers); 1 without either.  Collocation solvers cut their sub-elements against it."""
+        bmin, _, _, _ = self.beam.rigidity_bounds
+        x = np.linspace(0.0, 1.0, 2001)
+        c = self.at(np.unique(np.concatenate([x, self.beam.breakpoints])))
+        scale = 1.0
+        tmax = float(np.max(c.T))
+        kmax = float(max(np.max(np.abs(c.kW)), np.max(np.abs(c.kV))))
+        if tmax > 0:
+            scale = min(scale, float(np.sqrt(bmin / tmax)))
+        if kmax > 0:
+            scale = min(scale, float((bmin / kmax) ** 0.25))
+        return scale
+
+    def end_terms(self) -> tuple[FloatArray, FloatArray]:
+        """Point terms of the beam's end bodies on the boundary quantities i = 1..8: stiffness
+        (the spin softening of the end masses, −η² μ on V and −η² μ sin²βp on W) and mass (μ, j);
+        two arrays of shape (8,).  With the springs of some ends they make :meth:`point_terms`."""
+        mass = self.beam.end_mass_matrix()
+        stiffness = np.zeros(8)
+        rotation = self.beam.rotation
+        if rotation is not None and not rotation.is_zero:
+            eta2, sin2 = rotation.speed**2, math.sin(rotation.precone) ** 2
+            for q in BOUNDARY_QUANTITIES:
+                if q.kind is QuantityKind.TRANSLATION:  # the end mass spins: −η² μ in plane, −η² μ sin²βp out
+                    stiffness[q.index - 1] = -eta2 * (sin2 if q.plane is Plane.Z else 1.0) * mass[q.index - 1]
+        return stiffness, mass
+
+    def point_terms(self, ends: Ends) -> PointTerms:
+        """The boundary terms of this beam with ``ends``: Σ βᵢ qᵢ² with the end bodies (Eq. 44)."""
+        stiffness, mass = self.end_terms()
+        return PointTerms.of(ends, stiffness, mass)
+
+    def rigid_motions(self, ends: Ends) -> dict[Plane, FloatArray]:
+        """The rigid motions a + bξ of this beam with ``ends``, per plane: rows (a, b) of shape (k, 2).
+
+        Those the ends allow (:meth:`Ends.rigid_body_motions`), none on a foundation (it resists
+        every motion), and only translations under a tension (it resists every rotation: its
+        energy ½∫ T b² dξ is positive).  A rotating beam must be held at the root; for a rotor
+        without hub radius or precone a lag rotation about the root costs exactly what the spin
+        softening returns (∫ T b² = η² ∫ M ξ² b²): a zero-frequency mode, as rigid as any.
+        Computed once per (beam, ends)."""
+        return {plane: basis.copy() for plane, basis in _rigid_motions(self.beam, ends).items()}
+
+    def rigid_count(self, ends: Ends) -> int:
+        """How many rigid motions the beam has with ``ends`` (the leading zero-frequency modes)."""
+        return sum(basis.shape[0] for basis in _rigid_motions(self.beam, ends).values())
+
+
+@dataclass(frozen=True)
+class PointTerms:
+    """The operator's point terms on the boundary quantities i = 1..8, for one beam and its ends::
+
+        2U ⊃ Σᵢ (βᵢ + kᵢ) qᵢ²,    2T/λ ⊃ Σᵢ mᵢ qᵢ²
+
+    with βᵢ the end springs (Eqs. 5–12 in energy form; a held quantity, βᵢ = ∞, is removed
+    instead), kᵢ the end bodies' spin softening and mᵢ their masses and rotary inertias.  Every
+    solver adds its ends through this one value.
+
+    Attributes
+    ----------
+    springs
+        βᵢ where finite, 0 where the quantity is held; (8,).
+    stiffness
+        kᵢ, the end bodies' stiffness (spin softening); (8,).
+    mass
+        mᵢ, the end bodies' mass or rotary inertia on each quantity; (8,).
+    held
+        βᵢ = ∞: the quantity is prescribed and its degree of freedom removed; (8,).
+
+    Examples
+    --------
+    >>> from pretwist.model.ends import Ends
+    >>> terms = PointTerms.of(Ends.from_betas([1, 2, 3, 4, np.inf, 0, 0, 0]), np.zeros(8), np.ones(8))
+    >>> terms.total_stiffness.tolist(), terms.dynamic(2.0)[:2].tolist()
+    ([1.0, 2.0, 3.0, 4.0, 0.0, 0.0, 0.0, 0.0], [-1.0, 0.0])
+    """
+
+    springs: FloatArray
+    stiffness: FloatArray
+    mass: FloatArray
+    held: NDArray[np.bool_]
+
+    @staticmethod
+    def of(ends: Ends, stiffness: FloatArray, mass: FloatArray) -> PointTerms:
+        """The terms of ``ends``'s springs with the end bodies' ``stiffness`` and ``mass`` (8,)."""
+        beta = np.array(ends.beta)
+        held = np.isinf(beta)
+        return PointTerms(np.where(held, 0.0, beta), np.asarray(stiffness, float), np.asarray(mass, float), held)
+
+    @property
+    def total_stiffness(self) -> FloatArray:
+        """βᵢ + kᵢ on the quantities that move, 0 on the held ones; (8,)."""
+        return np.asarray(np.where(self.held, 0.0, self.springs + self.stiffness), dtype=float)
+
+    def dynamic(self, lam: float) -> FloatArray:
+        """βᵢ + kᵢ − λ mᵢ on the quantities that move, 0 on the held ones; (8,)."""
+        return np.asarray(np.where(self.held, 0.0, self.springs + self.stiffness - lam * self.mass), dtype=float)
+
+    @property
+    def has_mass(self) -> bool:
+        return bool(np.any(self.mass))
+
+    def strain(self, qa: FloatArray, qb: FloatArray) -> FloatArray:
+        """Σᵢ (βᵢ + kᵢ) qᵢ(a) qᵢ(b) of end quantities (n_a, 8), (n_b, 8); (n_a, n_b)."""
+        return np.asarray((qa * self.total_stiffness) @ qb.T, dtype=float)
+
+    def kinetic(self, qa: FloatArray, qb: FloatArray) -> FloatArray:
+        """Σᵢ mᵢ qᵢ(a) qᵢ(b): the end bodies' share of the mass product (Eq. 44); (n_a, n_b)."""
+        return np.asarray((qa * np.where(self.held, 0.0, self.mass)) @ qb.T, dtype=float)
+
+
+def mass_product(
+    a: tuple[FloatArray, FloatArray, FloatArray], b: tuple[FloatArray, FloatArray, FloatArray],
+    weighted_mass: FloatArray, end_mass: FloatArray,
+) -> FloatArray:  # fmt: skip
+    """The mass inner product of Eq. (44), ∫ M (Wₐ W_b + Vₐ V_b) dξ + Σᵢ mᵢ qᵢ(a) qᵢ(b), written once.
+
+    Parameters
+    ----------
+    a, b
+        Fields (W, V, q): W and V at the quadrature points, (n, n_q) each, and the boundary
+        quantities i = 1..8, (n, 8) (ignored without end masses).
+    weighted_mass
+        M times the quadrature weights at the points; (n_q,).
+    end_mass
+        The end bodies' masses and inertias on the quantities; (8,).
+
+    Returns
+    -------
+    FloatArray
+        The Gram matrix; (n_a, n_b).
+
+    Examples
+    --------
+    >>> w = np.array([[1.0, 2.0]])
+    >>> mass_product((w, 0 * w, np.zeros((1, 8))), (w, w, np.zeros((1, 8))), np.array([0.5, 0.5]), np.zeros(8))
+    array([[2.5]])
+    """
+    wa, va, qa = a
+    wb, vb, qb = b
+    out = (wa * weighted_mass) @ wb.T + (va * weighted_mass) @ vb.T
+    if np.any(end_mass):
+        out = out + (qa * end_mass) @ qb.T
+    return np.asarray(out, dtype=float)
+
+
+@lru_cache(maxsize=256)
+def _rigid_motions(beam: Beam, ends: Ends) -> dict[Plane, FloatArray]:
+    motions = ends.rigid_body_motions()
+    if beam.is_rotating:
+        translating = [p for p, basis in motions.items() if _translations(basis).shape[0]]
+        if translating:
+            raise InvalidInputError(
+                "ends", ends.describe(), "a rotating beam must be held at the root: these ends let it translate "
+                f"rigidly in {', '.join(p.name for p in translating)}",
+            )  # fmt: skip
+        out = {plane: np.zeros((0, 2)) for plane in motions}
+        assert beam.rotation is not None
+        if beam.rotation.hub_radius == 0.0 and beam.rotation.precone == 0.0:
+            basis = motions[Plane.Y]
+            if basis.shape[0] == 2 or (basis.shape[0] == 1 and abs(basis[0, 0]) <= 1e-12 * abs(basis[0, 1])):
+                out[Plane.Y] = np.array([[0.0, 1.0]])
+        return out
+    if beam.has_foundation:
+        return {plane: np.zeros((0, 2)) for plane in motions}
+    if beam.has_tension:
+        return {plane: _translations(basis) for plane, basis in motions.items()}
+    return motions
+
+
+def _translations(basis: FloatArray) -> FloatArray:
+    """The motions a + bξ in the span of ``basis`` (rows (a, b)) with b = 0: (0 or 1, 2)."""
+    if basis.shape[0] == 2:
+        return np.array([[1.0, 0.0]])
+    if basis.shape[0] == 1 and abs(basis[0, 1]) <= 1e-12 * abs(basis[0, 0]):
+        return np.array([[1.0, 0.0]])
+    return np.zeros((0, 2))
+
+
+@lru_cache(maxsize=32)
+def _operator_of(beam: Beam) -> BeamOperator:
+    return BeamOperator(beam)
+
+
+def stiffness_terms(c: Coefficients, *, bending: str = "curvature") -> tuple[tuple[FloatArray, str, str], ...]:
+    """The bilinear terms (coefficient, field a, field b) of 2U, the strain energy.
+
+    ``bending="curvature"`` gives the bending energy as [W'' V''] B [W'' V'']ᵀ, in the
+    curvatures (for displacement-based solvers); ``bending="moment"`` gives the same
+    energy as [Mw Mv] B⁻¹ [Mw Mv]ᵀ in the moments of the state (its complementary form,
+    for the state-based solvers; fields ``"Mw"``, ``"Mv"``).  The tension and spring
+    terms follow in both cases; terms whose coefficient is zero everywhere are left out.
+
+    Parameters
+    ----------
+    c
+        The operator's coefficients at the quadrature points.
+    bending
+        ``"curvature"`` (in W'', V'') or ``"moment"`` (in the moments, with the compliances).
+
+    Returns
+    -------
+    tuple of (coefficient, field, field)
+        The strain energy as a sum of coefficient × field × field.
+
+    Examples
+    --------
+    >>> c = BeamOperator.of(Beam.uniform()).at(np.array([0.5]))
+    >>> [(a, b) for _, a, b in stiffness_terms(c)][:2]
+    [("W''", "W''"), ("W''", "V''")]
+    """
+    if bending == "curvature":
+        terms: list[tuple[FloatArray, str, str]] = [
+            (c.Byy, "W''", "W''"), (c.Byz, "W''", "V''"), (c.Byz, "V''", "W''"), (c.Bzz, "V''", "V''"),
+        ]  # fmt: skip
+    elif bending == "moment":
+        terms = [(c.Czz, "Mw", "Mw"), (c.Cyz, "Mw", "Mv"), (c.Cyz, "Mv", "Mw"), (c.Cyy, "Mv", "Mv")]
+    else:
+        raise ValueError(f"bending = {bending!r}: 'curvature' or 'moment'")
+    for coefficient, a, b in ((c.T, "W'", "W'"), (c.T, "V'", "V'"), (c.kW, "W", "W"), (c.kV, "V", "V")):
+        if np.any(coefficient != 0):
+            terms.append((coefficient, a, b))
+    return tuple(terms)
+
+
+def mass_terms(c: Coefficients) -> tuple[tuple[FloatArray, str, str], ...]:
+    """The bilinear terms of 2T/λ, the kinetic energy: ∫ M (W² + V²) dξ (Eq. 44's product).
+
+    Parameters
+    ----------
+    c
+        The operator's coefficients at the quadrature points.
+
+    Returns
+    -------
+    tuple of (coefficient, field, field)
+        The kinetic energy's terms.
+
+    Examples
+    --------
+    >>> c = BeamOperator.of(Beam.uniform()).at(np.array([0.5]))
+    >>> [(a, b) for _, a, b in mass_terms(c)]
+    [('W', 'W'), ('V', 'V')]
+    """
+    return ((c.M, "W", "W"), (c.M, "V", "V"))
+
+
+#: Row and column in the state y of each field of :func:`stiffness_terms` with ``bending="moment"``.
+STATE_INDEX = {"W": 0, "W'": 1, "Mw": 2, "Sw": 3, "V": 4, "V'": 5, "Mv": 6, "Sv": 7}
+
+
+def state_matrix(c: Coefficients) -> tuple[FloatArray, FloatArray]:
+    """The state equation y' = (A0 + λ A1) y; returns A0 (…, 8, 8) and the mass M (…) of A1.
+
+    A1 has only the two entries A1[3, 0] = A1[7, 4] = M (Sw' and Sv' gain λ M W, λ M V).
+
+    Parameters
+    ----------
+    c
+        The operator's coefficients at the stations.
+
+    Returns
+    -------
+    (A0, M)
+        A0 (…, 8, 8) and the mass M (…) of A1.
+
+    Examples
+    --------
+    >>> a0, mass = state_matrix(BeamOperator.of(Beam.uniform()).at(np.array([0.5])))
+    >>> a0.shape, mass
+    ((1, 8, 8), array([1.]))
+    """
+    A0 = np.zeros(c.M.shape + (8, 8))
+    A0[..., 0, 1] = 1.0
+    A0[..., 1, 2], A0[..., 1, 6] = c.Czz, c.Cyz  # W'' = Czz Mw + Cyz Mv
+    A0[..., 2, 3], A0[..., 2, 1] = 1.0, c.T  # Mw' = Sw + T W'
+    A0[..., 3, 0] = -c.kW  # Sw' = λ M W − kW W
+    A0[..., 4, 5] = 1.0
+    A0[..., 5, 2], A0[..., 5, 6] = c.Cyz, c.Cyy  # V'' = Cyz Mw + Cyy Mv
+    A0[..., 6, 7], A0[..., 6, 5] = 1.0, c.T  # Mv' = Sv + T V'
+    A0[..., 7, 4] = -c.kV  # Sv' = λ M V − kV V
+    return A0, c.M
+
+
+def moments(c: Coefficients, curvature_W: FloatArray, curvature_V: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Mw = Byy W'' + Byz V'' and Mv = Bzz V'' + Byz W'' (= −Mz, −My of A2, A4)."""
+    return c.Byy * curvature_W + c.Byz * curvature_V, c.Bzz * curvature_V + c.Byz * curvature_W
+
+
+def shears(
+    T: FloatArray, moment_slope_W: FloatArray, moment_slope_V: FloatArray, slope_W: FloatArray, slope_V: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """Sw = Mw' − T W' and Sv = Mv' − T V': the end forces conjugate to W and V.
+
+    Parameters
+    ----------
+    T
+        The axial tension at the stations.
+    moment_slope_W, moment_slope_V
+        Mw', Mv'.
+    slope_W, slope_V
+        W', V'.
+
+    Returns
+    -------
+    (Sw, Sv)
+        Mw' − T W' and Mv' − T V'.
+
+    Examples
+    --------
+    >>> shears(np.array([2.0]), np.array([1.0]), np.array([0.0]), np.array([0.5]), np.array([0.0]))
+    (array([0.]), array([0.]))
+    """
+    return moment_slope_W - T * slope_W, moment_slope_V - T * slope_V

@@ -1,0 +1,1 @@
+"""What the modes answer: transient and harmonic responses, control, Campbell diagrams, damping."""

@@ -1,0 +1,562 @@
+"""Steady harmonic response (Eqs. 60–63), by the modal series and by a direct solution.
+
+Loads P̂(ξ) sin ϖτ, Q̂(ξ) sin ϖτ, point loads P̂ₖ, Q̂ₖ at ξₖ, and boundary inputs
+F̄ᵢ = F̂ᵢ sin ϖτ (Eq. 60; F̂ᵢ = γᵢ₁ × slope/displacement amplitude + γᵢ₂ × end-load
+amplitude) drive the steady response W = Im(Ŵ e^{iϖτ}).  Undamped, Ŵ is real
+and W = Ŵ sin ϖτ, the paper's amplitude.
+
+* ``method="direct"`` (default): the harmonic boundary-value problem,
+  y' = A(ξ; ϖ²) y + f with the conditions (5)–(12) equal to F̂, solved
+  without modal truncation by multiple shooting over sub-elements whose
+  transfer matrices come from collocation (:mod:`pretwist.solvers.transfer`); point
+  loads jump the shear.  The sub-elements follow the variation of the laws
+  and ϖ, and are halved until two collocation degrees agree to the
+  tolerance; their difference plus a round-off floor is the error estimate.  Undamped only.
+* ``method="modal"``: the series (61)–(63),
+  Ŵ = Σᵢ F̂ᵢ gᵢ + Σₙ [f̂ₙ + ϖ² Σᵢ aₙᵢ F̂ᵢ] Ŵₙ /(Λₙ² − ϖ² + 2iζₙΛₙϖ),
+  with the number of modes raised until the last quarter's contribution is
+  below the tolerance; vectorised over ϖ for frequency responses.  Takes
+  modal damping ζₙ.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .._values import freeze_arrays
+from ..defaults import HARMONIC_TOLERANCE, MODE_TOLERANCE
+from ..errors import ConvergenceError, InvalidInputError, ResonanceError, check_tolerance
+from ..model.beam import Beam
+from ..model.ends import Ends
+from ..model.excitation import HarmonicLoads
+from ..model.operator import STATE_INDEX, BeamOperator
+from ..solvers.frequencies import MAX_MODES, EigenSolver, Modes, natural_frequencies
+from ..solvers.modes import ModalQuadrature
+from ..solvers.statics import check_statically_determinate, shifting_functions
+from .damping import FamilyDamping, is_damped, modal_damping
+
+__all__ = ["HarmonicResponse", "harmonic_response", "frequency_response"]
+
+FloatArray = NDArray[np.float64]
+ComplexArray = NDArray[np.complex128]
+
+
+
+
+
+
+
+
+@dataclass(frozen=True, kw_only=True)
+class HarmonicResponse:
+    """The steady response at one ϖ; W(τ) = Im(Ŵ e^{iϖτ}).
+
+    Attributes
+    ----------
+    omega
+        ϖ.
+    boundary
+        F̂ᵢ, the amplitudes of F̄ᵢ, shape (8,).
+    method
+        "direct" or "modal".
+    modes_used
+        For the modal method, the number of modes (0 for the direct method).
+    truncation_estimate
+        The estimated max-norm error of Ŵ, V̂: the modal series' truncation
+        estimate, or the direct method's discretisation estimate (the difference
+        between two collocation degrees on its final sub-elements).
+
+    Examples
+    --------
+    >>> from pretwist import HarmonicPoint
+    >>> tip = HarmonicLoads.of(points=(HarmonicPoint(at=1.0, P=1.0),))
+    >>> r = harmonic_response(Beam.uniform(), Ends.from_restraints(left="clamped", right="free"), 0.0, tip)
+    >>> round(float(r.amplitudes([1.0])[0][0].real), 12)  # static: PL³/3EI
+    0.333333333333
+    """
+
+    omega: float
+    boundary: FloatArray
+    method: str
+    modes_used: int
+    truncation_estimate: float
+    _evaluate: Callable[[FloatArray], tuple[ArrayLike, ArrayLike]] = field(repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        freeze_arrays(self)  # results are values: read-only arrays
+
+    def amplitudes(self, xi: ArrayLike) -> tuple[ComplexArray, ComplexArray]:
+        """Complex amplitudes Ŵ, V̂ at ``xi``; real when undamped.  Shapes (n_xi,)."""
+        x = np.atleast_1d(np.asarray(xi, dtype=float))
+        if x.ndim != 1 or not np.all(np.isfinite(x)) or np.any((x < 0) | (x > 1)):
+            raise InvalidInputError("xi", np.asarray(xi).tolist(), "stations must be finite and lie in [0, 1]")
+        w, v = self._evaluate(x)
+        return np.asarray(w, dtype=complex), np.asarray(v, dtype=complex)
+
+    def to_dict(self, xi: ArrayLike) -> dict[str, object]:
+        """Ŵ, V̂ at ``xi`` (the sine parts, and the cosine parts when damping makes them
+        non-zero), the method and the estimate: what ``pretwist harmonic --json`` prints."""
+        x = np.atleast_1d(np.asarray(xi, dtype=float))
+        w, v = self.amplitudes(x)
+        out: dict[str, object] = {"omega": self.omega, "xi": x, "W": w.real, "V": v.real, "method": self.method,
+                                  "error_estimate": self.truncation_estimate}  # fmt: skip
+        if np.any(w.imag) or np.any(v.imag):
+            out.update({"W_cos": w.imag, "V_cos": v.imag})
+        return out
+
+
+def _check_omega(omega: float) -> float:
+    if isinstance(omega, bool) or not isinstance(omega, int | float | np.floating) or not math.isfinite(float(omega)):
+        raise InvalidInputError("omega", omega, "a finite excitation frequency >= 0")
+    if float(omega) < 0:
+        raise InvalidInputError("omega", omega, "the excitation frequency must be >= 0")
+    return float(omega)
+
+
+def _resonance_check(modes: Modes, omega: float, zeta: FloatArray) -> None:
+    """Refuse an undamped ϖ within RESONANCE_WINDOW·Λn (plus Λn's error) of a mode."""
+    for n, lam in enumerate(modes.frequencies):
+        near = abs(lam - omega) <= RESONANCE_WINDOW * lam + modes.error_estimate[n] if lam > 0 else omega == 0.0
+        if zeta[n] == 0.0 and near:
+            raise ResonanceError(
+                f"omega = {omega:.12g} is a natural frequency (mode {n + 1}, Lambda = {lam:.12g}): "
+                "the undamped steady amplitude is unbounded; give modal damping or move omega"
+            )
+
+
+def harmonic_response(
+    beam: Beam,
+    ends: Ends,
+    omega: float,
+    loads: HarmonicLoads,
+    *,
+    method: str = "direct",
+    damping: float | ArrayLike | FamilyDamping = 0.0,
+    tolerance: float = HARMONIC_TOLERANCE,
+    modes: int | Modes | None = None,
+    eigensolver: str | EigenSolver = "galerkin",
+    mode_tolerance: float = MODE_TOLERANCE,
+) -> HarmonicResponse:
+    """The steady response to ``loads`` at excitation frequency ``omega`` (Eqs. 60–63).
+
+    Raises :class:`~pretwist.errors.ResonanceError` at an undamped resonance.
+
+    ``method`` is ``"direct"`` (the exact boundary-value solution) or ``"modal"``
+    (the series of Eq. 61, with ``modes`` computed :class:`~pretwist.solvers.frequencies.Modes`,
+    a count, or None to choose the count for ``tolerance``).  ``eigensolver`` and
+    ``mode_tolerance`` are the ``method`` and ``tolerance`` of
+    :func:`~pretwist.solvers.frequencies.natural_frequencies` wherever modes are computed here
+    (the modal series, and the resonance check of both methods).
+
+    Parameters
+    ----------
+    beam, ends
+        The beam and its end restraints.
+    omega
+        The excitation frequency ϖ ≥ 0.
+    loads
+        Boundary input amplitudes, distributed and point loads.
+    method
+        ``"direct"`` (the exact boundary-value solution) or ``"modal"`` (Eqs. 61–63).
+    damping
+        Modal damping ratios ζ (modal method only).
+    tolerance
+        Relative accuracy of the amplitudes.
+    modes
+        The modal method's number of modes, or computed Modes (default: enough for ``tolerance``).
+    eigensolver, mode_tolerance
+        How the modes are computed (:func:`~pretwist.solvers.frequencies.natural_frequencies`).
+
+    Returns
+    -------
+    HarmonicResponse
+        The amplitudes Ŵ, V̂ at any stations, with their error estimate.
+
+    Examples
+    --------
+    A unit tip displacement at ϖ → 0 gives the shifting function g6 (clamped–hinged):
+
+    >>> ends = Ends.from_restraints(left="clamped", right="hinged")
+    >>> r = harmonic_response(Beam.uniform(), ends, 1e-6, HarmonicLoads.of(F={6: 1.0}))
+    >>> round(float(r.amplitudes([0.5])[0][0].real), 8)
+    0.3125
+    """
+    omega = _check_omega(omega)
+    direct = method == "direct"
+    floor, name = (_DIRECT_FLOOR, "the direct solver") if direct else (_PROJECTION_FLOOR, "the modal series")
+    tolerance = check_tolerance(tolerance, floor, name)
+    boundary = loads.boundary_amplitudes(ends)
+    if np.any(boundary != 0):
+        check_statically_determinate(ends, beam)
+    if method == "direct":
+        if is_damped(damping):
+            shown = damping.to_dict() if isinstance(damping, FamilyDamping) else np.asarray(damping).tolist()
+            raise InvalidInputError("damping", shown, "the direct method is undamped; use method='modal'")
+        from ..solvers._collocation import harmonic_state
+
+        amplification = _resonance_refusal(beam, ends, omega, modes, _Eigen(eigensolver, mode_tolerance))
+
+        evaluate, estimate = harmonic_state(beam, ends, omega**2, boundary, loads, tolerance)
+        # near a resonance the shooting system's round-off is amplified by the distance to it
+        # (its condition grows like Λn²/|Λn² − ϖ²|): the estimate's round-off floor grows with it
+        w, v = evaluate(np.linspace(0.0, 1.0, 41))
+        peak = float(max(np.max(np.abs(w)), np.max(np.abs(v))))
+        estimate = estimate + _ROUNDOFF_FLOOR * (amplification - 1.0) * peak
+        return HarmonicResponse(
+            omega=omega, boundary=boundary, method="direct", modes_used=0, truncation_estimate=estimate,
+            _evaluate=evaluate,
+        )  # fmt: skip
+    if method != "modal":
+        raise InvalidInputError("method", method, "'direct' or 'modal'")
+    eigen = _Eigen(eigensolver, mode_tolerance)
+    return _modal(beam, ends, np.array([omega]), loads, boundary, damping, tolerance, modes, eigen)[0]
+
+
+@dataclass(frozen=True)
+class _Eigen:
+    """The eigen-solver options of the modal paths: natural_frequencies' method and tolerance."""
+
+    method: str | EigenSolver = "galerkin"
+    tolerance: float = MODE_TOLERANCE
+
+    def modes(self, beam: Beam, ends: Ends, count: int, start: Modes | None = None) -> Modes:
+        return natural_frequencies(beam, ends, count, method=self.method, tolerance=self.tolerance, start=start)
+
+
+_PROJECTION_FLOOR = 1e-10  # relative floor of the modal series' estimate (see _modal)
+#: the direct solver's round-off floor, relative to the peak (harmonic_state's own, 1024 ε),
+#: amplified near a resonance by Λn²/|Λn² − ϖ²|
+_ROUNDOFF_FLOOR = 1024 * float(np.finfo(float).eps)
+#: the smallest relative tolerance the direct solver meets: a few times its round-off floor
+_DIRECT_FLOOR = 1e-12
+
+#: Relative half-width of the undamped resonance refusal: ϖ is refused when
+#: |ϖ − Λn| ≤ RESONANCE_WINDOW·Λn + (the error estimate of Λn).
+RESONANCE_WINDOW = 1e-9
+
+
+def _resonance_refusal(
+    beam: Beam, ends: Ends, omega: float, given: int | Modes | None = None, eigen: _Eigen | None = None
+) -> float:
+    """Refuse ϖ within :data:`RESONANCE_WINDOW` (relative) of a natural frequency, and return
+    the amplification of round-off by the nearest one, max(1, maxₙ Λn²/|Λn² − ϖ²|).
+
+    The frequencies come from the default eigen-solver (accurate to ~1e-13, with an
+    honest estimate), computed until one lies above ϖ, so the window is exact on
+    both sides: ϖ = Λn(1 ∓ 1e-10) is refused and Λn(1 ∓ 1e-6) is not.
+    """
+    if omega == 0.0:
+        if BeamOperator.of(beam).rigid_count(ends) > 0:
+            raise ResonanceError(
+                "omega = 0 with ends that allow rigid-body motion (Lambda = 0): a static load has no "
+                "steady solution; restrain the beam or give omega > 0"
+            )
+        return 1.0
+    eigen = eigen or _Eigen()
+    modes = given if isinstance(given, Modes) else None
+    count = 2  # doubled until one lies above ϖ (most sweeps drive below the second mode)
+    reachable: bool | None = None  # the Wittrick–Williams count, once, before hundreds of modes are solved
+    while modes is None or not (modes.frequencies[-1] > omega * (1 + 1e-3) or modes.count >= MAX_MODES):
+        if count > 32 and reachable is None:
+            reachable = _count_covering(beam, ends, omega) < MAX_MODES
+        if reachable is False:
+            raise InvalidInputError(
+                "omega", omega, f"an excitation frequency below the {MAX_MODES}th natural frequency (with a margin): "
+                "above it the resonance guard cannot place the modes",
+            )  # fmt: skip
+        modes = eigen.modes(beam, ends, count, modes)  # reuses the last modes' resolution
+        count = min(2 * count, MAX_MODES)
+    _resonance_check(modes, omega, np.zeros(modes.count))
+    lam = modes.frequencies[modes.frequencies > 0]
+    # the distance counts Λn's own error: the nearest ϖ may lie from Λn
+    distance = np.maximum(np.abs(lam**2 - omega**2) - 2 * lam * modes.error_estimate[modes.frequencies > 0], 0.0)
+    return float(max(1.0, np.max(lam**2 / np.maximum(distance, np.finfo(float).tiny)))) if lam.size else 1.0
+
+
+def _count_covering(beam: Beam, ends: Ends, omega: float) -> int:
+    """How many modes lie below 1.5 ϖ (Wittrick–Williams count), plus one."""
+    from ..solvers._collocation import highest_frequency
+    from ..solvers.transfer import count_below
+
+    if omega <= 0:
+        return 1
+    if 1.5 * omega > highest_frequency(beam):
+        return MAX_MODES  # beyond any count the series could hold
+    return min(MAX_MODES, count_below(beam, ends, 1.5 * omega) + 1)
+
+
+def frequency_response(
+    beam: Beam,
+    ends: Ends,
+    omegas: ArrayLike,
+    loads: HarmonicLoads,
+    xi: ArrayLike,
+    *,
+    damping: float | ArrayLike | FamilyDamping = 0.0,
+    tolerance: float = HARMONIC_TOLERANCE,
+    modes: int | Modes | None = None,
+    eigensolver: str | EigenSolver = "galerkin",
+    mode_tolerance: float = MODE_TOLERANCE,
+) -> tuple[ComplexArray, ComplexArray]:
+    """Complex amplitudes Ŵ, V̂ over a band of ϖ by the modal series: (n_omega, n_xi) each.
+
+    Undamped sweeps stay finite off the resonances; a grid point on a resonance raises.
+
+    Parameters
+    ----------
+    beam, ends, loads
+        As in :func:`harmonic_response`.
+    omegas
+        The excitation frequencies ϖ ≥ 0.
+    xi
+        Stations in [0, 1].
+    damping, tolerance, modes, eigensolver, mode_tolerance
+        As in :func:`harmonic_response` (modal series).
+
+    Returns
+    -------
+    (W, V)
+        Complex amplitudes, each (n_omega, n_xi).
+
+    Examples
+    --------
+    >>> from pretwist import HarmonicPoint
+    >>> tip = HarmonicLoads.of(points=(HarmonicPoint(at=1.0, P=1.0),))
+    >>> cantilever = Ends.from_restraints(left="clamped", right="free")
+    >>> w, v = frequency_response(Beam.uniform(), cantilever, [0.0, 1.0], tip, [1.0])
+    >>> w.shape, round(float(w[0, 0].real), 8)
+    ((2, 1), 0.33333333)
+    """
+    w = np.atleast_1d(np.asarray(omegas, dtype=float))
+    if w.ndim != 1 or w.size == 0 or not np.all(np.isfinite(w)) or np.any(w < 0):
+        raise InvalidInputError("omega", w.tolist()[:8], "finite excitation frequencies >= 0")
+    tolerance = check_tolerance(tolerance, _PROJECTION_FLOOR, "the modal series")
+    boundary = loads.boundary_amplitudes(ends)
+    if np.any(boundary != 0):
+        check_statically_determinate(ends, beam)
+    eigen = _Eigen(eigensolver, mode_tolerance)
+    responses = _modal(beam, ends, w, loads, boundary, damping, tolerance, modes, eigen, band=True)
+    x = np.atleast_1d(np.asarray(xi, dtype=float))
+    if x.ndim != 1 or not np.all(np.isfinite(x)) or np.any((x < 0) | (x > 1)):
+        raise InvalidInputError("xi", np.asarray(xi).tolist(), "stations must be finite and lie in [0, 1]")
+    # the shapes once, for every frequency: (n_omega, n_modes) @ (n_modes, n_xi)
+    first = responses[0]._evaluate
+    assert isinstance(first, _ModalEvaluator)
+    shape_w, shape_v = first.modes.displacements(x)
+    modal = np.array([r._evaluate.modal for r in responses if isinstance(r._evaluate, _ModalEvaluator)])
+    W, V = modal @ shape_w, modal @ shape_v
+    if first.static is not None:
+        sw, sv = first.static(x)
+        W, V = W + sw[None, :], V + sv[None, :]
+    if first.boundary_field is not None:
+        bw, bv = first.boundary_field.displacements(x)
+        W, V = W + bw[None, :], V + bv[None, :]
+    return np.asarray(W, dtype=complex), np.asarray(V, dtype=complex)
+
+
+def _modal(
+    beam: Beam,
+    ends: Ends,
+    omegas: FloatArray,
+    loads: HarmonicLoads,
+    boundary: FloatArray,
+    damping: float | ArrayLike | FamilyDamping,
+    tolerance: float,
+    fixed: int | Modes | None,
+    eigen: _Eigen,
+    band: bool = False,
+) -> list[HarmonicResponse]:
+    if isinstance(fixed, Modes):
+        if fixed.beam != beam or fixed.ends != ends:
+            raise InvalidInputError(
+                "modes", f"{fixed.count} modes of another beam or other ends",
+                "modes computed by natural_frequencies for this beam and these ends, or a count",
+            )  # fmt: skip
+        count = fixed.count
+    else:
+        covering = _count_covering(beam, ends, float(np.max(omegas)))
+        if covering >= MAX_MODES:
+            raise InvalidInputError(
+                "omega", float(np.max(omegas)),
+                f"an excitation frequency that the first {MAX_MODES} modes cover with a margin (the modal "
+                "series needs every mode below 1.5 omega); the direct method (harmonic without --band) reaches further",
+            )  # fmt: skip
+        count = fixed or min(MAX_MODES, max(12, covering + 4))
+    check = np.linspace(0.0, 1.0, 41)
+    static: tuple[Callable[[FloatArray], tuple[FloatArray, FloatArray]], float] | None = None
+    static_w = np.zeros(check.size)
+    field: _BoundaryField | None = None
+    field_w = np.zeros(check.size)
+    shift2: float | None = None
+    modes: Modes | None = None
+    while True:
+        modes = fixed if isinstance(fixed, Modes) else eigen.modes(beam, ends, count, modes)
+        if shift2 is None:  # the exact parts, once, at the shift the first modes call for
+            shift2 = _acceleration_shift(beam, ends, modes, float(np.max(omegas)))
+            if loads.has_distributed or loads.points:
+                static = _static_load_response(beam, ends, loads, tolerance, shift2)
+                static_w = static[0](check)[0]
+            if np.any(boundary != 0):
+                field = _BoundaryField.solve(beam, ends, boundary, shift2, tolerance)
+                field_w = field.displacements(check)[0]
+        zeta = modal_damping(damping, modes)
+        for omega in omegas:
+            _resonance_check(modes, float(omega), zeta)
+        quadrature = ModalQuadrature.of(beam, modes)  # split at the stations of a table
+        xq = quadrature.points
+        force = quadrature.load_projection(loads.P(xq), loads.Q(xq))
+        for p in loads.points:
+            pw, pv = modes.displacements([p.at])
+            force = force + pw[:, 0] * p.P + pv[:, 0] * p.Q
+        # Σᵢ aₙᵢ F̂ᵢ: the mass projection of the boundary field (the shifting functions' at σ = 0)
+        a = field.projection(quadrature) if field is not None else np.zeros(count)
+        lam = modes.frequencies
+        # (n_omega, n_modes) modal amplitudes of (61)–(63)
+        denominator = lam[None, :] ** 2 - omegas[:, None] ** 2 + 2j * zeta[None, :] * lam[None, :] * omegas[:, None]
+        loads_part = force[None, :] / denominator
+        if static is not None:  # mode acceleration: the loads' (shifted) static response is exact,
+            loads_part = loads_part - force[None, :] / (lam[None, :] ** 2 + shift2)  # the series the rest
+        # u = w − field obeys (K − ϖ²M)u = (ϖ² + σ²) M field: at σ = 0, Eq. (61)'s ϖ² aₙᵢ F̂ᵢ
+        modal = loads_part + (omegas[:, None] ** 2 + shift2) * a[None, :] / denominator
+        cw, cv = modes.displacements(check)
+        # each Λn's own error δΛn moves its term by |∂term/∂Λn| δΛn (Eqs. 61-63 differentiated):
+        # near a resonance, where 1/(Λn² − ϖ²) is steep, this is what the answer is uncertain by
+        slope = -(force[None, :] + (omegas[:, None] ** 2 + shift2) * a[None, :]) * (
+            2 * lam[None, :] + 2j * zeta[None, :] * omegas[:, None]
+        ) / denominator**2
+        if static is not None:
+            slope = slope + 2 * force[None, :] * lam[None, :] / (lam[None, :] ** 2 + shift2) ** 2
+        shape_peak = np.maximum(np.max(np.abs(cw), axis=1), np.max(np.abs(cv), axis=1))
+        eigen_error = np.abs(slope) * modes.error_estimate[None, :] @ shape_peak
+        # twice the last quarter's contribution: for terms decaying like n⁻⁴ (a point load) the
+        # remainder of the series is about 2.3 times the last quarter's share
+        quarter = max(2, count // 4)
+        tail = 2 * np.max(np.abs(modal[:, -quarter:] @ cw[-quarter:]), axis=1)
+        tail = np.maximum(tail, 2 * np.max(np.abs(modal[:, -quarter:] @ cv[-quarter:]), axis=1))
+        total = np.abs(modal @ cw + static_w + field_w)
+        scale = float(np.max(total)) if total.size else 0.0
+        if fixed is not None or np.all(tail <= tolerance * max(scale, np.finfo(float).tiny)):
+            break
+        if count >= MAX_MODES:
+            raise ConvergenceError(
+                f"the harmonic modal series did not reach {tolerance:g} with {count} modes; pass modes= or loosen it"
+            )
+        count = min(2 * count, MAX_MODES)
+    # the projections f̂ₙ, aₙᵢ are Gauss sums (split at the breakpoints) of shapes accurate to
+    # ~1e-13: measured 1.2e-12 of the peak on a B2/B1 = 1e4, 3π-twist beam whose truncation
+    # estimate was 1.7e-14, so the reported estimate has a floor of 1e-10 of the peak
+    peak = np.abs(modal @ cw + static_w + field_w)
+    floor = _PROJECTION_FLOOR * np.max(peak, axis=1) + (static[1] if static is not None else 0.0)
+    floor = floor + (field.estimate if field is not None else 0.0)
+    responses = []
+    for k, omega in enumerate(omegas):
+        responses.append(
+            HarmonicResponse(
+                omega=float(omega),
+                boundary=boundary,
+                method="modal",
+                modes_used=count,
+                truncation_estimate=float(tail[k] + floor[k] + eigen_error[k]),
+                _evaluate=_ModalEvaluator(modes, modal[k], field, None if static is None else static[0]),
+            )  # fmt: skip
+        )
+    return responses
+
+
+def _acceleration_shift(beam: Beam, ends: Ends, modes: Modes, omega: float) -> float:
+    """σ² of the mode-acceleration form: 0 (the static response, and the closed-form shifting
+    functions) for a beam without rigid motions whose first mode is not far below ϖ; else
+    max(ϖ², 1), so that no rigid or near-rigid mode enters the exact part with a 1/Λ1² that the
+    series must cancel.  The static form loses about (ϖ/Λ1)² of its digits that way: it is kept
+    while that is below :data:`_STATIC_LOSS` (1e3, three of the static solution's ~15 digits)."""
+    elastic = modes.frequencies[modes.frequencies > 0]
+    rigid = BeamOperator.of(beam).rigid_count(ends) > 0
+    if not rigid and elastic.size and omega**2 <= _STATIC_LOSS * float(elastic[0]) ** 2:
+        return 0.0
+    return max(omega**2, 1.0)
+
+
+#: The most digits (as a factor) the static mode-acceleration form may lose to cancellation.
+_STATIC_LOSS = 1e3
+
+
+def _static_load_response(
+    beam: Beam, ends: Ends, loads: HarmonicLoads, tolerance: float, shift2: float = 0.0
+) -> tuple[Callable[[FloatArray], tuple[FloatArray, FloatArray]], float]:
+    """The response to the loads' amplitudes P̂, Q̂ and point loads at λ = −σ² (σ² = ``shift2``;
+    0 is the static deflection), with its error estimate, for the mode-acceleration form of
+    the series.
+
+    With it the series' load terms are f̂ₙ [1/(Λn² − ϖ² + 2iζΛnϖ) − 1/(Λn² + σ²)], which fall
+    like (ϖ² + σ²)/Λn⁴ times the plain ones: a point load's series converged like N⁻³ and gave
+    up past 500 modes.  At σ² = 0 it is the direct solver at ϖ = 0, to 1e-2 of the tolerance.
+    The static deflection of a beam with near-rigid modes (springs of 1e-8) is dominated by
+    their 1/Λ² ~ 1e8, which the series must then cancel to the last digits (it was 26% off);
+    at σ² = max(ϖ², 1) the operator K + σ²M is positive definite, and nothing is cancelled.
+    """
+    from ..solvers._collocation import harmonic_state
+
+    return harmonic_state(beam, ends, -shift2, np.zeros(8), loads, 1e-2 * tolerance)
+
+
+@dataclass(frozen=True)
+class _BoundaryField:
+    """The exact part of the boundary inputs: the field with boundary values F̂ solving the
+    state equation at λ = −σ² (σ² = 0: Σᵢ gᵢ F̂ᵢ, the shifting functions, Eqs. 16–25), its
+    states ξ ↦ (8, n) (W, W', Mw, Sw, V, V', Mv, Sv) and its error estimate."""
+
+    states: Callable[[FloatArray], FloatArray]
+    estimate: float
+
+    @classmethod
+    def solve(cls, beam: Beam, ends: Ends, boundary: FloatArray, shift2: float, tolerance: float) -> _BoundaryField:
+        if shift2 == 0.0:  # the shifting functions themselves (closed forms where they exist)
+            shifting = shifting_functions(beam, ends)
+
+            def states(x: FloatArray) -> FloatArray:
+                v = shifting.evaluate(x)
+                rows = [v.g, v.slope, v.gbar, v.slope_bar]
+                out = np.zeros((8, np.size(x)))
+                out[[STATE_INDEX[name] for name in ("W", "W'", "V", "V'")]] = [boundary @ r for r in rows]
+                return out
+
+            return cls(states, float(shifting.error_estimate) * float(np.max(np.abs(boundary))))
+        from ..solvers._collocation import boundary_states
+
+        evaluate, estimate = boundary_states(beam, ends, -shift2, boundary, 1e-2 * tolerance)
+        return cls(evaluate, estimate)
+
+    def displacements(self, x: FloatArray) -> tuple[FloatArray, FloatArray]:
+        y = self.states(np.asarray(x, dtype=float))
+        return y[0], y[4]
+
+    def projection(self, quadrature: ModalQuadrature) -> FloatArray:
+        """Σᵢ aₙᵢ F̂ᵢ: the field's mass product with each mode, end masses included, (n_modes,)."""
+        y = self.states(quadrature.points)
+        e = self.states(np.array([0.0, 1.0]))
+        ends = np.array([e[1, 0], e[0, 0], e[5, 0], e[4, 0], e[1, 1], e[0, 1], e[5, 1], e[4, 1]])
+        return np.asarray(quadrature.mass_projection(y[0], y[4], ends))
+
+
+@dataclass(frozen=True)
+class _ModalEvaluator:
+    modes: Modes
+    modal: ComplexArray
+    boundary_field: _BoundaryField | None
+    static: Callable[[FloatArray], tuple[FloatArray, FloatArray]] | None = None
+
+    def __call__(self, x: FloatArray) -> tuple[ComplexArray, ComplexArray]:
+        w, v = self.modes.displacements(x)
+        W, V = self.modal @ w, self.modal @ v
+        if self.static is not None:
+            sw, sv = self.static(x)
+            W, V = W + sw, V + sv
+        if self.boundary_field is not None:
+            bw, bv = self.boundary_field.displacements(x)
+            W, V = W + bw, V + bv
+        return W, V

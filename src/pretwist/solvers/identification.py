@@ -1,0 +1,122 @@
+"""Mode identification (flap or edge) and ElastoDyn mode-shape polynomials.
+
+A mode's **flap fraction** is the share of its kinetic energy in the flapwise principal
+direction, taken along the span::
+
+    φ_flap = ∫ M u₁² dξ / ∫ M (Ŵ² + V̂²) dξ,     u₁ = Ŵ cos θ − V̂ sin θ
+
+where u₁ is the displacement along the principal direction of B1 (the flapwise rigidity)
+at the local twist θ(ξ): with B = R diag(B1, B2) Rᵀ, R = [[cos θ, sin θ], [−sin θ, cos θ]]
+(the convention of :class:`~pretwist.model.beam.Beam`), the bending energy is
+B1 (cos θ W'' − sin θ V'')² + B2 (sin θ W'' + cos θ V'')².  A beam given in the fixed frame
+has θ = 0, so u₁ = Ŵ.  A mode is ``flap`` when φ_flap ≥ 1/2 and ``edge`` otherwise, and
+modes are numbered within each family: ``flap 1``, ``edge 1``, ``flap 2``, …  On an
+untwisted blade the planes decouple and φ_flap is exactly 0 or 1.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..model.ends import BOUNDARY_QUANTITIES, Plane, QuantityKind
+from ..model.laws import Law
+from .modes import ModalQuadrature, Modes
+
+__all__ = ["flap_fractions", "mode_labels"]  # fmt: skip
+
+FloatArray = NDArray[np.float64]
+
+
+def flap_fractions(modes: Modes) -> FloatArray:
+    """φ_flap of each mode, in [0, 1]; shape (count,).
+
+    Parameters
+    ----------
+    modes
+        Modes of a beam, by either solver.
+
+    Returns
+    -------
+    ndarray
+        φ_flap of each mode.
+
+    Examples
+    --------
+    >>> from pretwist import Beam, Ends, natural_frequencies
+    >>> cantilever = Ends.from_restraints(left="clamped", right="free")
+    >>> modes = natural_frequencies(Beam.principal(B1=1.0, B2=10.0), cantilever, 2)
+    >>> np.round(flap_fractions(modes), 12)  # untwisted: flap 1 (W), then edge 1 (V, √10 × 3.516)
+    array([1., 0.])
+    """
+    return quadrature_flap_fractions(ModalQuadrature.of(modes.beam, modes), modes.beam.twist)
+
+
+def quadrature_flap_fractions(q: ModalQuadrature, twist: Law | None) -> FloatArray:
+    """φ_flap of the modes held at the points of ``q`` (with their end quantities for end
+    masses), for a beam of pretwist ``twist``; shape (count,).
+
+    An end mass counts in its own planes at the twist θ of its end, with the flapwise direction
+    f = (cos θ, −sin θ) and the edgewise e = (sin θ, cos θ) in the (W, V) plane: its translation
+    u = (W, V) with the masses m = diag(μ_W, μ_V) adds (fᵀu)(fᵀm u) to the flap energy (μ (fᵀu)²
+    for one mass μ), and its rotation s = (W', V') with the inertias J = diag(j_W, j_V) adds
+    (fᵀs)(fᵀJ s), the flapwise half of sᵀJ s = (fᵀs)(fᵀJ s) + (eᵀs)(eᵀJ s) (j (fᵀs)² when
+    j_W = j_V, j_W W'² untwisted).  Both count whole in the total.
+    """
+    theta = twist(q.points) if twist is not None else np.zeros_like(q.points)
+    flap = q.shape_w * np.cos(theta) - q.shape_v * np.sin(theta)
+    total = np.diag(q.gram(q))
+    flap_energy = np.sum(flap**2 * q.mass, axis=1)
+    if np.any(q.end_mass):
+        for end in (0, 1):
+            angle = float(twist(np.array([float(end)]))[0]) if twist is not None else 0.0
+            c, s = np.cos(angle), np.sin(angle)
+            # the rotations (W', V') of the end, then its translations (W, V)
+            for kind in QuantityKind:
+                along_w, along_v = (
+                    next(x.index - 1 for x in BOUNDARY_QUANTITIES if (x.end, x.kind, x.plane) == (end, kind, plane))
+                    for plane in (Plane.Z, Plane.Y)
+                )
+                a, b = q.end_shapes[:, along_w], q.end_shapes[:, along_v]
+                mass_w, mass_v = q.end_mass[along_w], q.end_mass[along_v]
+                flap_energy = flap_energy + (c * a - s * b) * (c * mass_w * a - s * mass_v * b)
+    return np.asarray(np.clip(flap_energy / total, 0.0, 1.0), dtype=float)
+
+
+def mode_labels(fractions: FloatArray) -> list[str]:
+    """``flap k`` or ``edge k`` for each mode, numbered within each family.
+
+    Parameters
+    ----------
+    fractions
+        φ_flap of each mode.
+
+    Returns
+    -------
+    list of str
+        ``flap k`` (φ ≥ 1/2) or ``edge k``.
+
+    Examples
+    --------
+    >>> mode_labels(np.array([0.99, 0.02, 0.97]))
+    ['flap 1', 'edge 1', 'flap 2']
+    """
+    counts = {"flap": 0, "edge": 0}
+    labels = []
+    for fraction in fractions:
+        family = "flap" if fraction >= 0.5 else "edge"
+        counts[family] += 1
+        labels.append(f"{family} {counts[family]}")
+    return labels
+
+
+
+
+
+
+
+
+
+
+
+

@@ -1,0 +1,303 @@
+"""The modal layer's values: the modes of a beam with its ends, whatever solver found them.
+
+:class:`Modes` holds the natural frequencies Λn with their error estimates and the mode
+shapes, normalised to εn = 1 (Eq. 44); :func:`span_quadrature` is the rule that every
+modal projection (mass products, loads, initial conditions) integrates with.  The
+eigen-solvers (:mod:`pretwist.solvers.frequencies`, Galerkin; :mod:`pretwist.solvers.transfer`, the paper's
+method) both build these, so neither imports the other's module for them.
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass, field
+from typing import NamedTuple, Protocol
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .._values import freeze_arrays
+from ..errors import InvalidInputError
+from ..model.beam import Beam
+from ..model.ends import Ends
+from ..model.ends import end_quantities as quantities_of_states
+from ..model.operator import mass_product
+from ..units import Scaling, require_scaling
+
+FloatArray = NDArray[np.float64]
+
+#: The largest number of modes one call may ask for.
+MAX_MODES = 500
+_EPS = np.finfo(float).eps
+_SIGN_GRID = np.linspace(0.0, 1.0, 101)
+
+
+class ModeShapes(NamedTuple):
+    """Mode shapes and their derived quantities; each field has shape (n_modes, n_xi).
+
+    ``moment_W`` is Mw = Byy Ŵ'' + Byz V̂'' (= −Mz), ``shear_W`` is Sw = Mw' − T Ŵ'
+    (the operator's shear, :func:`pretwist.model.operator.shears`); the ``_V`` fields are
+    Mv = Bzz V̂'' + Byz Ŵ'' and Mv' − T V̂'.
+
+    Examples
+    --------
+    >>> from pretwist import natural_frequencies
+    >>> cantilever = Ends.from_restraints(left="clamped", right="free")
+    >>> modes = natural_frequencies(Beam.fixed_frame(Byy=1.0, Bzz=4.0), cantilever, 1)
+    >>> shapes = modes.shapes(np.array([0.0, 1.0]))
+    >>> np.round(shapes.W[0], 6), np.round(shapes.moment_W[0], 6) + 0.0  # εn = 1: tip 2, root moment 2(βL)²
+    (array([0., 2.]), array([7.032031, 0.      ]))
+    """
+
+    W: FloatArray
+    V: FloatArray
+    slope_W: FloatArray
+    slope_V: FloatArray
+    moment_W: FloatArray
+    moment_V: FloatArray
+    shear_W: FloatArray
+    shear_V: FloatArray
+
+
+class _Shapes(Protocol):
+    def __call__(self, xi: FloatArray, derived: bool = True) -> ModeShapes: ...
+
+
+@dataclass(frozen=True, kw_only=True)
+class Modes:
+    """The first modes of a restrained beam.
+
+    Attributes
+    ----------
+    beam, ends
+        What was solved.
+    frequencies
+        Λn, dimensionless natural frequencies in τ units (Λn² is the eigenvalue
+        of Eq. 38); shape (n,), ascending, rigid-body zeros first.
+    error_estimate
+        Estimated absolute error of each Λn; shape (n,).
+    rigid_body_modes
+        How many of the leading modes are rigid-body motions (Λ = 0).
+    method
+        The solver that produced them.
+    resolution
+        A short description of the discretisation (e.g. "1 element, p = 36").
+
+    Examples
+    --------
+    >>> from pretwist import natural_frequencies
+    >>> modes = natural_frequencies(Beam.uniform(), Ends.from_restraints(left="clamped", right="free"), 2)
+    >>> modes.count, np.round(modes.norms(), 10)
+    (2, array([1., 1.]))
+    """
+
+    beam: Beam
+    ends: Ends
+    frequencies: FloatArray
+    error_estimate: FloatArray
+    rigid_body_modes: int
+    method: str
+    resolution: str
+    _shapes: _Shapes = field(repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        n = self.frequencies.shape
+        assert self.frequencies.ndim == 1 and self.error_estimate.shape == n
+        assert np.all(np.diff(self.frequencies) >= -1e-12 * max(1.0, float(np.max(self.frequencies))))
+        freeze_arrays(self)  # results are values: read-only arrays
+
+    @property
+    def count(self) -> int:
+        return int(self.frequencies.size)
+
+    @property
+    def scaling(self) -> Scaling | None:
+        """The SI scaling of the solved beam (``beam.scaling``), None for a dimensionless beam."""
+        return self.beam.scaling
+
+    @property
+    def frequencies_hz(self) -> FloatArray:
+        """fn = Λn / (2π t_ref) in Hz, shape (n,); InvalidInputError for a dimensionless beam."""
+        hint = "or convert by hand: scaling.hertz(modes.frequencies)"
+        return require_scaling(self.beam.scaling, "modes.frequencies_hz", "a dimensionless beam", hint).hertz(
+            self.frequencies
+        )
+
+    @property
+    def error_estimate_hz(self) -> FloatArray:
+        """The error estimate of each fn in Hz, shape (n,); InvalidInputError for a dimensionless beam."""
+        hint = "or convert by hand: scaling.hertz(modes.error_estimate)"
+        return require_scaling(self.beam.scaling, "modes.error_estimate_hz", "a dimensionless beam", hint).hertz(
+            self.error_estimate
+        )
+
+    @property
+    def eigenvalues(self) -> FloatArray:
+        """Λn², shape (n,)."""
+        return np.asarray(self.frequencies**2, dtype=float)
+
+    def shapes(self, xi: ArrayLike) -> ModeShapes:
+        """Ŵn, V̂n with slopes, moments and shears at ``xi`` (1-D in [0, 1])."""
+        return self._shapes(_stations(xi))
+
+    def displacements(self, xi: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """Ŵn, V̂n only (cheaper than :meth:`shapes`); (n_modes, n_xi) each."""
+        s = self._shapes(_stations(xi), derived=False)
+        return s.W, s.V
+
+    def norms(self) -> FloatArray:
+        """εn = ∫ M (Ŵn² + V̂n²) dξ (Eq. 44; 1 after normalisation), by the modal layer's
+        quadrature (:class:`ModalQuadrature`, split at the beam's breakpoints)."""
+        q = ModalQuadrature.of(self.beam, self)
+        return np.asarray(np.diag(q.gram(q)), dtype=float)
+
+    def to_dict(self, xi: ArrayLike) -> dict[str, object]:
+        """The frequencies, their estimates and W, V at ``xi``: what ``pretwist modes --json`` prints."""
+        x = _stations(xi)
+        shapes = self.shapes(x)
+        return {"frequencies": self.frequencies, "error_estimate": self.error_estimate, "xi": x,
+                "W": shapes.W, "V": shapes.V}  # fmt: skip
+
+
+def end_quantities(modes: Modes) -> FloatArray:
+    """The boundary quantities i = 1..8 (W'(0), W(0), V'(0), V(0), W'(1), ...) of every mode; (n, 8)."""
+    s = modes._shapes(np.array([0.0, 1.0]), derived=False)
+    states = np.zeros(s.W.shape + (8,))  # (n, 2, 8): the shapes as states y at both ends
+    states[..., 0], states[..., 1], states[..., 4], states[..., 5] = s.W, s.slope_W, s.V, s.slope_V
+    return quantities_of_states(states[:, 0], states[:, 1])
+
+
+def _stations(xi: ArrayLike) -> FloatArray:
+    x = np.atleast_1d(np.asarray(xi, dtype=float))
+    if x.ndim != 1 or np.any((x < 0) | (x > 1)) or not np.all(np.isfinite(x)):
+        raise InvalidInputError("xi", x.tolist(), "stations must be finite and lie in [0, 1]")
+    return x
+
+
+def _same_frequency(a: float, b: float, error_a: float, error_b: float) -> bool:
+    """Whether two computed frequencies are one degenerate eigenvalue, within what is resolved."""
+    return abs(b - a) <= max(1e-9 * a, 10 * (error_a + error_b))
+
+
+def span_quadrature(beam: Beam, count: int, stations: tuple[float, ...] = ()) -> tuple[FloatArray, FloatArray]:
+    """Gauss–Legendre nodes and weights on [0, 1], split at the beam's breakpoints and at
+    ``stations`` (point loads: their static responses have a kink there), for the modal
+    projections (mass products, loads, initial conditions) of ``count`` modes.
+
+    Each piece of length h gets 3·count·h + 52 points (at least 20): mode n has
+    about n/2 half-waves over the span, so a piece needs points in proportion to
+    its share of them (on one piece, [0, 1], this is the former rule, 3·count + 32
+    with a floor of 64; a 49-station table no longer gets that on each of its 48).
+
+    Parameters
+    ----------
+    beam
+        The beam, whose breakpoints split the span.
+    count
+        The number of modes to be integrated (it sets the rule's order).
+    stations
+        More stations at which to split (point loads).
+
+    Returns
+    -------
+    (points, weights)
+        The quadrature over [0, 1].
+
+    Examples
+    --------
+    >>> points, weights = span_quadrature(Beam.uniform(), 4)
+    >>> round(float(weights.sum()), 14), bool(np.all(np.diff(points) > 0))
+    (1.0, True)
+    """
+    edges = np.unique(np.array([0.0, *beam.breakpoints, *stations, 1.0], dtype=float))
+    xs, ws = [], []
+    for a, b in zip(edges[:-1], edges[1:], strict=True):
+        n = max(20, int(np.ceil((3 * count + 32) * (b - a))) + 20, 64 if b - a == 1.0 else 0)
+        t, w = _gauss_legendre(n)
+        xs.append(a + 0.5 * (b - a) * (t + 1))
+        ws.append(0.5 * (b - a) * w)
+    return np.concatenate(xs), np.concatenate(ws)
+
+
+@functools.lru_cache(maxsize=64)
+def _gauss_legendre(n: int) -> tuple[FloatArray, FloatArray]:
+    t, w = np.polynomial.legendre.leggauss(n)
+    t.flags.writeable = False
+    w.flags.writeable = False
+    return t, w
+
+
+@dataclass(frozen=True)
+class ModalQuadrature:
+    """The modes at the span quadrature points, and the projections every modal solver makes.
+
+    One place for the mass inner product of Eq. (44), ∫ M (Ŵₙ w + V̂ₙ v) dξ, and for the
+    load projection ∫ (Ŵₙ p + V̂ₙ q) dξ (Eqs. 45–47, 61–63): the transient and the harmonic
+    solvers project boundary inputs (through the shifting functions), loads and initial
+    conditions with it.
+    """
+
+    points: FloatArray  # (n_q,)
+    weights: FloatArray  # (n_q,)
+    mass: FloatArray  # M times the weights, (n_q,)
+    shape_w: FloatArray  # (n_modes, n_q)
+    shape_v: FloatArray
+    end_shapes: FloatArray = field(default_factory=lambda: np.zeros((0, 8)))  # modes' q_i, (n_modes, 8)
+    end_mass: FloatArray = field(default_factory=lambda: np.zeros(8))  # the end masses on q_i, (8,)
+
+    @classmethod
+    def of(cls, beam: Beam, modes: Modes, stations: tuple[float, ...] = ()) -> ModalQuadrature:
+        """The quadrature of :func:`span_quadrature`, split also at ``stations``."""
+        points, weights = span_quadrature(beam, modes.count, stations)
+        shape_w, shape_v = modes.displacements(points)
+        end_mass = beam.end_mass_matrix()
+        end_shapes = end_quantities(modes) if np.any(end_mass) else np.zeros((modes.count, 8))
+        return cls(points, weights, beam.M(points) * weights, shape_w, shape_v, end_shapes, end_mass)
+
+    def gram(self, other: ModalQuadrature) -> FloatArray:
+        """The mass products (Eq. 44, :func:`pretwist.model.operator.mass_product`) of these modes with
+        ``other``'s at the same points, end masses included; (n_modes, n_other)."""
+        return mass_product(
+            (self.shape_w, self.shape_v, self.end_shapes), (other.shape_w, other.shape_v, other.end_shapes),
+            self.mass, self.end_mass,
+        )  # fmt: skip
+
+    def mass_projection(self, w: FloatArray, v: FloatArray, ends: FloatArray | None = None) -> FloatArray:
+        """∫ M (Ŵₙ w + V̂ₙ v) dξ + Σᵢ mᵢ qᵢ(Ŵₙ) qᵢ(field) for fields w, v at the points, (n_q, ...)
+        → (n_modes, ...).  ``ends`` are the field's boundary quantities i = 1..8, (8, ...), for
+        the end masses' terms (required when the beam has end masses)."""
+        out = (self.shape_w * self.mass) @ w + (self.shape_v * self.mass) @ v
+        if np.any(self.end_mass):
+            if ends is None:
+                raise ValueError("a beam with end masses needs the field's end values in its mass product")
+            out = out + (self.end_shapes * self.end_mass) @ ends
+        return np.asarray(out)
+
+    def load_projection(self, p: FloatArray, q: FloatArray) -> FloatArray:
+        """∫ (Ŵₙ p + V̂ₙ q) dξ for loads p, q at the points, (n_q, ...) → (n_modes, ...)."""
+        return np.asarray((self.shape_w * self.weights) @ p + (self.shape_v * self.weights) @ q)
+
+
+def first_modes(modes: Modes, count: int) -> Modes:
+    """The first ``count`` of ``modes``."""
+    return Modes(
+        beam=modes.beam,
+        ends=modes.ends,
+        frequencies=modes.frequencies[:count].copy(),
+        error_estimate=modes.error_estimate[:count].copy(),
+        rigid_body_modes=min(modes.rigid_body_modes, count),
+        method=modes.method,
+        resolution=modes.resolution,
+        _shapes=_TruncatedShapes(modes._shapes, count),
+    )
+
+
+@dataclass(frozen=True)
+class _TruncatedShapes:
+    shapes: _Shapes
+    count: int
+
+    def __call__(self, xi: FloatArray, derived: bool = True) -> ModeShapes:
+        full = self.shapes(xi, derived)
+        return ModeShapes(*(field[: self.count] for field in full))
+
