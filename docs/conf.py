@@ -44,7 +44,7 @@ extensions = [
 #: Names that are about to join ``pretwist.__all__``: their API entries are generated where the
 #: ``pretwist-pending`` directive names them, and only once ``hasattr(pretwist, name)``; until
 #: then the page says that the name is not exported yet, and the build does not fail.
-PENDING_API = ["campbell_diagram", "Scaling", "run_sweep"]
+PENDING_API = []  # none now: every name is exported
 pretwist_pending_api = PENDING_API
 
 #: Docstrings of src/pretwist that are not valid reStructuredText, each with the exact fix that
@@ -53,13 +53,7 @@ pretwist_pending_api = PENDING_API
 #: else. Once the source carries a fix, the build warns (and so fails) until its entry is removed
 #: here. Two are ``|x|`` absolute values, which reStructuredText reads as substitutions (an
 #: error); one is a role after "..", which it does not read as a role (a wrong rendering).
-DOCSTRING_FIXES = {
-    "pretwist.natural_frequencies": [
-        ("Number of modes, 1..:data:`MAX_MODES`.", "Number of modes, 1 to :data:`MAX_MODES`.")
-    ],
-    "pretwist.Control": [("Largest |Ŵ|, |V̂| left at the stations", "Largest magnitude of Ŵ or V̂ left at the stations")],
-    "pretwist.transient_response": [("the largest |W|, |V|, or raises", "the largest magnitude of W or V, or raises")],
-}
+DOCSTRING_FIXES: dict[str, list[tuple[str, str]]] = {}
 pretwist_docstring_fixes = DOCSTRING_FIXES
 
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}

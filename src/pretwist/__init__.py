@@ -23,6 +23,7 @@ from .model.excitation import Excitation, HarmonicLoads, HarmonicPoint, InitialC
 from .model.expressions import Expression, parse_expression
 from .model.laws import Interpolation, Law, LawKind, as_law
 from .model.timefunctions import SpaceTimeFunction, TimeFunction
+from .responses.campbell import Campbell, campbell_diagram
 from .responses.control import Control, control, search_controls
 from .responses.harmonic import HarmonicResponse, frequency_response, harmonic_response
 from .responses.problems import HarmonicProblem, ModalProblem, TransientProblem
@@ -36,6 +37,7 @@ from .solvers.frequencies import (
     TransferSolver,
     natural_frequencies,
 )
+from .solvers.identification import flap_fractions, mode_labels
 from .solvers.statics import (
     SYMMETRIC_DOFS,
     GeneralShiftingFunctions,
@@ -47,6 +49,22 @@ from .solvers.statics import (
     shifting_functions,
     stiffness_matrix,
 )
+from .units import Scaling
+
+#: Names of the upper layers, imported on first use: name -> module.
+_LAZY = {
+    "read_blade_file": ".io.elastodyn",
+    "read_main_file": ".io.elastodyn",
+    "blade_beam": ".io.elastodyn",
+    "elastodyn_polynomials": ".io.polynomials",
+    "load_problem": ".io.problem_file",
+    "parse_problem": ".io.problem_file",
+    "run_sweep": ".sweep",
+    "SweepJob": ".sweep",
+    "parse_sweep": ".sweep",
+    "build_report": ".report.document",
+    "EVIDENCE": ".report.evidence",
+}
 
 __all__ = [
     "Beam",
@@ -103,6 +121,28 @@ __all__ = [
     "StaticallySingularError",
     "ResonanceError",
     "ConvergenceError",
+    "Scaling",
+    "Campbell",
+    "campbell_diagram",
+    "flap_fractions",
+    "mode_labels",
+    *sorted(_LAZY),
 ]
 
 __version__ = "0.1.0"
+
+
+def __getattr__(name: str) -> object:
+    """The names of the upper layers (files, sweeps, the report), imported when first used, so that
+    ``import pretwist`` stays the solver's cost alone (see benchmarks/import_time.py)."""
+    if name in _LAZY:
+        import importlib
+
+        value = getattr(importlib.import_module(_LAZY[name], __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'pretwist' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY))

@@ -53,7 +53,7 @@ class Control:
     kind
         "exact" (square), "least-squares" or "minimum-norm".
     residual
-        Largest |Ŵ|, |V̂| left at the stations (0 up to round-off unless least-squares).
+        Largest magnitude of Ŵ or V̂ left at the stations (0 up to round-off unless least-squares).
     effort
         ‖F̂‖₂.
 

@@ -306,7 +306,7 @@ def transient_response(
         beam and these ends (reused as they are), or a number of modes.  ``None``
         (default) chooses it: from 12 modes, the count grows (doubling, then to the
         count the estimates' measured rate of decay predicts) until the truncation
-        estimate is below ``tolerance`` times the largest |W|, |V|, or raises
+        estimate is below ``tolerance`` times the largest magnitude of W or V, or raises
         :class:`~pretwist.errors.ConvergenceError`.
     tolerance
         Relative accuracy target of the modal truncation and, a hundred times

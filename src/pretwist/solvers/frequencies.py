@@ -152,7 +152,7 @@ def natural_frequencies(
     Parameters
     ----------
     count
-        Number of modes, 1..:data:`MAX_MODES`.
+        Number of modes, 1 to :data:`MAX_MODES`.
     method
         ``"galerkin"`` (default, fast; :class:`GalerkinSolver` with its options),
         ``"transfer"`` (the paper's method; :class:`TransferSolver`), or any
