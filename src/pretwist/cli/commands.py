@@ -21,13 +21,14 @@ from typing import Any, NoReturn
 import numpy as np
 
 from .. import __version__
+from .._tables import format_table
 from ..defaults import HARMONIC_TOLERANCE, MODE_TOLERANCE, TRANSIENT_TOLERANCE
 from ..errors import ConvergenceError, InvalidInputError, PretwistError
-from ..io.output import check_output, format_table, parse_grid, progress_bar, to_json, write_atomically
+from ..io.output import check_output, parse_grid, progress_bar, to_json, write_atomically
 from ..io.polynomials import modal_report
 from ..io.problem_file import Problem, load_problem
 from ..model.beam import Beam
-from ..model.ends import QUANTITY_NAMES, Ends
+from ..model.ends import Ends
 from ..responses.control import control, search_controls
 from ..responses.harmonic import frequency_response
 from ..responses.problems import ModalProblem
@@ -284,16 +285,7 @@ def _run_shifting(args: argparse.Namespace) -> str:
     problem = load_problem(args.problem)
     xi = parse_grid(args.xi, field="--xi", lower=0.0, upper=1.0)
     sf = shifting_functions(problem.beam, problem.require_ends())
-    values = sf.evaluate(xi)
-    if args.json:
-        return to_json(sf.to_dict(xi))
-    condition = "" if sf.condition_number is None else f"condition number {sf.condition_number:.3g}, "
-    lines = [f"shifting functions ({condition}error estimate {sf.error_estimate:.2g})"]
-    header = ["xi"] + [f"g{i}" for i in range(1, 9)]
-    lines += ["", format_table(header, [[x, *values.g[:, k]] for k, x in enumerate(xi)])]
-    header = ["xi"] + [f"gbar{i}" for i in range(1, 9)]
-    lines += ["", format_table(header, [[x, *values.gbar[:, k]] for k, x in enumerate(xi)])]
-    return "\n".join(lines)
+    return to_json(sf.to_dict(xi)) if args.json else sf.to_table(xi)
 
 
 def _parse_count(text: str, *, field: str = "--count") -> int:
@@ -401,7 +393,6 @@ def _run_modes(args: argparse.Namespace) -> str:
     beam, ends, scaling = source.beam, source.ends, source.scaling
     tolerance = _parse_tolerance(args.tolerance, solver=args.method)
     modes = ModalProblem(beam=beam, ends=ends, count=count, method=args.method, tolerance=tolerance).solve()
-    shapes = modes.shapes(xi)
     report: dict[str, Any] = modal_report(modes, scaling, polynomials=args.polynomials)
     if scaling is not None:
         warn_implausible(scaling, float(report["frequencies_hz"][0]))
@@ -414,37 +405,7 @@ def _run_modes(args: argparse.Namespace) -> str:
     speed = {} if source.rpm is None else {"rpm": source.rpm}
     if args.json:
         return to_json({**modes.to_dict(xi), **report, **speed})
-    lines = [f"natural frequencies ({modes.method}, {modes.resolution}); shapes have eps_n = 1"]
-    if source.rpm is not None:
-        lines.append(_speed_line(source))
-    lines.append("")
-    header = ["mode", "label", "flap frac.", "Lambda", "error est."] + (["f (Hz)"] if scaling else [])
-    rows: list[list[float | str]] = []
-    for k in range(count):
-        row: list[float | str] = [str(k + 1), report["labels"][k], float(report["flap_fraction"][k])]
-        row += [float(modes.frequencies[k]), float(modes.error_estimate[k])]
-        if scaling:
-            row.append(float(report["frequencies_hz"][k]))
-        rows.append(row)
-    lines.append(format_table(header, rows, width=14))
-    polynomials = report.get("elastodyn")
-    if isinstance(polynomials, dict):
-        lines += ["", "ElastoDyn mode-shape polynomials (x^2..x^6, sum 1; residual = max deviation)"]
-        for block in ("BldFl1Sh", "BldFl2Sh", "BldEdgSh"):
-            if block in polynomials["absent"]:
-                lines.append(f"  {block}: absent ({polynomials['absent'][block]})")
-                continue
-            numbers = "  ".join(f"{c: .7e}" for c in polynomials[block])
-            lines.append(f"  {block}: {numbers}   residual {polynomials['residual'][block]:.2e}")
-    for k in range(count):
-        position = "x (m)" if scaling else "xi"
-        at = scaling.length * xi if scaling else xi
-        lines += [
-            "",
-            f"mode {k + 1} ({report['labels'][k]})",
-            format_table([position, "W", "V"], [[x, shapes.W[k, j], shapes.V[k, j]] for j, x in enumerate(at)]),
-        ]
-    return "\n".join(lines)
+    return modes.to_table(xi, report, speed="" if source.rpm is None else _speed_line(source))
 
 
 def _speed_line(source: _Source) -> str:
@@ -905,16 +866,8 @@ def _run_control(args: argparse.Namespace) -> str:
 
 
 def _run_stiffness(args: argparse.Namespace) -> str:
-    problem = load_problem(args.problem, with_ends=False)
-    k = stiffness_matrix(problem.beam)
-    if args.json:
-        return to_json(k.to_dict())
-    rows_paper = ["-Qz(0)", "Mz(0)", "Qz(1)", "-Mz(1)", "-Qy(0)", "My(0)", "Qy(1)", "-My(1)"]
-    lines = [f"element stiffness matrix, Eq. (57) order (error estimate {k.error_estimate:.2g})", ""]
-    lines.append(format_table(["", *QUANTITY_NAMES], [[r, *k.paper[i]] for i, r in enumerate(rows_paper)]))
-    lines += ["", "symmetric (energy-consistent) order", ""]
-    lines.append(format_table(["", *k.dofs], [[d, *k.symmetric[i]] for i, d in enumerate(k.dofs)]))
-    return "\n".join(lines)
+    k = stiffness_matrix(load_problem(args.problem, with_ends=False).beam)
+    return to_json(k.to_dict()) if args.json else k.to_table()
 
 
 def main(argv: Sequence[str] | None = None) -> int:

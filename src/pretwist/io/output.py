@@ -10,7 +10,7 @@ import math
 import os
 import sys
 import tempfile
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -261,19 +261,6 @@ def print_output(text: str) -> None:
         raise StdoutError(f"the output could not be printed to stdout ({exc.strerror or exc})") from None
 
 
-def format_table(header: Sequence[str], rows: Sequence[Sequence[float | str]], *, width: int = 13) -> str:
-    """Right-aligned columns separated by two spaces; floats in %.6e-style short form.
-
-    Each column is as wide as its widest cell, so a negative number never runs into the
-    previous column (``3.786496e-02-4.145506e-03`` was the old output).
-    """
-
-    def cell(v: float | str) -> str:
-        return v if isinstance(v, str) else f"{v:.{max(width - 7, 1)}e}"
-
-    table = [list(header)] + [[cell(v) for v in row] for row in rows]
-    widths = [max(len(r[j]) for r in table if j < len(r)) for j in range(len(header))]
-    return "\n".join("  ".join(c.rjust(w) for c, w in zip(r, widths, strict=False)) for r in table)
 
 
 class SilentBar:

@@ -10,12 +10,14 @@ method) both build these, so neither imports the other's module for them.
 from __future__ import annotations
 
 import functools
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import NamedTuple, Protocol
+from typing import Any, NamedTuple, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._tables import format_table
 from .._values import freeze_arrays
 from ..errors import InvalidInputError
 from ..model.beam import Beam
@@ -150,6 +152,54 @@ class Modes:
         quadrature (:class:`ModalQuadrature`, split at the beam's breakpoints)."""
         q = ModalQuadrature.of(self.beam, self)
         return np.asarray(np.diag(q.gram(q)), dtype=float)
+
+    def to_table(self, xi: ArrayLike, report: Mapping[str, Any] | None = None, *, speed: str = "") -> str:
+        """The frequencies and the shapes at ``xi`` as text: what ``pretwist modes`` prints.
+
+        ``report`` adds what :func:`pretwist.io.polynomials.modal_report` gives: each mode's
+        label and flap fraction, the frequencies in Hz (and the shapes in metres) of an SI beam,
+        and the ElastoDyn polynomials; ``speed`` is a line on the rotor speed.
+
+        Examples
+        --------
+        >>> from pretwist import natural_frequencies
+        >>> modes = natural_frequencies(Beam.uniform(), Ends.from_restraints(left="clamped", right="free"), 1)
+        >>> print(modes.to_table([1.0]).splitlines()[2])
+        mode         Lambda     error est.
+        """
+        x = _stations(xi)
+        given = dict(report or {})
+        scaling = self.scaling if "frequencies_hz" in given else None
+        lines = [f"natural frequencies ({self.method}, {self.resolution}); shapes have eps_n = 1"]
+        lines += [speed] if speed else []
+        lines.append("")
+        labelled = "labels" in given
+        header = ["mode", *(["label", "flap frac."] if labelled else []), "Lambda", "error est."]
+        header += ["f (Hz)"] if scaling else []
+        rows: list[list[float | str]] = []
+        for k in range(self.count):
+            row: list[float | str] = [str(k + 1)]
+            row += [given["labels"][k], float(given["flap_fraction"][k])] if labelled else []
+            row += [float(self.frequencies[k]), float(self.error_estimate[k])]
+            row += [float(given["frequencies_hz"][k])] if scaling else []
+            rows.append(row)
+        lines.append(format_table(header, rows, width=14))
+        polynomials = given.get("elastodyn")
+        if isinstance(polynomials, dict):
+            lines += ["", "ElastoDyn mode-shape polynomials (x^2..x^6, sum 1; residual = max deviation)"]
+            for block in ("BldFl1Sh", "BldFl2Sh", "BldEdgSh"):
+                if block in polynomials["absent"]:
+                    lines.append(f"  {block}: absent ({polynomials['absent'][block]})")
+                    continue
+                numbers = "  ".join(f"{c: .7e}" for c in polynomials[block])
+                lines.append(f"  {block}: {numbers}   residual {polynomials['residual'][block]:.2e}")
+        shapes = self.shapes(x)
+        position, at = ("x (m)", scaling.metres(x)) if scaling else ("xi", x)
+        for k in range(self.count):
+            title = f"mode {k + 1} ({given['labels'][k]})" if labelled else f"mode {k + 1}"
+            table = format_table([position, "W", "V"], [[p, shapes.W[k, j], shapes.V[k, j]] for j, p in enumerate(at)])
+            lines += ["", title, table]
+        return "\n".join(lines)
 
     def to_dict(self, xi: ArrayLike) -> dict[str, object]:
         """The frequencies, their estimates and W, V at ``xi``: what ``pretwist modes --json`` prints."""

@@ -37,11 +37,12 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._tables import format_table
 from .._values import freeze_arrays
 from ..errors import StaticallySingularError
 from ..model._chebyshev import PiecewiseChebyshev, fit
 from ..model.beam import Beam
-from ..model.ends import Ends, Plane, end_quantities
+from ..model.ends import QUANTITY_NAMES, Ends, Plane, end_quantities
 from ..model.operator import BeamOperator
 
 __all__ = [
@@ -215,6 +216,20 @@ class _ShiftingMethods:
         x = np.atleast_1d(np.asarray(xi, dtype=float))
         values = self.evaluate(x)
         return {"xi": x, "g": values.g, "gbar": values.gbar}
+
+    def to_table(self, xi: ArrayLike) -> str:
+        """g1..g8 and ḡ1..ḡ8 at ``xi`` as text, under a line with the condition number and the
+        error estimate: what ``pretwist shifting`` prints."""
+        x = np.atleast_1d(np.asarray(xi, dtype=float))
+        values = self.evaluate(x)
+        condition = getattr(self, "condition_number", None)
+        estimate = float(getattr(self, "error_estimate", 0.0))
+        shown = "" if condition is None else f"condition number {condition:.3g}, "
+        lines = [f"shifting functions ({shown}error estimate {estimate:.2g})"]
+        for name, table in (("g", values.g), ("gbar", values.gbar)):
+            header = ["xi"] + [f"{name}{i}" for i in range(1, 9)]
+            lines += ["", format_table(header, [[v, *table[:, k]] for k, v in enumerate(x)])]
+        return "\n".join(lines)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -510,6 +525,15 @@ class StiffnessMatrix:
     def to_dict(self) -> dict[str, object]:
         """Both orders of the matrix and the dof names: what ``pretwist stiffness --json`` prints."""
         return {"matrix": self.paper, "symmetric": self.symmetric, "dofs": list(self.dofs)}
+
+    def to_table(self) -> str:
+        """Both orders of the matrix as text: what ``pretwist stiffness`` prints."""
+        rows_paper = ["-Qz(0)", "Mz(0)", "Qz(1)", "-Mz(1)", "-Qy(0)", "My(0)", "Qy(1)", "-My(1)"]
+        lines = [f"element stiffness matrix, Eq. (57) order (error estimate {self.error_estimate:.2g})", ""]
+        lines.append(format_table(["", *QUANTITY_NAMES], [[r, *self.paper[i]] for i, r in enumerate(rows_paper)]))
+        lines += ["", "symmetric (energy-consistent) order", ""]
+        lines.append(format_table(["", *self.dofs], [[d, *self.symmetric[i]] for i, d in enumerate(self.dofs)]))
+        return "\n".join(lines)
 
 
 def stiffness_matrix(beam: Beam, *, general: bool = False) -> StiffnessMatrix:
