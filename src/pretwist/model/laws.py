@@ -41,8 +41,8 @@ __all__ = ["Interpolation", "Law", "LawKind", "as_law"]
 FloatArray = NDArray[np.float64]
 
 #: The most stations a table law may have.  Reading, merging and solving are linear in the
-#: stations (measured: 100,000 smooth stations, 4 Galerkin modes, 7 s and 1.2 GiB, the memory
-#: growing with them); a larger table is refused at once instead of exhausting memory.
+#: stations, the memory growing with them (see benchmarks/DESIGN_MEASUREMENTS.md); a larger table
+#: is refused at once instead of exhausting memory.
 MAX_STATIONS = 100_000
 
 

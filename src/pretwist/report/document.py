@@ -172,7 +172,8 @@ def build_report(
 
     Examples
     --------
-    Building the whole report takes about 15 s, so it is shown, not run here::
+    Building the whole report takes too long for a doctest (see benchmarks/DESIGN_MEASUREMENTS.md),
+    so it is shown, not run here::
 
         files = build_report("out/")     # out/report.html, out/report.md, out/images/*.png
 

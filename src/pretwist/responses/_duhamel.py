@@ -93,7 +93,8 @@ def interval_integrals(
     c = delta[None, :] * np.sum(beta * factorials * phis, axis=-1)
     # a last coefficient at the round-off of the values (16ε of their size; the DCT sums d + 1
     # of them) is noise, not interpolation error: summed as if it were over thousands of
-    # intervals it dwarfed the real error of the high modes (NREL blade: 1e-9 at every grid)
+    # intervals it dwarfed the real error of the high modes, and no refinement of the grid
+    # lowered it (see benchmarks/DESIGN_MEASUREMENTS.md)
     noise = 16 * np.finfo(float).eps * np.max(np.abs(values), axis=-1)
     tail = np.maximum(_interpolation_tail(values, d) - noise, 0.0)
     return c, np.asarray(tail * delta[None, :], dtype=float)

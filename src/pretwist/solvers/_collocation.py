@@ -397,8 +397,8 @@ def _converged_states(
         yc, yf = coarse(check)[:, [0, 4]], fine(check)[:, [0, 4]]  # (k, 2, n)
         peak = np.maximum(np.max(np.abs(yf), axis=(1, 2)), np.finfo(float).tiny)
         difference = np.max(np.abs(yc - yf), axis=(1, 2))
-        # the floor: at round-off level the two solutions are two draws of the same noise, and the
-        # sweep (benchmarks/adversarial.py) found errors up to 1.0 times their difference there
+        # the floor: at round-off level the two solutions are two draws of the same noise, so the
+        # error there can be as large as their difference (see benchmarks/DESIGN_MEASUREMENTS.md)
         estimate = difference + 1024 * _EPS * peak
         if np.all(estimate <= tolerance * peak):
             ends_coarse, ends_fine = coarse(np.array([0.0, 1.0])), fine(np.array([0.0, 1.0]))

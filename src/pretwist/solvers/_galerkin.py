@@ -328,7 +328,9 @@ class SampledBeam:
         )
 
 
-_EXTRA_POINTS = 12  # Gauss points per element beyond the degree p (more only adds round-off: measured)
+#: Gauss points per element beyond the degree p (more only adds round-off: see
+#: benchmarks/DESIGN_MEASUREMENTS.md)
+_EXTRA_POINTS = 12
 
 #: Table stations closer than this (a fraction of the span) to the previous element edge are
 #: merged into the element instead of ending one (a kink that close to an edge is below
@@ -448,8 +450,9 @@ def _relative_slots(
 #: Up to this many elements every breakpoint ends one.  A longer table (a smooth law sampled
 #: at many stations) is merged into elements of at least 1/MAX_ELEMENTS of the span, whose
 #: inner stations are integrated across: the round-off floor of the model grows with the
-#: elements (6·n·ε, above 1e-11 from 7500 on) and 100,000 nodal elements of 1e-5 make K
-#: numerically indefinite (measured), while the merged model reaches 1.3e-12 in 12 s.
+#: elements (6·n·ε, above 1e-11 from 7500 on), and a very long table on nodal elements makes K
+#: numerically indefinite, while the merged model stays accurate and fast
+#: (see benchmarks/DESIGN_MEASUREMENTS.md).
 MAX_ELEMENTS = 1000
 
 
@@ -467,7 +470,7 @@ def element_edges(breakpoints: tuple[float, ...]) -> FloatArray:
 
 
 #: Above this many elements the matrices are assembled sparse (CSC) and solved by
-#: shift-invert Lanczos; below it dense LAPACK is faster (measured).
+#: shift-invert Lanczos; below it dense LAPACK is faster (see benchmarks/DESIGN_MEASUREMENTS.md).
 SPARSE_ELEMENTS = 8
 
 
@@ -555,9 +558,9 @@ def _banded_csc(
 
     In span order every element's entries lie within a band; one ``bincount``
     over (row − column, column) sums the elements' shared entries, and the band
-    converts to CSC (measured 37 ms for the COO build with duplicates at 1000
-    elements, 30 ms this way).  Entries of constrained dofs go to a dummy
-    column that is dropped.
+    converts to CSC: faster than a COO build whose duplicates CSC conversion sums
+    (see benchmarks/DESIGN_MEASUREMENTS.md).  Entries of constrained dofs go to a
+    dummy column that is dropped.
     """
     import scipy.sparse
 

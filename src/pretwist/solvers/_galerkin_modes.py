@@ -64,8 +64,8 @@ def eigen_shift(beam: Beam) -> float:
 def _initial_degree(count: int, elements: int) -> int:
     """The coarse degree of the first convergence check: about 2·count + 8 degrees of freedom
     per plane over the span, with a floor (12 up to four elements, 9 for tables of 5 to 50
-    stations, which then converge in one pass at 1e-11: measured 0.055 s instead of 0.15 s on
-    the NREL blade; from 50 elements on, degree 4 with steps of 2)."""
+    stations, which then converge in one pass at 1e-11 instead of climbing in several, the faster
+    way, see benchmarks/DESIGN_MEASUREMENTS.md; from 50 elements on, degree 4 with steps of 2)."""
     if elements > 50:  # short elements: a few bubbles each already reach round-off
         return max(4, -(-(2 * count + 8) // elements) + 3)
     if elements > 4:  # a table (say the NREL blade, 48): degree 9, so levels 9-13-17 converge at once
@@ -263,9 +263,10 @@ def _rate_factor(last: FloatArray, before: FloatArray, floor: FloatArray) -> Flo
     With geometric p-convergence at rate r = last/before, the finest model's
     error is last·r/(1 − r).  The factor is 10 r (a tenfold margin on the rate,
     so the estimate stays above the error when the rate varies), kept within
-    [0.1, 1]: never more than tenfold below the last difference (at 0.01 the
-    PCHIP-read NREL blade's tenth mode was under-estimated twofold), and the
-    whole difference when the rate is unknown (differences at round-off).
+    [0.1, 1]: never more than tenfold below the last difference (clipped at 0.01
+    instead, a real blade's estimate fell below its error: see
+    benchmarks/DESIGN_MEASUREMENTS.md), and the whole difference when the rate is
+    unknown (differences at round-off).
     """
     resolved = before > 10 * floor
     rate = np.where(resolved, last / np.maximum(before, np.finfo(float).tiny), 1.0)
@@ -312,10 +313,10 @@ def _inverse_pencil(K: Matrix, M: Matrix, count: int, sigma: float) -> tuple[Flo
     """μ and vectors of M x = μ (K + σM) x.
 
     Small models use LAPACK's divide-and-conquer on the whole pencil (faster below a
-    few hundred unknowns, measured); larger dense ones compute the largest ``count``
-    only.  Sparse ones (many elements) use shift-invert Lanczos (ARPACK through
-    :func:`scipy.sparse.linalg.eigsh`) about −σ, with one sparse LU of K + σM: its
-    cost and memory grow linearly with the number of elements.
+    few hundred unknowns, see benchmarks/DESIGN_MEASUREMENTS.md); larger dense ones
+    compute the largest ``count`` only.  Sparse ones (many elements) use shift-invert
+    Lanczos (ARPACK through :func:`scipy.sparse.linalg.eigsh`) about −σ, with one
+    sparse LU of K + σM: its cost and memory grow linearly with the number of elements.
     """
     n = K.shape[0]
     import scipy.sparse
@@ -390,10 +391,9 @@ def _truncated_ritz(
     The bubbles are hierarchical, so dropping those above degree p puts a fine
     eigenvector into the nested model; by Courant–Fischer the Ritz values of
     such vectors bound that model's eigenvalues from above, and they exceed them
-    by a steady factor (measured 1.3–1.7 on the NREL blade at 49 to 1000
-    stations).  Their distance from the finer λ therefore bounds the nested
-    difference from above without solving the nested model, at the cost of one
-    quadrature Rayleigh–Ritz step.
+    by a steady factor (see benchmarks/DESIGN_MEASUREMENTS.md).  Their distance
+    from the finer λ therefore bounds the nested difference from above without
+    solving the nested model, at the cost of one quadrature Rayleigh–Ritz step.
     """
     disc = sampled.disc
     keep = np.zeros(disc.size, dtype=bool)
@@ -522,13 +522,12 @@ def _roundoff_floor(freq: FloatArray, p: int, elements: int = 1) -> FloatArray:
 
     The nested levels share their low-degree functions (and, since the estimate
     uses the fine vectors truncated, their round-off), so their differences
-    cannot show it.  It grows like p² (the curvatures of degree-p polynomials:
-    measured 1.6e-13 at p = 112 on an adversarial beam, ~1e-15 at p = 20) and
-    with the number of elements (the energies are sums over them, and short
-    elements' curvatures cancel larger Hermite terms): the NREL properties on
-    999 elements are 1.2e-12 (5400ε) above the shooting roots, which move by
-    < 1.4e-14 between DOP853 rtol 1e-13 and 3e-14, and they rise with p (an
-    upper bound would fall), by 1500ε from p = 8 to 14.
+    cannot show it.  It grows like p² (the curvatures of degree-p polynomials)
+    and with the number of elements (the energies are sums over them, and short
+    elements' curvatures cancel larger Hermite terms): on a table of many
+    elements the frequencies lie above an independent reference by more than
+    p²ε and rise with p, which a discretisation error (an upper bound, falling
+    with p) would not (see benchmarks/DESIGN_MEASUREMENTS.md).
     """
     return np.asarray(max(16.0, float(p) ** 2, 6.0 * elements) * _EPS * freq, dtype=float)
 

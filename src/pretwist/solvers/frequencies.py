@@ -84,7 +84,7 @@ class GalerkinSolver:
     """The p-version Galerkin eigen-solver as a value (``method="galerkin"`` is ``GalerkinSolver()``).
 
     ``max_unknowns`` caps the degrees of freedom of a sparse model (memory grows
-    linearly with them: about 3 KiB each); a solve that would need more raises
+    linearly with them, see benchmarks/DESIGN_MEASUREMENTS.md); a solve that would need more raises
     :class:`~pretwist.errors.ConvergenceError` saying so.
 
     Examples
@@ -118,7 +118,8 @@ class TransferSolver:
     (3.51601527, 'transfer')
     """
 
-    #: the smallest relative tolerance it meets (good to 1e-12 to 3e-11 on adversarial beams)
+    #: the smallest relative tolerance it meets (its accuracy on adversarial beams: see
+    #: benchmarks/DESIGN_MEASUREMENTS.md)
     tolerance_floor: ClassVar[float] = 1e-11
     name: ClassVar[str] = "transfer"
     description: ClassVar[str] = "the transfer method"

@@ -371,9 +371,9 @@ def _rayleigh_refined(
     fine = lam.copy()
     fine[rigid:] = _rayleigh_ritz(check, ends, lam[rigid:])
     change += np.abs(fine - lam)
-    # three times the measured scatter (the true error is one more draw of the same noise: the
-    # sweep, benchmarks/adversarial.py, found it up to 1.1 times one measure), plus the floor of
-    # the collocation states' round-off (G⁻¹ and the solve amplify ε)
+    # three times the measured scatter (the true error is one more draw of the same noise, about
+    # as large as one measure: see benchmarks/DESIGN_MEASUREMENTS.md), plus the floor of the
+    # collocation states' round-off (G⁻¹ and the solve amplify ε)
     estimate = 3.0 * change + _ROUNDOFF * np.abs(lam)
     estimate[:rigid] = 0.0
     return lam, estimate

@@ -21,7 +21,7 @@ __all__ = ["TASK_RETRIES"]
 
 #: Retries of a task that raised (a lost worker's tasks are re-run by the scheduler itself).
 TASK_RETRIES = 2
-#: The local cluster's settings.  Cases are short (about 10 ms for a Fig. 2 harmonic case) and
+#: The local cluster's settings.  Cases are short (see benchmarks/DESIGN_MEASUREMENTS.md) and
 #: independent, so the scheduler sends each worker its share at once instead of queueing them
 #: (worker-saturation), there is nothing to steal, and the statistical profiler and the monitors
 #: would only take CPU from the cases on a small machine.
@@ -152,7 +152,8 @@ class _Runner:
         self.queue = iter(todo)
         self.pending: dict[str, tuple[int, Any]] = {}
         # results come with the completions, in batches: one future.result() per case would be
-        # a round trip to the client's event loop each (measured 4 ms a case against 1.3)
+        # a round trip to the client's event loop each, most of the overhead of a short case
+        # (see benchmarks/DESIGN_MEASUREMENTS.md)
         self.completed = as_completed(with_results=True, raise_errors=False)
         info = client.scheduler_info().get("workers", {})
         threads = sum(w.get("nthreads", 1) for w in info.values()) or 1
