@@ -228,7 +228,7 @@ class _Eigen:
         return natural_frequencies(beam, ends, count, method=self.method, tolerance=self.tolerance, start=start)
 
 
-_PROJECTION_FLOOR = 1e-10  # relative floor of the modal series' estimate (see _modal)
+_PROJECTION_FLOOR = 1e-10  # relative floor of the modal series' estimate (see solvers.modes)
 #: the direct solver's round-off floor, relative to the peak (harmonic_state's own, 1024 ε),
 #: amplified near a resonance by Λn²/|Λn² − ϖ²|
 _ROUNDOFF_FLOOR = 1024 * float(np.finfo(float).eps)
@@ -448,8 +448,8 @@ def _modal(
             )
         count = min(2 * count, MAX_MODES)
     # the projections f̂ₙ, aₙᵢ are Gauss sums (split at the breakpoints) of shapes accurate to
-    # ~1e-13: measured 1.2e-12 of the peak on a B2/B1 = 1e4, 3π-twist beam whose truncation
-    # estimate was 1.7e-14, so the reported estimate has a floor of 1e-10 of the peak
+    # ~1e-13, which a stiff, twisted beam amplifies: the reported estimate has a floor of 1e-10
+    # of the peak (see benchmarks/DESIGN_MEASUREMENTS.md)
     peak = np.abs(modal @ cw + static_w + field_w)
     floor = _PROJECTION_FLOOR * np.max(peak, axis=1) + (static[1] if static is not None else 0.0)
     floor = floor + (field.estimate if field is not None else 0.0)
@@ -493,10 +493,10 @@ def _static_load_response(
     the series.
 
     With it the series' load terms are f̂ₙ [1/(Λn² − ϖ² + 2iζΛnϖ) − 1/(Λn² + σ²)], which fall
-    like (ϖ² + σ²)/Λn⁴ times the plain ones: a point load's series converged like N⁻³ and gave
-    up past 500 modes.  At σ² = 0 it is the direct solver at ϖ = 0, to 1e-2 of the tolerance.
+    like (ϖ² + σ²)/Λn⁴ times the plain ones: a point load's plain series converges too slowly to
+    meet a tight tolerance within the modal cap (see benchmarks/DESIGN_MEASUREMENTS.md).  At σ² = 0 it is the direct solver at ϖ = 0, to 1e-2 of the tolerance.
     The static deflection of a beam with near-rigid modes (springs of 1e-8) is dominated by
-    their 1/Λ² ~ 1e8, which the series must then cancel to the last digits (it was 26% off);
+    their 1/Λ² ~ 1e8, which the series must then cancel to the last digits (it cannot);
     at σ² = max(ϖ², 1) the operator K + σ²M is positive definite, and nothing is cancelled.
     """
     from ..solvers._collocation import harmonic_state

@@ -471,8 +471,7 @@ def _next_count(history: list[tuple[int, float]], target: float) -> int:
     [1, 8]), with a 20% margin, and kept between 1.25× and 4× the last count.
 
     Each modal solve costs more than in proportion to its count, so aiming at the
-    count that meets the target beats doubling past it (the NREL blade's root-motion
-    transient: 12, 24, 71 modes instead of 12, 24, 48, 96).
+    count that meets the target beats doubling past it (see benchmarks/DESIGN_MEASUREMENTS.md).
     """
     count, estimate = history[-1]
     if len(history) < 2 or not (estimate > 0 and history[-2][1] > estimate):
