@@ -189,7 +189,7 @@ def test_a_range_always_ends_at_its_stop(capsys) -> None:
 
 
 def test_sweep_spells_stations_xi_and_keeps_at() -> None:
-    from pretwist.cli.commands import _build_parser
+    from pretwist.cli.app import build_parser as _build_parser
 
     parser = _build_parser()
     common = ["sweep", "p.toml", "--what", "harmonic", "--out", "r.parquet"]

@@ -72,7 +72,7 @@ def import_graph() -> dict[str, set[str]]:
 def test_the_package_has_its_layers() -> None:
     graph = import_graph()
     assert {"pretwist.model.operator", "pretwist.solvers.transfer", "pretwist.responses.harmonic",
-            "pretwist.io.elastodyn", "pretwist.cli.commands"} <= set(graph)  # fmt: skip
+            "pretwist.io.elastodyn", "pretwist.cli.app"} <= set(graph)  # fmt: skip
     upward = sorted(
         f"{source} imports {target}"
         for source, targets in graph.items()

@@ -18,7 +18,7 @@ import signal
 import sys
 from types import FrameType
 
-_ARGS = ("pretwist.cli", "pretwist.cli.commands")
+_ARGS = ("pretwist.cli", "pretwist.cli.app")
 
 
 def _is_command_line() -> bool:

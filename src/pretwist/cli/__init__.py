@@ -1,5 +1,5 @@
 """The command line: ``pretwist COMMAND`` (:func:`main`), also ``python -m pretwist.cli``."""
 
-from .commands import main
+from .app import main
 
 __all__ = ["main"]

@@ -1,5 +1,5 @@
 """``python -m pretwist.cli``: the command line."""
 
-from .commands import main
+from .app import main
 
 raise SystemExit(main())

@@ -33,7 +33,7 @@ import numpy as np
 from .._numbers import MAX_SQUARABLE, as_float, number_array
 from ..errors import InvalidInputError
 from ..model.beam import Beam
-from ..model.ends import Ends
+from ..model.ends import BOUNDARY_QUANTITIES, Ends, QuantityKind
 from ..model.expressions import parse_expression
 from ..responses.damping import FamilyDamping
 from ..units import Scaling
@@ -441,7 +441,8 @@ def _si_spring(value: Any, i: int, field: str, scaling: Scaling, spring: Any) ->
     k = float(spring(value, field))
     if math.isinf(k):
         return k
-    return scaling.rotational_spring(k) if i % 2 == 1 else scaling.translational_spring(k)
+    rotational = BOUNDARY_QUANTITIES[i - 1].kind is QuantityKind.ROTATION
+    return scaling.rotational_spring(k) if rotational else scaling.translational_spring(k)
 
 
 # --- loads, inputs, initial conditions and the harmonic frequency in SI --------------------------
@@ -476,10 +477,11 @@ def _rewrite(value: Any, field: str, scaling: Scaling, factor: float, variables:
 
 
 def _input_factor(kind: str, i: int, scaling: Scaling) -> float:
-    """F_i: a slope (rad, i odd) or a displacement (m, i even); F*_i: a moment (N m) or a shear (N)."""
+    """F_i: a slope (rad) or a displacement (m); F*_i: a moment (N m) or a shear (N) (the table's kinds)."""
+    rotation = BOUNDARY_QUANTITIES[i - 1].kind is QuantityKind.ROTATION
     if kind == "F":
-        return 1.0 if i % 2 == 1 else 1.0 / scaling.length
-    return float(scaling.moment(1.0)) if i % 2 == 1 else float(scaling.force(1.0))
+        return 1.0 if rotation else 1.0 / scaling.length
+    return float(scaling.moment(1.0)) if rotation else float(scaling.force(1.0))
 
 
 def _loads(table: Mapping[str, Any], section: str, scaling: Scaling, variables: tuple[str, ...]) -> dict[str, Any]:

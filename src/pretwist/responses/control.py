@@ -32,7 +32,7 @@ from ..errors import InvalidInputError
 from ..model.beam import Beam
 from ..model.ends import Ends
 from ..model.excitation import HarmonicLoads
-from .harmonic import HarmonicResponse, _ModalEvaluator, harmonic_response
+from .harmonic import HarmonicResponse, ModalEvaluator, harmonic_response
 
 __all__ = ["Control", "control", "search_controls"]
 
@@ -198,7 +198,7 @@ def _responses(
     automatic = options.get("method", "direct") == "modal" and options.get("modes") is None
     if not automatic:
         return base, {i: _unit_response(beam, ends, omega, i, options) for i in chosen}
-    assert isinstance(base._evaluate, _ModalEvaluator)
+    assert isinstance(base._evaluate, ModalEvaluator)
     shared = {**options, "modes": base._evaluate.modes}
     tolerance = float(options.get("tolerance", 1e-8))
     units = {}

@@ -32,7 +32,7 @@ from .._values import freeze_arrays
 from ..defaults import HARMONIC_TOLERANCE, MODE_TOLERANCE
 from ..errors import ConvergenceError, InvalidInputError, ResonanceError, check_tolerance
 from ..model.beam import Beam
-from ..model.ends import Ends
+from ..model.ends import Ends, end_quantities
 from ..model.excitation import HarmonicLoads
 from ..model.operator import STATE_INDEX, BeamOperator
 from ..solvers.frequencies import MAX_MODES, EigenSolver, Modes, natural_frequencies
@@ -188,7 +188,7 @@ def harmonic_response(
     """
     omega = _check_omega(omega)
     direct = method == "direct"
-    floor, name = (_DIRECT_FLOOR, "the direct solver") if direct else (_PROJECTION_FLOOR, "the modal series")
+    floor, name = (DIRECT_FLOOR, "the direct solver") if direct else (PROJECTION_FLOOR, "the modal series")
     tolerance = check_tolerance(tolerance, floor, name)
     boundary = loads.boundary_amplitudes(ends)
     if np.any(boundary != 0):
@@ -228,12 +228,12 @@ class _Eigen:
         return natural_frequencies(beam, ends, count, method=self.method, tolerance=self.tolerance, start=start)
 
 
-_PROJECTION_FLOOR = 1e-10  # relative floor of the modal series' estimate (see solvers.modes)
+PROJECTION_FLOOR = 1e-10  # relative floor of the modal series' estimate (see solvers.modes)
 #: the direct solver's round-off floor, relative to the peak (harmonic_state's own, 1024 ε),
 #: amplified near a resonance by Λn²/|Λn² − ϖ²|
 _ROUNDOFF_FLOOR = 1024 * float(np.finfo(float).eps)
 #: the smallest relative tolerance the direct solver meets: a few times its round-off floor
-_DIRECT_FLOOR = 1e-12
+DIRECT_FLOOR = 1e-12
 
 #: Relative half-width of the undamped resonance refusal: ϖ is refused when
 #: |ϖ − Λn| ≤ RESONANCE_WINDOW·Λn + (the error estimate of Λn).
@@ -335,7 +335,7 @@ def frequency_response(
     w = np.atleast_1d(np.asarray(omegas, dtype=float))
     if w.ndim != 1 or w.size == 0 or not np.all(np.isfinite(w)) or np.any(w < 0):
         raise InvalidInputError("omega", w.tolist()[:8], "finite excitation frequencies >= 0")
-    tolerance = check_tolerance(tolerance, _PROJECTION_FLOOR, "the modal series")
+    tolerance = check_tolerance(tolerance, PROJECTION_FLOOR, "the modal series")
     boundary = loads.boundary_amplitudes(ends)
     if np.any(boundary != 0):
         check_statically_determinate(ends, beam)
@@ -346,9 +346,9 @@ def frequency_response(
         raise InvalidInputError("xi", np.asarray(xi).tolist(), "stations must be finite and lie in [0, 1]")
     # the shapes once, for every frequency: (n_omega, n_modes) @ (n_modes, n_xi)
     first = responses[0]._evaluate
-    assert isinstance(first, _ModalEvaluator)
+    assert isinstance(first, ModalEvaluator)
     shape_w, shape_v = first.modes.displacements(x)
-    modal = np.array([r._evaluate.modal for r in responses if isinstance(r._evaluate, _ModalEvaluator)])
+    modal = np.array([r._evaluate.modal for r in responses if isinstance(r._evaluate, ModalEvaluator)])
     W, V = modal @ shape_w, modal @ shape_v
     if first.static is not None:
         sw, sv = first.static(x)
@@ -451,7 +451,7 @@ def _modal(
     # ~1e-13, which a stiff, twisted beam amplifies: the reported estimate has a floor of 1e-10
     # of the peak (see benchmarks/DESIGN_MEASUREMENTS.md)
     peak = np.abs(modal @ cw + static_w + field_w)
-    floor = _PROJECTION_FLOOR * np.max(peak, axis=1) + (static[1] if static is not None else 0.0)
+    floor = PROJECTION_FLOOR * np.max(peak, axis=1) + (static[1] if static is not None else 0.0)
     floor = floor + (field.estimate if field is not None else 0.0)
     responses = []
     for k, omega in enumerate(omegas):
@@ -462,7 +462,7 @@ def _modal(
                 method="modal",
                 modes_used=count,
                 truncation_estimate=float(tail[k] + floor[k] + eigen_error[k]),
-                _evaluate=_ModalEvaluator(modes, modal[k], field, None if static is None else static[0]),
+                _evaluate=ModalEvaluator(modes, modal[k], field, None if static is None else static[0]),
             )  # fmt: skip
         )
     return responses
@@ -494,7 +494,8 @@ def _static_load_response(
 
     With it the series' load terms are f̂ₙ [1/(Λn² − ϖ² + 2iζΛnϖ) − 1/(Λn² + σ²)], which fall
     like (ϖ² + σ²)/Λn⁴ times the plain ones: a point load's plain series converges too slowly to
-    meet a tight tolerance within the modal cap (see benchmarks/DESIGN_MEASUREMENTS.md).  At σ² = 0 it is the direct solver at ϖ = 0, to 1e-2 of the tolerance.
+    meet a tight tolerance within the modal cap (see benchmarks/DESIGN_MEASUREMENTS.md).
+    At σ² = 0 it is the direct solver at ϖ = 0, to 1e-2 of the tolerance.
     The static deflection of a beam with near-rigid modes (springs of 1e-8) is dominated by
     their 1/Λ² ~ 1e8, which the series must then cancel to the last digits (it cannot);
     at σ² = max(ϖ², 1) the operator K + σ²M is positive definite, and nothing is cancelled.
@@ -539,12 +540,11 @@ class _BoundaryField:
         """Σᵢ aₙᵢ F̂ᵢ: the field's mass product with each mode, end masses included, (n_modes,)."""
         y = self.states(quadrature.points)
         e = self.states(np.array([0.0, 1.0]))
-        ends = np.array([e[1, 0], e[0, 0], e[5, 0], e[4, 0], e[1, 1], e[0, 1], e[5, 1], e[4, 1]])
-        return np.asarray(quadrature.mass_projection(y[0], y[4], ends))
+        return np.asarray(quadrature.mass_projection(y[0], y[4], end_quantities(e[:, 0], e[:, 1])))
 
 
 @dataclass(frozen=True)
-class _ModalEvaluator:
+class ModalEvaluator:
     modes: Modes
     modal: ComplexArray
     boundary_field: _BoundaryField | None

@@ -36,13 +36,13 @@ from ._galerkin import (
     projected_matrices,
 )
 from .modes import (
-    _EPS,
-    _SIGN_GRID,
+    EPS,
     MAX_MODES,
+    SIGN_GRID,
     Modes,
     ModeShapes,
-    _same_frequency,
     first_modes,
+    same_frequency,
 )
 
 __all__ = [
@@ -529,7 +529,7 @@ def _roundoff_floor(freq: FloatArray, p: int, elements: int = 1) -> FloatArray:
     p²ε and rise with p, which a discretisation error (an upper bound, falling
     with p) would not (see benchmarks/DESIGN_MEASUREMENTS.md).
     """
-    return np.asarray(max(16.0, float(p) ** 2, 6.0 * elements) * _EPS * freq, dtype=float)
+    return np.asarray(max(16.0, float(p) ** 2, 6.0 * elements) * EPS * freq, dtype=float)
 
 
 def full_mass(M: Matrix, free: NDArray[np.int_], size: int) -> Matrix:
@@ -598,7 +598,7 @@ def canonical_degenerate(
     i = n_rigid
     while i < freq.size:
         j = i + 1
-        while j < freq.size and _same_frequency(freq[i], freq[j], error[i], error[j]):
+        while j < freq.size and same_frequency(freq[i], freq[j], error[i], error[j]):
             j += 1
         if j - i > 1:
             block = out[i:j]
@@ -610,7 +610,7 @@ def canonical_degenerate(
 
 
 def _fix_signs(vectors: FloatArray, shapes: GalerkinShapes) -> FloatArray:
-    s = shapes.evaluate(_SIGN_GRID, derived=False, cached=True)
+    s = shapes.evaluate(SIGN_GRID, derived=False, cached=True)
     amplitude = s.W**2 + s.V**2
     out = vectors.copy()
     for n in range(vectors.shape[0]):

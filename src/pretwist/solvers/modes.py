@@ -30,8 +30,8 @@ FloatArray = NDArray[np.float64]
 
 #: The largest number of modes one call may ask for.
 MAX_MODES = 500
-_EPS = np.finfo(float).eps
-_SIGN_GRID = np.linspace(0.0, 1.0, 101)
+EPS = np.finfo(float).eps
+SIGN_GRID = np.linspace(0.0, 1.0, 101)
 
 
 class ModeShapes(NamedTuple):
@@ -61,7 +61,7 @@ class ModeShapes(NamedTuple):
     shear_V: FloatArray
 
 
-class _Shapes(Protocol):
+class Shapes(Protocol):
     def __call__(self, xi: FloatArray, derived: bool = True) -> ModeShapes: ...
 
 
@@ -100,7 +100,7 @@ class Modes:
     rigid_body_modes: int
     method: str
     resolution: str
-    _shapes: _Shapes = field(repr=False, compare=False)
+    _shapes: Shapes = field(repr=False, compare=False)
 
     def __post_init__(self) -> None:
         n = self.frequencies.shape
@@ -224,7 +224,7 @@ def _stations(xi: ArrayLike) -> FloatArray:
     return x
 
 
-def _same_frequency(a: float, b: float, error_a: float, error_b: float) -> bool:
+def same_frequency(a: float, b: float, error_a: float, error_b: float) -> bool:
     """Whether two computed frequencies are one degenerate eigenvalue, within what is resolved."""
     return abs(b - a) <= max(1e-9 * a, 10 * (error_a + error_b))
 
@@ -344,7 +344,7 @@ def first_modes(modes: Modes, count: int) -> Modes:
 
 @dataclass(frozen=True)
 class _TruncatedShapes:
-    shapes: _Shapes
+    shapes: Shapes
     count: int
 
     def __call__(self, xi: FloatArray, derived: bool = True) -> ModeShapes:

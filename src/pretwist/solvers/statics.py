@@ -63,7 +63,7 @@ FloatArray = NDArray[np.float64]
 #: Degrees of freedom of :attr:`StiffnessMatrix.symmetric`, in order.
 SYMMETRIC_DOFS: tuple[str, ...] = ("W(0)", "W'(0)", "W(1)", "W'(1)", "V(0)", "V'(0)", "V(1)", "V'(1)")
 # paper index i (0-based) of each symmetric dof: W(0) is i=2, W'(0) is i=1, ...
-_SYMMETRIC_FROM_PAPER = np.array([1, 0, 5, 4, 3, 2, 7, 6])
+_SYMMETRIC_FROM_PAPER = np.array([QUANTITY_NAMES.index(name) for name in SYMMETRIC_DOFS])
 
 
 @dataclass(frozen=True)

@@ -60,13 +60,13 @@ from ._collocation import (
     quadrature_weights,
     shooting_solve,
 )
-from .modes import _SIGN_GRID, Modes, ModeShapes, _same_frequency, _Shapes
+from .modes import SIGN_GRID, Modes, ModeShapes, Shapes, same_frequency
 
 __all__ = ["transfer_modes", "count_below"]
 
 FloatArray = NDArray[np.float64]
 
-_EPS = np.finfo(float).eps
+EPS = np.finfo(float).eps
 
 _REFUSAL = 1e-9  # a transfer root whose relative estimate (on Λ) exceeds this raises ConvergenceError
 _ROUNDOFF = 2e-11  # relative floor of a transfer root's error estimate (see _rayleigh_refined)
@@ -283,7 +283,7 @@ def _close_bracket(model: CollocationModel, ends: Ends, lo: float, up: float, in
     f_lo, f_up = branch(lo), branch(up)
     if f_lo * f_up > 0:
         return float(np.sqrt(lo * up))
-    return float(scipy.optimize.brentq(branch, lo, up, xtol=1e-300, rtol=4 * _EPS, maxiter=200))
+    return float(scipy.optimize.brentq(branch, lo, up, xtol=1e-300, rtol=4 * EPS, maxiter=200))
 
 
 def transfer_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Modes:
@@ -531,7 +531,7 @@ def rigid_states(model: CollocationModel, motions: dict[Plane, FloatArray]) -> F
 # --- mode shapes, under the conventions of the Galerkin ones --------------------------------------
 
 
-def transfer_shapes(ends: Ends, lam: FloatArray, error: FloatArray, model: CollocationModel, rigid: int) -> _Shapes:
+def transfer_shapes(ends: Ends, lam: FloatArray, error: FloatArray, model: CollocationModel, rigid: int) -> Shapes:
     """Mode shapes of :mod:`pretwist.solvers.transfer`, under the same conventions as the Galerkin ones."""
     blocks: list[FloatArray] = []
     clusters: list[tuple[int, int]] = []
@@ -541,7 +541,7 @@ def transfer_shapes(ends: Ends, lam: FloatArray, error: FloatArray, model: Collo
     i = rigid
     while i < lam.size:
         j = i + 1
-        while j < lam.size and _same_frequency(freq[i], freq[j], error[i], error[j]):
+        while j < lam.size and same_frequency(freq[i], freq[j], error[i], error[j]):
             j += 1
         blocks.append(null_states(model, ends, float(np.mean(lam[i:j])), j - i))
         if j - i > 1:
@@ -572,7 +572,7 @@ def transfer_shapes(ends: Ends, lam: FloatArray, error: FloatArray, model: Collo
         _, rotation = np.linalg.eigh(share)
         states[a:b] = np.einsum("ji,j...->i...", rotation[:, ::-1], states[a:b])
     shapes = _TransferShapes(model, states)
-    s = shapes(_SIGN_GRID)
+    s = shapes(SIGN_GRID)
     amplitude = s.W**2 + s.V**2
     for n in range(states.shape[0]):
         k = int(np.argmax(amplitude[n] >= (1 - 1e-9) * amplitude[n].max()))

@@ -1,4 +1,4 @@
-"""The ``pretwist`` command line.
+"""What each ``pretwist`` command does, once its options are parsed (:mod:`pretwist.cli.app` parses them).
 
 Every invalid input ends with exit status 2 and a single line on stderr that
 begins ``error:`` and names the field and the value; a solver that cannot meet
@@ -16,15 +16,13 @@ import sys
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import Any
 
 import numpy as np
 
-from .. import __version__
 from .._tables import format_table
-from ..defaults import HARMONIC_TOLERANCE, MODE_TOLERANCE, TRANSIENT_TOLERANCE
-from ..errors import ConvergenceError, InvalidInputError, PretwistError
-from ..io.output import check_output, parse_grid, progress_bar, to_json, write_atomically
+from ..errors import InvalidInputError
+from ..io.output import parse_grid, progress_bar, to_json, write_atomically
 from ..io.polynomials import modal_report
 from ..io.problem_file import Problem, load_problem
 from ..model.beam import Beam
@@ -37,10 +35,11 @@ from ..solvers.identification import flap_fractions, mode_labels
 from ..solvers.statics import shifting_functions, stiffness_matrix
 from ..units import Scaling
 
-__all__ = ["main"]
+__all__ = [
+    "run_shifting", "run_modes", "run_campbell", "run_sweep", "run_report", "run_elastodyn",
+    "run_datasets", "run_response", "run_harmonic", "run_control", "run_stiffness",
+]
 
-EXIT_USAGE = 2
-EXIT_NOT_CONVERGED = 3
 #: Lengths [m] and first natural frequencies [Hz] of the beams pretwist is for: compressor and
 #: propeller blades of a centimetre to towers of a few hundred metres; a floating tower's platform
 #: modes of a few mHz to a small compressor blade's tens of kHz.  Outside, a warning is printed.
@@ -48,185 +47,10 @@ PLAUSIBLE_LENGTH_M = (0.005, 500.0)
 PLAUSIBLE_FIRST_HZ = (1e-3, 1e5)
 
 
-class _Parser(argparse.ArgumentParser):
-    """argparse, but a usage mistake is one ``error:`` line and exit status 2."""
-
-    def error(self, message: str) -> NoReturn:
-        sys.stderr.write(f"error: {message} (see 'pretwist --help')\n")
-        raise SystemExit(EXIT_USAGE)
 
 
-def _build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="pretwist", description="Dynamics of pretwisted nonuniform beams (Lin, AIAA J.)")
-    parser.add_argument("--version", action="version", version=f"pretwist {__version__}")
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-
-    p = sub.add_parser("shifting", help="shifting functions g_i and gbar_i (Eqs. 16-25, A1-A8)")
-    p.add_argument("problem")
-    p.add_argument("--xi", default="0:1:0.1", help="stations: a list 0,0.5,1 or a range start:stop:step")
-    p.add_argument("--json", action="store_true", help="print JSON")
-    p.set_defaults(run=_run_shifting)
-
-    p = sub.add_parser("modes", help="natural frequencies and mode shapes (Eqs. 38-44)")
-    p.add_argument("problem", nargs="?", help="a problem file (or give --elastodyn, or --blade with --length)")
-    p.add_argument(
-        "--elastodyn", metavar="MAIN.dat", help="an OpenFAST ElastoDyn main file and the blade file it names"
-    )
-    p.add_argument("--blade", metavar="BLADE.dat", help="an ElastoDyn blade file alone (with --length)")
-    p.add_argument("--length", help="the blade length in metres (with --blade)")
-    p.add_argument("--no-twist", action="store_true", help="drop the structural twist (ElastoDyn practice)")
-    p.add_argument(
-        "--rpm", metavar="N|rated",
-        help="with --elastodyn or --blade: the rotor speed in rpm, or 'rated' (the main file's RotSpeed), default 0",
-    )  # fmt: skip
-    p.add_argument("--count", default="6", help=f"number of modes, 1..{MAX_MODES} (default 6)")
-    p.add_argument("--xi", default="0:1:0.1", help="stations: a list 0,0.5,1 or a range start:stop:step")
-    p.add_argument("--method", default="galerkin", choices=["galerkin", "transfer"], help="eigen-solver")
-    p.add_argument(
-        "--tolerance", default=f"{MODE_TOLERANCE:g}",
-        help=f"relative accuracy of each frequency (default {MODE_TOLERANCE:g})",
-    )  # fmt: skip
-    p.add_argument("--plot", metavar="PNG", help="draw W and V of each mode to this PNG file")
-    p.add_argument("--csv", metavar="CSV", help="write the shapes (span position, W, V, slopes) of every mode")
-    p.add_argument(
-        "--polynomials", action=argparse.BooleanOptionalAction, default=None,
-        help="fit the ElastoDyn mode-shape polynomials (default: for blades in SI units and ElastoDyn decks)",
-    )  # fmt: skip
-    p.add_argument("--json", action="store_true", help="print JSON")
-    p.set_defaults(run=_run_modes)
-
-    p = sub.add_parser("campbell", help="Campbell diagram: frequencies against rotor speed, modes tracked")
-    p.add_argument(
-        "problem", nargs="?", help="a problem file; [rotation] gives hub_radius and precone (or give --elastodyn)"
-    )
-    p.add_argument(
-        "--elastodyn", metavar="MAIN.dat", help="an ElastoDyn main file: its blade, HubRad, PreCone(1) and RotSpeed"
-    )
-    p.add_argument("--no-twist", action="store_true", help="with --elastodyn: drop the structural twist")
-    p.add_argument(
-        "--speeds", help="rotor speeds: eta, or rpm for an SI problem (list or start:stop:step, which ends at stop); "
-        "with --elastodyn the default is 0 to RotSpeed in 24 steps",
-    )  # fmt: skip
-    p.add_argument("--count", default="6", help="number of tracked modes (default 6)")
-    p.add_argument("--method", default="galerkin", choices=["galerkin", "transfer"], help="eigen-solver")
-    p.add_argument("--plot", metavar="PNG", help="draw the tracked modes and the 1P-6P lines")
-    p.add_argument("--csv", metavar="CSV", help="write speed, mode, label and frequency rows")
-    p.add_argument("--json", action="store_true", help="print JSON")
-    p.set_defaults(run=_run_campbell)
-
-    p = sub.add_parser("sweep", help="a parameter study: every case of the problem's [sweep] table, on Dask")
-    p.add_argument("problem", help="a problem file with a [sweep] table naming the parameters")
-    p.add_argument("--what", required=True, choices=["modes", "harmonic", "response"], help="what each case computes")
-    p.add_argument("--out", required=True, metavar="results.parquet", help="the table (Parquet, and a CSV twin)")
-    p.add_argument("--count", default="6", help="modes: number of frequencies per case (default 6)")
-    p.add_argument(
-        "--xi", "--at", dest="xi", default="1", help="harmonic, response: stations xi, a list or range (default 1)"
-    )
-    p.add_argument("--tau", default="0:5:0.5", help="response: instants (seconds for SI problems), list or range")
-    p.add_argument("--method", help="modes: galerkin or transfer; harmonic: direct or modal")
-    p.add_argument(
-        "--tolerance",
-        help=f"relative accuracy (defaults: modes {MODE_TOLERANCE:g}, harmonic {HARMONIC_TOLERANCE:g}, "
-        f"response {TRANSIENT_TOLERANCE:g})",
-    )
-    p.add_argument("--modes", default=None, help="harmonic (modal), response: number of modes")
-    p.add_argument("--scheduler", metavar="tcp://HOST:8786", help="run on this Dask scheduler (default: local workers)")
-    p.add_argument("--workers", default=None, help="local worker processes (default: one per core)")
-    p.add_argument("--fresh", action="store_true", help="discard the checkpoint and compute every case")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar, even on a terminal")
-    p.add_argument("--json", action="store_true", help="print the run's summary as JSON")
-    p.set_defaults(run=_run_sweep)
-
-    p = sub.add_parser("report", help="the paper reproduced, the NREL blade analysed, the evidence: HTML + Markdown")
-    p.add_argument(
-        "--out", required=True, dest="folder", metavar="DIR", help="the folder for report.html, report.md and images/"
-    )
-    p.add_argument(
-        "--elastodyn", metavar="MAIN.dat", help="the NREL 5-MW ElastoDyn main file (default: the copy shipped)"
-    )
-    p.add_argument("--bench", metavar="DIR", help="benchmark JSON files (default benchmarks/results)")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar, even on a terminal")
-    p.set_defaults(run=_run_report)
-
-    p = sub.add_parser("elastodyn", help="ElastoDyn mode-shape polynomials of a blade file, written into a copy")
-    p.add_argument("blade", metavar="BLADE.dat", help="an ElastoDyn blade file")
-    p.add_argument("--length", required=True, help="the blade length in metres (TipRad - HubRad)")
-    p.add_argument("--out", metavar="NEW.dat", help="the copy, with the three blocks replaced")
-    p.add_argument("--in-place", action="store_true", help="rewrite BLADE.dat itself (or allow --out BLADE.dat)")
-    p.add_argument(
-        "--check", action="store_true", help="how far the file's polynomials are from the computed mode shapes"
-    )
-    p.add_argument("--diff", action="store_true", help="show what --out would change, as a unified diff")
-    p.add_argument("--no-twist", action="store_true", help="drop the structural twist (ElastoDyn practice)")
-    p.add_argument("--json", action="store_true", help="print JSON")
-    p.set_defaults(run=_run_elastodyn)
-
-    p = sub.add_parser("datasets", help="the decks shipped with pretwist (the NREL 5-MW ElastoDyn files)")
-    p.add_argument("--copy", metavar="DIR", help="copy every deck into DIR, keeping its folder layout")
-    p.add_argument("--json", action="store_true", help="print JSON")
-    p.set_defaults(run=_run_datasets)
-
-    p = sub.add_parser("response", help="forced vibration under time-dependent boundary conditions (Eqs. 15-49)")
-    p.add_argument("problem")
-    p.add_argument("--xi", default="0:1:0.1", help="stations: a list or a range start:stop:step")
-    p.add_argument("--tau", default="0:5:0.05", help="instants: a list or a range start:stop:step")
-    p.add_argument("--modes", default=None, help="number of modes (default: chosen to meet --tolerance)")
-    p.add_argument(
-        "--tolerance", default=f"{TRANSIENT_TOLERANCE:g}",
-        help=f"relative truncation tolerance (default {TRANSIENT_TOLERANCE:g})",
-    )  # fmt: skip
-    _damping_argument(p)
-    _eigen_arguments(p, method="--method")
-    p.add_argument("--plot", metavar="PNG", help="draw W and V over (xi, tau) to this PNG file")
-    p.add_argument("--csv", metavar="FILE", help="write a tidy table tau, xi, W, V, quasi-static W, V")
-    p.add_argument("--json", action="store_true", help="print JSON")
-    p.set_defaults(run=_run_response)
-
-    p = sub.add_parser("harmonic", help="steady harmonic response (Eqs. 60-63)")
-    p.add_argument("problem")
-    p.add_argument("--xi", default="0:1:0.1", help="stations: a list or a range start:stop:step")
-    p.add_argument("--method", default="direct", choices=["direct", "modal"], help="direct BVP (exact) or modal series")
-    p.add_argument("--modes", default=None, help="modal series: number of modes (default: chosen to meet --tolerance)")
-    p.add_argument(
-        "--tolerance", default=f"{HARMONIC_TOLERANCE:g}",
-        help=f"relative accuracy of the amplitudes (default {HARMONIC_TOLERANCE:g})",
-    )  # fmt: skip
-    _damping_argument(p)
-    _eigen_arguments(p, method="--eigensolver")
-    p.add_argument("--band", help="sweep omega over a list or range start:stop:step (modal series)")
-    p.add_argument("--plot", metavar="PNG", help="with --band: draw the frequency response at the last station")
-    p.add_argument("--json", action="store_true", help="print JSON")
-    p.set_defaults(run=_run_harmonic)
-
-    p = sub.add_parser("control", help="boundary inputs that hold stations still (Eqs. 64-66)")
-    p.add_argument("problem")
-    p.add_argument("--zero-at", required=True, help="one to four stations, e.g. 1.0 or 0.3,1.0")
-    p.add_argument("--inputs", help="input indices 1..8, e.g. 2,4 (omit with --search)")
-    p.add_argument("--search", action="store_true", help="rank every admissible input subset by effort")
-    p.add_argument("--xi", default="0:1:0.1", help="stations of the controlled response")
-    p.add_argument("--method", default="direct", choices=["direct", "modal"], help="direct BVP (exact) or modal series")
-    p.add_argument("--modes", default=None, help="modal series: number of modes (default: chosen to meet --tolerance)")
-    p.add_argument(
-        "--tolerance", default=f"{HARMONIC_TOLERANCE:g}",
-        help=f"relative accuracy of the amplitudes (default {HARMONIC_TOLERANCE:g})",
-    )  # fmt: skip
-    _eigen_arguments(p, method="--eigensolver")
-    p.add_argument("--json", action="store_true", help="print JSON")
-    p.set_defaults(run=_run_control)
-
-    p = sub.add_parser("stiffness", help="exact 8x8 element stiffness matrix (Eqs. 57-58)")
-    p.add_argument("problem")
-    p.add_argument("--json", action="store_true", help="print JSON")
-    p.set_defaults(run=_run_stiffness)
-    return parser
 
 
-def _damping_argument(p: argparse.ArgumentParser) -> None:
-    p.add_argument(
-        "--damping", metavar="ZETA|none",
-        help="modal damping ratio of every mode, or 'none' (default: the problem's [damping]; for an ElastoDyn "
-        "deck, its BldFlDmp and BldEdDmp)",
-    )  # fmt: skip
 
 
 def _with_damping(problem: Problem, text: str | None) -> Problem:
@@ -262,16 +86,6 @@ def _damping_payload(damping: object) -> object:
     return damping.to_dict() if isinstance(damping, FamilyDamping) else damping
 
 
-def _eigen_arguments(p: argparse.ArgumentParser, *, method: str) -> None:
-    """The eigen-solver options of a modal command (``method`` is the option's name)."""
-    p.add_argument(
-        method, dest="eigensolver", default="galerkin", choices=["galerkin", "transfer"],
-        help="eigen-solver of the modes (default galerkin)",
-    )  # fmt: skip
-    p.add_argument(
-        "--mode-tolerance", default=f"{MODE_TOLERANCE:g}",
-        help=f"relative accuracy of each natural frequency (default {MODE_TOLERANCE:g})",
-    )
 
 
 def _eigen_options(args: argparse.Namespace) -> dict[str, object]:
@@ -281,7 +95,7 @@ def _eigen_options(args: argparse.Namespace) -> dict[str, object]:
     }
 
 
-def _run_shifting(args: argparse.Namespace) -> str:
+def run_shifting(args: argparse.Namespace) -> str:
     problem = load_problem(args.problem)
     xi = parse_grid(args.xi, field="--xi", lower=0.0, upper=1.0)
     sf = shifting_functions(problem.beam, problem.require_ends())
@@ -386,7 +200,7 @@ def _parse_positive(text: str, field: str) -> float:
     return value
 
 
-def _run_modes(args: argparse.Namespace) -> str:
+def run_modes(args: argparse.Namespace) -> str:
     count = _parse_count(args.count)
     xi = parse_grid(args.xi, field="--xi", lower=0.0, upper=1.0)
     source = _modal_source(args)
@@ -463,7 +277,7 @@ def write_mode_csv(path: str | Path, modes: Modes, scaling: Scaling | None, poin
     write_atomically(path, write)
 
 
-def _run_campbell(args: argparse.Namespace) -> str:
+def run_campbell(args: argparse.Namespace) -> str:
     from ..responses.campbell import campbell_diagram
 
     count = _parse_count(args.count)
@@ -538,7 +352,7 @@ def write_campbell_csv(path: str, speeds: np.ndarray, frequencies: np.ndarray, l
     write_atomically(path, write)
 
 
-def _run_sweep(args: argparse.Namespace) -> str:
+def run_sweep(args: argparse.Namespace) -> str:
     from ..sweep import load_sweep_job, run_sweep
 
     settings: dict[str, Any] = {}
@@ -582,7 +396,7 @@ def _run_sweep(args: argparse.Namespace) -> str:
     )
 
 
-def _run_report(args: argparse.Namespace) -> str:
+def run_report(args: argparse.Namespace) -> str:
     import importlib.util
 
     from ..report.document import build_report
@@ -595,7 +409,7 @@ def _run_report(args: argparse.Namespace) -> str:
     return f"wrote {files.html} and {files.markdown} ({len(files.images)} images) in {files.seconds:.1f} s"
 
 
-def _run_elastodyn(args: argparse.Namespace) -> str:
+def run_elastodyn(args: argparse.Namespace) -> str:
     from ..io.elastodyn import blade_beam, polynomial_text, read_blade_file, write_polynomials
     from ..io.polynomials import elastodyn_polynomials, modes_for_polynomials, polynomial_check
 
@@ -657,7 +471,7 @@ def _same_file(a: str, b: str) -> bool:
         return False
 
 
-def _run_datasets(args: argparse.Namespace) -> str:
+def run_datasets(args: argparse.Namespace) -> str:
     from ..datasets import DECKS, copy_deck
 
     decks = [make() for make in DECKS.values()]
@@ -674,7 +488,7 @@ def _run_datasets(args: argparse.Namespace) -> str:
     return "\n".join(lines)
 
 
-def _run_response(args: argparse.Namespace) -> str:
+def run_response(args: argparse.Namespace) -> str:
     xi = parse_grid(args.xi, field="--xi", lower=0.0, upper=1.0)
     tau = parse_grid(args.tau, field="--tau", lower=0.0, upper=None)
     if tau.size > 1 and np.any(np.diff(tau) <= 0):
@@ -741,20 +555,20 @@ def _parse_tolerance(text: str, field: str = "--tolerance", solver: str | None =
 
 def _tolerance_floors() -> dict[str, tuple[float, str]]:
     """Each method's smallest reachable relative tolerance, where the library states it."""
-    from ..responses.harmonic import _DIRECT_FLOOR, _PROJECTION_FLOOR
+    from ..responses.harmonic import DIRECT_FLOOR, PROJECTION_FLOOR
     from ..responses.transient import TRANSIENT_TOLERANCE_FLOOR
     from ..solvers.frequencies import GalerkinSolver, TransferSolver
 
     return {
         "galerkin": (GalerkinSolver.tolerance_floor, "the Galerkin solver"),
         "transfer": (TransferSolver.tolerance_floor, "the transfer method"),
-        "direct": (_DIRECT_FLOOR, "the direct solver"),
-        "modal": (_PROJECTION_FLOOR, "the modal series"),
+        "direct": (DIRECT_FLOOR, "the direct solver"),
+        "modal": (PROJECTION_FLOOR, "the modal series"),
         "transient": (TRANSIENT_TOLERANCE_FLOOR, "the transient series"),
     }
 
 
-def _run_harmonic(args: argparse.Namespace) -> str:
+def run_harmonic(args: argparse.Namespace) -> str:
     xi = parse_grid(args.xi, field="--xi", lower=0.0, upper=1.0)
     modes = None if args.modes is None else _parse_count(args.modes, field="--modes")
     tolerance = _parse_tolerance(args.tolerance, solver="modal" if args.band or args.method == "modal" else "direct")
@@ -819,7 +633,7 @@ def _run_harmonic(args: argparse.Namespace) -> str:
     return head + "\n\n" + format_table(header, rows)
 
 
-def _run_control(args: argparse.Namespace) -> str:
+def run_control(args: argparse.Namespace) -> str:
     stations = parse_grid(args.zero_at, field="--zero-at", lower=0.0, upper=1.0)
     xi = parse_grid(args.xi, field="--xi", lower=0.0, upper=1.0)
     if len(set(stations.tolist())) != stations.size:
@@ -865,95 +679,16 @@ def _run_control(args: argparse.Namespace) -> str:
     return "\n".join(lines)
 
 
-def _run_stiffness(args: argparse.Namespace) -> str:
+def run_stiffness(args: argparse.Namespace) -> str:
     k = stiffness_matrix(load_problem(args.problem, with_ends=False).beam)
     return to_json(k.to_dict()) if args.json else k.to_table()
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``pretwist`` command; returns the exit status.
-
-    Parameters
-    ----------
-    argv
-        The arguments after ``pretwist`` (default: ``sys.argv[1:]``).
-
-    Returns
-    -------
-    int
-        The exit status: 0, 2 for invalid input, 3 for a solver that could not meet its tolerance.
-
-    Examples
-    --------
-    >>> main(["modes", "--count", "0"])  # a bad count: one error line on stderr, status 2
-    2
-    """
-    from .._startup import restore_interrupt
-    from ..io.output import StdoutError, as_option, output_options, print_output, system_error
-
-    args: argparse.Namespace | None = None
-    try:
-        restore_interrupt()  # Ctrl-C is a KeyboardInterrupt again from here (one line while importing)
-        args = _build_parser().parse_args(argv)
-        _check_outputs(args)
-        with np.errstate(all="ignore"):
-            output = args.run(args)
-        if output:
-            print_output(output)
-    except InvalidInputError as exc:
-        return _fail(str(as_option(exc, output_options(args))))
-    except ConvergenceError as exc:  # "not converged" is not "your input is wrong"
-        return _fail(str(exc), status=EXIT_NOT_CONVERGED)
-    except PretwistError as exc:
-        return _fail(str(exc))
-    except KeyboardInterrupt as exc:
-        return _fail(str(exc) or "interrupted", status=130)
-    except StdoutError as exc:  # a closed stdout, a pipe whose reader has gone (| head), a full disk
-        return _fail(str(exc))
-    except OSError as exc:  # the system refused a path the user gave (a folder as a checkpoint, a read-only disk)
-        return _fail(str(system_error(exc, output_options(args))))
-    except Exception as exc:  # a bug: still one line, but not status 2, and a way to see it
-        if os.environ.get("PRETWIST_DEBUG"):
-            raise
-        return _fail(f"internal error ({type(exc).__name__}: {exc}); set PRETWIST_DEBUG=1 for details", status=1)
-    return 0
 
 
-def _check_outputs(args: argparse.Namespace) -> None:
-    """Every output path is checked before anything is solved or written, so a bad second
-    output (``--csv ok.csv --plot nodir/x.png``) leaves no first file behind."""
-    for option in ("csv", "plot", "out"):
-        value = getattr(args, option, None)
-        if value:
-            check_output(value, f"--{option}")
-    if getattr(args, "plot", None):
-        import importlib.util
-
-        if importlib.util.find_spec("matplotlib") is None:
-            raise InvalidInputError("--plot", args.plot, "plotting needs matplotlib: pip install 'pretwist[plot]'")
 
 
-#: The library's keyword spellings in messages, and the CLI's options that set the same thing.
-_CLI_SPELLING = (
-    ("pass modes= or", "pass --modes N or"),
-    ("(e.g. tolerance=1e-8, --tolerance 1e-8)", "(e.g. --tolerance 1e-8)"),
-    ("use method='galerkin'", "use --method galerkin"),
-    ("use method='modal'", "use --method modal"),
-)
 
 
-def _fail(message: str, *, status: int = EXIT_USAGE) -> int:
-    """One ``error:`` line, in the CLI's spelling of options (``--modes``, not ``modes=``)."""
-    import contextlib
-
-    text = " ".join(message.split())
-    for library, command in _CLI_SPELLING:
-        text = text.replace(library, command)
-    with contextlib.suppress(OSError, AttributeError):  # a closed stderr (2>&-): the status still tells
-        sys.stderr.write("error: " + text + "\n")
-        sys.stderr.flush()
-    return status
 
 
-if __name__ == "__main__":
-    raise SystemExit(main())
