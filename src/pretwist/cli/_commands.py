@@ -288,10 +288,10 @@ def run_campbell(args: argparse.Namespace) -> str:
         if args.no_twist:
             raise InvalidInputError("--no-twist", True, "only with --elastodyn")
         problem = load_problem(args.problem)
-        scaling, ends, rotation = problem.scaling, problem.require_ends(), problem.beam.rotation
-        beam = replace(problem.beam, rotation=None)
-        hub_radius = rotation.hub_radius if rotation else 0.0
-        precone = rotation.precone if rotation else 0.0
+        # the problem's [rotation] (its hub radius and precone) turns at each speed of the diagram
+        scaling, ends, beam = problem.scaling, problem.require_ends(), problem.beam
+        hub_radius: float | None = None
+        precone: float | None = None
         if args.speeds is None:
             raise InvalidInputError("--speeds", None, "the rotor speeds to sweep (eta, or rpm for an SI problem)")
         default_speeds: float | None = None
@@ -301,7 +301,7 @@ def run_campbell(args: argparse.Namespace) -> str:
         main = read_main_file(args.elastodyn)
         beam, deck_scaling = blade_beam(read_blade_file(main.blade_file), main.length, twist=not args.no_twist)
         scaling, ends = deck_scaling, Ends.from_restraints(left="clamped", right="free")
-        hub_radius, precone = main.hub_radius / main.length, math.radians(main.precone_deg)
+        hub_radius, precone = scaling.hub_radius(main.hub_radius), math.radians(main.precone_deg)
         default_speeds = main.rotor_speed_rpm
         if args.speeds is None and not default_speeds > 0:
             raise InvalidInputError("--speeds", None, f"rotor speeds in rpm ({main.path} has RotSpeed = 0)")

@@ -20,7 +20,7 @@ scaling takes them directly (``Beam.rotating(rpm=..., hub_radius_m=..., precone_
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from .._numbers import MAX_SQUARABLE
 from ..errors import InvalidInputError
@@ -61,6 +61,16 @@ class Rotation:
     @property
     def is_zero(self) -> bool:
         return self.speed == 0.0
+
+    def at(self, speed: float) -> Rotation:
+        """The same rotor (hub radius, precone) turning at η = ``speed``: a Campbell diagram's step.
+
+        Examples
+        --------
+        >>> Rotation(speed=1.0, hub_radius=0.1).at(3.0)
+        Rotation(speed=3.0, hub_radius=0.1, precone=0.0)
+        """
+        return replace(self, speed=float(speed))
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -28,7 +28,7 @@ model's own quadrature, without evaluating shapes.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import NamedTuple
 
 import numpy as np
@@ -40,7 +40,7 @@ from ..errors import InvalidInputError
 from ..model.beam import Beam
 from ..model.ends import Ends
 from ..model.operator import BeamOperator
-from ..model.rotation import MAX_SPEED
+from ..model.rotation import MAX_SPEED, Rotation
 from ..solvers._galerkin import SampledBeam, assemble
 from ..solvers.identification import mode_labels, quadrature_flap_fractions
 from ..solvers.modes import ModalQuadrature
@@ -131,8 +131,8 @@ def campbell_diagram(
     speeds: ArrayLike,
     count: int,
     *,
-    hub_radius: float = 0.0,
-    precone: float = 0.0,
+    hub_radius: float | None = None,
+    precone: float | None = None,
     method: str = "galerkin",
     tolerance: float = MODE_TOLERANCE,
     progress: Callable[[int], object] | None = None,
@@ -186,8 +186,17 @@ def campbell_diagram(
         raise InvalidInputError("method", method, "'galerkin' or 'transfer'")
     computed = count + _EXTRA
 
+    # the rotor: the beam's own (its hub radius and precone), or the one given here, at each speed
+    given = beam.rotation or Rotation(speed=0.0)
+    rotor = Rotation(
+        speed=0.0,
+        hub_radius=given.hub_radius if hub_radius is None else hub_radius,
+        precone=given.precone if precone is None else precone,
+    )
+    beam = replace(beam, rotation=None)  # the beam at rest, as the diagram keeps it
+
     def rotating(speed: float) -> Beam:
-        return beam.rotating(float(speed), hub_radius=hub_radius, precone=precone)
+        return replace(beam, rotation=rotor.at(speed))
 
     def per_speed(speed: float) -> _Speed:
         modes = natural_frequencies(rotating(speed), ends, computed, method=method, tolerance=tolerance)
