@@ -24,6 +24,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -371,48 +372,20 @@ def _modal(
     eigen: _Eigen,
     band: bool = False,
 ) -> list[HarmonicResponse]:
-    if isinstance(fixed, Modes):
-        if fixed.beam != beam or fixed.ends != ends:
-            raise InvalidInputError(
-                "modes", f"{fixed.count} modes of another beam or other ends",
-                "modes computed by natural_frequencies for this beam and these ends, or a count",
-            )  # fmt: skip
-        count = fixed.count
-    else:
-        covering = _count_covering(beam, ends, float(np.max(omegas)))
-        if covering >= MAX_MODES:
-            raise InvalidInputError(
-                "omega", float(np.max(omegas)),
-                f"an excitation frequency that the first {MAX_MODES} modes cover with a margin (the modal "
-                "series needs every mode below 1.5 omega); the direct method (harmonic without --band) reaches further",
-            )  # fmt: skip
-        count = fixed or min(MAX_MODES, max(12, covering + 4))
+    count = _series_count(beam, ends, omegas, fixed)
     check = np.linspace(0.0, 1.0, 41)
-    static: tuple[Callable[[FloatArray], tuple[FloatArray, FloatArray]], float] | None = None
-    static_w = np.zeros(check.size)
-    field: _BoundaryField | None = None
-    field_w = np.zeros(check.size)
-    shift2: float | None = None
+    exact: _ExactParts | None = None
     modes: Modes | None = None
     while True:
         modes = fixed if isinstance(fixed, Modes) else eigen.modes(beam, ends, count, modes)
-        if shift2 is None:  # the exact parts, once, at the shift the first modes call for
-            shift2 = _acceleration_shift(beam, ends, modes, float(np.max(omegas)))
-            if loads.has_distributed or loads.points:
-                static = _static_load_response(beam, ends, loads, tolerance, shift2)
-                static_w = static[0](check)[0]
-            if np.any(boundary != 0):
-                field = _BoundaryField.solve(beam, ends, boundary, shift2, tolerance)
-                field_w = field.displacements(check)[0]
+        if exact is None:  # the exact parts, once, at the shift the first modes call for
+            exact = _ExactParts.solve(beam, ends, modes, omegas, loads, boundary, tolerance, check)
+        shift2, static, field, static_w, field_w = exact
         zeta = modal_damping(damping, modes)
         for omega in omegas:
             _resonance_check(modes, float(omega), zeta)
         quadrature = ModalQuadrature.of(beam, modes)  # split at the stations of a table
-        xq = quadrature.points
-        force = quadrature.load_projection(loads.P(xq), loads.Q(xq))
-        for p in loads.points:
-            pw, pv = modes.displacements([p.at])
-            force = force + pw[:, 0] * p.P + pv[:, 0] * p.Q
+        force = _modal_force(modes, loads, quadrature)
         # Σᵢ aₙᵢ F̂ᵢ: the mass projection of the boundary field (the shifting functions' at σ = 0)
         a = field.projection(quadrature) if field is not None else np.zeros(count)
         lam = modes.frequencies
@@ -466,6 +439,63 @@ def _modal(
             )  # fmt: skip
         )
     return responses
+
+
+def _series_count(beam: Beam, ends: Ends, omegas: FloatArray, fixed: int | Modes | None) -> int:
+    """The first count of the modal series: the given modes', or every mode below 1.5 ϖ and four more
+    (at least 12), which the count of modes refuses beyond :data:`MAX_MODES`."""
+    if isinstance(fixed, Modes):
+        if fixed.beam != beam or fixed.ends != ends:
+            raise InvalidInputError(
+                "modes", f"{fixed.count} modes of another beam or other ends",
+                "modes computed by natural_frequencies for this beam and these ends, or a count",
+            )  # fmt: skip
+        return fixed.count
+    covering = _count_covering(beam, ends, float(np.max(omegas)))
+    if covering >= MAX_MODES:
+        raise InvalidInputError(
+            "omega", float(np.max(omegas)),
+            f"an excitation frequency that the first {MAX_MODES} modes cover with a margin (the modal "
+            "series needs every mode below 1.5 omega); the direct method (harmonic without --band) reaches further",
+        )  # fmt: skip
+    return fixed or min(MAX_MODES, max(12, covering + 4))
+
+
+def _modal_force(modes: Modes, loads: HarmonicLoads, quadrature: ModalQuadrature) -> FloatArray:
+    """f̂ₙ = ∫ (Ŵₙ P̂ + V̂ₙ Q̂) dξ + Σ (Ŵₙ P̂ₖ + V̂ₙ Q̂ₖ) at the point loads (Eqs. 61–63); (n_modes,)."""
+    xq = quadrature.points
+    force = quadrature.load_projection(loads.P(xq), loads.Q(xq))
+    for p in loads.points:
+        pw, pv = modes.displacements([p.at])
+        force = force + pw[:, 0] * p.P + pv[:, 0] * p.Q
+    return np.asarray(force)
+
+
+class _ExactParts(NamedTuple):
+    """The parts of the steady response solved exactly beside the series: the loads' static (or
+    shifted) response and the boundary inputs' field, at the shift σ², with their W on ``check``."""
+
+    shift2: float
+    static: tuple[Callable[[FloatArray], tuple[FloatArray, FloatArray]], float] | None
+    field: _BoundaryField | None
+    static_w: FloatArray
+    field_w: FloatArray
+
+    @classmethod
+    def solve(
+        cls, beam: Beam, ends: Ends, modes: Modes, omegas: FloatArray, loads: HarmonicLoads, boundary: FloatArray,
+        tolerance: float, check: FloatArray,
+    ) -> _ExactParts:  # fmt: skip
+        shift2 = _acceleration_shift(beam, ends, modes, float(np.max(omegas)))
+        static, field = None, None
+        static_w, field_w = np.zeros(check.size), np.zeros(check.size)
+        if loads.has_distributed or loads.points:
+            static = _static_load_response(beam, ends, loads, tolerance, shift2)
+            static_w = static[0](check)[0]
+        if np.any(boundary != 0):
+            field = _BoundaryField.solve(beam, ends, boundary, shift2, tolerance)
+            field_w = field.displacements(check)[0]
+        return cls(shift2, static, field, static_w, field_w)
 
 
 def _acceleration_shift(beam: Beam, ends: Ends, modes: Modes, omega: float) -> float:
