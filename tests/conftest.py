@@ -97,3 +97,12 @@ def assert_cli_rejects(args: list[str], field: str, *, cwd: Path | None = None) 
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error:") and field in lines[0], proc.stderr
     assert "Traceback" not in proc.stderr
+
+
+def as_from_a_terminal() -> None:
+    """``preexec_fn`` of a child that a test interrupts with SIGINT: SIGINT at its default, as a
+    shell starts a foreground job.  (A suite run as a background job, ``make test &``, has SIGINT
+    ignored, and its children would inherit that: Ctrl-C could never reach them.)"""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_DFL)

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import assert_cli_rejects
+from conftest import as_from_a_terminal, assert_cli_rejects
 from pretwist.cli import main
 from pretwist.datasets import nrel_5mw
 
@@ -344,11 +344,14 @@ def test_ctrl_c_while_importing_is_one_line_and_status_130(tmp_path) -> None:
     if script.exists():
         commands.append([str(script), "modes", problem])
     for command in commands:
-        proc = subprocess.run(command, capture_output=True, text=True, env=env)
+        proc = subprocess.run(command, capture_output=True, text=True, env=env, preexec_fn=as_from_a_terminal)
         assert proc.returncode == 130, proc.stderr
         assert proc.stderr == "error: interrupted\n" and proc.stdout == ""
     # a program that imports pretwist keeps Python's own KeyboardInterrupt
-    proc = subprocess.run([sys.executable, "-c", "import pretwist"], capture_output=True, text=True, env=env)
+    proc = subprocess.run(
+        [sys.executable, "-c", "import pretwist"],
+        capture_output=True, text=True, env=env, preexec_fn=as_from_a_terminal,
+    )  # fmt: skip
     assert proc.returncode != 0 and "KeyboardInterrupt" in proc.stderr
 
 

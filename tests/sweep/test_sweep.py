@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from conftest import as_from_a_terminal
 from pretwist import Beam, Ends, natural_frequencies
 from pretwist.cli import main
 from pretwist.sweep import AUDIT_ENV, bind_parameters, checkpoint_path, load_sweep_job, parse_sweep, run_sweep
@@ -306,7 +307,9 @@ def test_an_interrupted_sweep_resumes_without_computing_any_case_twice(tmp_path,
     command = [sys.executable, "-m", "pretwist.cli", "sweep", str(problem), "--what", "harmonic", "--out", str(out),
                "--workers", "1"]  # fmt: skip
     env = {**os.environ, AUDIT_ENV: str(audit)}
-    first = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    first = subprocess.Popen(
+        command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env, preexec_fn=as_from_a_terminal
+    )
     checkpoint = checkpoint_path(out)
     deadline = time.monotonic() + 60
     while (not checkpoint.exists() or checkpoint.read_text().count("\n") < 40) and time.monotonic() < deadline:

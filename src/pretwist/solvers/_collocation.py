@@ -187,10 +187,11 @@ def collocation_solve(
 
 
 def end_point_terms(beam: Beam, lam: float) -> FloatArray | None:
-    """k − λ m on the boundary quantities of the beam's end bodies (None without them)."""
-    if not beam.end_masses:
-        return None
+    """k − λ m on the boundary quantities from the operator's point terms of the end bodies
+    (:meth:`BeamOperator.end_terms`); None where there are none."""
     stiffness, mass = BeamOperator.of(beam).end_terms()
+    if not (np.any(stiffness) or np.any(mass)):
+        return None
     return np.asarray(stiffness - lam * mass, dtype=float)
 
 
