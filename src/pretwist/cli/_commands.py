@@ -624,13 +624,7 @@ def run_harmonic(args: argparse.Namespace) -> str:
                 payload.update({"W_cos": w.imag * unit, "V_cos": v.imag * unit})
             payload["frequency_hz"] = float(scaling.hertz(omega))
         return to_json(payload)
-    head = (
-        f"steady harmonic response at omega = {omega:g} ({r.method}, error estimate {r.truncation_estimate:.2g}); "
-        f"W(tau) = W sin + W_cos cos; {_damping_note(problem.damping)}"
-    )
-    rows = [[x * unit, w[j].real * unit, v[j].real * unit] for j, x in enumerate(xi)]
-    header = ["xi", "W", "V"] if scaling is None else ["x (m)", "W (m)", "V (m)"]
-    return head + "\n\n" + format_table(header, rows)
+    return r.to_table(xi, scaling=scaling, note=_damping_note(problem.damping))
 
 
 def run_control(args: argparse.Namespace) -> str:
@@ -669,14 +663,7 @@ def run_control(args: argparse.Namespace) -> str:
     except ValueError:
         raise InvalidInputError("--inputs", args.inputs, "input indices 1..8 separated by commas") from None
     c = control(problem.beam, ends, omega, problem.harmonic, stations, chosen, **options)
-    w, v = c.amplitudes(xi)
-    if args.json:
-        return to_json(c.to_dict(xi))
-    lines = [f"control at omega = {omega:g}: {c.kind}, condition number {c.condition_number:.4g}, "
-             f"residual {c.residual:.2g}"]  # fmt: skip
-    lines += [f"  F^{i} = {value:.10g}" for i, value in c.inputs.items()]
-    lines += ["", format_table(["xi", "W", "V"], [[x, w[j], v[j]] for j, x in enumerate(xi)])]
-    return "\n".join(lines)
+    return to_json(c.to_dict(xi)) if args.json else c.to_table(xi, omega)
 
 
 def run_stiffness(args: argparse.Namespace) -> str:

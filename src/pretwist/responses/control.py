@@ -27,6 +27,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._tables import format_table
 from .._values import freeze_arrays
 from ..errors import InvalidInputError
 from ..model.beam import Beam
@@ -85,6 +86,17 @@ class Control:
             dw, dv = response.amplitudes(xi)
             w, v = w + value * dw, v + value * dv
         return np.asarray(w.real, dtype=float), np.asarray(v.real, dtype=float)
+
+    def to_table(self, xi: ArrayLike, omega: float) -> str:
+        """The inputs, their conditioning and the controlled Ŵ, V̂ at ``xi`` as text: what
+        ``pretwist control`` prints."""
+        x = np.atleast_1d(np.asarray(xi, dtype=float))
+        w, v = self.amplitudes(x)
+        lines = [f"control at omega = {omega:g}: {self.kind}, condition number {self.condition_number:.4g}, "
+                 f"residual {self.residual:.2g}"]  # fmt: skip
+        lines += [f"  F^{i} = {value:.10g}" for i, value in self.inputs.items()]
+        lines += ["", format_table(["xi", "W", "V"], [[p, w[j], v[j]] for j, p in enumerate(x)])]
+        return "\n".join(lines)
 
     def to_dict(self, xi: ArrayLike) -> dict[str, object]:
         """The inputs, their conditioning and the controlled Ŵ, V̂ at ``xi``: what

@@ -29,6 +29,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._tables import format_table
 from .._values import freeze_arrays
 from ..defaults import HARMONIC_TOLERANCE, MODE_TOLERANCE
 from ..errors import ConvergenceError, InvalidInputError, ResonanceError, check_tolerance
@@ -39,6 +40,7 @@ from ..model.operator import STATE_INDEX, BeamOperator
 from ..solvers.frequencies import MAX_MODES, EigenSolver, Modes, natural_frequencies
 from ..solvers.modes import ModalQuadrature
 from ..solvers.statics import check_statically_determinate, shifting_functions
+from ..units import Scaling
 from .damping import FamilyDamping, is_damped, modal_damping
 
 __all__ = ["HarmonicResponse", "harmonic_response", "frequency_response"]
@@ -98,6 +100,20 @@ class HarmonicResponse:
             raise InvalidInputError("xi", np.asarray(xi).tolist(), "stations must be finite and lie in [0, 1]")
         w, v = self._evaluate(x)
         return np.asarray(w, dtype=complex), np.asarray(v, dtype=complex)
+
+    def to_table(self, xi: ArrayLike, *, scaling: Scaling | None = None, note: str = "") -> str:
+        """Ŵ, V̂ at ``xi`` as text, in metres for an SI ``scaling``, under a line with ϖ, the
+        method, the estimate and ``note`` (how it was damped): what ``pretwist harmonic`` prints."""
+        x = np.atleast_1d(np.asarray(xi, dtype=float))
+        w, v = self.amplitudes(x)
+        unit = 1.0 if scaling is None else scaling.length
+        head = (
+            f"steady harmonic response at omega = {self.omega:g} ({self.method}, error estimate "
+            f"{self.truncation_estimate:.2g}); W(tau) = W sin + W_cos cos; {note}"
+        )
+        rows = [[p * unit, w[j].real * unit, v[j].real * unit] for j, p in enumerate(x)]
+        header = ["xi", "W", "V"] if scaling is None else ["x (m)", "W (m)", "V (m)"]
+        return head + "\n\n" + format_table(header, rows)
 
     def to_dict(self, xi: ArrayLike) -> dict[str, object]:
         """Ŵ, V̂ at ``xi`` (the sine parts, and the cosine parts when damping makes them
