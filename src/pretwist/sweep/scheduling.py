@@ -85,13 +85,17 @@ def _local_cluster(workers: int | None) -> Any:
     # the workers start with SIGINT ignored (inherited through exec), so that Ctrl-C at a
     # terminal, which signals the whole process group, stops only the client: it then
     # collects the cases in flight instead of losing them with their workers
+    # Dask's own logs are silenced up to CRITICAL: what a case or a worker suffers is reported in the
+    # sweep's rows (a failed row with its message, a lost worker's cases recomputed), and on Ctrl-C a
+    # worker's heartbeat to the scheduler being shut down logged an ERROR with its traceback on the
+    # command's stderr, breaking its one line
     main_thread = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if main_thread else None
     try:
         with dask.config.set(_LOCAL_CONFIG):
             return LocalCluster(
                 n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None,
-                worker_dashboard_address=None, silence_logs=logging.ERROR,
+                worker_dashboard_address=None, silence_logs=logging.CRITICAL,
                 scheduler_kwargs={"dashboard": False, "dashboard_address": _LOCAL_HTTP_ADDRESS},
             )  # fmt: skip
     finally:
