@@ -186,14 +186,7 @@ def campbell_diagram(
         raise InvalidInputError("method", method, "'galerkin' or 'transfer'")
     computed = count + _EXTRA
 
-    # the rotor: the beam's own (its hub radius and precone), or the one given here, at each speed
-    given = beam.rotation or Rotation(speed=0.0)
-    rotor = Rotation(
-        speed=0.0,
-        hub_radius=given.hub_radius if hub_radius is None else hub_radius,
-        precone=given.precone if precone is None else precone,
-    )
-    beam = replace(beam, rotation=None)  # the beam at rest, as the diagram keeps it
+    beam, rotor = _at_rest(beam, hub_radius, precone)
 
     def rotating(speed: float) -> Beam:
         return replace(beam, rotation=rotor.at(speed))
@@ -210,6 +203,18 @@ def campbell_diagram(
             except _ModelTooCoarseError:
                 pass
     return _tracked(beam, eta, count, per_speed, f"{method}, a converged model at each speed", progress)
+
+
+def _at_rest(beam: Beam, hub_radius: float | None, precone: float | None) -> tuple[Beam, Rotation]:
+    """The beam at rest (as the diagram keeps it) and its rotor: the beam's own Rotation (its hub
+    radius and precone), or the one the keywords give, to be turned to each speed."""
+    given = beam.rotation or Rotation(speed=0.0)
+    rotor = Rotation(
+        speed=0.0,
+        hub_radius=given.hub_radius if hub_radius is None else hub_radius,
+        precone=given.precone if precone is None else precone,
+    )
+    return replace(beam, rotation=None), rotor
 
 
 def _shared_model(

@@ -316,12 +316,14 @@ class ModalQuadrature:
         """∫ M (Ŵₙ w + V̂ₙ v) dξ + Σᵢ mᵢ qᵢ(Ŵₙ) qᵢ(field) for fields w, v at the points, (n_q, ...)
         → (n_modes, ...).  ``ends`` are the field's boundary quantities i = 1..8, (8, ...), for
         the end masses' terms (required when the beam has end masses)."""
-        out = (self.shape_w * self.mass) @ w + (self.shape_v * self.mass) @ v
-        if np.any(self.end_mass):
-            if ends is None:
-                raise ValueError("a beam with end masses needs the field's end values in its mass product")
-            out = out + (self.end_shapes * self.end_mass) @ ends
-        return np.asarray(out)
+        w, v = np.asarray(w), np.asarray(v)
+        if np.any(self.end_mass) and ends is None:
+            raise ValueError("a beam with end masses needs the field's end values in its mass product")
+        columns = w.reshape(w.shape[0], -1).shape[1]
+        q = np.zeros((8, columns)) if ends is None else np.asarray(ends, dtype=float).reshape(8, columns)
+        fields = (w.reshape(w.shape[0], -1).T, v.reshape(v.shape[0], -1).T, q.T)
+        out = mass_product((self.shape_w, self.shape_v, self.end_shapes), fields, self.mass, self.end_mass)
+        return np.asarray(out.reshape((out.shape[0],) + w.shape[1:]))
 
     def load_projection(self, p: FloatArray, q: FloatArray) -> FloatArray:
         """∫ (Ŵₙ p + V̂ₙ q) dξ for loads p, q at the points, (n_q, ...) → (n_modes, ...)."""
