@@ -332,11 +332,7 @@ def run_campbell(args: argparse.Namespace) -> str:
         if scaling is not None:
             payload.update({"units": "SI (rpm, Hz)", "eta": eta, "Lambda": diagram.frequencies, "rpm": speeds})
         return to_json(payload)
-    unit = ("rpm", "Hz") if scaling is not None else ("eta", "Lambda")
-    header = [unit[0], *[f"{label} ({unit[1]})" for label in diagram.labels]]
-    rows = [[float(s), *map(float, f)] for s, f in zip(speeds, frequencies, strict=True)]
-    lines = [f"Campbell diagram: {count} tracked modes, smallest MAC between neighbours {diagram.min_mac:.3f}"]
-    return "\n".join([*lines, "", format_table(header, rows, width=14)])
+    return diagram.to_table(scaling)
 
 
 def write_campbell_csv(path: str, speeds: np.ndarray, frequencies: np.ndarray, labels: Sequence[str], si: bool) -> None:
@@ -524,16 +520,7 @@ def run_response(args: argparse.Namespace) -> str:
         if scaling is not None:
             payload.update({"t": seconds, "x": xi * unit, "W": w * unit, "V": v * unit, "units": "SI (s, m)"})
         return to_json(payload)
-    lines = [
-        f"transient response: {result.modes.count} modes, truncation estimate {result.truncation_estimate:.2g}, "
-        f"time-integration estimate {result.integration_estimate:.2g}",
-        _damping_note(problem.damping),
-        "",
-    ]
-    rows = [[t, x * unit, w[i, j] * unit, v[i, j] * unit] for i, t in enumerate(seconds) for j, x in enumerate(xi)]
-    header = ["tau", "xi", "W", "V"] if scaling is None else ["t (s)", "x (m)", "W (m)", "V (m)"]
-    lines.append(format_table(header, rows))
-    return "\n".join(lines)
+    return result.to_table(xi, scaling=scaling, note=_damping_note(problem.damping))
 
 
 def _parse_tolerance(text: str, field: str = "--tolerance", solver: str | None = None) -> float:

@@ -34,6 +34,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._tables import format_table
 from .._values import freeze_arrays
 from ..defaults import MODE_TOLERANCE
 from ..errors import InvalidInputError
@@ -44,6 +45,7 @@ from ..model.rotation import MAX_SPEED, Rotation
 from ..solvers._galerkin import SampledBeam, assemble
 from ..solvers.identification import mode_labels, quadrature_flap_fractions
 from ..solvers.modes import ModalQuadrature
+from ..units import Scaling
 
 __all__ = ["Campbell", "campbell_diagram"]
 
@@ -94,6 +96,18 @@ class Campbell:
 
     def __post_init__(self) -> None:
         freeze_arrays(self)
+
+    def to_table(self, scaling: Scaling | None = None) -> str:
+        """The tracked frequencies against the speeds as text, in rpm and Hz for an SI ``scaling``:
+        what ``pretwist campbell`` prints."""
+        speeds = self.speeds if scaling is None else self.speeds / scaling.eta(1.0)
+        frequencies = self.frequencies if scaling is None else scaling.hertz(self.frequencies)
+        unit = ("rpm", "Hz") if scaling is not None else ("eta", "Lambda")
+        header = [unit[0], *[f"{label} ({unit[1]})" for label in self.labels]]
+        rows = [[float(s), *map(float, f)] for s, f in zip(speeds, frequencies, strict=True)]
+        first = f"Campbell diagram: {len(self.labels)} tracked modes, smallest MAC between neighbours "
+        first += f"{self.min_mac:.3f}"
+        return "\n".join([first, "", format_table(header, rows, width=14)])
 
     def to_dict(self) -> dict[str, object]:
         """What ``pretwist campbell --json`` prints (dimensionless)."""

@@ -34,6 +34,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._tables import format_table
 from .._values import freeze_arrays
 from ..defaults import MODE_TOLERANCE, TRANSIENT_TOLERANCE
 from ..errors import ConvergenceError, InvalidInputError, check_tolerance
@@ -52,6 +53,7 @@ from ..solvers.statics import (
     end_values,
     shifting_functions,
 )
+from ..units import Scaling
 from . import _duhamel
 from .damping import FamilyDamping, modal_damping
 
@@ -241,6 +243,25 @@ class Transient:
         w, v = self.modes.displacements(_stations(xi))
         n = self.modes.count if count is None else count
         return self.projection[:, :n] @ w[:n], self.projection[:, :n] @ v[:n]
+
+    def to_table(self, xi: ArrayLike, *, scaling: Scaling | None = None, note: str = "") -> str:
+        """W, V at every instant and station as text, in seconds and metres for an SI ``scaling``,
+        under the mode count, the estimates and ``note`` (how it was damped): what ``pretwist
+        response`` prints."""
+        x = _stations(xi)
+        w, v = self.displacements(x)
+        unit = 1.0 if scaling is None else scaling.length
+        times = self.tau if scaling is None else scaling.seconds(self.tau)
+        lines = [
+            f"transient response: {self.modes.count} modes, truncation estimate {self.truncation_estimate:.2g}, "
+            f"time-integration estimate {self.integration_estimate:.2g}",
+            note,
+            "",
+        ]
+        rows = [[t, p * unit, w[i, j] * unit, v[i, j] * unit] for i, t in enumerate(times) for j, p in enumerate(x)]
+        header = ["tau", "xi", "W", "V"] if scaling is None else ["t (s)", "x (m)", "W (m)", "V (m)"]
+        lines.append(format_table(header, rows))
+        return "\n".join(lines)
 
     def to_dict(self, xi: ArrayLike) -> dict[str, object]:
         """W, V at ``xi`` and every instant, (n_tau, n_xi): what ``pretwist response --json`` prints."""
