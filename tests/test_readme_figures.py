@@ -1,5 +1,8 @@
-"""The README's benchmark figures are the committed results (benchmarks/results/*.json): the block
-between its markers is what benchmarks/readme_figures.py renders from them, and every figure of the
+"""The benchmark figures of the documentation are the committed results (benchmarks/results/*.json).
+
+Two pages quote them: the benchmarks' page (benchmarks/README.md), with every table and the prose
+that reads them, and the front page (README.md), with the ratio table.  On each, the block between
+the markers is what benchmarks/readme_figures.py renders from the results, and every figure of the
 prose tagged ``<!-- bench: FILE KEY -->`` equals its value to the digits printed."""
 
 from __future__ import annotations
@@ -17,7 +20,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
 import readme_figures as figures  # noqa: E402
 
-README = ROOT / "README.md"
+README = ROOT / "benchmarks" / "README.md"  # the benchmarks' page
+FRONT = ROOT / "README.md"  # the front page
 RESULTS = ROOT / "benchmarks" / "results"
 #: Timings, sizes and ratios of the prose that are not benchmark results, each with the phrase it stands in.
 NOT_RESULTS = {
@@ -159,3 +163,32 @@ def test_write_replaces_the_block_atomically_and_reports_stale_prose(tmp_path: P
     assert sorted(p.name for p in tmp_path.iterdir()) == ["README.md", "results"]  # no temporary file left
     assert figures.main(["--write", "--readme", str(readme), "--results", str(RESULTS)]) == 0
     assert readme.read_text(encoding="utf-8") == _readme()  # the committed results give the README back
+
+
+def test_the_front_page_block_is_the_ratio_table_of_the_committed_results() -> None:
+    text = FRONT.read_text(encoding="utf-8")
+    _, block, _ = figures.split(text)
+    assert block == figures.between_markers(figures.render_summary(figures.load_results(RESULTS)))
+    assert "| modes | pybmodes' most accurate run over pretwist |" in block
+    assert figures.mismatches(text, figures.load_results(RESULTS)) == []
+
+
+def test_the_front_page_quotes_no_untagged_timing_or_ratio() -> None:
+    head, _, tail = figures.split(FRONT.read_text(encoding="utf-8"))
+    loose = []
+    for part in (head, tail):
+        for m in FIGURE.finditer(part):
+            if part.startswith("<!-- bench:", m.end()):
+                continue
+            around = part[max(0, m.start() - 40) : m.end() + 40].replace("\n", " ")
+            if not any(phrase in around and m.group(0) in phrase for phrase in NOT_RESULTS):
+                loose.append(around)
+    assert loose == []
+
+
+def test_the_front_page_is_a_front_page() -> None:
+    """About 150 lines: what it is, the two commands, a tour, the capabilities and the ratios."""
+    text = FRONT.read_text(encoding="utf-8")
+    assert len(text.splitlines()) <= 160
+    for heading in ("## Quick start", "## A tour", "## What it does today", "## Benchmarks"):
+        assert heading in text
