@@ -94,6 +94,30 @@ class Scaling:
         """
         return np.asarray(hertz, dtype=float) * (2 * math.pi * self.time)
 
+    def omega(self, rad_per_s: ArrayLike) -> FloatArray:
+        """Angular frequencies or rotor speeds in rad/s as dimensionless ones: ω t_ref."""
+        return np.asarray(rad_per_s, dtype=float) * self.time
+
+    def station(self, metres: ArrayLike) -> FloatArray:
+        """Stations along the span in metres as ξ = x / L."""
+        return np.asarray(metres, dtype=float) / self.length
+
+    def displacement(self, metres: ArrayLike) -> FloatArray:
+        """Displacements in metres as dimensionless ones: W / L (the inverse of :meth:`metres`)."""
+        return np.asarray(metres, dtype=float) / self.length
+
+    def velocity(self, metres_per_second: ArrayLike) -> FloatArray:
+        """Velocities in m/s as dimensionless ones: v t_ref / L."""
+        return np.asarray(metres_per_second, dtype=float) * self.time / self.length
+
+    def rigidity_ratio(self, newton_metres2: ArrayLike) -> FloatArray:
+        """Bending rigidities EI [N m²] over the reference EI_ref."""
+        return np.asarray(newton_metres2, dtype=float) / self.rigidity
+
+    def mass_ratio(self, kg_per_metre: ArrayLike) -> FloatArray:
+        """Masses per length [kg/m] over the reference m_ref."""
+        return np.asarray(kg_per_metre, dtype=float) / self.mass
+
     def seconds(self, tau: ArrayLike) -> FloatArray:
         return np.asarray(tau, dtype=float) * self.time
 

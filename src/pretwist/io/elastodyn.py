@@ -423,10 +423,10 @@ def blade_beam(blade: BladeFile, length: float, *, twist: bool = True, field: st
     xi[0], xi[-1] = 0.0, 1.0
     theta = np.deg2rad(blade.twist_deg) if twist else np.zeros_like(xi)
     beam = Beam.principal(
-        B1={"xi": xi, "value": flap / scaling.rigidity},
-        B2={"xi": xi, "value": edge / scaling.rigidity},
+        B1={"xi": xi, "value": scaling.rigidity_ratio(flap)},
+        B2={"xi": xi, "value": scaling.rigidity_ratio(edge)},
         twist={"xi": xi, "value": theta},
-        M={"xi": xi, "value": mass / scaling.mass},
+        M={"xi": xi, "value": scaling.mass_ratio(mass)},
     )
     return beam.with_scaling(scaling), scaling
 

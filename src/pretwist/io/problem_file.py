@@ -316,7 +316,7 @@ def _parse_end_masses(table: Mapping[str, Any], scaling: Scaling | None) -> list
                 raise InvalidInputError(f"{where}.at", at, 'an end: "root" or "tip" (or a number)')
             at = _END_NAMES[at]
         elif scaling is not None and isinstance(at, int | float) and not isinstance(at, bool):
-            at = at / scaling.length if at != 0 else 0.0
+            at = float(scaling.station(at)) if at != 0 else 0.0
             at = 1.0 if abs(at - 1.0) < 1e-12 else at
         values = {}
         for key in ("mass", "inertia", "inertia_W", "inertia_V"):
@@ -360,7 +360,7 @@ def _parse_rotation(table: Mapping[str, Any], scaling: Scaling | None) -> Rotati
     speed = values.get("speed", 0.0)
     hub = values.get("hub_radius", 0.0)
     if scaling is not None:  # SI: rad/s or rpm, and metres
-        speed = scaling.eta(values["rpm"]) if "rpm" in values else speed * scaling.time
+        speed = scaling.eta(values["rpm"]) if "rpm" in values else float(scaling.omega(speed))
         hub = scaling.hub_radius(hub)
     for key, value in (("rpm" if "rpm" in values else "speed", values.get("rpm", values.get("speed", 0.0))),
                        ("hub_radius", values.get("hub_radius", 0.0))):  # fmt: skip

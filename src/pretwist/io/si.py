@@ -480,7 +480,7 @@ def _input_factor(kind: str, i: int, scaling: Scaling) -> float:
     """F_i: a slope (rad) or a displacement (m); F*_i: a moment (N m) or a shear (N) (the table's kinds)."""
     rotation = BOUNDARY_QUANTITIES[i - 1].kind is QuantityKind.ROTATION
     if kind == "F":
-        return 1.0 if rotation else 1.0 / scaling.length
+        return 1.0 if rotation else float(scaling.displacement(1.0))
     return float(scaling.moment(1.0)) if rotation else float(scaling.force(1.0))
 
 
@@ -518,7 +518,7 @@ def _loads(table: Mapping[str, Any], section: str, scaling: Scaling, variables: 
                 at = _positive(p["at"], f"{where}.at") if p["at"] != 0 else 0.0
                 if at > scaling.length * (1 + 1e-12):
                     raise InvalidInputError(f"{where}.at", p["at"], f"a station in metres, 0 to {scaling.length:g}")
-                p["at"] = min(at / scaling.length, 1.0)
+                p["at"] = min(float(scaling.station(at)), 1.0)
             for name in ("P", "Q"):
                 if name in p:
                     p[name] = _rewrite(p[name], f"{where}.{name}", scaling, float(scaling.force(1.0)), variables[1:])
@@ -552,10 +552,10 @@ def si_sections(data: Mapping[str, Any], scaling: Scaling) -> dict[str, Any]:
             if isinstance(value, bool) or not isinstance(value, int | float) or not 0 <= value < math.inf:
                 raise InvalidInputError(f"harmonic.{key}", value, "a finite excitation frequency >= 0")
             omega = float(value) * (2 * math.pi if key == "frequency_hz" else 1.0)
-            if not omega * scaling.time <= MAX_SQUARABLE:  # the solvers square it
+            if not float(scaling.omega(omega)) <= MAX_SQUARABLE:  # the solvers square it
                 allowed = f"an excitation frequency up to {MAX_SQUARABLE:g} in the problem's time unit (its square)"
                 raise InvalidInputError(f"harmonic.{key}", value, allowed)
-            converted["omega"] = omega * scaling.time
+            converted["omega"] = float(scaling.omega(omega))
         out["harmonic"] = converted
     if "initial" in data:
         table = data["initial"]
@@ -564,7 +564,8 @@ def si_sections(data: Mapping[str, Any], scaling: Scaling) -> dict[str, Any]:
         _known(table, _SI_INITIAL_KEYS, "initial")
         initial = {}
         for name, value in table.items():
-            factor = scaling.time / scaling.length if name.endswith("_rate") else 1.0 / scaling.length
+            rate = name.endswith("_rate")
+            factor = float(scaling.velocity(1.0) if rate else scaling.displacement(1.0))
             initial[name] = _rewrite(value, f"initial.{name}", scaling, factor, ("x",))
         out["initial"] = initial
     return out

@@ -18,7 +18,7 @@ from ..errors import InvalidInputError
 from ..io.output import write_atomically
 from ..responses.transient import Transient
 from ..solvers.frequencies import Modes
-from ..units import Scaling
+from ..units import Scaling, rpm_to_hertz
 
 __all__ = ["plot_modes", "plot_response", "plot_frf", "plot_fig2", "plot_fig3"]
 
@@ -212,7 +212,7 @@ _LINE_LABEL_SIZE = 7.0  # points
 def _excitation(n: int, speed: np.ndarray, si: bool) -> np.ndarray:
     """The line nP at ``speed``: n·rpm/60 Hz, or Λ = n·η (both are rad per τ); ``n * speed`` first,
     so that a sample on a crossing gives the mode's frequency exactly."""
-    return np.asarray(n * speed / 60.0 if si else n * speed, dtype=float)
+    return np.asarray(rpm_to_hertz(n * speed) if si else n * speed, dtype=float)
 
 
 def _harmonics_needed(highest: float, one_p: float) -> int:
@@ -242,7 +242,7 @@ def _campbell_crossings(
                 a, b = float(speeds[k]), float(speeds[k + 1])
                 at.append(min(max(a + (b - a) * float(g[k] / (g[k] - g[k + 1])), a), b))
             found += [
-                CampbellCrossing(str(label), n, s, float(n * s / 60.0 if si else n * s))
+                CampbellCrossing(str(label), n, s, float(rpm_to_hertz(n * s) if si else n * s))
                 for s in sorted(at) if 0.0 < s <= top
             ]  # fmt: skip
     return found
