@@ -235,7 +235,7 @@ def test_wittrick_williams_count_confirms_no_missed_mode(beam_name, request):
 def galerkin_eigenvalues(beam, ends, edges, p, count):
     """Plain Galerkin eigenvalues at a fixed discretisation, by the inverse pencil M x = mu K x
     (the direct K x = lambda M x has an eps*lambda_max floor of ~2e-6 here at p = 18)."""
-    K, M, _ = assemble(SampledBeam.of(beam, Discretisation(np.asarray(edges, float), p)), ends)
+    K, M, _ = assemble(SampledBeam.of(beam, Discretisation(np.asarray(edges, float), p), ends))
     if scipy.sparse.issparse(K):  # many elements are assembled sparse
         K, M = K.toarray(), M.toarray()
     return 1.0 / scipy.linalg.eigh(M, K, eigvals_only=True)[::-1][:count]

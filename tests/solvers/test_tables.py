@@ -112,7 +112,7 @@ def test_sturm_count_finds_a_mode_that_is_missing() -> None:
     beam = nrel_beam("linear")
     edges = np.array([0.0, *beam.breakpoints, 1.0])
     disc = Discretisation(edges, 11)
-    K, M, free = assemble(SampledBeam.of(beam, disc), CANTILEVER)
+    K, M, free = assemble(SampledBeam.of(beam, disc, CANTILEVER))
     assert scipy.sparse.issparse(K)  # 48 elements: the sparse path
     modes = natural_frequencies(beam, CANTILEVER, 6)
     freq, error = modes.frequencies, modes.error_estimate

@@ -257,12 +257,12 @@ def _shared_model(
     disc, step, sigma = shapes.disc, shapes.step, eigen_shift(top)
     # relative dofs on clusters of short elements (close table stations), as the solve that chose
     # the model used: they keep K conditioned; shapes and masses are read in the nodal basis
-    base, peak = SampledBeam.of(still, disc, relative=True), SampledBeam.of(top, disc, relative=True)
-    K0, M, free = assemble(base, ends)
-    Kt, _, _ = assemble(peak, ends)
+    base, peak = SampledBeam.of(still, disc, ends, relative=True), SampledBeam.of(top, disc, ends, relative=True)
+    K0, M, free = assemble(base)
+    Kt, _, _ = assemble(peak)
     change = Kt - K0
-    nodal = SampledBeam.of(still, disc) if base.is_relative else base
-    nodal_mass, nodal_free = assemble(nodal, ends)[1:] if base.is_relative else (M, free)
+    nodal = SampledBeam.of(still, disc, ends) if base.is_relative else base
+    nodal_mass, nodal_free = assemble(nodal)[1:] if base.is_relative else (M, free)
     mass_matrix = full_mass(nodal_mass, nodal_free, disc.size)
     points = np.concatenate([g.points.ravel() for g in nodal.groups])
     weights = np.concatenate([g.weights.ravel() for g in nodal.groups])
@@ -283,8 +283,8 @@ def _shared_model(
         fraction = (speed / top_speed) ** 2 if top_speed > 0 else 0.0
         sampled = base.blended(peak, fraction)
         K = K0 + fraction * change
-        lam, full = stable_modes(rotating(speed), sampled, ends, K, M, free, count, sigma, 0)
-        freq, error, _, _, floor = nested_estimate(sampled, ends, full, lam, step, sigma, 0)
+        lam, full = stable_modes(rotating(speed), sampled, K, M, free, count, sigma, 0)
+        freq, error, _, _, floor = nested_estimate(sampled, full, lam, step, sigma, 0)
         if np.any(error > np.maximum(tolerance * freq, 2 * floor)) or sturm_missed(K, M, freq, error):
             raise _ModelTooCoarseError
         full = sampled.to_nodal(full)

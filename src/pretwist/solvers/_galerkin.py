@@ -207,10 +207,12 @@ class SampledBeam:
     #: with ``relative``: each node's anchor node and its dofs' scales (see :func:`node_anchors`)
     anchor: IntArray | None = None
     node_scale: FloatArray | None = None
+    #: the ends the model is solved with: their springs join the end terms (:meth:`point_terms`)
+    ends: Ends | None = None
 
     @classmethod
-    def of(cls, beam: Beam, disc: Discretisation, *, relative: bool = False) -> SampledBeam:
-        """The sampling of ``beam`` on ``disc``.  With ``relative`` the nodes of clusters of short
+    def of(cls, beam: Beam, disc: Discretisation, ends: Ends | None = None, *, relative: bool = False) -> SampledBeam:
+        """The sampling of ``beam`` with ``ends`` on ``disc``.  With ``relative`` the nodes of clusters of short
         elements carry dofs relative to an anchor node (:func:`node_anchors`): the coefficient
         vectors are then in that basis, and :meth:`to_nodal` turns them into nodal ones."""
         q = disc.p + _EXTRA_POINTS
@@ -264,11 +266,13 @@ class SampledBeam:
                 )
             )
         end_stiffness, end_mass = operator.end_terms()
-        return cls(disc, tuple(groups), end_stiffness, end_mass, anchor, scale)
+        return cls(disc, tuple(groups), end_stiffness, end_mass, anchor, scale, ends)
 
-    def point_terms(self, ends: Ends) -> PointTerms:
-        """The boundary terms of this sampling with ``ends``: its end bodies' terms with the springs."""
-        return PointTerms.of(ends, self.end_stiffness, self.end_mass)
+    def point_terms(self) -> PointTerms:
+        """The boundary terms of this model: its end bodies' terms with the springs of its ends."""
+        if self.ends is None:
+            raise ValueError("a sampling without ends has no boundary terms: SampledBeam.of(beam, disc, ends)")
+        return PointTerms.of(self.ends, self.end_stiffness, self.end_mass)
 
     @property
     def is_relative(self) -> bool:
@@ -502,7 +506,7 @@ def _element_blocks(group: ElementGroup) -> tuple[FloatArray, FloatArray]:
     return blocks(stiffness_terms(c)), blocks(mass_terms(c))
 
 
-def assemble(sampled: SampledBeam, ends: Ends) -> tuple[Matrix, Matrix, IntArray]:
+def assemble(sampled: SampledBeam) -> tuple[Matrix, Matrix, IntArray]:
     """Stiffness and mass matrices restricted to the unconstrained degrees of freedom.
 
     Returns ``(K, M, free)`` with ``free`` the kept global indices.  The
@@ -516,7 +520,7 @@ def assemble(sampled: SampledBeam, ends: Ends) -> tuple[Matrix, Matrix, IntArray
     n = disc.size
     boundary = disc.boundary_dofs()
     keep = np.ones(n, dtype=bool)
-    terms = sampled.point_terms(ends)
+    terms = sampled.point_terms()
     keep[boundary[terms.held]] = False
     free = np.nonzero(keep)[0]
     sparse = disc.elements > SPARSE_ELEMENTS
@@ -603,7 +607,7 @@ def _weighted_gram(a: FloatArray, weight: FloatArray, b: FloatArray) -> FloatArr
     return np.asarray(left @ b.transpose(1, 0, 2).reshape(n, -1).T)
 
 
-def projected_matrices(sampled: SampledBeam, ends: Ends, vectors: FloatArray) -> tuple[FloatArray, FloatArray]:
+def projected_matrices(sampled: SampledBeam, vectors: FloatArray) -> tuple[FloatArray, FloatArray]:
     """Xᵀ K X and Xᵀ M X for the rows X of ``vectors`` (n, size), with energies summed by quadrature.
 
     The projected stiffness (G X)ᵀ B (G X) + … + Σ β qqᵀ is summed from the
@@ -630,5 +634,5 @@ def projected_matrices(sampled: SampledBeam, ends: Ends, vectors: FloatArray) ->
         for coefficient, a, b in kinetic:
             mass += _weighted_gram(fields[a], w * coefficient, fields[b])
     # the point terms on the boundary quantities: springs, end bodies (their Σ qᵢ² terms, Eq. 44)
-    terms, q = sampled.point_terms(ends), vectors[:, disc.boundary_dofs()]
+    terms, q = sampled.point_terms(), vectors[:, disc.boundary_dofs()]
     return stiffness + terms.strain(q, q), mass + terms.kinetic(q, q)

@@ -116,13 +116,13 @@ def galerkin_modes(
                 "--tolerance 1e-8)" + ("" if elements <= SPARSE_ELEMENTS else ", or GalerkinSolver(max_unknowns=...)")
             )
         # relative dofs on clusters of short elements (close table stations) keep K conditioned
-        sampled = SampledBeam.of(beam, disc, relative=True)
-        K, M, free = assemble(sampled, ends)
+        sampled = SampledBeam.of(beam, disc, ends, relative=True)
+        K, M, free = assemble(sampled)
         if K.shape[0] < count + 4:
             p_low += step
             continue
-        lam1, full1 = stable_modes(beam, sampled, ends, K, M, free, count, sigma, n_rigid)
-        freq1, difference, last, before, floor = nested_estimate(sampled, ends, full1, lam1, step, sigma, n_rigid)
+        lam1, full1 = stable_modes(beam, sampled, K, M, free, count, sigma, n_rigid)
+        freq1, difference, last, before, floor = nested_estimate(sampled, full1, lam1, step, sigma, n_rigid)
         if np.all(difference[n_rigid:] <= np.maximum(tolerance * freq1, 2 * floor)[n_rigid:]):
             # converged to the round-off floor; a floor above the tolerance is no answer to it
             over = (difference > tolerance * np.maximum(freq1, np.finfo(float).tiny))[n_rigid:]
@@ -159,7 +159,7 @@ def galerkin_modes(
     freq1[:n_rigid] = 0.0
     error = np.where(np.arange(count) < n_rigid, 0.0, difference)
     if sampled.is_relative:  # the mass matrix in the nodal basis too
-        _, M, free = assemble(SampledBeam.of(beam, disc), ends)
+        _, M, free = assemble(SampledBeam.of(beam, disc, ends))
     mass = full_mass(M, free, disc.size)
     full = _normalise(full, mass, n_rigid)
     full = canonical_degenerate(full, freq1, error, mass, disc, n_rigid)
@@ -185,7 +185,7 @@ _MAX_BISECTED = 64
 
 
 def nested_estimate(
-    sampled: SampledBeam, ends: Ends, full: FloatArray, lam: FloatArray, step: int, sigma: float, n_rigid: int
+    sampled: SampledBeam, full: FloatArray, lam: FloatArray, step: int, sigma: float, n_rigid: int
 ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
     """Λ of the degree-p model's modes (rows ``full``, eigenvalues ``lam``) and each one's error estimate.
 
@@ -195,8 +195,8 @@ def nested_estimate(
     differences and the floor.
     """
     p1 = sampled.disc.p
-    lam_mid = _truncated_ritz(sampled, ends, full, lam, p1 - step, sigma, n_rigid)
-    lam_low = _truncated_ritz(sampled, ends, full, lam, p1 - 2 * step, sigma, n_rigid)
+    lam_mid = _truncated_ritz(sampled, full, lam, p1 - step, sigma, n_rigid)
+    lam_low = _truncated_ritz(sampled, full, lam, p1 - 2 * step, sigma, n_rigid)
     freq = _frequencies(lam)
     last = np.abs(freq - _frequencies(lam_mid))
     before = np.abs(_frequencies(lam_mid) - _frequencies(lam_low))
@@ -364,7 +364,6 @@ def _inverse_pencil(K: Matrix, M: Matrix, count: int, sigma: float) -> tuple[Flo
 
 def _refined_modes(
     sampled: SampledBeam,
-    ends: Ends,
     K: Matrix,
     M: Matrix,
     free: NDArray[np.int_],
@@ -380,11 +379,11 @@ def _refined_modes(
     lam, vec = _eig(K, M, count, sigma, sampled.softening())
     full = np.zeros((count, sampled.disc.size))
     full[:, free] = vec.T
-    return _quadrature_refined(sampled, ends, full, lam, sigma, n_rigid)
+    return _quadrature_refined(sampled, full, lam, sigma, n_rigid)
 
 
 def _truncated_ritz(
-    sampled: SampledBeam, ends: Ends, full: FloatArray, lam: FloatArray, p: int, sigma: float, n_rigid: int
+    sampled: SampledBeam, full: FloatArray, lam: FloatArray, p: int, sigma: float, n_rigid: int
 ) -> FloatArray:
     """Ritz values, in the nested degree-``p`` model, of the finer model's vectors truncated to it.
 
@@ -400,12 +399,12 @@ def _truncated_ritz(
     for plane in (0, 1):
         keep[disc.element_dofs(plane)[:, : p + 1].ravel()] = True
     truncated = np.where(keep[None, :], full, 0.0)
-    values, _ = _quadrature_refined(sampled, ends, truncated, lam.copy(), sigma, n_rigid)
+    values, _ = _quadrature_refined(sampled, truncated, lam.copy(), sigma, n_rigid)
     return values
 
 
 def _quadrature_refined(
-    sampled: SampledBeam, ends: Ends, full: FloatArray, lam: FloatArray, sigma: float, n_rigid: int
+    sampled: SampledBeam, full: FloatArray, lam: FloatArray, sigma: float, n_rigid: int
 ) -> tuple[FloatArray, FloatArray]:
     """The elastic pairs (rows ``full``, in the numbering of the discretisation) refined by
     a quadrature Rayleigh–Ritz step within groups of close eigenvalues."""
@@ -416,21 +415,19 @@ def _quadrature_refined(
     # slow elastic ones), a second pass re-splits it by λ so each eigenproblem stays narrow
     lam[elastic], full[elastic], wide = _rayleigh_ritz(
         sampled,
-        ends,
         full[elastic],
         lam[elastic],
         lambda a, b: b + sigma <= (1 + 1e-3) * (a + sigma) or b <= 1.01 * a,
     )
     if wide:
         lam[elastic], full[elastic], _ = _rayleigh_ritz(
-            sampled, ends, full[elastic], lam[elastic], lambda a, b: b <= 1.01 * a
+            sampled, full[elastic], lam[elastic], lambda a, b: b <= 1.01 * a
         )
     return lam, full
 
 
 def _rayleigh_ritz(
     sampled: SampledBeam,
-    ends: Ends,
     vectors: FloatArray,
     lam: FloatArray,
     close: Callable[[float, float], bool],
@@ -443,7 +440,7 @@ def _rayleigh_ritz(
     second order in the vectors' small errors, while one dense eigensolve over
     λ from 1e-8 to 1e3 would carry an absolute error ε·1e3.
     """
-    stiffness, mass = projected_matrices(sampled, ends, vectors)
+    stiffness, mass = projected_matrices(sampled, vectors)
     lam = lam.copy()
     vectors = vectors.copy()
     wide = False
@@ -469,7 +466,6 @@ def _rayleigh_ritz(
 def stable_modes(
     beam: Beam,
     sampled: SampledBeam,
-    ends: Ends,
     K: Matrix,
     M: Matrix,
     free: NDArray[np.int_],
@@ -480,7 +476,7 @@ def stable_modes(
     """:func:`_refined_modes` of the model of ``beam``, or UnstableError where its operator is
     indefinite (an elastic Λ² < 0), however far below zero."""
     try:
-        lam, full = _refined_modes(sampled, ends, K, M, free, count, sigma, n_rigid)
+        lam, full = _refined_modes(sampled, K, M, free, count, sigma, n_rigid)
     except _IndefinitePencilError as exc:
         _raise_unstable(beam, f"Lambda^2 < {-exc.shift:.6g}")
     _refuse_unstable(beam, lam[n_rigid:])
