@@ -69,7 +69,12 @@ def test_every_tagged_figure_of_the_prose_equals_its_result() -> None:
 
 def test_the_prose_quotes_no_untagged_timing_or_ratio() -> None:
     """A time, size or ratio outside the block carries its source, or is one of NOT_RESULTS."""
-    head, _, tail = figures.split(_readme())
+    assert _untagged(_readme()) == []
+
+
+def _untagged(text: str) -> list[str]:
+    """The times, sizes and ratios outside a page's block that carry no source and are no NOT_RESULTS."""
+    head, _, tail = figures.split(text)
     loose = []
     for part in (head, tail):
         for m in FIGURE.finditer(part):
@@ -78,7 +83,7 @@ def test_the_prose_quotes_no_untagged_timing_or_ratio() -> None:
             around = part[max(0, m.start() - 40) : m.end() + 40].replace("\n", " ")
             if not any(phrase in around and m.group(0) in phrase for phrase in NOT_RESULTS):
                 loose.append(around)
-    assert loose == []
+    return loose
 
 
 def test_figures_round_as_printed() -> None:
@@ -174,16 +179,7 @@ def test_the_front_page_block_is_the_ratio_table_of_the_committed_results() -> N
 
 
 def test_the_front_page_quotes_no_untagged_timing_or_ratio() -> None:
-    head, _, tail = figures.split(FRONT.read_text(encoding="utf-8"))
-    loose = []
-    for part in (head, tail):
-        for m in FIGURE.finditer(part):
-            if part.startswith("<!-- bench:", m.end()):
-                continue
-            around = part[max(0, m.start() - 40) : m.end() + 40].replace("\n", " ")
-            if not any(phrase in around and m.group(0) in phrase for phrase in NOT_RESULTS):
-                loose.append(around)
-    assert loose == []
+    assert _untagged(FRONT.read_text(encoding="utf-8")) == []
 
 
 def test_the_front_page_is_a_front_page() -> None:

@@ -52,7 +52,8 @@ def test_both_eigen_solvers_see_the_point_term(method: str, request: pytest.Fixt
     assert abs(moved.frequencies[0] - bare.frequencies[0]) > 0.1 * bare.frequencies[0]  # it did move (flap 1)
     tolerance = moved.error_estimate + reference.error_estimate + 1e-13 * reference.frequencies
     assert np.all(np.abs(moved.frequencies - reference.frequencies) <= tolerance)
-    np.testing.assert_allclose(moved.shapes(XI).W, reference.shapes(XI).W, atol=1e-9)
+    # the same model either way (measured: identical for Galerkin, 5e-12 for the transfer states)
+    np.testing.assert_allclose(moved.shapes(XI).W, reference.shapes(XI).W, atol=1e-10)
 
 
 @pytest.mark.parametrize("method", ["direct", "modal"])
@@ -74,4 +75,5 @@ def test_the_transient_and_its_static_point_shapes_see_the_point_term(request: p
     request.getfixturevalue("tip_spring_in_the_operator")
     moved = transient_response(BEAM, FREE, excitation, tau, modes=16, damping=0.01)
     (w, _), (w_ref, _) = moved.displacements(XI), reference.displacements(XI)
-    assert np.max(np.abs(w - w_ref)) <= 1e-9 * float(np.max(np.abs(w_ref)))
+    # the same Galerkin modes and static shapes either way: equal to round-off (measured: identical)
+    assert np.max(np.abs(w - w_ref)) <= 1e-12 * float(np.max(np.abs(w_ref)))
