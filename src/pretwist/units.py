@@ -83,7 +83,7 @@ class Scaling:
 
     def hertz(self, frequency: ArrayLike) -> FloatArray:
         """Dimensionless frequencies Λ in Hz: Λ / (2π t_ref)."""
-        return np.asarray(frequency, dtype=float) / (2 * math.pi * self.time)
+        return np.asarray(frequency, dtype=np.float64) / (2 * math.pi * self.time)
 
     def frequency(self, hertz: ArrayLike) -> FloatArray:
         """Frequencies in Hz as dimensionless Λ (or ϖ): 2π f t_ref, the inverse of :meth:`hertz`.
@@ -92,40 +92,40 @@ class Scaling:
         >>> bool(np.isclose(s.hertz(s.frequency(3.5)), 3.5))
         True
         """
-        return np.asarray(hertz, dtype=float) * (2 * math.pi * self.time)
+        return np.asarray(hertz, dtype=np.float64) * (2 * math.pi * self.time)
 
     def omega(self, rad_per_s: ArrayLike) -> FloatArray:
         """Angular frequencies or rotor speeds in rad/s as dimensionless ones: ω t_ref."""
-        return np.asarray(rad_per_s, dtype=float) * self.time
+        return np.asarray(rad_per_s, dtype=np.float64) * self.time
 
     def station(self, metres: ArrayLike) -> FloatArray:
         """Stations along the span in metres as ξ = x / L."""
-        return np.asarray(metres, dtype=float) / self.length
+        return np.asarray(metres, dtype=np.float64) / self.length
 
     def displacement(self, metres: ArrayLike) -> FloatArray:
         """Displacements in metres as dimensionless ones: W / L (the inverse of :meth:`metres`)."""
-        return np.asarray(metres, dtype=float) / self.length
+        return np.asarray(metres, dtype=np.float64) / self.length
 
     def velocity(self, metres_per_second: ArrayLike) -> FloatArray:
         """Velocities in m/s as dimensionless ones: v t_ref / L."""
-        return np.asarray(metres_per_second, dtype=float) * self.time / self.length
+        return np.asarray(metres_per_second, dtype=np.float64) * self.time / self.length
 
     def rigidity_ratio(self, newton_metres2: ArrayLike) -> FloatArray:
         """Bending rigidities EI [N m²] over the reference EI_ref."""
-        return np.asarray(newton_metres2, dtype=float) / self.rigidity
+        return np.asarray(newton_metres2, dtype=np.float64) / self.rigidity
 
     def mass_ratio(self, kg_per_metre: ArrayLike) -> FloatArray:
         """Masses per length [kg/m] over the reference m_ref."""
-        return np.asarray(kg_per_metre, dtype=float) / self.mass
+        return np.asarray(kg_per_metre, dtype=np.float64) / self.mass
 
     def seconds(self, tau: ArrayLike) -> FloatArray:
-        return np.asarray(tau, dtype=float) * self.time
+        return np.asarray(tau, dtype=np.float64) * self.time
 
     def tau(self, seconds: ArrayLike) -> FloatArray:
-        return np.asarray(seconds, dtype=float) / self.time
+        return np.asarray(seconds, dtype=np.float64) / self.time
 
     def metres(self, displacement: ArrayLike) -> FloatArray:
-        return np.asarray(displacement, dtype=float) * self.length
+        return np.asarray(displacement, dtype=np.float64) * self.length
 
     # --- SI quantities to the paper's dimensionless ones ----------------------------------
 
@@ -139,19 +139,19 @@ class Scaling:
 
     def force(self, f: ArrayLike) -> FloatArray:
         """A point force or shear [N]: f L² / EI_ref."""
-        return np.asarray(f, dtype=float) * self.length**2 / self.rigidity
+        return np.asarray(f, dtype=np.float64) * self.length**2 / self.rigidity
 
     def moment(self, m: ArrayLike) -> FloatArray:
         """An end moment [N m]: m L / EI_ref."""
-        return np.asarray(m, dtype=float) * self.length / self.rigidity
+        return np.asarray(m, dtype=np.float64) * self.length / self.rigidity
 
     def distributed_load(self, p: ArrayLike) -> FloatArray:
         """A load per length [N/m]: p L³ / EI_ref."""
-        return np.asarray(p, dtype=float) * self.length**3 / self.rigidity
+        return np.asarray(p, dtype=np.float64) * self.length**3 / self.rigidity
 
     def foundation(self, k: ArrayLike) -> FloatArray:
         """A foundation stiffness per length [N/m²]: k L⁴ / EI_ref."""
-        return np.asarray(k, dtype=float) * self.length**4 / self.rigidity
+        return np.asarray(k, dtype=np.float64) * self.length**4 / self.rigidity
 
     # --- the operating condition and end masses ---------------------------------------------
 
@@ -255,7 +255,7 @@ def rpm_to_hertz(rpm: ArrayLike) -> FloatArray:
     >>> float(rpm_to_hertz(12.1))
     0.20166666666666666
     """
-    return np.asarray(rpm, dtype=float) / 60.0
+    return np.asarray(rpm, dtype=np.float64) / 60.0
 
 
 def rpm_to_rad_per_s(rpm: ArrayLike) -> FloatArray:
@@ -276,4 +276,4 @@ def rpm_to_rad_per_s(rpm: ArrayLike) -> FloatArray:
     >>> round(float(rpm_to_rad_per_s(60.0)), 10)
     6.2831853072
     """
-    return np.asarray(rpm, dtype=float) * (2 * math.pi / 60.0)
+    return np.asarray(rpm, dtype=np.float64) * (2 * math.pi / 60.0)

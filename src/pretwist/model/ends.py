@@ -348,7 +348,7 @@ class Ends:
     @property
     def gamma2(self) -> FloatArray:
         """γi2 = 1/(1 + βi), exactly 0 for β = ∞; shape (8,)."""
-        b = np.array(self.beta)
+        b = np.array(self.beta, dtype=np.float64)
         return 1.0 / (1.0 + b)
 
     @property
