@@ -8,6 +8,7 @@ import scipy.linalg
 import scipy.sparse
 
 from pretwist import Beam, Ends, InvalidInputError, natural_frequencies
+from pretwist.model.structure import Structure
 from pretwist.solvers._galerkin import Discretisation, SampledBeam, assemble
 from pretwist.solvers.transfer import count_below
 from reference.uniform_reference import plane_frequencies
@@ -228,14 +229,14 @@ def test_wittrick_williams_count_confirms_no_missed_mode(beam_name, request):
     modes = natural_frequencies(beam, SPRINGS, 10)
     f = modes.frequencies
     between = np.concatenate([[0.5 * f[0]], 0.5 * (f[:-1] + f[1:]), [f[-1] * 1.001]])
-    counts = [count_below(beam, SPRINGS, x) for x in between]
+    counts = [count_below(Structure(beam, SPRINGS), x) for x in between]
     assert counts == list(range(11))
 
 
 def galerkin_eigenvalues(beam, ends, edges, p, count):
     """Plain Galerkin eigenvalues at a fixed discretisation, by the inverse pencil M x = mu K x
     (the direct K x = lambda M x has an eps*lambda_max floor of ~2e-6 here at p = 18)."""
-    K, M, _ = assemble(SampledBeam.of(beam, Discretisation(np.asarray(edges, float), p), ends))
+    K, M, _ = assemble(SampledBeam.of(Structure(beam, ends), Discretisation(np.asarray(edges, float), p)))
     if scipy.sparse.issparse(K):  # many elements are assembled sparse
         K, M = K.toarray(), M.toarray()
     return 1.0 / scipy.linalg.eigh(M, K, eigvals_only=True)[::-1][:count]

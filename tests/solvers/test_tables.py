@@ -17,6 +17,7 @@ import scipy.sparse
 from conftest import assert_cli_rejects
 from nrel_blade import dimensionless, nrel_columns, resampled
 from pretwist import Beam, Ends, InvalidInputError, natural_frequencies, shifting_functions
+from pretwist.model.structure import Structure
 from pretwist.solvers._galerkin import Discretisation, SampledBeam, assemble
 from pretwist.solvers._galerkin_modes import sturm_missed as _sturm_missed
 from reference.shooting_reference import refine_roots, static_states
@@ -112,7 +113,7 @@ def test_sturm_count_finds_a_mode_that_is_missing() -> None:
     beam = nrel_beam("linear")
     edges = np.array([0.0, *beam.breakpoints, 1.0])
     disc = Discretisation(edges, 11)
-    K, M, free = assemble(SampledBeam.of(beam, disc, CANTILEVER))
+    K, M, free = assemble(SampledBeam.of(Structure(beam, CANTILEVER), disc))
     assert scipy.sparse.issparse(K)  # 48 elements: the sparse path
     modes = natural_frequencies(beam, CANTILEVER, 6)
     freq, error = modes.frequencies, modes.error_estimate

@@ -35,7 +35,7 @@ Adding a term here changes every solver at once: the Winkler foundation
 :class:`Coefficients`.  The closed forms (A9)–(A13) of :mod:`pretwist.solvers.statics`
 hold for T = 0 and k = 0 (:attr:`BeamOperator.is_classical`); otherwise the
 static solutions come from the general boundary-value path of
-:func:`pretwist.solvers.transfer.static_states`.
+:func:`pretwist.solvers._collocation.static_states`.
 """
 
 from __future__ import annotations

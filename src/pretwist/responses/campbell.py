@@ -40,8 +40,8 @@ from ..defaults import MODE_TOLERANCE
 from ..errors import InvalidInputError
 from ..model.beam import Beam
 from ..model.ends import Ends
-from ..model.operator import BeamOperator
 from ..model.rotation import MAX_SPEED, Rotation
+from ..model.structure import Structure
 from ..solvers._galerkin import SampledBeam, assemble
 from ..solvers.identification import mode_labels, quadrature_flap_fractions
 from ..solvers.modes import ModalQuadrature
@@ -248,20 +248,20 @@ def _shared_model(
     )
     from ..solvers.frequencies import natural_frequencies
 
-    top, still = rotating(top_speed), rotating(0.0)
-    if BeamOperator.of(top).rigid_count(ends) or BeamOperator.of(still).rigid_count(ends):
+    top, still = Structure(rotating(top_speed), ends), Structure(rotating(0.0), ends)
+    if top.rigid_count or still.rigid_count:
         return None
-    shapes = natural_frequencies(top, ends, count, tolerance=tolerance)._shapes
+    shapes = natural_frequencies(top.beam, ends, count, tolerance=tolerance)._shapes
     if not isinstance(shapes, GalerkinShapes):  # (a Sylvester recount truncated a larger solve)
         return None
-    disc, step, sigma = shapes.disc, shapes.step, eigen_shift(top)
+    disc, step, sigma = shapes.disc, shapes.step, eigen_shift(top.beam)
     # relative dofs on clusters of short elements (close table stations), as the solve that chose
     # the model used: they keep K conditioned; shapes and masses are read in the nodal basis
-    base, peak = SampledBeam.of(still, disc, ends, relative=True), SampledBeam.of(top, disc, ends, relative=True)
+    base, peak = SampledBeam.of(still, disc, relative=True), SampledBeam.of(top, disc, relative=True)
     K0, M, free = assemble(base)
     Kt, _, _ = assemble(peak)
     change = Kt - K0
-    nodal = SampledBeam.of(still, disc, ends) if base.is_relative else base
+    nodal = SampledBeam.of(still, disc) if base.is_relative else base
     nodal_mass, nodal_free = assemble(nodal)[1:] if base.is_relative else (M, free)
     mass_matrix = full_mass(nodal_mass, nodal_free, disc.size)
     points = np.concatenate([g.points.ravel() for g in nodal.groups])

@@ -21,10 +21,11 @@ and W = Ŵ sin ϖτ, the paper's amplitude.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -36,23 +37,21 @@ from ..errors import ConvergenceError, InvalidInputError, ResonanceError, check_
 from ..model.beam import Beam
 from ..model.ends import Ends, end_quantities
 from ..model.excitation import HarmonicLoads
-from ..model.operator import STATE_INDEX, BeamOperator
+from ..model.operator import STATE_INDEX
+from ..model.structure import Structure
 from ..solvers.frequencies import MAX_MODES, EigenSolver, Modes, natural_frequencies
 from ..solvers.modes import ModalQuadrature
 from ..solvers.statics import check_statically_determinate, shifting_functions
 from ..units import Scaling
 from .damping import FamilyDamping, is_damped, modal_damping
 
+if TYPE_CHECKING:
+    from ..solvers._collocation import CollocationModel
+
 __all__ = ["HarmonicResponse", "harmonic_response", "frequency_response"]
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
-
-
-
-
-
-
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -204,34 +203,44 @@ def harmonic_response(
     0.3125
     """
     omega = _check_omega(omega)
-    direct = method == "direct"
-    floor, name = (DIRECT_FLOOR, "the direct solver") if direct else (PROJECTION_FLOOR, "the modal series")
+    if method not in ("direct", "modal"):
+        raise InvalidInputError("method", method, "'direct' or 'modal'")
+    floor, name = (DIRECT_FLOOR, "the direct solver") if method == "direct" else (PROJECTION_FLOOR, "the modal series")
     tolerance = check_tolerance(tolerance, floor, name)
+    structure = Structure(beam, ends)  # the ends' terms, once, for every guard and solve below
     boundary = loads.boundary_amplitudes(ends)
     if np.any(boundary != 0):
-        check_statically_determinate(ends, beam)
+        check_statically_determinate(structure)
+    eigen = _Eigen(eigensolver, mode_tolerance)
     if method == "direct":
         if is_damped(damping):
             shown = damping.to_dict() if isinstance(damping, FamilyDamping) else np.asarray(damping).tolist()
             raise InvalidInputError("damping", shown, "the direct method is undamped; use method='modal'")
-        from ..solvers._collocation import harmonic_state
+        return _direct(structure, omega, loads, boundary, tolerance, modes, eigen)
+    return _modal(structure, np.array([omega]), loads, boundary, damping, tolerance, modes, eigen)[0]
 
-        amplification = _resonance_refusal(beam, ends, omega, modes, _Eigen(eigensolver, mode_tolerance))
 
-        evaluate, estimate = harmonic_state(beam, ends, omega**2, boundary, loads, tolerance)
-        # near a resonance the shooting system's round-off is amplified by the distance to it
-        # (its condition grows like Λn²/|Λn² − ϖ²|): the estimate's round-off floor grows with it
-        w, v = evaluate(np.linspace(0.0, 1.0, 41))
-        peak = float(max(np.max(np.abs(w)), np.max(np.abs(v))))
-        estimate = estimate + _ROUNDOFF_FLOOR * (amplification - 1.0) * peak
-        return HarmonicResponse(
-            omega=omega, boundary=boundary, method="direct", modes_used=0, truncation_estimate=estimate,
-            _evaluate=evaluate,
-        )  # fmt: skip
-    if method != "modal":
-        raise InvalidInputError("method", method, "'direct' or 'modal'")
-    eigen = _Eigen(eigensolver, mode_tolerance)
-    return _modal(beam, ends, np.array([omega]), loads, boundary, damping, tolerance, modes, eigen)[0]
+def _direct(
+    structure: Structure, omega: float, loads: HarmonicLoads, boundary: FloatArray, tolerance: float,
+    given: int | Modes | None, eigen: _Eigen,
+) -> HarmonicResponse:  # fmt: skip
+    """The direct method: the boundary-value solution on the sub-elements of ``model_for`` at
+    max(ϖ², 1), which also serve the resonance guard's count of modes (Wittrick–Williams).
+    They are cut once, when first asked for: the guard refuses a ϖ beyond their reach first."""
+    from ..solvers._collocation import harmonic_state, model_for
+
+    model = functools.cache(lambda: model_for(structure.beam, max(omega**2, 1.0)))
+    amplification = _resonance_refusal(structure, omega, given, eigen, model)
+    evaluate, estimate = harmonic_state(structure, omega**2, boundary, loads, tolerance, model())
+    # near a resonance the shooting system's round-off is amplified by the distance to it
+    # (its condition grows like Λn²/|Λn² − ϖ²|): the estimate's round-off floor grows with it
+    w, v = evaluate(np.linspace(0.0, 1.0, 41))
+    peak = float(max(np.max(np.abs(w)), np.max(np.abs(v))))
+    estimate = estimate + _ROUNDOFF_FLOOR * (amplification - 1.0) * peak
+    return HarmonicResponse(
+        omega=omega, boundary=boundary, method="direct", modes_used=0, truncation_estimate=estimate,
+        _evaluate=evaluate,
+    )  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -241,7 +250,8 @@ class _Eigen:
     method: str | EigenSolver = "galerkin"
     tolerance: float = MODE_TOLERANCE
 
-    def modes(self, beam: Beam, ends: Ends, count: int, start: Modes | None = None) -> Modes:
+    def modes(self, structure: Structure, count: int, start: Modes | None = None) -> Modes:
+        beam, ends = structure.beam, structure.ends
         return natural_frequencies(beam, ends, count, method=self.method, tolerance=self.tolerance, start=start)
 
 
@@ -258,35 +268,36 @@ RESONANCE_WINDOW = 1e-9
 
 
 def _resonance_refusal(
-    beam: Beam, ends: Ends, omega: float, given: int | Modes | None = None, eigen: _Eigen | None = None
-) -> float:
+    structure: Structure, omega: float, given: int | Modes | None, eigen: _Eigen,
+    model: Callable[[], CollocationModel],
+) -> float:  # fmt: skip
     """Refuse ϖ within :data:`RESONANCE_WINDOW` (relative) of a natural frequency, and return
     the amplification of round-off by the nearest one, max(1, maxₙ Λn²/|Λn² − ϖ²|).
 
     The frequencies come from the default eigen-solver (accurate to ~1e-13, with an
     honest estimate), computed until one lies above ϖ, so the window is exact on
-    both sides: ϖ = Λn(1 ∓ 1e-10) is refused and Λn(1 ∓ 1e-6) is not.
+    both sides: ϖ = Λn(1 ∓ 1e-10) is refused and Λn(1 ∓ 1e-6) is not.  Past 32 modes, the
+    Wittrick–Williams count on the direct solve's ``model`` says whether they can be reached.
     """
     if omega == 0.0:
-        if BeamOperator.of(beam).rigid_count(ends) > 0:
+        if structure.rigid_count > 0:
             raise ResonanceError(
                 "omega = 0 with ends that allow rigid-body motion (Lambda = 0): a static load has no "
                 "steady solution; restrain the beam or give omega > 0"
             )
         return 1.0
-    eigen = eigen or _Eigen()
     modes = given if isinstance(given, Modes) else None
     count = 2  # doubled until one lies above ϖ (most sweeps drive below the second mode)
     reachable: bool | None = None  # the Wittrick–Williams count, once, before hundreds of modes are solved
     while modes is None or not (modes.frequencies[-1] > omega * (1 + 1e-3) or modes.count >= MAX_MODES):
         if count > 32 and reachable is None:
-            reachable = _count_covering(beam, ends, omega) < MAX_MODES
+            reachable = _count_covering(structure, omega, model) < MAX_MODES
         if reachable is False:
             raise InvalidInputError(
                 "omega", omega, f"an excitation frequency below the {MAX_MODES}th natural frequency (with a margin): "
                 "above it the resonance guard cannot place the modes",
             )  # fmt: skip
-        modes = eigen.modes(beam, ends, count, modes)  # reuses the last modes' resolution
+        modes = eigen.modes(structure, count, modes)  # reuses the last modes' resolution
         count = min(2 * count, MAX_MODES)
     _resonance_check(modes, omega, np.zeros(modes.count))
     lam = modes.frequencies[modes.frequencies > 0]
@@ -295,16 +306,17 @@ def _resonance_refusal(
     return float(max(1.0, np.max(lam**2 / np.maximum(distance, np.finfo(float).tiny)))) if lam.size else 1.0
 
 
-def _count_covering(beam: Beam, ends: Ends, omega: float) -> int:
-    """How many modes lie below 1.5 ϖ (Wittrick–Williams count), plus one."""
+def _count_covering(structure: Structure, omega: float, model: Callable[[], CollocationModel] | None = None) -> int:
+    """How many modes lie below 1.5 ϖ (Wittrick–Williams count), plus one; counted on ``model()``
+    when given (the direct solve's sub-elements, valid for counts up to 1.5 ϖ)."""
     from ..solvers._collocation import highest_frequency
     from ..solvers.transfer import count_below
 
     if omega <= 0:
         return 1
-    if 1.5 * omega > highest_frequency(beam):
+    if 1.5 * omega > highest_frequency(structure.beam):
         return MAX_MODES  # beyond any count the series could hold
-    return min(MAX_MODES, count_below(beam, ends, 1.5 * omega) + 1)
+    return min(MAX_MODES, count_below(structure, 1.5 * omega, None if model is None else model()) + 1)
 
 
 def frequency_response(
@@ -353,11 +365,11 @@ def frequency_response(
     if w.ndim != 1 or w.size == 0 or not np.all(np.isfinite(w)) or np.any(w < 0):
         raise InvalidInputError("omega", w.tolist()[:8], "finite excitation frequencies >= 0")
     tolerance = check_tolerance(tolerance, PROJECTION_FLOOR, "the modal series")
+    structure = Structure(beam, ends)
     boundary = loads.boundary_amplitudes(ends)
     if np.any(boundary != 0):
-        check_statically_determinate(ends, beam)
-    eigen = _Eigen(eigensolver, mode_tolerance)
-    responses = _modal(beam, ends, w, loads, boundary, damping, tolerance, modes, eigen, band=True)
+        check_statically_determinate(structure)
+    responses = _modal(structure, w, loads, boundary, damping, tolerance, modes, _Eigen(eigensolver, mode_tolerance))
     x = np.atleast_1d(np.asarray(xi, dtype=float))
     if x.ndim != 1 or not np.all(np.isfinite(x)) or np.any((x < 0) | (x > 1)):
         raise InvalidInputError("xi", np.asarray(xi).tolist(), "stations must be finite and lie in [0, 1]")
@@ -377,8 +389,7 @@ def frequency_response(
 
 
 def _modal(
-    beam: Beam,
-    ends: Ends,
+    structure: Structure,
     omegas: FloatArray,
     loads: HarmonicLoads,
     boundary: FloatArray,
@@ -386,21 +397,20 @@ def _modal(
     tolerance: float,
     fixed: int | Modes | None,
     eigen: _Eigen,
-    band: bool = False,
 ) -> list[HarmonicResponse]:
-    count = _series_count(beam, ends, omegas, fixed)
+    count = _series_count(structure, omegas, fixed)
     check = np.linspace(0.0, 1.0, 41)
     exact: _ExactParts | None = None
     modes: Modes | None = None
     while True:
-        modes = fixed if isinstance(fixed, Modes) else eigen.modes(beam, ends, count, modes)
+        modes = fixed if isinstance(fixed, Modes) else eigen.modes(structure, count, modes)
         if exact is None:  # the exact parts, once, at the shift the first modes call for
-            exact = _ExactParts.solve(beam, ends, modes, omegas, loads, boundary, tolerance, check)
+            exact = _ExactParts.solve(structure, modes, omegas, loads, boundary, tolerance, check)
         shift2, static, field, static_w, field_w = exact
         zeta = modal_damping(damping, modes)
         for omega in omegas:
             _resonance_check(modes, float(omega), zeta)
-        quadrature = ModalQuadrature.of(beam, modes)  # split at the stations of a table
+        quadrature = ModalQuadrature.of(structure.beam, modes)  # split at the stations of a table
         force = _modal_force(modes, loads, quadrature)
         # Σᵢ aₙᵢ F̂ᵢ: the mass projection of the boundary field (the shifting functions' at σ = 0)
         a = field.projection(quadrature) if field is not None else np.zeros(count)
@@ -457,17 +467,17 @@ def _modal(
     return responses
 
 
-def _series_count(beam: Beam, ends: Ends, omegas: FloatArray, fixed: int | Modes | None) -> int:
+def _series_count(structure: Structure, omegas: FloatArray, fixed: int | Modes | None) -> int:
     """The first count of the modal series: the given modes', or every mode below 1.5 ϖ and four more
     (at least 12), which the count of modes refuses beyond :data:`MAX_MODES`."""
     if isinstance(fixed, Modes):
-        if fixed.beam != beam or fixed.ends != ends:
+        if fixed.beam != structure.beam or fixed.ends != structure.ends:
             raise InvalidInputError(
                 "modes", f"{fixed.count} modes of another beam or other ends",
                 "modes computed by natural_frequencies for this beam and these ends, or a count",
             )  # fmt: skip
         return fixed.count
-    covering = _count_covering(beam, ends, float(np.max(omegas)))
+    covering = _count_covering(structure, float(np.max(omegas)))
     if covering >= MAX_MODES:
         raise InvalidInputError(
             "omega", float(np.max(omegas)),
@@ -499,30 +509,29 @@ class _ExactParts(NamedTuple):
 
     @classmethod
     def solve(
-        cls, beam: Beam, ends: Ends, modes: Modes, omegas: FloatArray, loads: HarmonicLoads, boundary: FloatArray,
+        cls, structure: Structure, modes: Modes, omegas: FloatArray, loads: HarmonicLoads, boundary: FloatArray,
         tolerance: float, check: FloatArray,
     ) -> _ExactParts:  # fmt: skip
-        shift2 = _acceleration_shift(beam, ends, modes, float(np.max(omegas)))
+        shift2 = _acceleration_shift(structure, modes, float(np.max(omegas)))
         static, field = None, None
         static_w, field_w = np.zeros(check.size), np.zeros(check.size)
         if loads.has_distributed or loads.points:
-            static = _static_load_response(beam, ends, loads, tolerance, shift2)
+            static = _static_load_response(structure, loads, tolerance, shift2)
             static_w = static[0](check)[0]
         if np.any(boundary != 0):
-            field = _BoundaryField.solve(beam, ends, boundary, shift2, tolerance)
+            field = _BoundaryField.solve(structure, boundary, shift2, tolerance)
             field_w = field.displacements(check)[0]
         return cls(shift2, static, field, static_w, field_w)
 
 
-def _acceleration_shift(beam: Beam, ends: Ends, modes: Modes, omega: float) -> float:
+def _acceleration_shift(structure: Structure, modes: Modes, omega: float) -> float:
     """σ² of the mode-acceleration form: 0 (the static response, and the closed-form shifting
     functions) for a beam without rigid motions whose first mode is not far below ϖ; else
     max(ϖ², 1), so that no rigid or near-rigid mode enters the exact part with a 1/Λ1² that the
     series must cancel.  The static form loses about (ϖ/Λ1)² of its digits that way: it is kept
     while that is below :data:`_STATIC_LOSS` (1e3, three of the static solution's ~15 digits)."""
     elastic = modes.frequencies[modes.frequencies > 0]
-    rigid = BeamOperator.of(beam).rigid_count(ends) > 0
-    if not rigid and elastic.size and omega**2 <= _STATIC_LOSS * float(elastic[0]) ** 2:
+    if not structure.rigid_count and elastic.size and omega**2 <= _STATIC_LOSS * float(elastic[0]) ** 2:
         return 0.0
     return max(omega**2, 1.0)
 
@@ -532,7 +541,7 @@ _STATIC_LOSS = 1e3
 
 
 def _static_load_response(
-    beam: Beam, ends: Ends, loads: HarmonicLoads, tolerance: float, shift2: float = 0.0
+    structure: Structure, loads: HarmonicLoads, tolerance: float, shift2: float = 0.0
 ) -> tuple[Callable[[FloatArray], tuple[FloatArray, FloatArray]], float]:
     """The response to the loads' amplitudes P̂, Q̂ and point loads at λ = −σ² (σ² = ``shift2``;
     0 is the static deflection), with its error estimate, for the mode-acceleration form of
@@ -548,7 +557,7 @@ def _static_load_response(
     """
     from ..solvers._collocation import harmonic_state
 
-    return harmonic_state(beam, ends, -shift2, np.zeros(8), loads, 1e-2 * tolerance)
+    return harmonic_state(structure, -shift2, np.zeros(8), loads, 1e-2 * tolerance)
 
 
 @dataclass(frozen=True)
@@ -561,9 +570,9 @@ class _BoundaryField:
     estimate: float
 
     @classmethod
-    def solve(cls, beam: Beam, ends: Ends, boundary: FloatArray, shift2: float, tolerance: float) -> _BoundaryField:
+    def solve(cls, structure: Structure, boundary: FloatArray, shift2: float, tolerance: float) -> _BoundaryField:
         if shift2 == 0.0:  # the shifting functions themselves (closed forms where they exist)
-            shifting = shifting_functions(beam, ends)
+            shifting = shifting_functions(structure.beam, structure.ends)
 
             def states(x: FloatArray) -> FloatArray:
                 v = shifting.evaluate(x)
@@ -575,7 +584,7 @@ class _BoundaryField:
             return cls(states, float(shifting.error_estimate) * float(np.max(np.abs(boundary))))
         from ..solvers._collocation import boundary_states
 
-        evaluate, estimate = boundary_states(beam, ends, -shift2, boundary, 1e-2 * tolerance)
+        evaluate, estimate = boundary_states(structure, -shift2, boundary, 1e-2 * tolerance)
         return cls(evaluate, estimate)
 
     def displacements(self, x: FloatArray) -> tuple[FloatArray, FloatArray]:

@@ -41,7 +41,7 @@ from ..errors import ConvergenceError, InvalidInputError, check_tolerance
 from ..model.beam import Beam
 from ..model.ends import ROTATIONS, Ends, end_quantities
 from ..model.excitation import Excitation, InitialConditions
-from ..model.operator import BeamOperator
+from ..model.structure import Structure
 from ..model.timefunctions import TimeFunction
 from ..solvers.frequencies import MAX_MODES, EigenSolver, Modes, ModeShapes, natural_frequencies
 from ..solvers.modes import ModalQuadrature
@@ -360,11 +360,12 @@ def transient_response(
     initial = initial or InitialConditions()
     excitation.check_against(ends)
     tolerance = check_tolerance(tolerance, TRANSIENT_TOLERANCE_FLOOR, "the transient series")
+    structure = Structure(beam, ends)
     shifting = None
     if excitation.has_boundary_inputs:
-        check_statically_determinate(ends, beam)  # the shifting functions must exist
+        check_statically_determinate(structure)  # the shifting functions must exist
         shifting = shifting_functions(beam, ends)
-    quasi = _quasi_static(beam, ends, excitation, shifting)
+    quasi = _quasi_static(structure, excitation, shifting)
     if isinstance(modes, Modes):
         _check_modes_match(modes, beam, ends)
         return _solve(beam, ends, excitation, initial, t, modes, quasi, tolerance, damping, ())
@@ -419,15 +420,15 @@ def _combined_inputs(
     return out
 
 
-def _quasi_static(beam: Beam, ends: Ends, excitation: Excitation, shifting: Shifting | None) -> QuasiStatic:
+def _quasi_static(structure: Structure, excitation: Excitation, shifting: Shifting | None) -> QuasiStatic:
     """The shifting functions and, unless the beam can move rigidly (no static response),
     the static responses to unit point loads in z and y at each point load's station."""
-    if not excitation.points or BeamOperator.of(beam).rigid_count(ends):
+    if not excitation.points or structure.rigid_count:
         return QuasiStatic(shifting=shifting)
     from ..solvers._collocation import static_point_states
 
     units = [(p.at, 1.0, 0.0) if plane == 0 else (p.at, 0.0, 1.0) for p in excitation.points for plane in (0, 1)]
-    states, estimate = static_point_states(beam, ends, units, _STATIC_TOLERANCE)
+    states, estimate = static_point_states(structure, units, _STATIC_TOLERANCE)
     return QuasiStatic(
         shifting=shifting, points=states, point_count=len(excitation.points), error_estimate=float(np.max(estimate))
     )

@@ -9,8 +9,9 @@ is solved on sub-elements of the span (:class:`CollocationModel`, cut by :func:`
 short against the frequency, the laws' panels and the boundary layers of a tension or a
 spring) by Chebyshev collocation, spectrally accurate: each sub-element gives its
 fundamental matrix and the particular solutions of its loads.  Multiple shooting then links
-the sub-elements, with the boundary conditions (5)–(12) (:meth:`Ends.boundary_matrices`), the
-end bodies' point terms and the shear jumps of point loads, into one linear system: the
+the sub-elements, with the boundary conditions (5)–(12) and the end bodies' point terms
+(:meth:`Structure.boundary_rows <pretwist.model.structure.Structure.boundary_rows>`) and the
+shear jumps of point loads, into one linear system: the
 static states of the general boundary-value path (:func:`static_states`), the shifting
 functions' twins at λ ≠ 0 (:func:`boundary_states`) and the direct steady harmonic solution
 (:func:`harmonic_state`), each refined until two collocation degrees agree.  The transfer
@@ -29,8 +30,8 @@ from numpy.typing import NDArray
 
 from ..errors import ConvergenceError
 from ..model.beam import Beam
-from ..model.ends import BOUNDARY_QUANTITIES, Ends, Plane, QuantityKind
 from ..model.operator import BeamOperator, state_matrix
+from ..model.structure import Structure
 
 if TYPE_CHECKING:
     from ..model.excitation import HarmonicLoads
@@ -104,6 +105,14 @@ class CollocationModel:
     @property
     def elements(self) -> int:
         return self.edges.size - 1
+
+    @property
+    def clamped_bound(self) -> float:
+        """A Λ below every sub-element's clamped–clamped frequencies (the Rayleigh bound of
+        :func:`model_for`, β1²/h² · √(bmin/mmax) for the longest h): Wittrick–Williams counts on
+        this model hold for frequencies up to it."""
+        bmin, _, _, mmax = self.beam.rigidity_bounds
+        return float(_BETA1_CC**2 / float(np.max(np.diff(self.edges))) ** 2 * np.sqrt(bmin / mmax))
 
     def stations(self) -> FloatArray:
         """Collocation stations of every sub-element; shape (n_sub, points)."""
@@ -186,15 +195,6 @@ def collocation_solve(
     return Y, np.asarray(solution[:, :, 8:].reshape(n_sub, model.points, 8, loads), dtype=float)
 
 
-def end_point_terms(beam: Beam, lam: float) -> FloatArray | None:
-    """k − λ m on the boundary quantities from the operator's point terms of the end bodies
-    (:meth:`BeamOperator.end_terms`); None where there are none."""
-    stiffness, mass = BeamOperator.of(beam).end_terms()
-    if not (np.any(stiffness) or np.any(mass)):
-        return None
-    return np.asarray(stiffness - lam * mass, dtype=float)
-
-
 def model_for(beam: Beam, lam_max: float, points: int = COLLOCATION) -> CollocationModel:
     """Sub-elements short enough that none has a clamped–clamped eigenvalue below ``lam_max``.
 
@@ -265,7 +265,8 @@ def interpolate(model: CollocationModel, values: FloatArray, xi: FloatArray) -> 
 
 
 def harmonic_state(
-    beam: Beam, ends: Ends, lam: float, boundary: FloatArray, loads: HarmonicLoads, tolerance: float
+    structure: Structure, lam: float, boundary: FloatArray, loads: HarmonicLoads, tolerance: float,
+    model: CollocationModel | None = None,
 ) -> tuple[Callable[[FloatArray], tuple[FloatArray, FloatArray]], float]:
     """The steady harmonic solution at λ = ϖ², without modal truncation, and its error estimate.
 
@@ -278,12 +279,14 @@ def harmonic_state(
     two collocation degrees; if they differ by more than ``tolerance`` times the
     peak |Ŵ|, |V̂| on a check grid, every sub-element is halved.  The finer
     solution is returned with that difference plus a round-off floor of 1024 ε
-    times the peak as its estimate.
+    times the peak as its estimate.  ``model`` is the solve's own :func:`model_for` at
+    max(λ, 1), when the caller has built it (its guards count modes on it).
     Returns a function ξ ↦ (Ŵ, V̂) and the estimate of its max-norm error.
     """
-    rhs_boundary, jumps = _point_loads(ends, boundary, [(p.at, p.P, p.Q) for p in loads.points])
-    edges = np.concatenate([model_for(beam, max(lam, 1.0)).edges, [at for at, _, _ in jumps]])
-    states, estimate, _ = _converged_states(beam, ends, lam, rhs_boundary[:, None], loads, jumps, tolerance, edges)
+    rhs_boundary, jumps = structure.end_forces(boundary, [(p.at, p.P, p.Q) for p in loads.points])
+    model = model or model_for(structure.beam, max(lam, 1.0))
+    edges = np.concatenate([model.edges, [at for at, _, _ in jumps]])
+    states, estimate, _ = _converged_states(structure, lam, rhs_boundary[:, None], loads, jumps, tolerance, edges)
 
     def evaluate(x: FloatArray) -> tuple[FloatArray, FloatArray]:
         values = states(x)
@@ -293,16 +296,16 @@ def harmonic_state(
 
 
 def boundary_states(
-    beam: Beam, ends: Ends, lam: float, boundary: FloatArray, tolerance: float
+    structure: Structure, lam: float, boundary: FloatArray, tolerance: float
 ) -> tuple[Callable[[FloatArray], FloatArray], float]:
     """The field with boundary values ``boundary`` (F̂, 8) that satisfies the state equation at
     λ (no loads), by the multiple shooting of :func:`harmonic_state`: at λ = 0 it is Σᵢ gᵢ F̂ᵢ,
     the shifting functions' combination; at λ = −σ² < 0 their shifted twin, which exists for
     every beam (K + σ²M is positive definite).  Returns ξ ↦ the eight states (8, n_xi) and the
     max-norm error estimate of W and V."""
-    edges = model_for(beam, max(abs(lam), 1.0)).edges
+    edges = model_for(structure.beam, max(abs(lam), 1.0)).edges
     states, estimate, _ = _converged_states(
-        beam, ends, lam, np.asarray(boundary, dtype=float)[:, None], None, [], tolerance, edges
+        structure, lam, np.asarray(boundary, dtype=float)[:, None], None, [], tolerance, edges
     )
 
     def evaluate(x: FloatArray) -> FloatArray:
@@ -311,27 +314,8 @@ def boundary_states(
     return evaluate, float(estimate[0])
 
 
-def _point_loads(
-    ends: Ends, boundary: FloatArray, points: Sequence[tuple[float, float, float]]
-) -> tuple[FloatArray, list[tuple[float, float, float]]]:
-    """Point loads (at, P, Q) as boundary values and shear jumps: a load at an end is the end
-    force F*, so F̄ gains γ2 times it (Eq. 13); the others are jumps of Sw, Sv at ``at``."""
-    rhs_boundary = np.asarray(boundary, dtype=float).copy()
-    g2 = ends.gamma2
-    jumps = []
-    for at, p_w, q_v in points:
-        if at in (0.0, 1.0):  # the end forces: F* on the translations W(end), V(end)
-            for q in BOUNDARY_QUANTITIES:
-                if q.end == at and q.kind is QuantityKind.TRANSLATION:
-                    i = q.index - 1
-                    rhs_boundary[i] += g2[i] * (p_w if q.plane is Plane.Z else q_v)
-        else:
-            jumps.append((at, p_w, q_v))
-    return rhs_boundary, jumps
-
-
 def static_point_states(
-    beam: Beam, ends: Ends, points: Sequence[tuple[float, float, float]], tolerance: float
+    structure: Structure, points: Sequence[tuple[float, float, float]], tolerance: float
 ) -> tuple[Callable[[FloatArray], FloatArray], FloatArray]:
     """The static states under each point load (at, P, Q) alone, by the general path of
     :func:`static_states` with the load's shear jump (or end force).
@@ -341,11 +325,11 @@ def static_point_states(
     """
     solutions = []
     for point in points:
-        rhs_boundary, jumps = _point_loads(ends, np.zeros(8), [point])
-        edges = np.concatenate([model_for(beam, 1.0).edges, [at for at, _, _ in jumps]])
+        rhs_boundary, jumps = structure.end_forces(np.zeros(8), [point])
+        edges = np.concatenate([model_for(structure.beam, 1.0).edges, [at for at, _, _ in jumps]])
         advice = "the laws, tension or springs vary too fast for the static solver"
         solutions.append(
-            _converged_states(beam, ends, 0.0, rhs_boundary[:, None], None, jumps, tolerance, edges, advice)[:2]
+            _converged_states(structure, 0.0, rhs_boundary[:, None], None, jumps, tolerance, edges, advice)[:2]
         )
 
     def evaluate(x: FloatArray) -> FloatArray:
@@ -355,7 +339,7 @@ def static_point_states(
 
 
 def static_states(
-    beam: Beam, ends: Ends, rhs_boundary: FloatArray, tolerance: float
+    structure: Structure, rhs_boundary: FloatArray, tolerance: float
 ) -> tuple[Callable[[FloatArray], FloatArray], FloatArray, FloatArray]:
     """The static states for k sets of boundary values, by the general boundary-value path.
 
@@ -366,14 +350,13 @@ def static_states(
     Returns a function ξ ↦ states (k, 8, n_xi), the max-norm error estimate of each
     column's W and V (k,), and error estimates of the end states (k, 8, 2).
     """
-    edges = model_for(beam, 1.0).edges
+    edges = model_for(structure.beam, 1.0).edges
     advice = "the laws, tension or springs vary too fast for the static solver"
-    return _converged_states(beam, ends, 0.0, rhs_boundary, None, [], tolerance, edges, advice)
+    return _converged_states(structure, 0.0, rhs_boundary, None, [], tolerance, edges, advice)
 
 
 def _converged_states(
-    beam: Beam,
-    ends: Ends,
+    structure: Structure,
     lam: float,
     rhs_boundary: FloatArray,
     loads: HarmonicLoads | None,
@@ -392,9 +375,12 @@ def _converged_states(
     """
     edges = np.unique(edges)
     check = np.linspace(0.0, 1.0, 201)
+    rows = structure.boundary_rows(lam)
     for _ in range(_HARMONIC_PASSES):
-        coarse = _harmonic_solve(CollocationModel(beam, edges, COLLOCATION), ends, lam, rhs_boundary, loads, jumps)
-        fine = _harmonic_solve(CollocationModel(beam, edges, CHECK_COLLOCATION), ends, lam, rhs_boundary, loads, jumps)
+        coarse, fine = (
+            _harmonic_solve(CollocationModel(structure.beam, edges, points), rows, lam, rhs_boundary, loads, jumps)
+            for points in (COLLOCATION, CHECK_COLLOCATION)
+        )
         yc, yf = coarse(check)[:, [0, 4]], fine(check)[:, [0, 4]]  # (k, 2, n)
         peak = np.maximum(np.max(np.abs(yf), axis=(1, 2)), np.finfo(float).tiny)
         difference = np.max(np.abs(yc - yf), axis=(1, 2))
@@ -416,7 +402,7 @@ def _converged_states(
 
 def _harmonic_solve(
     model: CollocationModel,
-    ends: Ends,
+    rows: tuple[FloatArray, FloatArray],
     lam: float,
     rhs_boundary: FloatArray,
     loads: HarmonicLoads | None,
@@ -430,8 +416,7 @@ def _harmonic_solve(
     if loads is not None:
         forcing[..., 3, :] = loads.P(xi)[..., None]
         forcing[..., 7, :] = loads.Q(xi)[..., None]
-    point = end_point_terms(model.beam, lam)  # end masses: k − λ m on their quantities
-    states = shooting_solve(model, ends, lam, forcing, rhs_boundary, jumps, point=point)  # (k, n_sub, points, 8)
+    states = shooting_solve(model, rows, lam, forcing, rhs_boundary, jumps)  # (k, n_sub, points, 8)
 
     def evaluate(x: FloatArray) -> FloatArray:
         return interpolate(model, np.moveaxis(states, -1, 1), x)
@@ -441,15 +426,15 @@ def _harmonic_solve(
 
 def shooting_solve(
     model: CollocationModel,
-    ends: Ends,
+    rows: tuple[FloatArray, FloatArray],
     lam: float,
     forcing: FloatArray,
     rhs_boundary: FloatArray,
     jumps: Sequence[tuple[float, float, float]] = (),
-    point: FloatArray | None = None,
 ) -> FloatArray:
     """Solve y' = A(ξ; λ) y + f with B0 y(0) + B1 y(1) = F̂ by multiple shooting, for k columns.
 
+    ``rows`` are (B0, B1), the boundary rows at λ of :meth:`Structure.boundary_rows`.
     ``forcing`` (n_sub, points, 8, k), ``rhs_boundary`` (8, k); ``jumps`` are shear jumps
     (at, P, Q) at interior edges, added to every column.  The unknowns are the states at
     every edge, linked by the sub-element transfer matrices and particular solutions.
@@ -465,28 +450,22 @@ def shooting_solve(
     b = np.zeros((size, k_cols))
     eye = np.eye(8)
     for k in range(n):
-        rows = slice(8 * k, 8 * k + 8)
-        A[rows, 8 * (k + 1) : 8 * (k + 2)] = eye
-        A[rows, 8 * k : 8 * k + 8] = -Y[k, -1]
-        b[rows] = particular[k, -1]
+        link = slice(8 * k, 8 * k + 8)
+        A[link, 8 * (k + 1) : 8 * (k + 2)] = eye
+        A[link, 8 * k : 8 * k + 8] = -Y[k, -1]
+        b[link] = particular[k, -1]
         if k + 1 < n:
             for at, p_w, q_v in jumps:
                 if at == edges[k + 1]:
                     b[8 * k + 3] += p_w
                     b[8 * k + 7] += q_v
-    b0, b1 = ends.boundary_matrices()
-    if point is not None:  # a point stiffness on quantity i joins its spring: γ1 q + γ2 k q − γ2 force
-        b0, b1 = b0.copy(), b1.copy()
-        g2 = ends.gamma2
-        for q in BOUNDARY_QUANTITIES:
-            (b0, b1)[q.end][q.index - 1, q.state] += g2[q.index - 1] * point[q.index - 1]
-    rows = slice(8 * n, 8 * n + 8)
-    A[rows, 0:8] = b0
-    A[rows, 8 * n : 8 * n + 8] = b1
-    b[rows] = rhs_boundary
+    b0, b1 = rows
+    last = slice(8 * n, 8 * n + 8)
+    A[last, 0:8] = b0
+    A[last, 8 * n : 8 * n + 8] = b1
+    b[last] = rhs_boundary
     # balance the rows before solving (transfer and boundary rows have different scales)
     scale = 1.0 / np.maximum(np.max(np.abs(A), axis=1), np.finfo(float).tiny)
     starts = np.linalg.solve(A * scale[:, None], b * scale[:, None]).reshape(n + 1, 8, k_cols)
     states = np.einsum("spij,sjk->kspi", Y, starts[:n]) + np.moveaxis(particular, -1, 0)
     return np.asarray(states, dtype=float)
-

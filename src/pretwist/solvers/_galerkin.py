@@ -29,9 +29,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..model.beam import Beam
 from ..model.ends import BOUNDARY_QUANTITIES, Ends
 from ..model.operator import BeamOperator, Coefficients, PointTerms, mass_terms, stiffness_terms
+from ..model.structure import Structure
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int_]
@@ -211,10 +211,12 @@ class SampledBeam:
     ends: Ends | None = None
 
     @classmethod
-    def of(cls, beam: Beam, disc: Discretisation, ends: Ends | None = None, *, relative: bool = False) -> SampledBeam:
-        """The sampling of ``beam`` with ``ends`` on ``disc``.  With ``relative`` the nodes of clusters of short
-        elements carry dofs relative to an anchor node (:func:`node_anchors`): the coefficient
-        vectors are then in that basis, and :meth:`to_nodal` turns them into nodal ones."""
+    def of(cls, structure: Structure, disc: Discretisation, *, relative: bool = False) -> SampledBeam:
+        """The sampling of the structure's beam, with its ends, on ``disc``.  With ``relative``
+        the nodes of clusters of short elements carry dofs relative to an anchor node
+        (:func:`node_anchors`): the coefficient vectors are then in that basis, and
+        :meth:`to_nodal` turns them into nodal ones."""
+        beam = structure.beam
         q = disc.p + _EXTRA_POINTS
         t, w = _gauss(q)
         edges = disc.edges
@@ -265,13 +267,13 @@ class SampledBeam:
                     dofs=dofs,
                 )
             )
-        end_stiffness, end_mass = operator.end_terms()
-        return cls(disc, tuple(groups), end_stiffness, end_mass, anchor, scale, ends)
+        terms = structure.point_terms
+        return cls(disc, tuple(groups), terms.stiffness, terms.mass, anchor, scale, structure.ends)
 
     def point_terms(self) -> PointTerms:
         """The boundary terms of this model: its end bodies' terms with the springs of its ends."""
         if self.ends is None:
-            raise ValueError("a sampling without ends has no boundary terms: SampledBeam.of(beam, disc, ends)")
+            raise ValueError("a sampling without ends has no boundary terms: SampledBeam.of(structure, disc)")
         return PointTerms.of(self.ends, self.end_stiffness, self.end_mass)
 
     @property

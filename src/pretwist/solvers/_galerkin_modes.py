@@ -21,9 +21,10 @@ from numpy.typing import NDArray
 
 from ..errors import ConvergenceError, UnstableError
 from ..model.beam import Beam
-from ..model.ends import Ends, Plane
+from ..model.ends import Plane
 from ..model.operator import BeamOperator, shears
 from ..model.operator import moments as operator_moments
+from ..model.structure import Structure
 from ._galerkin import (
     SPARSE_ELEMENTS,
     Discretisation,
@@ -74,8 +75,7 @@ def _initial_degree(count: int, elements: int) -> int:
 
 
 def galerkin_modes(
-    beam: Beam,
-    ends: Ends,
+    structure: Structure,
     count: int,
     tolerance: float,
     start_degree: int = 0,
@@ -88,13 +88,14 @@ def galerkin_modes(
     breakpoints, :func:`element_edges`) are the elements; where the degree their convergence
     needs has a round-off floor above the tolerance, every element is halved and the solve
     starts again (up to :data:`_MAX_BISECTED` elements)."""
+    beam = structure.beam
     if edges is None:
         edges = element_edges(beam.breakpoints)
     elements = edges.size - 1
-    rigid = BeamOperator.of(beam).rigid_motions(ends)
+    rigid = structure.rigid_motions()
     n_rigid = sum(m.shape[0] for m in rigid.values())
     if count <= n_rigid:  # the estimate needs an elastic mode: solve for one more, keep the rigid ones
-        more = galerkin_modes(beam, ends, n_rigid + 1, tolerance, start_degree, max_unknowns=max_unknowns, edges=edges)
+        more = galerkin_modes(structure, n_rigid + 1, tolerance, start_degree, max_unknowns=max_unknowns, edges=edges)
         return first_modes(more, count)
     sigma = eigen_shift(beam)
     p_low = _initial_degree(count, elements)
@@ -116,7 +117,7 @@ def galerkin_modes(
                 "--tolerance 1e-8)" + ("" if elements <= SPARSE_ELEMENTS else ", or GalerkinSolver(max_unknowns=...)")
             )
         # relative dofs on clusters of short elements (close table stations) keep K conditioned
-        sampled = SampledBeam.of(beam, disc, ends, relative=True)
+        sampled = SampledBeam.of(structure, disc, relative=True)
         K, M, free = assemble(sampled)
         if K.shape[0] < count + 4:
             p_low += step
@@ -128,7 +129,7 @@ def galerkin_modes(
             over = (difference > tolerance * np.maximum(freq1, np.finfo(float).tiny))[n_rigid:]
             if np.any(over) and elements < _MAX_BISECTED:  # a lower degree on halved elements
                 halved = np.sort(np.concatenate([edges, 0.5 * (edges[:-1] + edges[1:])]))
-                return galerkin_modes(beam, ends, count, tolerance, max_unknowns=max_unknowns, edges=halved)
+                return galerkin_modes(structure, count, tolerance, max_unknowns=max_unknowns, edges=halved)
             if np.any(over):
                 worst = float(np.max((difference / np.maximum(freq1, np.finfo(float).tiny))[n_rigid:]))
                 raise ConvergenceError(
@@ -151,7 +152,7 @@ def galerkin_modes(
     missed = sturm_missed(K, M, freq1, difference)
     if missed:  # Lanczos skipped a mode (a cluster); the count is exact, so ask for enough
         more = galerkin_modes(
-            beam, ends, min(count + missed + 2, MAX_MODES), tolerance, p1, max_unknowns=max_unknowns, edges=edges
+            structure, min(count + missed + 2, MAX_MODES), tolerance, p1, max_unknowns=max_unknowns, edges=edges
         )
         return first_modes(more, count)
     full = sampled.to_nodal(full1)  # the shapes read nodal values and slopes
@@ -159,7 +160,7 @@ def galerkin_modes(
     freq1[:n_rigid] = 0.0
     error = np.where(np.arange(count) < n_rigid, 0.0, difference)
     if sampled.is_relative:  # the mass matrix in the nodal basis too
-        _, M, free = assemble(SampledBeam.of(beam, disc, ends))
+        _, M, free = assemble(SampledBeam.of(structure, disc))
     mass = full_mass(M, free, disc.size)
     full = _normalise(full, mass, n_rigid)
     full = canonical_degenerate(full, freq1, error, mass, disc, n_rigid)
@@ -169,7 +170,7 @@ def galerkin_modes(
     resolution = f"{elements} element{'s' if elements > 1 else ''}, p = {p1} ({disc.size} unknowns)"
     return Modes(
         beam=beam,
-        ends=ends,
+        ends=structure.ends,
         frequencies=freq1,
         error_estimate=error,
         rigid_body_modes=n_rigid,
@@ -693,4 +694,3 @@ class GalerkinShapes:
         q = cheb.chebval(t, deriv)
         k = cz.shape[0]
         return m[:k], m[k:], q[:k], q[k:]
-

@@ -39,7 +39,7 @@ from ..defaults import MODE_TOLERANCE
 from ..errors import InvalidInputError, check_tolerance
 from ..model.beam import Beam
 from ..model.ends import Ends
-from ..model.operator import BeamOperator
+from ..model.structure import Structure
 from ..units import require_scaling
 from ._galerkin_modes import GalerkinShapes, galerkin_modes
 from .modes import (
@@ -103,7 +103,7 @@ class GalerkinSolver:
     description: ClassVar[str] = "the Galerkin solver"
 
     def __call__(self, beam: Beam, ends: Ends, count: int, tolerance: float) -> Modes:
-        return galerkin_modes(beam, ends, count, tolerance, max_unknowns=self.max_unknowns)
+        return galerkin_modes(Structure(beam, ends), count, tolerance, max_unknowns=self.max_unknowns)
 
 
 @dataclass(frozen=True)
@@ -127,10 +127,10 @@ class TransferSolver:
     def __call__(self, beam: Beam, ends: Ends, count: int, tolerance: float) -> Modes:
         from .transfer import transfer_modes
 
-        rigid = BeamOperator.of(beam).rigid_count(ends)
-        if count < rigid:  # the shapes come as a rigid basis: solve for all of it, keep ``count``
-            return first_modes(transfer_modes(beam, ends, rigid, tolerance), count)
-        return transfer_modes(beam, ends, count, tolerance)
+        structure = Structure(beam, ends)
+        if count < structure.rigid_count:  # the shapes come as a rigid basis: solve for all of it, keep ``count``
+            return first_modes(transfer_modes(structure, structure.rigid_count, tolerance), count)
+        return transfer_modes(structure, count, tolerance)
 
 
 #: The built-in eigen-solvers by name (``method="galerkin"``), as SciPy's ``solve_ivp`` keeps its METHODS.
@@ -196,8 +196,9 @@ def natural_frequencies(
         if start.count >= count and start.method == kind:
             return first_modes(start, int(count))
         if isinstance(method, GalerkinSolver) and isinstance(start._shapes, GalerkinShapes):
+            structure = Structure(beam, ends)
             return galerkin_modes(
-                beam, ends, int(count), float(tolerance), start._shapes.disc.p, max_unknowns=method.max_unknowns
+                structure, int(count), float(tolerance), start._shapes.disc.p, max_unknowns=method.max_unknowns
             )
     return method(beam, ends, int(count), float(tolerance))
 
@@ -255,63 +256,3 @@ def error_estimate_hz(modes: Modes) -> FloatArray:
     hint = "or convert by hand: scaling.hertz(modes.error_estimate)"
     scaling = require_scaling(modes.beam.scaling, "modes.error_estimate_hz", "a dimensionless beam", hint)
     return scaling.hertz(modes.error_estimate)
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-

@@ -108,15 +108,3 @@ def mode_labels(fractions: FloatArray) -> list[str]:
         counts[family] += 1
         labels.append(f"{family} {counts[family]}")
     return labels
-
-
-
-
-
-
-
-
-
-
-
-

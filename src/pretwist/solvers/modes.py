@@ -352,4 +352,3 @@ class _TruncatedShapes:
     def __call__(self, xi: FloatArray, derived: bool = True) -> ModeShapes:
         full = self.shapes(xi, derived)
         return ModeShapes(*(field[: self.count] for field in full))
-

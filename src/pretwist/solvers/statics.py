@@ -43,7 +43,7 @@ from ..errors import StaticallySingularError
 from ..model._chebyshev import PiecewiseChebyshev, fit
 from ..model.beam import Beam
 from ..model.ends import QUANTITY_NAMES, Ends, Plane, end_quantities
-from ..model.operator import BeamOperator
+from ..model.structure import Structure
 
 __all__ = [
     "IntegralFunctions",
@@ -300,7 +300,7 @@ class GeneralShiftingFunctions(_ShiftingMethods):
     T = 0 and k = 0.  These solve the operator's static state equation (Sw' = kW W,
     Mw' = Sw + T W', :mod:`pretwist.model.operator`) with the boundary conditions
     (18)–(25) by the general boundary-value path,
-    :func:`pretwist.solvers.transfer.static_states`.  Same interface as
+    :func:`pretwist.solvers._collocation.static_states`.  Same interface as
     :class:`ShiftingFunctions`; ``shear`` is Sw = Mw' − T W'.
 
     Attributes
@@ -343,17 +343,18 @@ Shifting = ShiftingFunctions | GeneralShiftingFunctions
 STATIC_TOLERANCE = 1e-11
 
 
-def check_statically_determinate(ends: Ends, beam: Beam | None = None) -> None:
-    """Raise :class:`StaticallySingularError` if ``ends`` allow a rigid-body motion (of
-    ``beam``, when given: a foundation resists every one, a tension every rotation).
+def check_statically_determinate(structure: Structure) -> None:
+    """Raise :class:`StaticallySingularError` if the structure has a rigid-body motion (its ends
+    allow one that its span does not resist: a foundation resists every one, a tension every
+    rotation).
 
     Examples
     --------
-    >>> check_statically_determinate(Ends.from_restraints(left="clamped", right="free"))  # no rigid motion: passes
+    >>> cantilever = Structure(Beam.uniform(), Ends.from_restraints(left="clamped", right="free"))
+    >>> check_statically_determinate(cantilever)  # no rigid motion: passes
     """
     problems = []
-    motions_of = ends.rigid_body_motions() if beam is None else BeamOperator.of(beam).rigid_motions(ends)
-    for plane, motions in motions_of.items():
+    for plane, motions in structure.rigid_motions().items():
         if motions.shape[0] == 0:
             continue
         label = (
@@ -362,7 +363,7 @@ def check_statically_determinate(ends: Ends, beam: Beam | None = None) -> None:
         problems.append(f"{label} can move rigidly: {_describe_motions(motions)}")
     if problems:
         raise StaticallySingularError(
-            "ends = " + ends.describe() + ": statically singular, no static solution exists; " + "; ".join(problems)
+            f"ends = {structure.describe()}: statically singular, no static solution exists; " + "; ".join(problems)
         )
 
 
@@ -420,11 +421,12 @@ def shifting_functions(
     >>> float(sf.g(xi)[5, 0]), 1.5 * 0.25 - 0.5 * 0.125
     (0.3125, 0.3125)
     """
-    check_statically_determinate(ends, beam)
-    if general or not BeamOperator.of(beam).is_classical:
+    structure = Structure(beam, ends)
+    check_statically_determinate(structure)
+    if general or not structure.operator.is_classical:
         from ._collocation import static_states  # here: the collocation solvers import scipy.optimize
 
-        states, estimate, end_error = static_states(beam, ends, np.eye(8), STATIC_TOLERANCE)
+        states, estimate, end_error = static_states(structure, np.eye(8), STATIC_TOLERANCE)
         return GeneralShiftingFunctions(
             ends=ends, states=states, error_estimate=float(np.max(estimate)), end_error=end_error
         )

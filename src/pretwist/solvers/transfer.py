@@ -52,6 +52,7 @@ from ..errors import ConvergenceError, UnstableError
 from ..model.beam import Beam
 from ..model.ends import BOUNDARY_QUANTITIES, Ends, Plane, end_quantities
 from ..model.operator import STATE_INDEX, BeamOperator, PointTerms, mass_product, stiffness_terms
+from ..model.structure import Structure
 from ._collocation import (
     CHECK_COLLOCATION,
     CollocationModel,
@@ -78,16 +79,6 @@ _NODAL = tuple(sorted(BOUNDARY_QUANTITIES[:4], key=lambda q: q.nodal)), tuple(
 _DISPLACEMENT = np.array([q.state for q in _NODAL[0]])
 
 
-
-
-
-
-
-
-
-
-
-
 def _element_stiffness(T: FloatArray) -> FloatArray:
     """Dynamic stiffness of each sub-element from its transfer matrix T; (n_sub, 8, 8).
 
@@ -107,7 +98,7 @@ def _element_stiffness(T: FloatArray) -> FloatArray:
     return np.asarray(0.5 * (Dyn + np.swapaxes(Dyn, 1, 2)), dtype=float)
 
 
-def _global_stiffness(model: CollocationModel, ends: Ends, lam: float) -> FloatArray:
+def _global_stiffness(model: CollocationModel, structure: Structure, lam: float) -> FloatArray:
     """S K(λ) S: the assembled dynamic stiffness (springs added, rigid dofs removed),
     congruence-scaled by a fixed diagonal S.
 
@@ -116,22 +107,23 @@ def _global_stiffness(model: CollocationModel, ends: Ends, lam: float) -> FloatA
     keeps the inertia (Sylvester) and the monotone eigenvalue branches, and makes
     the branch that crosses zero far less sensitive to round-off.
     """
-    K, _ = _assembled(model.fundamental(lam), BeamOperator.of(model.beam).point_terms(ends), lam, model.elements + 1)
-    scale = _static_scale(model, ends)
+    K, _ = _assembled(model.fundamental(lam), structure.point_terms, lam, model.elements + 1)
+    scale = _static_scale(model, structure)
     return np.asarray(K * scale[:, None] * scale[None, :], dtype=float)
 
 
-def _static_scale(model: CollocationModel, ends: Ends) -> FloatArray:
+def _static_scale(model: CollocationModel, structure: Structure) -> FloatArray:
     """The congruence scale S of :func:`_global_stiffness`, kept on the model per ends."""
-    hit = model.cache.get(("static scale", ends.beta))
+    beta = structure.ends.beta
+    hit = model.cache.get(("static scale", beta))
     if hit is not None:
         return hit
     free = PointTerms.of(Ends(beta=(0.0,) * 8), np.zeros(8), np.zeros(8))
     K, _ = _assembled(model.fundamental(0.0), free, 0.0, model.elements + 1)
     keep = np.ones(K.shape[0], dtype=bool)
-    keep[_boundary_dofs(model.elements + 1)[np.isinf(ends.beta)]] = False
+    keep[_boundary_dofs(model.elements + 1)[np.isinf(beta)]] = False
     scale = 1.0 / np.sqrt(np.abs(np.diag(K))[keep])
-    model.cache[("static scale", ends.beta)] = scale
+    model.cache[("static scale", beta)] = scale
     return scale
 
 
@@ -150,29 +142,24 @@ def _assembled(Y: FloatArray, terms: PointTerms, lam: float, n_nodes: int) -> tu
     return K[np.ix_(keep, keep)], keep
 
 
-
-
 def _boundary_dofs(n_nodes: int) -> NDArray[np.int_]:
     """Global index of each boundary quantity i = 1..8: the end node's nodal value (W, W', V, V')."""
     node = (0, n_nodes - 1)
     return np.array([4 * node[q.end] + q.nodal for q in BOUNDARY_QUANTITIES])
 
 
-
-
-
-
-
-
-def count_below(beam: Beam, ends: Ends, frequency: float) -> int:
+def count_below(structure: Structure, frequency: float, model: CollocationModel | None = None) -> int:
     """Number of natural frequencies strictly below ``frequency`` (Wittrick–Williams).
 
     Parameters
     ----------
-    beam, ends
-        The beam and its end restraints.
+    structure
+        The beam with its ends.
     frequency
         Λ.
+    model
+        Sub-elements to count on, if the caller has them: valid when none has a clamped–clamped
+        frequency below Λ, as :func:`model_for` at λ ≥ (Λ/1.5)² gives (default: ``model_for`` at Λ²).
 
     Returns
     -------
@@ -181,22 +168,26 @@ def count_below(beam: Beam, ends: Ends, frequency: float) -> int:
 
     Examples
     --------
-    >>> count_below(Beam.uniform(), Ends.from_restraints(left="clamped", right="free"), 10.0)  # 3.516 twice
+    >>> cantilever = Structure(Beam.uniform(), Ends.from_restraints(left="clamped", right="free"))
+    >>> count_below(cantilever, 10.0)  # 3.516 twice
     2
     """
     lam = float(frequency) ** 2
     if lam == 0:
         return 0
-    model = model_for(beam, lam)
-    return _negative_count(_global_stiffness(model, ends, lam))
+    if model is None:
+        model = model_for(structure.beam, lam)
+    elif frequency > model.clamped_bound:
+        raise ValueError(f"count_below: the model's counts hold up to {model.clamped_bound:g}, not {frequency:g}")
+    return _negative_count(_global_stiffness(model, structure, lam))
 
 
-def count_below_zero(beam: Beam, ends: Ends) -> int:
+def count_below_zero(structure: Structure) -> int:
     """Number of modes with Λ² < 0 (Wittrick–Williams at λ = 0: the static stiffness's negative
     eigenvalues; no sub-element has a clamped–clamped mode below 0)."""
-    model = model_for(beam, 1.0)
-    K, _ = _assembled(model.fundamental(0.0), BeamOperator.of(beam).point_terms(ends), 0.0, model.elements + 1)
-    scale = _static_scale(model, ends)
+    model = model_for(structure.beam, 1.0)
+    K, _ = _assembled(model.fundamental(0.0), structure.point_terms, 0.0, model.elements + 1)
+    scale = _static_scale(model, structure)
     values = np.linalg.eigvalsh(K * scale[:, None] * scale[None, :])
     return int(np.sum(values < -1e-10 * np.max(np.abs(values))))  # zero modes' round-off is not negative
 
@@ -212,7 +203,7 @@ def _upper_bound(beam: Beam, count: int) -> float:
     return float((bmax / mmin) * ((k + 0.6) * np.pi) ** 4)
 
 
-def transfer_roots(beam: Beam, ends: Ends, count: int) -> tuple[FloatArray, CollocationModel]:
+def transfer_roots(structure: Structure, count: int) -> tuple[FloatArray, CollocationModel]:
     """The first ``count`` eigenvalues λ = Λ² on their branches of K(λ), and the model used.
 
     Their accuracy is that of the branch (ε‖K‖ absolute); :func:`_rayleigh_refined`
@@ -223,17 +214,17 @@ def transfer_roots(beam: Beam, ends: Ends, count: int) -> tuple[FloatArray, Coll
     soft springs put roots of 1e-8) until each bracket holds one root, or
     holds a cluster narrower than 1e-13 relative (an exact degeneracy).
     """
-    rigid = BeamOperator.of(beam).rigid_count(ends)
+    rigid, beam = structure.rigid_count, structure.beam
     hi = _upper_bound(beam, count)
-    if count_below(beam, ends, np.sqrt(hi)) < count:
+    if count_below(structure, np.sqrt(hi)) < count:
         raise ConvergenceError(f"transfer-matrix count found fewer than {count} modes below the bound {hi:g}")
     # tighten the bound (each count uses a model valid at its own λ), so fewer sub-elements serve
-    while hi > 0 and count_below(beam, ends, np.sqrt(hi / 2)) >= count:
+    while hi > 0 and count_below(structure, np.sqrt(hi / 2)) >= count:
         hi /= 2
     model = model_for(beam, hi)
 
     def counted(lam: float) -> int:
-        return _negative_count(_global_stiffness(model, ends, lam))
+        return _negative_count(_global_stiffness(model, structure, lam))
 
     n_hi = counted(hi)
     stack = [(0.0, hi, rigid, n_hi)]
@@ -256,17 +247,17 @@ def transfer_roots(beam: Beam, ends: Ends, count: int) -> tuple[FloatArray, Coll
         stack.append((lo, mid, n_lo, n_mid))
     values = [0.0] * rigid
     for lo, up, n_lo, n_up in sorted(brackets):
-        values += [_close_bracket(model, ends, lo, up, n_lo)] * (n_up - n_lo)
+        values += [_close_bracket(model, structure, lo, up, n_lo)] * (n_up - n_lo)
     return np.array(values[:count]), model
 
 
-def _branch(model: CollocationModel, ends: Ends, lam: float, index: int) -> float:
+def _branch(model: CollocationModel, structure: Structure, lam: float, index: int) -> float:
     """The index-th smallest eigenvalue of K(λ): continuous and decreasing in λ
     (dK/dλ is negative definite), so it crosses zero exactly at the index-th root."""
-    return float(np.linalg.eigvalsh(_global_stiffness(model, ends, lam))[index])
+    return float(np.linalg.eigvalsh(_global_stiffness(model, structure, lam))[index])
 
 
-def _close_bracket(model: CollocationModel, ends: Ends, lo: float, up: float, index: int) -> float:
+def _close_bracket(model: CollocationModel, structure: Structure, lo: float, up: float, index: int) -> float:
     """The root of the index-th branch in (lo, up), which the count says holds it.
 
     Where round-off makes the count and the branch disagree (the branch does not
@@ -278,7 +269,7 @@ def _close_bracket(model: CollocationModel, ends: Ends, lo: float, up: float, in
         lo = up * 1e-14  # K(0) is singular when rigid motions exist; the root is above this
 
     def branch(lam: float) -> float:
-        return _branch(model, ends, lam, index)
+        return _branch(model, structure, lam, index)
 
     f_lo, f_up = branch(lo), branch(up)
     if f_lo * f_up > 0:
@@ -286,7 +277,7 @@ def _close_bracket(model: CollocationModel, ends: Ends, lo: float, up: float, in
     return float(scipy.optimize.brentq(branch, lo, up, xtol=1e-300, rtol=4 * EPS, maxiter=200))
 
 
-def transfer_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Modes:
+def transfer_modes(structure: Structure, count: int, tolerance: float) -> Modes:
     """:func:`~pretwist.solvers.frequencies.natural_frequencies` with ``method="transfer"``.
 
     ``tolerance`` is not a resolution knob here: roots are closed to machine
@@ -294,8 +285,8 @@ def transfer_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mode
 
     Parameters
     ----------
-    beam, ends
-        The beam and its end restraints.
+    structure
+        The beam with its ends.
     count
         Number of modes.
     tolerance
@@ -307,19 +298,20 @@ def transfer_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mode
 
     Examples
     --------
-    >>> modes = transfer_modes(Beam.uniform(), Ends.from_restraints(left="clamped", right="free"), 2, 1e-11)
+    >>> cantilever = Structure(Beam.uniform(), Ends.from_restraints(left="clamped", right="free"))
+    >>> modes = transfer_modes(cantilever, 2, 1e-11)
     >>> np.round(modes.frequencies, 8)
     array([3.51601527, 3.51601527])
     """
-    rigid = BeamOperator.of(beam).rigid_count(ends)
-    if beam.is_rotating and count_below_zero(beam, ends) > 0:  # only spin softening can make it indefinite
+    rigid, beam = structure.rigid_count, structure.beam
+    if beam.is_rotating and count_below_zero(structure) > 0:  # only spin softening can make it indefinite
         raise UnstableError(
             "the beam is statically unstable: its dynamic stiffness at Lambda = 0 has a negative eigenvalue "
             "(spin softening or the end masses' softening exceed the stiffness); it has no natural frequency "
             "at these conditions"
         )
-    lam, model = transfer_roots(beam, ends, count)
-    lam, lam_error = _rayleigh_refined(model, ends, lam, rigid)
+    lam, model = transfer_roots(structure, count)
+    lam, lam_error = _rayleigh_refined(model, structure, lam, rigid)
     relative = lam_error / (2 * np.maximum(lam, np.finfo(float).tiny))  # on Λ, not Λ²
     if np.any(relative[rigid:] > max(tolerance, _REFUSAL)):
         worst = int(np.argmax(relative))
@@ -334,18 +326,18 @@ def transfer_modes(beam: Beam, ends: Ends, count: int, tolerance: float) -> Mode
     error[positive] = lam_error[positive] / (2 * freq[positive])
     return Modes(
         beam=beam,
-        ends=ends,
+        ends=structure.ends,
         frequencies=np.asarray(freq, dtype=float),
         error_estimate=np.asarray(error, dtype=float),
         rigid_body_modes=rigid,
         method="transfer",
         resolution=f"{model.elements} sub-elements, {model.points} collocation points each",
-        _shapes=transfer_shapes(ends, lam, error, model, rigid),
+        _shapes=transfer_shapes(structure, lam, error, model, rigid),
     )
 
 
 def _rayleigh_refined(
-    model: CollocationModel, ends: Ends, lam: FloatArray, rigid: int
+    model: CollocationModel, structure: Structure, lam: FloatArray, rigid: int
 ) -> tuple[FloatArray, FloatArray]:
     """Roots refined by the Rayleigh quotient of the method's own mode shapes, with honest errors.
 
@@ -362,14 +354,14 @@ def _rayleigh_refined(
     """
     lam = lam.copy()
     check = CollocationModel(model.beam, model.edges, CHECK_COLLOCATION)
-    lam[rigid:] = _rayleigh_ritz(model, ends, lam[rigid:])  # from the branch roots
+    lam[rigid:] = _rayleigh_ritz(model, structure, lam[rigid:])  # from the branch roots
     change = np.zeros_like(lam)
     for _ in range(2):  # from the states at the refined roots: their spread is part of the error
         previous = lam.copy()
-        lam[rigid:] = _rayleigh_ritz(model, ends, lam[rigid:])
+        lam[rigid:] = _rayleigh_ritz(model, structure, lam[rigid:])
         change += np.abs(lam - previous)
     fine = lam.copy()
-    fine[rigid:] = _rayleigh_ritz(check, ends, lam[rigid:])
+    fine[rigid:] = _rayleigh_ritz(check, structure, lam[rigid:])
     change += np.abs(fine - lam)
     # three times the measured scatter (the true error is one more draw of the same noise, about
     # as large as one measure: see benchmarks/DESIGN_MEASUREMENTS.md), plus the floor of the
@@ -379,7 +371,7 @@ def _rayleigh_refined(
     return lam, estimate
 
 
-def _rayleigh_ritz(model: CollocationModel, ends: Ends, lam: FloatArray) -> FloatArray:
+def _rayleigh_ritz(model: CollocationModel, structure: Structure, lam: FloatArray) -> FloatArray:
     """Rayleigh–Ritz values of the null states at ``lam`` (ascending, > 0), group by group."""
     out = lam.copy()
     xi = model.stations()
@@ -390,14 +382,12 @@ def _rayleigh_ritz(model: CollocationModel, ends: Ends, lam: FloatArray) -> Floa
     strain_terms = [
         (weight * c, STATE_INDEX[a], STATE_INDEX[b]) for c, a, b in stiffness_terms(coefficients, bending="moment")
     ]
-    terms = BeamOperator.of(model.beam).point_terms(ends)
+    terms = structure.point_terms
     weighted_mass = (weight * m_xi).ravel()
     bmin, _, _, mmax = model.beam.rigidity_bounds
     near_rigid = 5.0 * bmin / mmax  # 1% of the free-free beam's first elastic λ (≥ 500 bmin/mmax)
-    motions = BeamOperator.of(model.beam).rigid_motions(ends)
+    motions = structure.rigid_motions()
     rigid = rigid_states(model, motions) if any(m.shape[0] for m in motions.values()) else np.zeros((0,))
-
-
     def mass_product(a: FloatArray, b: FloatArray) -> FloatArray:
         """Eq. (44)'s product of states (m, n_sub, points, 8); (m_a, m_b)."""
         return _state_mass_product(a, b, weighted_mass, terms)
@@ -411,7 +401,7 @@ def _rayleigh_ritz(model: CollocationModel, ends: Ends, lam: FloatArray) -> Floa
         while stop < lam.size and lam[stop] + near_rigid <= 1.01 * (lam[stop - 1] + near_rigid):
             stop += 1
         at = float(np.mean(lam[start:stop]))
-        states = null_states(model, ends, at, stop - start)
+        states = null_states(model, structure, at, stop - start)
         # a lone root: shift at it; a group: just below it, so no member dominates the block
         shift = at if stop - start == 1 else 0.99 * float(lam[start])
         for step in range(3):
@@ -426,14 +416,12 @@ def _rayleigh_ritz(model: CollocationModel, ends: Ends, lam: FloatArray) -> Floa
             forcing[..., 3, :] = np.moveaxis(states[..., 0] * m_xi, 0, -1)
             forcing[..., 7, :] = np.moveaxis(states[..., 4] * m_xi, 0, -1)
             # an end mass's share of M y₀ is an end force mᵢ qᵢ(y₀), seen through its spring (Eq. 13)
-            end_forces = (ends.gamma2 * terms.mass)[:, None] * _end_quantities(states).T
+            end_forces = (structure.ends.gamma2 * terms.mass)[:, None] * _end_quantities(states).T
             try:
-                point = terms.stiffness - shift * terms.mass
-                states = shooting_solve(model, ends, shift, forcing, end_forces, point=point)
+                states = shooting_solve(model, structure.boundary_rows(shift), shift, forcing, end_forces)
             except np.linalg.LinAlgError:  # the shift is a root of the discrete model to the last bit
                 nudged = shift * (1.0 - 1e-9)  # (inverse iteration still amplifies the mode 1e9-fold)
-                point = terms.stiffness - nudged * terms.mass
-                states = shooting_solve(model, ends, nudged, forcing, end_forces, point=point)
+                states = shooting_solve(model, structure.boundary_rows(nudged), nudged, forcing, end_forces)
             orthonormal = np.linalg.inv(np.linalg.cholesky(mass_product(states, states)))
             states = np.einsum("ij,jspk->ispk", orthonormal, states)
         ends_q = _end_quantities(states)  # (m, 8)
@@ -471,13 +459,13 @@ def _state_mass_product(a: FloatArray, b: FloatArray, weighted_mass: FloatArray,
     return mass_product(fields(a), fields(b), weighted_mass, np.where(terms.held, 0.0, terms.mass))
 
 
-def null_states(model: CollocationModel, ends: Ends, lam: float, multiplicity: int) -> FloatArray:
+def null_states(model: CollocationModel, structure: Structure, lam: float, multiplicity: int) -> FloatArray:
     """States y at the collocation stations of the modes at ``lam``; (m, n_sub, points, 8)."""
     Y = model.fundamental(lam)
     n_nodes = model.elements + 1
-    reduced, keep = _assembled(Y, BeamOperator.of(model.beam).point_terms(ends), lam, n_nodes)
+    reduced, keep = _assembled(Y, structure.point_terms, lam, n_nodes)
     # null vectors of the scaled S K S (balanced, so "smallest eigenvalue" means "null"), d = S u
-    scale = _static_scale(model, ends)
+    scale = _static_scale(model, structure)
     w, v = np.linalg.eigh(reduced * scale[:, None] * scale[None, :])
     order = np.argsort(np.abs(w))[:multiplicity]
     full = np.zeros((multiplicity, 4 * n_nodes))
@@ -508,42 +496,24 @@ def rigid_states(model: CollocationModel, motions: dict[Plane, FloatArray]) -> F
     return np.array(rows).reshape((len(rows),) + xi.shape + (8,))
 
 
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
 # --- mode shapes, under the conventions of the Galerkin ones --------------------------------------
 
 
-def transfer_shapes(ends: Ends, lam: FloatArray, error: FloatArray, model: CollocationModel, rigid: int) -> Shapes:
+def transfer_shapes(
+    structure: Structure, lam: FloatArray, error: FloatArray, model: CollocationModel, rigid: int
+) -> Shapes:
     """Mode shapes of :mod:`pretwist.solvers.transfer`, under the same conventions as the Galerkin ones."""
     blocks: list[FloatArray] = []
     clusters: list[tuple[int, int]] = []
     if rigid:
-        blocks.append(rigid_states(model, BeamOperator.of(model.beam).rigid_motions(ends)))
+        blocks.append(rigid_states(model, structure.rigid_motions()))
     freq = np.sqrt(np.maximum(lam, 0.0))
     i = rigid
     while i < lam.size:
         j = i + 1
         while j < lam.size and same_frequency(freq[i], freq[j], error[i], error[j]):
             j += 1
-        blocks.append(null_states(model, ends, float(np.mean(lam[i:j])), j - i))
+        blocks.append(null_states(model, structure, float(np.mean(lam[i:j])), j - i))
         if j - i > 1:
             clusters.append((i, j))
         i = j
@@ -551,7 +521,7 @@ def transfer_shapes(ends: Ends, lam: FloatArray, error: FloatArray, model: Collo
     # the mass product of the operator (Eq. 44), at the collocation stations
     operator = BeamOperator.of(model.beam)
     weighted_mass = (quadrature_weights(model) * operator.at(model.stations()).M).ravel()
-    terms = operator.point_terms(ends)
+    terms = structure.point_terms
 
     def mass_gram(block: FloatArray) -> FloatArray:  # with the end masses' terms (Eq. 44 with them)
         return _state_mass_product(block, block, weighted_mass, terms)

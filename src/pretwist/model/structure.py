@@ -1,0 +1,117 @@
+"""The structure a solve is posed on: a beam with its ends, and what the ends give it, once.
+
+The span's physics is the operator's (:class:`~pretwist.model.operator.BeamOperator`); the
+ends' physics is three things, each derived here once per solve and read by every solver:
+
+* the **point terms** Σ βᵢ qᵢ² of the springs with the end bodies' stiffness and mass
+  (Eq. 44; :class:`~pretwist.model.operator.PointTerms`), which the Galerkin and transfer
+  discretisations insert;
+* the **rigid motions** a + bξ that the ends and the span allow (the leading zero-frequency
+  modes), which the eigen-drivers deflate and the static and harmonic paths refuse;
+* the **boundary rows** (5)–(12) with the end bodies' point stiffness folded in, which the
+  collocation engine's multiple shooting imposes, and the end forces that point loads at an
+  end become (Eq. 13).
+
+A response builds one ``Structure`` from the beam and the ends the user gave, and hands it to
+its guards and its solves, so none of them derives the ends' terms again.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .beam import Beam
+from .ends import BOUNDARY_QUANTITIES, Ends, Plane, QuantityKind
+from .operator import BeamOperator, PointTerms
+
+__all__ = ["Structure"]
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Structure:
+    """A beam with its ends: what every solve is posed on, with the ends' terms computed once.
+
+    Attributes
+    ----------
+    beam
+        The beam (its laws, rotation and end bodies).
+    ends
+        Its end restraints β1..β8.
+
+    Examples
+    --------
+    >>> s = Structure(Beam.uniform(), Ends.from_restraints(left="free", right="free"))
+    >>> s.rigid_count, s.point_terms.held.any()
+    (4, np.False_)
+    >>> b0, b1 = Structure(Beam.uniform(), Ends.from_restraints(left="clamped", right="free")).boundary_rows(0.0)
+    >>> b0.shape, float(b0[1, 0])  # row i = 2 holds W(0)
+    ((8, 8), 1.0)
+    """
+
+    beam: Beam
+    ends: Ends
+
+    @property
+    def operator(self) -> BeamOperator:
+        """The span's operator (cached per beam)."""
+        return BeamOperator.of(self.beam)
+
+    @cached_property
+    def point_terms(self) -> PointTerms:
+        """The springs with the end bodies' stiffness and mass on the quantities i = 1..8 (Eq. 44)."""
+        return self.operator.point_terms(self.ends)
+
+    def rigid_motions(self) -> dict[Plane, FloatArray]:
+        """The rigid motions a + bξ per plane, rows (a, b) (:meth:`BeamOperator.rigid_motions`)."""
+        return self.operator.rigid_motions(self.ends)
+
+    @cached_property
+    def rigid_count(self) -> int:
+        """How many rigid motions there are: the leading zero-frequency modes."""
+        return self.operator.rigid_count(self.ends)
+
+    def boundary_rows(self, lam: float) -> tuple[FloatArray, FloatArray]:
+        """The conditions (5)–(12) at λ as rows on y(0) and y(1), with the end bodies on them.
+
+        An end body's point stiffness kᵢ − λ mᵢ on quantity i joins that quantity's spring:
+        γᵢ₁ qᵢ + γᵢ₂ (kᵢ − λ mᵢ) qᵢ ∓ γᵢ₂ (force) = F̄ᵢ.  Returns ``(B0, B1)``, each (8, 8), as
+        :meth:`Ends.boundary_matrices` with those terms added.
+        """
+        b0, b1 = self.ends.boundary_matrices()
+        terms = self.point_terms
+        point = terms.stiffness - lam * terms.mass
+        if not np.any(point):
+            return b0, b1
+        b0, b1 = b0.copy(), b1.copy()
+        g2 = self.ends.gamma2
+        for q in BOUNDARY_QUANTITIES:
+            (b0, b1)[q.end][q.index - 1, q.state] += g2[q.index - 1] * point[q.index - 1]
+        return b0, b1
+
+    def end_forces(
+        self, boundary: FloatArray, points: Sequence[tuple[float, float, float]]
+    ) -> tuple[FloatArray, list[tuple[float, float, float]]]:
+        """Point loads (at, P, Q) as boundary values and shear jumps: a load at an end is the end
+        force F*, so F̄ gains γᵢ₂ times it (Eq. 13); the others are jumps of Sw, Sv at ``at``."""
+        rhs = np.asarray(boundary, dtype=float).copy()
+        g2 = self.ends.gamma2
+        jumps = []
+        for at, p_w, q_v in points:
+            if at in (0.0, 1.0):  # the end forces: F* on the translations W(end), V(end)
+                for q in BOUNDARY_QUANTITIES:
+                    if q.end == at and q.kind is QuantityKind.TRANSLATION:
+                        i = q.index - 1
+                        rhs[i] += g2[i] * (p_w if q.plane is Plane.Z else q_v)
+            else:
+                jumps.append((at, p_w, q_v))
+        return rhs, jumps
+
+    def describe(self) -> str:
+        return self.ends.describe()
