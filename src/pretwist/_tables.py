@@ -28,4 +28,3 @@ def format_table(header: Sequence[str], rows: Sequence[Sequence[float | str]], *
     table = [list(header)] + [[cell(v) for v in row] for row in rows]
     widths = [max(len(r[j]) for r in table if j < len(r)) for j in range(len(header))]
     return "\n".join("  ".join(c.rjust(w) for c, w in zip(r, widths, strict=False)) for r in table)
-

@@ -47,12 +47,6 @@ PLAUSIBLE_LENGTH_M = (0.005, 500.0)
 PLAUSIBLE_FIRST_HZ = (1e-3, 1e5)
 
 
-
-
-
-
-
-
 def _with_damping(problem: Problem, text: str | None) -> Problem:
     """The problem with ``--damping``: one ratio for every mode, or ``none`` (ζ = 0)."""
     if text is None:
@@ -84,8 +78,6 @@ def _damping_payload(damping: object) -> object:
     from ..responses.damping import FamilyDamping
 
     return damping.to_dict() if isinstance(damping, FamilyDamping) else damping
-
-
 
 
 def _eigen_options(args: argparse.Namespace) -> dict[str, object]:
@@ -656,13 +648,3 @@ def run_control(args: argparse.Namespace) -> str:
 def run_stiffness(args: argparse.Namespace) -> str:
     k = stiffness_matrix(load_problem(args.problem, with_ends=False).beam)
     return to_json(k.to_dict()) if args.json else k.to_table()
-
-
-
-
-
-
-
-
-
-

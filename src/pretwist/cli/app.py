@@ -274,4 +274,3 @@ def _fail(message: str, *, status: int = EXIT_USAGE) -> int:
         sys.stderr.write("error: " + text + "\n")
         sys.stderr.flush()
     return status
-

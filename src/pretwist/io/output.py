@@ -261,8 +261,6 @@ def print_output(text: str) -> None:
         raise StdoutError(f"the output could not be printed to stdout ({exc.strerror or exc})") from None
 
 
-
-
 class SilentBar:
     """What :func:`progress_bar` returns where no bar is shown: the same calls, doing nothing."""
 

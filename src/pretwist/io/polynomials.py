@@ -246,4 +246,3 @@ def modal_report(modes: Modes, scaling: Scaling | None, *, polynomials: bool | N
     if wanted and modes.ends == Ends.from_restraints(left="clamped", right="free"):
         report["elastodyn"] = elastodyn_polynomials(modes_for_polynomials(modes))
     return report
-

@@ -242,4 +242,3 @@ class HarmonicLoads:
     @property
     def has_distributed(self) -> bool:
         return not (self.P.is_zero and self.Q.is_zero)
-
