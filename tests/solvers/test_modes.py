@@ -9,6 +9,7 @@ import scipy.sparse
 
 from pretwist import Beam, Ends, InvalidInputError, natural_frequencies
 from pretwist.model.structure import Structure
+from pretwist.solvers._collocation import model_for
 from pretwist.solvers._galerkin import Discretisation, SampledBeam, assemble
 from pretwist.solvers.transfer import count_below
 from reference.uniform_reference import plane_frequencies
@@ -231,6 +232,24 @@ def test_wittrick_williams_count_confirms_no_missed_mode(beam_name, request):
     between = np.concatenate([[0.5 * f[0]], 0.5 * (f[:-1] + f[1:]), [f[-1] * 1.001]])
     counts = [count_below(Structure(beam, SPRINGS), x) for x in between]
     assert counts == list(range(11))
+
+
+@pytest.mark.parametrize("beam_name", ["fig2_blade", "odd_blade"])
+def test_the_count_on_the_direct_solves_sub_elements_is_the_count_on_its_own(beam_name, request):
+    """The harmonic guard counts modes below 1.5 w on the direct solve's sub-elements (model_for at
+    w^2): the same count as on count_below's own model, at every midpoint between the frequencies;
+    a model too coarse for the frequency is refused rather than miscounted."""
+    beam = request.getfixturevalue(beam_name)
+    structure = Structure(beam, SPRINGS)
+    f = natural_frequencies(beam, SPRINGS, 10).frequencies
+    between = np.concatenate([[0.5 * f[0]], 0.5 * (f[:-1] + f[1:])])
+    for x in between:
+        direct = model_for(beam, max((x / 1.5) ** 2, 1.0))
+        assert direct.clamped_bound >= x
+        assert count_below(structure, x, direct) == count_below(structure, x)
+    coarse = model_for(beam, 1.0)
+    with pytest.raises(ValueError, match="counts hold up to"):
+        count_below(structure, 1.01 * coarse.clamped_bound, coarse)
 
 
 def galerkin_eigenvalues(beam, ends, edges, p, count):
