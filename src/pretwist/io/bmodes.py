@@ -39,7 +39,7 @@ import os
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import NamedTuple, NoReturn
+from typing import NamedTuple, NoReturn, TypedDict
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -303,6 +303,23 @@ class PropertyMultipliers:
         >>> round(float(scaled.tc_offset[0]), 12)  # 0.1 + 3 (0.3 - 0.1)
         0.7
         """
+        flap, edge, inertial_twist = self._scaled_inertias(table, beam_type)
+        cg, sc, tc = self._scaled_offsets(table)
+        return SectionTable(
+            span=table.span, structural_twist_deg=table.structural_twist_deg, inertial_twist_deg=inertial_twist,
+            mass=self.sec_mass_mult * table.mass, flap_inertia=flap, edge_inertia=edge,
+            flap_stiffness=self.flp_stff_mult * table.flap_stiffness,
+            edge_stiffness=self.edge_stff_mult * table.edge_stiffness,
+            torsion_stiffness=self.tor_stff_mult * table.torsion_stiffness,
+            axial_stiffness=self.axial_stff_mult * table.axial_stiffness,
+            cg_offset=cg, sc_offset=sc, tc_offset=tc,
+        )  # fmt: skip
+
+    def _scaled_inertias(self, table: SectionTable, beam_type: int) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """The scaled (flap_inertia, edge_inertia, inertial_twist_deg), as BModes v3.00 forms them:
+        flp_iner and edge_iner times their multipliers, except that with unequal inertia
+        multipliers a blade row whose θ = str_tw − tw_iner is not 0 has its inertias first turned
+        by θ to the reference axes (the diagonal terms only) and its tw_iner set to str_tw."""
         flap = self.flp_iner_mult * table.flap_inertia
         edge = self.lag_iner_mult * table.edge_inertia
         inertial_twist = table.inertial_twist_deg
@@ -315,17 +332,15 @@ class PropertyMultipliers:
             flap = np.where(turned, self.flp_iner_mult * (avg_iner - rad_iner * c2tg), flap)
             edge = np.where(turned, self.lag_iner_mult * (avg_iner + rad_iner * c2tg), edge)
             inertial_twist = np.where(turned, table.structural_twist_deg, inertial_twist)
+        return flap, edge, inertial_twist
+
+    def _scaled_offsets(self, table: SectionTable) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """The scaled (cg_offset, sc_offset, tc_offset), as BModes v3.00 forms them: cg_offst times
+        cg_offst_mult, sc_offst as given, and tc_offst as sc + tc_offst_mult·sc_offst_mult·(tc − sc)
+        (as given when that product is 1)."""
         tension = self.tc_offst_mult * self.sc_offst_mult
         tc = table.tc_offset if tension == 1.0 else table.sc_offset + tension * (table.tc_offset - table.sc_offset)
-        return SectionTable(
-            span=table.span, structural_twist_deg=table.structural_twist_deg, inertial_twist_deg=inertial_twist,
-            mass=self.sec_mass_mult * table.mass, flap_inertia=flap, edge_inertia=edge,
-            flap_stiffness=self.flp_stff_mult * table.flap_stiffness,
-            edge_stiffness=self.edge_stff_mult * table.edge_stiffness,
-            torsion_stiffness=self.tor_stff_mult * table.torsion_stiffness,
-            axial_stiffness=self.axial_stff_mult * table.axial_stiffness,
-            cg_offset=self.cg_offst_mult * table.cg_offset, sc_offset=table.sc_offset, tc_offset=tc,
-        )  # fmt: skip
+        return self.cg_offst_mult * table.cg_offset, table.sc_offset, tc
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -821,6 +836,24 @@ _MULTIPLIERS = (
 )
 
 
+class _GeneralParameters(TypedDict):
+    """The title and the general parameters of a ``.bmi`` file, as :class:`BModesDeck` names them."""
+
+    title: str
+    echo: bool
+    beam_type: int
+    rot_rpm: float
+    rpm_mult: float
+    radius: float
+    hub_rad: float
+    precone: float
+    bl_thp: float
+    hub_conn: int
+    modepr: int
+    tab_delim: bool
+    mid_node_tw: bool
+
+
 def read_bmodes(path: str | os.PathLike[str], *, field: str = "--bmi") -> BModesDeck:
     """Read a BModes v3 main file (``.bmi``) and the section-property file it names.
 
@@ -863,13 +896,40 @@ def read_bmodes(path: str | os.PathLike[str], *, field: str = "--bmi") -> BModes
     >>> Path(deck.sec_props_file).name, deck.lines["sec_props_file"]
     ('uniform_secs.dat', 31)
     """
+    r = _open_main_file(path, field)
+    general = _read_general_parameters(r)
+    tip_mass = _read_tip_mass(r)
+    id_mat, written, k_file = _read_property_identifiers(r)
+    multipliers = _read_multipliers(r)
+    nselt, el_loc = _read_discretization(r)
+    tow_support, support = _tower_support(r, nselt) if general["beam_type"] == 2 else (0, None)
+    length = _flexible_length(r, general["radius"], general["hub_rad"], support)
+    sec_path = _section_file(r, Path(path), written, k_file)
+    sections, section_lines = _read_sections(sec_path, length, general["beam_type"])
+    _check_scaled_offsets(r, multipliers, sections, general["beam_type"], length)
+    return BModesDeck(
+        path=r.name, **general, tip_mass=tip_mass, id_mat=id_mat, sec_props_file=str(sec_path),
+        multipliers=multipliers, nselt=nselt, el_loc=el_loc, tow_support=tow_support, support=support,
+        sections=sections, lines=r.at, section_lines=section_lines,
+    )  # fmt: skip
+
+
+def _open_main_file(path: str | os.PathLike[str], field: str) -> _Reader:
+    """A reader over the lines of the ``.bmi`` file ``path``, refusing, under ``field``, a path that
+    is missing or is a folder."""
     p = Path(path)
     name = str(path)
     if not p.exists():
         raise InvalidInputError(field, name, "an existing BModes main (.bmi) file")
     if not p.is_file():
         raise InvalidInputError(field, name, "a BModes main (.bmi) file, not a folder")
-    r = _Reader(name, _read_lines(p, name, field, "BModes main file"))
+    return _Reader(name, _read_lines(p, name, field, "BModes main file"))
+
+
+def _read_general_parameters(r: _Reader) -> _GeneralParameters:
+    """The header and title lines and the general parameters, Echo to mid_node_tw, each checked as
+    it is read (beam_type 1 or 2, the lengths 0 or more, a blade's radius above hub_rad, hub_conn 1
+    to 3, modepr 1 or more)."""
     r.comment("the header line")
     title = r.title("the title line")
     r.comment("the blank line after the title")
@@ -901,7 +961,16 @@ def read_bmodes(path: str | os.PathLike[str], *, field: str = "--bmi") -> BModes
         raise InvalidInputError(r.where(r.pos - 1), modepr, "modepr: the number of modes to print, 1 or more")
     tab_delim = r.logical("tab_delim", "TabDelim (tab-delimited output tables)")
     mid_node_tw = r.logical("mid_node_tw", "mid_node_tw (output the twist at mid-nodes)")
+    return _GeneralParameters(
+        title=title, echo=echo, beam_type=beam_type, rot_rpm=rot_rpm, rpm_mult=rpm_mult, radius=radius,
+        hub_rad=hub_rad, precone=precone, bl_thp=bl_thp, hub_conn=hub_conn, modepr=modepr, tab_delim=tab_delim,
+        mid_node_tw=mid_node_tw,
+    )  # fmt: skip
 
+
+def _read_tip_mass(r: _Reader) -> TipMass:
+    """The blade-tip or tower-top mass block, tip_mass to iyz_tip, refusing a negative mass or
+    moment of inertia."""
     r.comment("the blank line before the tip-mass block")
     r.comment("the tip-mass comment line")
     tip = {key: r.real(key, what) for key, what in _TIP}
@@ -909,14 +978,24 @@ def read_bmodes(path: str | os.PathLike[str], *, field: str = "--bmi") -> BModes
         if tip[key] < 0:
             what = dict(_TIP)[key]
             raise InvalidInputError(r.where(r.at[key] - 1), tip[key], f"{what}: 0 or more")
+    return TipMass(**tip)
 
+
+def _read_property_identifiers(r: _Reader) -> tuple[int, str, int]:
+    """The distributed-property identifiers: id_mat (1 only), the section-file name as written
+    and the 0-based line of that name."""
     r.comment("the blank line before the distributed-property identifiers")
     r.comment("the distributed-property comment line")
     id_mat = r.integer("id_mat", "id_mat (the material type)")
     if id_mat != 1:
         raise InvalidInputError(r.where(r.pos - 1), id_mat, "id_mat: 1 (isotropic, the only type BModes reads)")
     written, k_file = r.string("sec_props_file", "sec_props_file (the name of the section-property file)")
+    return id_mat, written, k_file
 
+
+def _read_multipliers(r: _Reader) -> PropertyMultipliers:
+    """The ten property scaling factors, refusing an inertia multiplier below 0 and another one,
+    but for the offsets', that is not positive."""
     r.comment("the blank line before the property scaling factors")
     r.comment("the property-scaling comment line")
     factors = {key: r.real(key, f"{key} (the multiplier of {what})") for key, what in _MULTIPLIERS}
@@ -926,8 +1005,12 @@ def read_bmodes(path: str | os.PathLike[str], *, field: str = "--bmi") -> BModes
         if "offst" not in key and not floor_ok:
             bound = "0 or more" if key in ("flp_iner_mult", "lag_iner_mult") else "positive"
             raise InvalidInputError(r.where(r.at[key] - 1), value, f"{key}: the multiplier of {what}, {bound}")
-    multipliers = PropertyMultipliers(**factors)
+    return PropertyMultipliers(**factors)
 
+
+def _read_discretization(r: _Reader) -> tuple[int, FloatArray]:
+    """The finite-element discretization: nselt (1 to 100000) and the nselt + 1 element boundaries
+    el_loc, which must rise strictly from 0 to 1."""
     r.comment("the blank line before the finite-element discretization")
     r.comment("the finite-element comment line")
     nselt = r.integer("nselt", "nselt (the number of elements)")
@@ -936,12 +1019,12 @@ def read_bmodes(path: str | os.PathLike[str], *, field: str = "--bmi") -> BModes
     r.comment("the el_loc comment line")
     el_loc, k_el = r.reals("el_loc", nselt + 1, f"el_loc (the nselt + 1 = {nselt + 1} element boundaries)")
     _check_fractions(el_loc, r.where(k_el), "el_loc", "the element boundaries")
+    return nselt, el_loc
 
-    support: TowerSupport | None = None
-    tow_support = 0
-    if beam_type == 2:
-        tow_support, support = _tower_support(r, nselt)
 
+def _flexible_length(r: _Reader, radius: float, hub_rad: float, support: TowerSupport | None) -> float:
+    """The flexible length radius + draft − hub_rad (draft 0 without a platform), refusing, at the
+    hub_rad line, a length that is not positive."""
     draft = 0.0 if support is None else support.draft
     length = radius + draft - hub_rad
     if not length > 0:
@@ -950,8 +1033,14 @@ def read_bmodes(path: str | os.PathLike[str], *, field: str = "--bmi") -> BModes
             hub_rad,
             f"hub_rad: a rigid-base height below radius + draft = {radius + draft:g}",
         )
+    return length
 
-    sec_path = (p.parent / written.replace("\\", "/")).resolve()
+
+def _section_file(r: _Reader, bmi: Path, written: str, k_file: int) -> Path:
+    """The section-property file named ``written`` (on the 0-based line ``k_file``), resolved
+    beside the ``.bmi`` file ``bmi``, refusing one that is missing or a folder (with a hint when an
+    unquoted name holds a '/' or ',', where BModes's read stops)."""
+    sec_path = (bmi.parent / written.replace("\\", "/")).resolve()
     if not sec_path.is_file():
         quoted = r.lines[k_file].lstrip(_BLANKS)[:1] in ("'", '"')
         hint = ""
@@ -961,23 +1050,23 @@ def read_bmodes(path: str | os.PathLike[str], *, field: str = "--bmi") -> BModes
         raise InvalidInputError(
             r.where(k_file), written, f"sec_props_file: an existing section-property file ({sec_path} {state}){hint}"
         )
-    sections, section_lines = _read_sections(sec_path, length, beam_type)
+    return sec_path
+
+
+def _check_scaled_offsets(
+    r: _Reader, multipliers: PropertyMultipliers, sections: SectionTable, beam_type: int, length: float
+) -> None:
+    """Refuse, at its multiplier's line, a cg_offst_mult or tc_offst_mult that makes an offset of the
+    scaled section table larger than the flexible ``length``."""
     scaled = multipliers.apply(sections, beam_type=beam_type)
     for key, column in (("cg_offst_mult", "cg_offset"), ("tc_offst_mult", "tc_offset")):
         values = np.abs(getattr(scaled, column))
         if np.any(values > length):
             raise InvalidInputError(
                 r.where(r.at[key] - 1),
-                factors[key],
+                getattr(multipliers, key),
                 f"{key}: it makes an offset of {float(values.max()):g} m, larger than the flexible length {length:g} m",
             )
-    return BModesDeck(
-        path=name, title=title, echo=echo, beam_type=beam_type, rot_rpm=rot_rpm, rpm_mult=rpm_mult, radius=radius,
-        hub_rad=hub_rad, precone=precone, bl_thp=bl_thp, hub_conn=hub_conn, modepr=modepr, tab_delim=tab_delim,
-        mid_node_tw=mid_node_tw, tip_mass=TipMass(**tip), id_mat=id_mat, sec_props_file=str(sec_path),
-        multipliers=multipliers, nselt=nselt, el_loc=el_loc, tow_support=tow_support, support=support,
-        sections=sections, lines=r.at, section_lines=section_lines,
-    )  # fmt: skip
 
 
 def _at_least(r: _Reader, key: str, what: str, floor: float) -> float:

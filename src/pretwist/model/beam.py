@@ -31,6 +31,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..errors import InvalidInputError
 from ..units import Scaling, require_scaling
+from .coupling import CoupledSection
 from .laws import Interpolation, Law, as_law
 from .rotation import EndMass, Rotation
 
@@ -108,10 +109,29 @@ class Beam:
     #: :meth:`rotating` and :meth:`with_end_mass` take SI keywords and the modes report Hz.  It is
     #: part of the value: beams that differ only in their scaling are not equal.
     scaling: Scaling | None = None
+    #: Torsion, extension and the section offsets (:class:`~pretwist.model.coupling.CoupledSection`):
+    #: the fields Φ and U join W and V.  None is the paper's beam, in bending only.
+    coupled: CoupledSection | None = None
 
     def __post_init__(self) -> None:
         if self.scaling is not None and not isinstance(self.scaling, Scaling):
             raise InvalidInputError("beam.scaling", self.scaling, "a pretwist.units.Scaling or None")
+        if self.coupled is not None:
+            if not isinstance(self.coupled, CoupledSection):
+                raise InvalidInputError("beam.coupled", self.coupled, "a pretwist CoupledSection or None")
+            if self.twist is None:
+                raise InvalidInputError(
+                    "beam", "fixed-frame rigidities with torsion",
+                    "a beam that twists or stretches is given by its principal rigidities B1, B2 and twist "
+                    "(the chord, along which its offsets lie, is their axis)",
+                )  # fmt: skip
+            rotation = self.rotation
+            if rotation is not None and rotation.precone != 0 and self.coupled.cg_offset is not None:
+                raise InvalidInputError(
+                    "rotation.precone", rotation.precone,
+                    "0 for a blade whose centre of mass lies off its elastic axis: the centrifugal terms of "
+                    "a coned blade's offset centre of mass are not modelled yet (give precone 0, or no cg offset)",
+                )  # fmt: skip
         fixed = (self.Byy, self.Bzz, self.Byz)
         principal = (self.B1, self.B2, self.twist)
         if any(v is not None for v in fixed) == any(v is not None for v in principal):
@@ -196,6 +216,15 @@ class Beam:
     def with_tension(self, T: object) -> Beam:
         """The same beam under an axial tension T(ξ) ≥ 0 (units of E(0)Iyy(0)/L²)."""
         return replace(self, tension=as_law(T, field_name="beam.tension"))
+
+    def with_coupling(self, section: CoupledSection | None) -> Beam:
+        """The same beam with the torsion, extension and offsets of ``section`` (None: bending only)."""
+        return replace(self, coupled=section)
+
+    @property
+    def is_coupled(self) -> bool:
+        """Whether the beam twists (and stretches, with an axial rigidity): fields Φ (and U) besides W, V."""
+        return self.coupled is not None
 
     @property
     def has_tension(self) -> bool:
@@ -289,7 +318,7 @@ class Beam:
         >>> from pretwist.units import Scaling
         >>> beam = Beam.uniform().with_scaling(Scaling(length=2.0, rigidity=4.2e4, mass=15.7))
         >>> beam.with_end_mass("tip", mass_kg=31.4, inertia_kg_m2=12.56).end_masses[0]
-        EndMass(at=1.0, mass=1.0, inertia_W=0.1, inertia_V=0.1)
+        EndMass(at=1.0, mass=1.0, inertia_W=0.1, inertia_V=0.1, inertia_torsion=0.0)
         """
         if isinstance(at, str):
             if at not in _ENDS:
@@ -373,8 +402,10 @@ class Beam:
     def breakpoints(self) -> tuple[float, ...]:
         """Interior points where some law is only piecewise smooth (table stations)."""
         laws = (self.Byy, self.Bzz, self.Byz, self.B1, self.B2, self.twist, self.M, self.foundation, self.tension)
-        points = sorted({p for law in laws if law is not None for p in law.breakpoints})
-        return tuple(points)
+        points = {p for law in laws if law is not None for p in law.breakpoints}
+        if self.coupled is not None:
+            points |= set(self.coupled.breakpoints)
+        return tuple(sorted(points))
 
     @cached_property
     def coefficient_panels(self) -> tuple[float, ...]:

@@ -19,7 +19,7 @@ from __future__ import annotations
 import enum
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 
 import numpy as np
@@ -278,8 +278,25 @@ class Ends:
     """
 
     beta: tuple[float, ...]
+    #: Springs on the twist Φ at (ξ = 0, ξ = 1), for a coupled beam (:mod:`pretwist.model.coupling`);
+    #: None: held where both translations of that end are held, free elsewhere (:attr:`torsion_springs`).
+    torsion: tuple[float, float] | None = None
+    #: Springs on the axial U at (ξ = 0, ξ = 1), likewise (:attr:`axial_springs`).
+    axial: tuple[float, float] | None = None
 
     def __post_init__(self) -> None:
+        for name in ("torsion", "axial"):
+            pair = getattr(self, name)
+            if pair is None:
+                continue
+            values = tuple(pair)
+            ok = len(values) == 2 and all(
+                not isinstance(v, bool) and isinstance(v, int | float | np.integer | np.floating) and float(v) >= 0
+                for v in values
+            )
+            if not ok:
+                raise InvalidInputError(f"ends.{name}", list(values), "two spring constants in [0, inf]: (root, tip)")
+            object.__setattr__(self, name, (float(values[0]), float(values[1])))
         beta = tuple(self.beta)
         if len(beta) != 8:
             raise InvalidInputError("ends.beta", list(beta), "exactly eight spring constants beta1..beta8")
@@ -320,7 +337,7 @@ class Ends:
             raise InvalidInputError("i", i, "a boundary quantity index in 1..8")
         values = list(self.beta)
         values[i - 1] = beta
-        return Ends(beta=tuple(values))
+        return replace(self, beta=tuple(values))
 
     def with_restraint(self, end: str, restraint: Restraint | str, *, plane: Plane | str | None = None) -> Ends:
         """A copy with a named restraint at ``end`` ("left" or "right"), in one plane or both."""
@@ -333,7 +350,26 @@ class Ends:
         for q in BOUNDARY_QUANTITIES:
             if q.end == (0 if end == "left" else 1) and q.plane in planes:
                 values[q.index - 1] = rotational if q.kind is QuantityKind.ROTATION else translational
-        return Ends(beta=tuple(values))
+        return replace(self, beta=tuple(values))
+
+    @property
+    def torsion_springs(self) -> tuple[float, float]:
+        """The springs on Φ(0), Φ(1): as given, else held (∞) at an end whose translations W and V
+        are both held (clamped, hinged), free (0) elsewhere."""
+        return self.torsion if self.torsion is not None else self._held_with_translations()
+
+    @property
+    def axial_springs(self) -> tuple[float, float]:
+        """The springs on U(0), U(1), by the rule of :attr:`torsion_springs`."""
+        return self.axial if self.axial is not None else self._held_with_translations()
+
+    def _held_with_translations(self) -> tuple[float, float]:
+        held = [
+            all(math.isinf(self.beta[q.index - 1]) for q in BOUNDARY_QUANTITIES
+                if q.end == end and q.kind is QuantityKind.TRANSLATION)
+            for end in (0, 1)
+        ]  # fmt: skip
+        return (math.inf if held[0] else 0.0, math.inf if held[1] else 0.0)
 
     # --- Eq. (13) ----------------------------------------------------------------------------
 
@@ -445,4 +481,9 @@ class Ends:
                 )  # fmt: skip
 
     def describe(self) -> str:
-        return ", ".join(f"beta{i}={b:g}" for i, b in enumerate(self.beta, start=1))
+        text = ", ".join(f"beta{i}={b:g}" for i, b in enumerate(self.beta, start=1))
+        for name in ("torsion", "axial"):
+            pair = getattr(self, name)
+            if pair is not None:
+                text += f", {name}=({pair[0]:g}, {pair[1]:g})"
+        return text

@@ -53,16 +53,49 @@ from .beam import Beam
 from .ends import BOUNDARY_QUANTITIES, Ends, Plane, QuantityKind
 
 __all__ = [
-    "BeamOperator", "Coefficients", "PointTerms", "mass_product", "stiffness_terms", "mass_terms", "state_matrix",
-    "shears",
+    "BeamOperator", "Coefficients", "CoupledCoefficients", "PointTerms", "mass_product", "stiffness_terms",
+    "mass_terms", "state_matrix", "shears",
 ]  # fmt: skip
 
 FloatArray = NDArray[np.float64]
 
 _TENSION_POINTS = 48  # Gauss points of the centrifugal tension on each piece (M smooth there)
 
-#: Field names of the bilinear terms: values, slopes and curvatures in each plane.
-FIELDS: tuple[str, ...] = ("W", "V", "W'", "V'", "W''", "V''")
+#: Field names of the bilinear terms: values, slopes and curvatures in each plane, and for a
+#: coupled beam (:mod:`pretwist.model.coupling`) the twist Φ ("P", "P'") and the axial U ("U", "U'").
+FIELDS: tuple[str, ...] = ("W", "V", "W'", "V'", "W''", "V''", "P", "P'", "U", "U'")
+
+
+class CoupledCoefficients(NamedTuple):
+    """The coefficients of torsion, extension and the offsets (:mod:`pretwist.model.coupling`).
+
+    Each is an array over the stations.  ``c``, ``s`` are cos θ, sin θ of the structural twist;
+    ``G``, ``A`` the torsional and axial rigidities (A = 0 without an axial field); ``J`` the polar
+    inertia; ``Mcg`` = M e_g and ``Aet`` = A e_t the offsets' moments; ``propeller`` =
+    η² cos²βp (I_e − I_f) cos 2θᵢ; ``spin_cg`` = η² M e_g and ``radius`` = δ + ξ (the centrifugal
+    terms of the offset centre of mass); ``axial_softening`` = −η² M cos²βp.
+
+    Examples
+    --------
+    >>> from pretwist.model.coupling import CoupledSection
+    >>> blade = Beam.principal(B1=1.0, B2=9.0, twist=0.2).with_coupling(
+    ...     CoupledSection.of(torsion=0.5, flap_inertia=1e-4, edge_inertia=3e-4, cg_offset=0.02))
+    >>> k = BeamOperator.of(blade).at(np.array([0.5])).coupled
+    >>> float(k.G[0]), round(float(k.J[0]), 12), float(k.Mcg[0])
+    (0.5, 0.0004, 0.02)
+    """
+
+    c: FloatArray
+    s: FloatArray
+    G: FloatArray
+    A: FloatArray
+    J: FloatArray
+    Mcg: FloatArray
+    Aet: FloatArray
+    propeller: FloatArray
+    spin_cg: FloatArray
+    radius: FloatArray
+    axial_softening: FloatArray
 
 
 class Coefficients(NamedTuple):
@@ -88,6 +121,8 @@ class Coefficients(NamedTuple):
     T: FloatArray
     kW: FloatArray
     kV: FloatArray
+    #: torsion, extension and offsets, for a coupled beam (None: bending only)
+    coupled: CoupledCoefficients | None = None
 
 
 @dataclass(frozen=True)
@@ -124,7 +159,30 @@ class BeamOperator:
             kW, kV = k - eta2 * sin2 * section.M, k - eta2 * section.M
         return Coefficients(
             Byy=section.Byy, Bzz=section.Bzz, Byz=section.Byz, Czz=czz, Cyz=cyz, Cyy=cyy,
-            M=section.M, T=tension, kW=kW, kV=kV,
+            M=section.M, T=tension, kW=kW, kV=kV, coupled=self._coupled_at(x, section.M),
+        )  # fmt: skip
+
+    def _coupled_at(self, x: FloatArray, mass: FloatArray) -> CoupledCoefficients | None:
+        """The coupled section's coefficients at ``x`` (:class:`CoupledCoefficients`), or None."""
+        section = self.beam.coupled
+        if section is None:
+            return None
+        assert self.beam.twist is not None  # a coupled beam is principal (Beam.__post_init__)
+        theta = self.beam.twist(x)
+        theta_i = theta if section.inertial_twist is None else section.inertial_twist(x)
+        zero = np.zeros_like(x)
+        axial = zero if section.axial is None else section.axial(x)
+        rotation = self.beam.rotation
+        eta2 = 0.0 if rotation is None else rotation.speed**2
+        cos2 = 1.0 if rotation is None else math.cos(rotation.precone) ** 2
+        delta = 0.0 if rotation is None else rotation.hub_radius
+        difference = section.edge_inertia(x) - section.flap_inertia(x)
+        return CoupledCoefficients(
+            c=np.cos(theta), s=np.sin(theta), G=section.torsion(x), A=axial, J=section.polar_inertia(x),
+            Mcg=mass * section.offset("cg_offset", x), Aet=axial * section.offset("tension_offset", x),
+            propeller=eta2 * cos2 * difference * np.cos(2 * theta_i),
+            spin_cg=eta2 * mass * section.offset("cg_offset", x), radius=delta + x,
+            axial_softening=(-eta2 * cos2 * mass) if section.axial is not None else zero,
         )  # fmt: skip
 
     def centrifugal_tension(self, xi: ArrayLike) -> FloatArray:
@@ -393,7 +451,42 @@ def stiffness_terms(c: Coefficients, *, bending: str = "curvature") -> tuple[tup
     for coefficient, a, b in ((c.T, "W'", "W'"), (c.T, "V'", "V'"), (c.kW, "W", "W"), (c.kV, "V", "V")):
         if np.any(coefficient != 0):
             terms.append((coefficient, a, b))
+    if c.coupled is not None:
+        if bending == "moment":
+            raise ValueError("the moment form of a coupled beam's energy is the state solvers' (not yet written)")
+        terms.extend(_coupled_stiffness_terms(c.coupled))
     return tuple(terms)
+
+
+def _symmetric(coefficient: FloatArray, a: str, b: str) -> list[tuple[FloatArray, str, str]]:
+    """A cross term 2·k·a·b of 2U or 2T as the bilinear pair (k, a, b), (k, b, a)."""
+    return [(coefficient, a, b), (coefficient, b, a)]
+
+
+def _coupled_stiffness_terms(k: CoupledCoefficients) -> list[tuple[FloatArray, str, str]]:
+    """The coupled section's terms of 2U (:mod:`pretwist.model.coupling`)::
+
+        G Φ'² + A (U' − e_t κ)²,  κ = cos θ V'' + sin θ W'' (bending about the tension centre)
+        + η² cos²βp (I_e − I_f) cos 2θᵢ Φ²                      (the propeller moment)
+        + 2 η² M e_g Φ [sin θ V + (δ + ξ)(cos θ W' − sin θ V')]   (the offset centre of mass)
+        − η² cos²βp M U²                                         (axial spin softening)
+    """
+    terms: list[tuple[FloatArray, str, str]] = [(k.G, "P'", "P'")]
+    if np.any(k.A != 0):
+        terms.append((k.A, "U'", "U'"))
+        if np.any(k.Aet != 0):
+            aet2 = k.Aet**2 / np.where(k.A != 0, k.A, 1.0)  # A e_t²
+            terms += _symmetric(-k.Aet * k.c, "U'", "V''") + _symmetric(-k.Aet * k.s, "U'", "W''")
+            terms += [(aet2 * k.c**2, "V''", "V''"), (aet2 * k.s**2, "W''", "W''")]
+            terms += _symmetric(aet2 * k.c * k.s, "V''", "W''")
+        if np.any(k.axial_softening != 0):
+            terms.append((k.axial_softening, "U", "U"))
+    if np.any(k.propeller != 0):
+        terms.append((k.propeller, "P", "P"))
+    if np.any(k.spin_cg != 0):
+        terms += _symmetric(k.spin_cg * k.s, "V", "P")
+        terms += _symmetric(k.spin_cg * k.radius * k.c, "W'", "P") + _symmetric(-k.spin_cg * k.radius * k.s, "V'", "P")
+    return terms
 
 
 def mass_terms(c: Coefficients) -> tuple[tuple[FloatArray, str, str], ...]:
@@ -415,7 +508,15 @@ def mass_terms(c: Coefficients) -> tuple[tuple[FloatArray, str, str], ...]:
     >>> [(a, b) for _, a, b in mass_terms(c)]
     [('W', 'W'), ('V', 'V')]
     """
-    return ((c.M, "W", "W"), (c.M, "V", "V"))
+    terms: list[tuple[FloatArray, str, str]] = [(c.M, "W", "W"), (c.M, "V", "V")]
+    k = c.coupled
+    if k is not None:  # M U² + 2 M e_g (cos θ W − sin θ V) Φ + J Φ²
+        if np.any(k.A != 0):
+            terms.append((c.M, "U", "U"))
+        terms.append((k.J, "P", "P"))
+        if np.any(k.Mcg != 0):
+            terms += _symmetric(k.Mcg * k.c, "W", "P") + _symmetric(-k.Mcg * k.s, "V", "P")
+    return tuple(terms)
 
 
 #: Row and column in the state y of each field of :func:`stiffness_terms` with ``bending="moment"``.
@@ -443,6 +544,8 @@ def state_matrix(c: Coefficients) -> tuple[FloatArray, FloatArray]:
     >>> a0.shape, mass
     ((1, 8, 8), array([1.]))
     """
+    if c.coupled is not None:
+        raise ValueError("the state equation of a coupled beam (12 states) is not written yet")
     A0 = np.zeros(c.M.shape + (8, 8))
     A0[..., 0, 1] = 1.0
     A0[..., 1, 2], A0[..., 1, 6] = c.Czz, c.Cyz  # W'' = Czz Mw + Cyz Mv

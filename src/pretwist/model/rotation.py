@@ -91,11 +91,13 @@ class EndMass:
     mass: float = 0.0
     inertia_W: float = 0.0
     inertia_V: float = 0.0
+    #: its rotary inertia about the beam's axis, on the twist Φ of a coupled beam, over m_ref L³
+    inertia_torsion: float = 0.0
 
     def __post_init__(self) -> None:
         if isinstance(self.at, bool) or self.at not in (0, 1, 0.0, 1.0):
             raise InvalidInputError("ends.mass.at", self.at, "an end: 0 (root) or 1 (tip)")
-        for name in ("mass", "inertia_W", "inertia_V"):
+        for name in ("mass", "inertia_W", "inertia_V", "inertia_torsion"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int | float) or not (0 <= value < math.inf):
                 raise InvalidInputError(f"ends.mass.{name}", value, "a finite number >= 0")

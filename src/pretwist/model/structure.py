@@ -18,6 +18,7 @@ its guards and its solves, so none of them derives the ends' terms again.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -112,6 +113,29 @@ class Structure:
             else:
                 jumps.append((at, p_w, q_v))
         return rhs, jumps
+
+    @cached_property
+    def extension_terms(self) -> PointTerms | None:
+        """A coupled beam's point terms on (Φ(0), U(0), Φ(1), U(1)): the springs of
+        :attr:`Ends.torsion_springs` and :attr:`Ends.axial_springs`, and the end bodies' torsional
+        inertia and mass (their axial spin softening, −η² cos²βp μ, when rotating); None without
+        torsion."""
+        if not self.beam.is_coupled:
+            return None
+        (t0, t1), (a0, a1) = self.ends.torsion_springs, self.ends.axial_springs
+        springs = np.array([t0, a0, t1, a1])
+        mass, stiffness = np.zeros(4), np.zeros(4)
+        rotation = self.beam.rotation
+        softening = 0.0 if rotation is None else rotation.speed**2 * math.cos(rotation.precone) ** 2
+        axial = self.beam.coupled is not None and self.beam.coupled.has_axial
+        for body in self.beam.end_masses:
+            k = 0 if body.at == 0 else 2
+            mass[k] += body.inertia_torsion
+            if axial:
+                mass[k + 1] += body.mass
+                stiffness[k + 1] -= softening * body.mass
+        held = np.isinf(springs)
+        return PointTerms(np.where(held, 0.0, springs), stiffness, mass, held)
 
     def describe(self) -> str:
         return self.ends.describe()

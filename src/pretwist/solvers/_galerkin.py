@@ -30,7 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..model.ends import BOUNDARY_QUANTITIES, Ends
-from ..model.operator import BeamOperator, Coefficients, PointTerms, mass_terms, stiffness_terms
+from ..model.operator import BeamOperator, Coefficients, CoupledCoefficients, PointTerms, mass_terms, stiffness_terms
 from ..model.structure import Structure
 
 FloatArray = NDArray[np.float64]
@@ -185,6 +185,8 @@ class ElementGroup:
     def basis(self, field: str) -> tuple[int, FloatArray]:
         """The plane (0: W, 1: V) and local functions of an operator field (``"W''"``, ...)."""
         order = field.count("'")
+        if field[0] not in "WV":
+            raise ValueError(f"the bending Galerkin basis has no field {field!r} (torsion and extension)")
         return (0 if field[0] == "W" else 1), (self.val, self.d1, self.d2)[order]
 
 
@@ -320,7 +322,11 @@ class SampledBeam:
             return np.asarray(a + fraction * (b - a), dtype=float)
 
         def coefficients(a: Coefficients, b: Coefficients) -> Coefficients:
-            return Coefficients(*(mix(x, y) for x, y in zip(a, b, strict=True)))
+            coupled = None
+            if a.coupled is not None and b.coupled is not None:
+                coupled = CoupledCoefficients(*(mix(x, y) for x, y in zip(a.coupled, b.coupled, strict=True)))
+            mixed = {f: mix(getattr(a, f), getattr(b, f)) for f in a._fields if f != "coupled"}
+            return a._replace(**mixed, coupled=coupled)
 
         groups = tuple(
             replace(g, coefficients=coefficients(g.coefficients, h.coefficients))
