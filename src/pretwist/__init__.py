@@ -18,6 +18,7 @@ from .errors import (
     StaticallySingularError,
 )
 from .model.beam import Beam, Section
+from .model.coupling import CoupledSection
 from .model.ends import QUANTITY_NAMES, STATE_NAMES, Ends, Plane, Restraint
 from .model.excitation import Excitation, HarmonicLoads, HarmonicPoint, InitialConditions, PointLoad
 from .model.expressions import Expression, parse_expression
@@ -69,6 +70,7 @@ _LAZY = {
 __all__ = [
     "Beam",
     "Section",
+    "CoupledSection",
     "Ends",
     "Plane",
     "Restraint",
