@@ -44,7 +44,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..errors import InvalidInputError
 from .laws import Interpolation, Law, as_law
 
-__all__ = ["CoupledSection"]
+__all__ = ["CoupledSection", "require_bending_only"]
 
 FloatArray = NDArray[np.float64]
 
@@ -89,6 +89,11 @@ class CoupledSection:
     inertial_twist: Law | None = None
     cg_offset: Law | None = None
     tension_offset: Law | None = None
+    #: BModes v3.00's energy instead of pretwist's (``--bmodes-compat``): no A e_t² κ² (its
+    #: rigidities act about the elastic axis), no axial spin softening, and the end bodies'
+    #: rotation left out (no centrifugal tension, no spin softening of a tip mass); see
+    #: docs/theory_coupled.md, section 6.
+    bmodes: bool = False
 
     @classmethod
     def of(
@@ -102,6 +107,7 @@ class CoupledSection:
         cg_offset: object = None,
         tension_offset: object = None,
         interpolation: Interpolation | str = Interpolation.LINEAR,
+        bmodes: bool = False,
     ) -> CoupledSection:
         """The section from laws in any form :func:`~pretwist.model.laws.as_law` takes, validated."""
         rule = Interpolation.parse(interpolation, field_name="beam.interpolation")
@@ -115,6 +121,7 @@ class CoupledSection:
             torsion=laws["torsion"], flap_inertia=laws["flap_inertia"], edge_inertia=laws["edge_inertia"],
             axial=law(axial, "axial"), inertial_twist=law(inertial_twist, "inertial_twist"),
             cg_offset=law(cg_offset, "cg_offset"), tension_offset=law(tension_offset, "tension_offset"),
+            bmodes=bool(bmodes),
         )  # fmt: skip
         section.validate()
         return section
@@ -169,3 +176,32 @@ class CoupledSection:
                 "beam.flap_inertia + beam.edge_inertia", f"{polar[i]:.6g} at xi = {x[i]:.6g}",
                 "a positive polar mass inertia wherever the beam twists",
             )  # fmt: skip
+
+
+def require_bending_only(beam: object, what: str) -> None:
+    """Refuse a coupled beam (torsion and extension) for ``what``, a capability that solves bending
+    only so far, rather than answer without its twist and extension.
+
+    Parameters
+    ----------
+    beam
+        The beam a capability was given.
+    what
+        The capability, as the error names it ("a transient response").
+
+    Returns
+    -------
+    None
+        It returns only for a beam in bending only.
+
+    Examples
+    --------
+    >>> from pretwist.model.beam import Beam
+    >>> require_bending_only(Beam.uniform(), "a transient response")  # a bending beam passes
+    """
+    if getattr(beam, "coupled", None) is not None:
+        raise InvalidInputError(
+            "beam.coupled", "torsion and extension",
+            f"a beam in bending only for {what}: it does not take torsion and extension yet "
+            "(natural frequencies do)",
+        )  # fmt: skip

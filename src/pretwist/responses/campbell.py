@@ -39,6 +39,7 @@ from .._values import freeze_arrays
 from ..defaults import MODE_TOLERANCE
 from ..errors import InvalidInputError
 from ..model.beam import Beam
+from ..model.coupling import require_bending_only
 from ..model.ends import Ends
 from ..model.rotation import MAX_SPEED, Rotation
 from ..model.structure import Structure
@@ -187,6 +188,7 @@ def campbell_diagram(
     >>> np.round(c.frequencies[-1], 4), c.labels
     (array([4.1373, 3.6218]), ('flap 1', 'edge 1'))
     """
+    require_bending_only(beam, "a Campbell diagram")
     from ..solvers.frequencies import natural_frequencies
 
     eta = np.asarray(speeds, dtype=float).ravel()

@@ -35,6 +35,7 @@ from .._values import freeze_arrays
 from ..defaults import HARMONIC_TOLERANCE, MODE_TOLERANCE
 from ..errors import ConvergenceError, InvalidInputError, ResonanceError, check_tolerance
 from ..model.beam import Beam
+from ..model.coupling import require_bending_only
 from ..model.ends import Ends, end_quantities
 from ..model.excitation import HarmonicLoads
 from ..model.operator import STATE_INDEX
@@ -202,6 +203,7 @@ def harmonic_response(
     >>> round(float(r.amplitudes([0.5])[0][0].real), 8)
     0.3125
     """
+    require_bending_only(beam, "a harmonic response")
     omega = _check_omega(omega)
     if method not in ("direct", "modal"):
         raise InvalidInputError("method", method, "'direct' or 'modal'")
@@ -361,6 +363,7 @@ def frequency_response(
     >>> w.shape, round(float(w[0, 0].real), 8)
     ((2, 1), 0.33333333)
     """
+    require_bending_only(beam, "a frequency response")
     w = np.atleast_1d(np.asarray(omegas, dtype=float))
     if w.ndim != 1 or w.size == 0 or not np.all(np.isfinite(w)) or np.any(w < 0):
         raise InvalidInputError("omega", w.tolist()[:8], "finite excitation frequencies >= 0")

@@ -39,6 +39,7 @@ from .._values import freeze_arrays
 from ..defaults import MODE_TOLERANCE, TRANSIENT_TOLERANCE
 from ..errors import ConvergenceError, InvalidInputError, check_tolerance
 from ..model.beam import Beam
+from ..model.coupling import require_bending_only
 from ..model.ends import ROTATIONS, Ends, end_quantities
 from ..model.excitation import Excitation, InitialConditions
 from ..model.structure import Structure
@@ -356,6 +357,7 @@ def transient_response(
     >>> np.round(r.fields([1.0]).W[:, 0], 4)
     array([0.01, 0.09, 0.25])
     """
+    require_bending_only(beam, "a transient response")
     t = _instants(tau)
     initial = initial or InitialConditions()
     excitation.check_against(ends)

@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..model.beam import Beam
 from ..model.ends import BOUNDARY_QUANTITIES, Ends
 from ..model.operator import BeamOperator, Coefficients, CoupledCoefficients, PointTerms, mass_terms, stiffness_terms
 from ..model.structure import Structure
@@ -85,6 +86,30 @@ def local_basis(t: FloatArray, p: int, h: float) -> tuple[FloatArray, FloatArray
     return val, d1, d2
 
 
+def lobatto_basis(t: FloatArray, p: int, h: float) -> tuple[FloatArray, FloatArray]:
+    """Values and ξ-slopes of the p + 1 local C⁰ functions (twist Φ, axial U) at ``t`` ∈ [−1, 1].
+
+    Order: the hats of the left and right nodes, then the integrated-Legendre (Lobatto) bubbles
+    of degrees k = 2..p, ∫ Pₖ₋₁ dt, which vanish at both ends; each scaled so that
+    ∫ (bₖ')² dξ = 1 on the element (their stiffness under a uniform G is the identity).
+    Truncating the degree keeps the first slots: the models of lower degree are nested, as
+    the bending family's.  Shapes (p + 1, n).
+    """
+    j = 2.0 / h
+    val = np.empty((p + 1, t.size))
+    d1 = np.empty_like(val)
+    val[0], val[1] = (1 - t) / 2, (1 + t) / 2
+    d1[0], d1[1] = -j / 2, j / 2
+    if p >= 2:
+        P = legendre_table(t, p)
+        k = np.arange(2, p + 1)[:, None]
+        # ∫₋₁ᵗ Pₖ₋₁ = (Pₖ − Pₖ₋₂)/(2k − 1); ∫ (d/dξ)² dξ = j ∫ P²ₖ₋₁ dt = 2j/(2k − 1)
+        scale = np.sqrt((2 * k - 1) / (2 * j))
+        val[2:] = scale * (P[2 : p + 1] - P[0 : p - 1]) / (2 * k - 1)
+        d1[2:] = scale * j * P[1:p]
+    return val, d1
+
+
 @lru_cache(maxsize=64)
 def _gauss(q: int) -> tuple[FloatArray, FloatArray]:
     t, w = np.polynomial.legendre.leggauss(q)
@@ -96,11 +121,23 @@ class Discretisation:
     """Elements, polynomial degree and the global numbering of degrees of freedom.
 
     Global order: for the z plane the nodal (W, W') pairs of nodes 0..n_el, then
-    the bubbles element by element; then the same for the y plane.
+    the bubbles element by element; then the same for the y plane.  A coupled beam's
+    fields follow (``twist``: Φ, then ``axial``: U), each C⁰ (:func:`lobatto_basis`): the
+    values at nodes 0..n_el, then the bubbles element by element.  The families are indexed
+    as "planes" 0 (W), 1 (V), 2 (Φ), 3 (U).
     """
 
     edges: FloatArray
     p: int
+    #: whether the twist Φ and the axial U are discretised (a coupled beam, :meth:`of`)
+    twist: bool = False
+    axial: bool = False
+
+    @staticmethod
+    def of(beam: Beam, edges: FloatArray, p: int) -> Discretisation:
+        """The discretisation of ``beam``'s fields: bending, and Φ (and U) when it is coupled."""
+        coupled = beam.coupled
+        return Discretisation(edges, p, coupled is not None, coupled is not None and coupled.has_axial)
 
     @property
     def elements(self) -> int:
@@ -111,12 +148,32 @@ class Discretisation:
         return 2 * (self.elements + 1) + self.elements * (self.p - 3)
 
     @property
+    def per_field(self) -> int:
+        """The dofs of one C⁰ field (Φ or U): node values and p − 1 bubbles per element."""
+        return self.elements * self.p + 1
+
+    @property
+    def planes(self) -> tuple[int, ...]:
+        """The field families present: 0 (W), 1 (V), then 2 (Φ) and 3 (U) for a coupled beam."""
+        return (0, 1) + ((2,) if self.twist else ()) + ((3,) if self.axial else ())
+
+    @property
     def size(self) -> int:
-        return 2 * self.per_plane
+        return 2 * self.per_plane + (self.per_field if self.twist else 0) + (self.per_field if self.axial else 0)
+
+    def offset(self, plane: int) -> int:
+        """The first global index of a field family."""
+        if plane < 2:
+            return plane * self.per_plane
+        if plane == 3 and not self.axial or plane == 2 and not self.twist:
+            raise ValueError(f"this discretisation has no field family {plane}")
+        return 2 * self.per_plane + (self.per_field if plane == 3 and self.twist else 0)
 
     def element_dofs(self, plane: int) -> IntArray:
         """Global indices of each element's p + 1 local functions; shape (n_el, p + 1)."""
-        return _element_dofs(self.elements, self.p, plane)
+        if plane < 2:
+            return _element_dofs(self.elements, self.p, plane)
+        return _c0_element_dofs(self.elements, self.p, self.offset(plane))
 
     def boundary_dofs(self) -> IntArray:
         """Global index of each boundary quantity i = 1..8 (W'(0), W(0), V'(0), V(0), ...)."""
@@ -124,6 +181,16 @@ class Discretisation:
         return np.array(
             [q.plane.index * self.per_plane + 2 * node[q.end] + q.kind.derivative for q in BOUNDARY_QUANTITIES]
         )
+
+    def extension_dofs(self) -> IntArray:
+        """Global index of Φ(0), U(0), Φ(1), U(1) (the quantities of
+        :attr:`Structure.extension_terms <pretwist.model.structure.Structure.extension_terms>`),
+        −1 for a field the model does not have; (4,)."""
+        out = np.full(4, -1)
+        for k, (plane, node) in enumerate(((2, 0), (3, 0), (2, self.elements), (3, self.elements))):
+            if plane in self.planes:
+                out[k] = self.offset(plane) + node
+        return out
 
 
 @lru_cache(maxsize=128)
@@ -134,6 +201,16 @@ def _element_dofs(elements: int, p: int, plane: int) -> IntArray:
     nodal = np.stack([2 * e, 2 * e + 1, 2 * e + 2, 2 * e + 3], axis=1)
     first_bubble = 2 * (elements + 1)
     bubbles = first_bubble + e[:, None] * (p - 3) + np.arange(p - 3)[None, :]
+    dofs = offset + np.concatenate([nodal, bubbles], axis=1)
+    dofs.flags.writeable = False
+    return dofs
+
+
+@lru_cache(maxsize=128)
+def _c0_element_dofs(elements: int, p: int, offset: int) -> IntArray:
+    e = np.arange(elements)
+    nodal = np.stack([e, e + 1], axis=1)
+    bubbles = (elements + 1) + e[:, None] * (p - 1) + np.arange(p - 1)[None, :]
     dofs = offset + np.concatenate([nodal, bubbles], axis=1)
     dofs.flags.writeable = False
     return dofs
@@ -175,19 +252,34 @@ class ElementGroup:
     d1: FloatArray
     d2: FloatArray
     #: the global dofs of the local functions per plane, (n_e, slots), when they are not
-    #: ``disc.element_dofs(plane)[elements]`` (a sampling with relative nodes, :func:`node_anchors`)
+    #: ``disc.element_dofs(plane)[elements]`` (a sampling with relative nodes, :func:`node_anchors`;
+    #: bending planes only: Φ and U keep nodal dofs)
     dofs: tuple[IntArray, IntArray] | None = None
+    #: the C⁰ local functions of Φ and U (:func:`lobatto_basis`), values and ξ-slopes
+    #: (n_e, p + 1, q), for a coupled beam
+    cval: FloatArray | None = None
+    cd1: FloatArray | None = None
 
     def element_dofs(self, disc: Discretisation, plane: int) -> IntArray:
         """The global index of each local function of each element of the group, (n_e, slots)."""
-        return disc.element_dofs(plane)[self.elements] if self.dofs is None else self.dofs[plane]
+        if self.dofs is None or plane >= len(self.dofs):
+            return disc.element_dofs(plane)[self.elements]
+        return self.dofs[plane]
 
     def basis(self, field: str) -> tuple[int, FloatArray]:
-        """The plane (0: W, 1: V) and local functions of an operator field (``"W''"``, ...)."""
+        """The family (0: W, 1: V, 2: Φ, 3: U) and local functions of an operator field (``"W''"``, ...)."""
         order = field.count("'")
-        if field[0] not in "WV":
-            raise ValueError(f"the bending Galerkin basis has no field {field!r} (torsion and extension)")
-        return (0 if field[0] == "W" else 1), (self.val, self.d1, self.d2)[order]
+        if field[0] in "WV":
+            return (0 if field[0] == "W" else 1), (self.val, self.d1, self.d2)[order]
+        if field[0] in "PU" and order <= 1:
+            if self.cval is None or self.cd1 is None:
+                raise ValueError(f"this sampling has no field {field!r}: a bending-only discretisation")
+            return (2 if field[0] == "P" else 3), (self.cval, self.cd1)[order]
+        raise ValueError(f"the Galerkin basis has no field {field!r}")
+
+    def slots(self, plane: int) -> int:
+        """How many local functions each element has in a field family."""
+        return int((self.val if plane < 2 else self.cval).shape[1])  # type: ignore[union-attr]
 
 
 @dataclass(frozen=True)
@@ -211,6 +303,8 @@ class SampledBeam:
     node_scale: FloatArray | None = None
     #: the ends the model is solved with: their springs join the end terms (:meth:`point_terms`)
     ends: Ends | None = None
+    #: a coupled beam's point terms on (Φ(0), U(0), Φ(1), U(1)) (:attr:`Structure.extension_terms`)
+    extension: PointTerms | None = None
 
     @classmethod
     def of(cls, structure: Structure, disc: Discretisation, *, relative: bool = False) -> SampledBeam:
@@ -229,6 +323,9 @@ class SampledBeam:
         last = np.searchsorted(breaks, edges[1:] - 1e-14, side="left")
         pieces = np.maximum(last - first, 0) + 1
         val_pow, d1_pow, d2_pow = _scaling_powers(disc.p)
+        if disc.twist != beam.is_coupled or disc.axial != (beam.coupled is not None and beam.coupled.has_axial):
+            raise ValueError("the discretisation's fields are not the beam's: Discretisation.of(beam, edges, p)")
+        c0_pow = np.array([0.0, 0.0] + [0.5] * (disc.p - 1))
         operator = BeamOperator.of(beam)
         anchor, scale = node_anchors(edges) if relative else (None, None)
         groups = []
@@ -257,6 +354,11 @@ class SampledBeam:
             dofs = None
             if anchor is not None and scale is not None and np.any(anchor != np.arange(anchor.size)):
                 val, d1, d2, dofs = _relative_slots(disc, elements, anchor, scale, x, val, d1, d2)
+            cval = cd1 = None
+            if disc.twist:
+                ref_cval, ref_cd1 = lobatto_basis(local_t.ravel(), disc.p, 1.0)
+                cval = ref_cval.reshape(shape).transpose(1, 0, 2) * (he**c0_pow)[:, :, None]
+                cd1 = ref_cd1.reshape(shape).transpose(1, 0, 2) * (he ** (c0_pow - 1.0))[:, :, None]
             groups.append(
                 ElementGroup(
                     elements=elements,
@@ -267,10 +369,13 @@ class SampledBeam:
                     d1=d1,
                     d2=d2,
                     dofs=dofs,
+                    cval=cval,
+                    cd1=cd1,
                 )
             )
         terms = structure.point_terms
-        return cls(disc, tuple(groups), terms.stiffness, terms.mass, anchor, scale, structure.ends)
+        extension = structure.extension_terms
+        return cls(disc, tuple(groups), terms.stiffness, terms.mass, anchor, scale, structure.ends, extension)
 
     def point_terms(self) -> PointTerms:
         """The boundary terms of this model: its end bodies' terms with the springs of its ends."""
@@ -306,8 +411,15 @@ class SampledBeam:
         for g in self.groups:
             for k in (g.coefficients.kW, g.coefficients.kV):
                 c = max(c, float(np.max(-k / g.coefficients.M, initial=0.0)))
+            coupled = g.coefficients.coupled
+            if coupled is not None:  # the axial spin softening and a negative propeller moment
+                c = max(c, float(np.max(-coupled.axial_softening / g.coefficients.M, initial=0.0)))
+                c = max(c, float(np.max(-coupled.propeller / coupled.J, initial=0.0)))
         held = self.end_mass > 0
         c = max(c, float(np.max(-self.end_stiffness[held] / self.end_mass[held], initial=0.0)))
+        if self.extension is not None:
+            moving = self.extension.mass > 0
+            c = max(c, float(np.max(-self.extension.stiffness[moving] / self.extension.mass[moving], initial=0.0)))
         return c
 
     def blended(self, other: SampledBeam, fraction: float) -> SampledBeam:
@@ -332,11 +444,19 @@ class SampledBeam:
             replace(g, coefficients=coefficients(g.coefficients, h.coefficients))
             for g, h in zip(self.groups, other.groups, strict=True)
         )
+        extension = self.extension
+        if extension is not None and other.extension is not None:
+            extension = replace(
+                extension,
+                stiffness=mix(extension.stiffness, other.extension.stiffness),
+                mass=mix(extension.mass, other.extension.mass),
+            )
         return replace(
             self,
             groups=groups,
             end_stiffness=mix(self.end_stiffness, other.end_stiffness),
             end_mass=mix(self.end_mass, other.end_mass),
+            extension=extension,
         )
 
 
@@ -489,26 +609,37 @@ SPARSE_ELEMENTS = 8
 def span_key(disc: Discretisation) -> FloatArray:
     """A position along the span for every dof (nodes at even keys, bubbles between)."""
     key = np.zeros(disc.size)
+    e = np.arange(disc.elements)[:, None]
     for plane in (0, 1):
         dofs = disc.element_dofs(plane)
-        e = np.arange(disc.elements)[:, None]
         key[dofs[:, :2]] = 2 * e
         key[dofs[:, 2:4]] = 2 * e + 2
         key[dofs[:, 4:]] = 2 * e + 1
+    for plane in disc.planes[2:]:
+        dofs = disc.element_dofs(plane)
+        key[dofs[:, :1]] = 2 * e
+        key[dofs[:, 1:2]] = 2 * e + 2
+        key[dofs[:, 2:]] = 2 * e + 1
     return key
 
 
-def _element_blocks(group: ElementGroup) -> tuple[FloatArray, FloatArray]:
-    """Stiffness and mass matrices of every element of ``group``, planes (W, V) in blocks;
-    (n_e, 2(p + 1), 2(p + 1)), summed over the operator's terms."""
-    n_e, nb, _ = group.val.shape
+def _element_blocks(group: ElementGroup, planes: tuple[int, ...] = (0, 1)) -> tuple[FloatArray, FloatArray]:
+    """Stiffness and mass matrices of every element of ``group``, the field families ``planes``
+    (W, V, then Φ, U) in blocks of their local functions; (n_e, n, n) for n the slots of all
+    families, summed over the operator's terms (any two fields, of any families)."""
+    n_e = group.val.shape[0]
+    sizes = [group.slots(plane) for plane in planes]
+    start = dict(zip(planes, np.concatenate([[0], np.cumsum(sizes)[:-1]]).tolist(), strict=True))
+    width = dict(zip(planes, sizes, strict=True))
+    total = int(sum(sizes))
 
     def blocks(terms: tuple[tuple[FloatArray, str, str], ...]) -> FloatArray:
-        out = np.zeros((n_e, 2, nb, 2, nb))
+        out = np.zeros((n_e, total, total))
         for coefficient, a, b in terms:
             (pa, fa), (pb, fb) = group.basis(a), group.basis(b)
-            out[:, pa, :, pb, :] += (fa * (group.weights * coefficient)[:, None, :]) @ fb.transpose(0, 2, 1)
-        return out.reshape(n_e, 2 * nb, 2 * nb)
+            ra, rb = slice(start[pa], start[pa] + width[pa]), slice(start[pb], start[pb] + width[pb])
+            out[:, ra, rb] += (fa * (group.weights * coefficient)[:, None, :]) @ fb.transpose(0, 2, 1)
+        return out
 
     c = group.coefficients
     return blocks(stiffness_terms(c)), blocks(mass_terms(c))
@@ -530,6 +661,9 @@ def assemble(sampled: SampledBeam) -> tuple[Matrix, Matrix, IntArray]:
     keep = np.ones(n, dtype=bool)
     terms = sampled.point_terms()
     keep[boundary[terms.held]] = False
+    extension, ext_dofs = sampled.extension, disc.extension_dofs()
+    if extension is not None:
+        keep[ext_dofs[extension.held & (ext_dofs >= 0)]] = False
     free = np.nonzero(keep)[0]
     sparse = disc.elements > SPARSE_ELEMENTS
     if sparse:
@@ -540,13 +674,19 @@ def assemble(sampled: SampledBeam) -> tuple[Matrix, Matrix, IntArray]:
     position[free] = np.arange(free.size)
     blocks = []
     for group in sampled.groups:
-        block_k, block_m = _element_blocks(group)
-        index = np.concatenate([group.element_dofs(disc, 0), group.element_dofs(disc, 1)], axis=1)
+        block_k, block_m = _element_blocks(group, disc.planes)
+        index = np.concatenate([group.element_dofs(disc, plane) for plane in disc.planes], axis=1)
         blocks.append((group.elements, position[index], block_k, block_m))
     # the end springs, and the end masses with their spin softening, on the boundary quantities
     stiffness = terms.total_stiffness
     moving = np.flatnonzero(~terms.held)
     springs = [(int(position[boundary[i]]), float(stiffness[i]), float(terms.mass[i])) for i in moving]
+    if extension is not None:  # and the springs and end bodies on Φ and U
+        ext_stiffness = extension.total_stiffness
+        springs += [
+            (int(position[ext_dofs[i]]), float(ext_stiffness[i]), float(extension.mass[i]))
+            for i in np.flatnonzero(~extension.held & (ext_dofs >= 0))
+        ]
     if sparse:
         return (*_banded_csc(blocks, springs, free.size), free)
     K = np.zeros((free.size, free.size))
@@ -630,7 +770,7 @@ def projected_matrices(sampled: SampledBeam, vectors: FloatArray) -> tuple[Float
     mass = np.zeros((n, n))
     for group in sampled.groups:
         # element coefficients (n_e, n, slots) times the basis (n_e, slots, q): fields at the points
-        coefficients = [vectors[:, group.element_dofs(disc, plane)].transpose(1, 0, 2) for plane in (0, 1)]
+        coefficients = {plane: vectors[:, group.element_dofs(disc, plane)].transpose(1, 0, 2) for plane in disc.planes}
         c, w = group.coefficients, group.weights
         strain, kinetic = stiffness_terms(c), mass_terms(c)
         fields = {}
@@ -643,4 +783,10 @@ def projected_matrices(sampled: SampledBeam, vectors: FloatArray) -> tuple[Float
             mass += _weighted_gram(fields[a], w * coefficient, fields[b])
     # the point terms on the boundary quantities: springs, end bodies (their Σ qᵢ² terms, Eq. 44)
     terms, q = sampled.point_terms(), vectors[:, disc.boundary_dofs()]
-    return stiffness + terms.strain(q, q), mass + terms.kinetic(q, q)
+    stiffness, mass = stiffness + terms.strain(q, q), mass + terms.kinetic(q, q)
+    if sampled.extension is not None:  # and on Φ, U at the ends (a missing field is zero)
+        at = disc.extension_dofs()
+        qe = np.where(at >= 0, vectors[:, np.maximum(at, 0)], 0.0)
+        stiffness = stiffness + sampled.extension.strain(qe, qe)
+        mass = mass + sampled.extension.kinetic(qe, qe)
+    return stiffness, mass

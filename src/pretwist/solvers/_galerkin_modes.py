@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Any, NoReturn
 
 import numpy as np
@@ -22,7 +23,7 @@ from numpy.typing import NDArray
 from ..errors import ConvergenceError, UnstableError
 from ..model.beam import Beam
 from ..model.ends import Plane
-from ..model.operator import BeamOperator, shears
+from ..model.operator import BeamOperator, shears, stiffness_terms
 from ..model.operator import moments as operator_moments
 from ..model.structure import Structure
 from ._galerkin import (
@@ -33,6 +34,7 @@ from ._galerkin import (
     assemble,
     element_edges,
     grid_basis,
+    lobatto_basis,
     local_basis,
     projected_matrices,
 )
@@ -48,7 +50,7 @@ from .modes import (
 
 __all__ = [
     "galerkin_modes", "eigen_shift", "nested_estimate", "stable_modes", "sturm_missed", "full_mass",
-    "canonical_degenerate", "GalerkinShapes",
+    "canonical_degenerate", "GalerkinShapes", "extension_rigid",
 ]  # fmt: skip
 
 FloatArray = NDArray[np.float64]
@@ -57,9 +59,37 @@ FloatArray = NDArray[np.float64]
 def eigen_shift(beam: Beam) -> float:
     """The shift σ of the pencil M x = μ (K + σM) x: about the first free-free elastic
     eigenvalue (4.730⁴ B/M), it keeps μ = 1/(λ + σ) bounded when the ends allow rigid or
-    near-rigid (soft-spring) motions."""
+    near-rigid (soft-spring) motions.  A coupled beam takes the least of that and the first
+    free-free eigenvalues of its torsion and extension (π² G/J, π² A/M)."""
     bmin, _, _, mmax = beam.rigidity_bounds
-    return 500.0 * bmin / mmax
+    sigma = 500.0 * bmin / mmax
+    section = beam.coupled
+    if section is not None:
+        x = np.unique(np.concatenate([np.linspace(0.0, 1.0, 201), np.array(beam.breakpoints, dtype=float)]))
+        sigma = min(sigma, 10.0 * float(np.min(section.torsion(x)) / np.max(section.polar_inertia(x))))
+        if section.axial is not None:
+            sigma = min(sigma, 10.0 * float(np.min(section.axial(x))) / mmax)
+    return sigma
+
+
+def extension_rigid(structure: Structure) -> tuple[int, ...]:
+    """The field families (2: Φ, 3: U) of a coupled beam whose constant is a rigid motion:
+    neither end holds it or puts a spring or a stiffness on it, and the operator has no term in
+    the field itself (only in its slope): a free–free twist Φ = 1 or axial U = 1, no strain."""
+    beam, terms = structure.beam, structure.extension_terms
+    if beam.coupled is None or terms is None:
+        return ()
+    x = np.unique(np.concatenate([np.linspace(0.0, 1.0, 201), np.array(beam.breakpoints, dtype=float)]))
+    strain = stiffness_terms(BeamOperator.of(beam).at(x))
+    out = []
+    for plane, name, ends in ((2, "P", (0, 2)), (3, "U", (1, 3))):
+        if plane == 3 and not beam.coupled.has_axial:
+            continue
+        held = any(bool(terms.held[i]) or terms.springs[i] != 0 or terms.stiffness[i] != 0 for i in ends)
+        resisted = any(name in (a, b) and np.any(coefficient != 0) for coefficient, a, b in strain)
+        if not (held or resisted):
+            out.append(plane)
+    return tuple(out)
 
 
 def _initial_degree(count: int, elements: int) -> int:
@@ -93,7 +123,8 @@ def galerkin_modes(
         edges = element_edges(beam.breakpoints)
     elements = edges.size - 1
     rigid = structure.rigid_motions()
-    n_rigid = sum(m.shape[0] for m in rigid.values())
+    extension = extension_rigid(structure)
+    n_rigid = sum(m.shape[0] for m in rigid.values()) + len(extension)
     if count <= n_rigid:  # the estimate needs an elastic mode: solve for one more, keep the rigid ones
         more = galerkin_modes(structure, n_rigid + 1, tolerance, start_degree, max_unknowns=max_unknowns, edges=edges)
         return first_modes(more, count)
@@ -109,7 +140,7 @@ def galerkin_modes(
         # three nested degrees p_low < p_mid < p1 on one model: the two differences give the
         # convergence rate of each mode, and so an estimate of the finest one's own error
         p_mid, p1 = p_low + step, p_low + 2 * step
-        disc = Discretisation(edges, p1)
+        disc = Discretisation.of(beam, edges, p1)
         if disc.size > max_size:
             raise ConvergenceError(
                 f"natural frequencies did not converge to {tolerance:g} within {max_size} unknowns "
@@ -156,7 +187,7 @@ def galerkin_modes(
         )
         return first_modes(more, count)
     full = sampled.to_nodal(full1)  # the shapes read nodal values and slopes
-    full[:n_rigid] = _rigid_coefficients(rigid, disc)
+    full[:n_rigid] = _rigid_coefficients(rigid, disc, extension)
     freq1[:n_rigid] = 0.0
     error = np.where(np.arange(count) < n_rigid, 0.0, difference)
     if sampled.is_relative:  # the mass matrix in the nodal basis too
@@ -291,21 +322,32 @@ class _IndefinitePencilError(ArithmeticError):
         self.shift = shift
 
 
-def _eig(K: Matrix, M: Matrix, count: int, sigma: float, softening: float = 0.0) -> tuple[FloatArray, FloatArray]:
+def _eig(
+    K: Matrix, M: Matrix, count: int, sigma: float, softening: float = 0.0, widen: int = 0
+) -> tuple[FloatArray, FloatArray]:
     """Lowest ``count`` eigenpairs of K x = λ M x via M x = μ (K + σM) x; λ ascending.
 
     The shift σ keeps K + σM positive definite only while K is semi-definite.  A softening
     operator (spin softening beyond the stiffness) makes K indefinite with λ < −σ; the pencil
     is then solved again with the shift σ + ``softening`` (:meth:`SampledBeam.softening`, which
     makes it definite), so the negative λ come out as they are and the caller can refuse them.
-    Raises :class:`_IndefinitePencilError` if that does not help either."""
+    A coupled beam's softening is only a bound of its diagonal terms (the cross terms of its offset
+    centre of mass with the slopes have none that is local): ``widen`` more attempts multiply that
+    shift by ten each.  Raises :class:`_IndefinitePencilError` if that does not help either."""
     try:
         mu, vec = _inverse_pencil(K, M, count, sigma)
     except _IndefinitePencilError:
-        if not softening > 0:
+        if not (softening > 0 or widen):
             raise
         sigma = sigma + softening
-        mu, vec = _inverse_pencil(K, M, count, sigma)
+        for attempt in range(widen + 1):
+            try:
+                mu, vec = _inverse_pencil(K, M, count, sigma)
+                break
+            except _IndefinitePencilError:
+                if attempt == widen:
+                    raise
+                sigma = 10.0 * sigma
     order = np.argsort(-mu)[:count]
     return np.asarray(1.0 / mu[order] - sigma, dtype=float), np.asarray(vec[:, order], dtype=float)
 
@@ -377,7 +419,7 @@ def _refined_modes(
 
     Returns λ (count,) and coefficient rows in the numbering of ``disc`` (count, size).
     """
-    lam, vec = _eig(K, M, count, sigma, sampled.softening())
+    lam, vec = _eig(K, M, count, sigma, sampled.softening(), 3 if sampled.disc.twist else 0)
     full = np.zeros((count, sampled.disc.size))
     full[:, free] = vec.T
     return _quadrature_refined(sampled, full, lam, sigma, n_rigid)
@@ -397,7 +439,7 @@ def _truncated_ritz(
     """
     disc = sampled.disc
     keep = np.zeros(disc.size, dtype=bool)
-    for plane in (0, 1):
+    for plane in disc.planes:  # every family's first p + 1 slots are its degree-p functions
         keep[disc.element_dofs(plane)[:, : p + 1].ravel()] = True
     truncated = np.where(keep[None, :], full, 0.0)
     values, _ = _quadrature_refined(sampled, truncated, lam.copy(), sigma, n_rigid)
@@ -541,8 +583,11 @@ def full_mass(M: Matrix, free: NDArray[np.int_], size: int) -> Matrix:
     return full
 
 
-def _rigid_coefficients(rigid: dict[Plane, FloatArray], disc: Discretisation) -> FloatArray:
-    """Coefficient vectors of the allowed motions a + bξ; z plane first, translation first.
+def _rigid_coefficients(
+    rigid: dict[Plane, FloatArray], disc: Discretisation, extension: tuple[int, ...] = ()
+) -> FloatArray:
+    """Coefficient vectors of the allowed motions a + bξ; z plane first, translation first,
+    then the constant twist and axial motions of the families ``extension`` (:func:`extension_rigid`).
 
     A plane free of all restraint gets 1 and ξ (mass Gram–Schmidt in
     :func:`_normalise` then makes them orthonormal in that order); a plane
@@ -559,6 +604,11 @@ def _rigid_coefficients(rigid: dict[Plane, FloatArray], disc: Discretisation) ->
             v[offset + 0 : offset + 2 * nodes.size : 2] = a + b * nodes
             v[offset + 1 : offset + 2 * nodes.size : 2] = b
             rows.append(v)
+    for family in extension:  # Φ = 1 or U = 1: the hats' values, no bubbles
+        v = np.zeros(disc.size)
+        offset = disc.offset(family)
+        v[offset : offset + nodes.size] = 1.0
+        rows.append(v)
     return np.array(rows).reshape(len(rows), disc.size)
 
 
@@ -606,13 +656,27 @@ def canonical_degenerate(
     return out
 
 
+@lru_cache(maxsize=64)
+def _lobatto_grid(p: int, h: float, t: tuple[float, ...]) -> FloatArray:
+    """The C⁰ functions' values at a fixed set of local points, cached (for the sign grid)."""
+    val, _ = lobatto_basis(np.array(t), p, h)
+    val.flags.writeable = False
+    return val
+
+
 def _fix_signs(vectors: FloatArray, shapes: GalerkinShapes) -> FloatArray:
     s = shapes.evaluate(SIGN_GRID, derived=False, cached=True)
+    fields = [s.W, s.V]
+    if shapes.disc.twist:  # a coupled beam: the twist and axial motion count as well
+        fields += list(shapes.extension(SIGN_GRID, cached=True))
     amplitude = s.W**2 + s.V**2
+    for f in fields[2:]:
+        amplitude = amplitude + f**2
     out = vectors.copy()
     for n in range(vectors.shape[0]):
         k = int(np.argmax(amplitude[n] >= (1 - 1e-9) * amplitude[n].max()))
-        dominant = s.W[n, k] if abs(s.W[n, k]) >= abs(s.V[n, k]) else s.V[n, k]
+        values = [f[n, k] for f in fields]
+        dominant = values[int(np.argmax(np.abs(values)))]  # the first of the largest (W before V, ...)
         if dominant < 0:
             out[n] = -out[n]
     return out
@@ -629,6 +693,28 @@ class GalerkinShapes:
 
     def __call__(self, xi: FloatArray, derived: bool = True) -> ModeShapes:
         return self.evaluate(xi, derived=derived)
+
+    def extension(self, xi: FloatArray, *, cached: bool = False) -> tuple[FloatArray, FloatArray]:
+        """The twist Φ and the axial U of the modes at ``xi``, (n_modes, n_xi) each; zeros for a
+        field the model does not have (a bending-only beam, an inextensible one)."""
+        n_modes = self.coefficients.shape[0]
+        out = [np.zeros((n_modes, xi.size)), np.zeros((n_modes, xi.size))]
+        planes = [plane for plane in (2, 3) if plane in self.disc.planes]
+        if not planes:
+            return out[0], out[1]
+        edges = self.disc.edges
+        element = np.clip(np.searchsorted(edges, xi, side="right") - 1, 0, self.disc.elements - 1)
+        dofs = {plane: self.disc.element_dofs(plane) for plane in planes}
+        for e in np.unique(element):
+            mask = element == e
+            a, b = edges[e], edges[e + 1]
+            t = (2 * xi[mask] - (a + b)) / (b - a)
+            val = _lobatto_grid(self.disc.p, float(b - a), tuple(t.tolist())) if cached else (
+                lobatto_basis(t, self.disc.p, float(b - a))[0]
+            )  # fmt: skip
+            for plane in planes:
+                out[plane - 2][:, mask] = self.coefficients[:, dofs[plane][e]] @ val
+        return out[0], out[1]
 
     def evaluate(self, xi: FloatArray, *, derived: bool, cached: bool = False) -> ModeShapes:
         """All fields; with ``derived=False`` the moments and shears are left as zeros.

@@ -101,6 +101,8 @@ class GalerkinSolver:
     #: its key in :data:`METHODS` and ``Modes.method``, and how errors name it
     name: ClassVar[str] = "galerkin"
     description: ClassVar[str] = "the Galerkin solver"
+    #: it solves coupled beams (:mod:`pretwist.model.coupling`): twist and extension with bending
+    coupled: ClassVar[bool] = True
 
     def __call__(self, beam: Beam, ends: Ends, count: int, tolerance: float) -> Modes:
         return galerkin_modes(Structure(beam, ends), count, tolerance, max_unknowns=self.max_unknowns)

@@ -21,9 +21,10 @@ from numpy.typing import NDArray
 
 from ..model.ends import BOUNDARY_QUANTITIES, Plane, QuantityKind
 from ..model.laws import Law
+from ..model.operator import mass_product
 from .modes import ModalQuadrature, Modes
 
-__all__ = ["flap_fractions", "mode_labels"]  # fmt: skip
+__all__ = ["flap_fractions", "mode_labels", "field_shares", "family_labels", "FAMILIES"]  # fmt: skip
 
 FloatArray = NDArray[np.float64]
 
@@ -105,6 +106,86 @@ def mode_labels(fractions: FloatArray) -> list[str]:
     labels = []
     for fraction in fractions:
         family = "flap" if fraction >= 0.5 else "edge"
+        counts[family] += 1
+        labels.append(f"{family} {counts[family]}")
+    return labels
+
+
+#: The families of :func:`family_labels`, in the order of :func:`field_shares`' columns.
+FAMILIES = ("flap", "edge", "torsion", "axial")
+
+
+def field_shares(modes: Modes) -> FloatArray:
+    """Each mode's kinetic energy shares in flap, edge, twist and axial motion; (count, 4), rows
+    summing to 1.
+
+    Flap and edge split the bending energy as :func:`flap_fractions` does; the twist's share is
+    ∫ J Φ̂² dξ with the end bodies' torsional inertia, the axial one ∫ M Û² dξ with their mass.  The
+    centre of mass's cross terms 2 M e_g (cos θ Ŵ − sin θ V̂) Φ̂ belong to no one field and are left
+    out of the shares.  A bending beam's rows are (φ_flap, 1 − φ_flap, 0, 0).
+
+    Parameters
+    ----------
+    modes
+        Modes of a beam, by either solver.
+
+    Returns
+    -------
+    ndarray
+        The shares, (count, 4), in the order of :data:`FAMILIES`.
+
+    Examples
+    --------
+    >>> from pretwist import Beam, CoupledSection, Ends, natural_frequencies
+    >>> shaft = Beam.principal(B1=50.0, B2=50.0).with_coupling(
+    ...     CoupledSection.of(torsion=0.2, flap_inertia=0.01, edge_inertia=0.01))
+    >>> modes = natural_frequencies(shaft, Ends.from_restraints(left="clamped", right="free"), 1)
+    >>> np.round(field_shares(modes), 12)  # Λ = (π/2) √(G/J) = 4.97 < 3.516 √50: the first mode twists
+    array([[0., 0., 1., 0.]])
+    """
+    q = ModalQuadrature.of(modes.beam, modes)
+    bending = np.diag(mass_product(
+        (q.shape_w, q.shape_v, q.end_shapes), (q.shape_w, q.shape_v, q.end_shapes), q.mass, q.end_mass
+    ))  # fmt: skip
+    flap = quadrature_flap_fractions(q, modes.beam.twist) * bending
+    twist, axial = np.zeros(modes.count), np.zeros(modes.count)
+    if q.coupled is not None:
+        fields, terms, ends, end_mass = q.coupled
+        for weighted, a, b in terms:
+            if a == b == "P":
+                twist = twist + np.sum(fields["P"] ** 2 * weighted, axis=1)
+            elif a == b == "U":
+                axial = axial + np.sum(fields["U"] ** 2 * weighted, axis=1)
+        twist = twist + ends[:, [0, 2]] ** 2 @ end_mass[[0, 2]]
+        axial = axial + ends[:, [1, 3]] ** 2 @ end_mass[[1, 3]]
+    shares = np.stack([flap, bending - flap, twist, axial], axis=1)
+    total = np.maximum(np.sum(shares, axis=1, keepdims=True), np.finfo(float).tiny)
+    return np.asarray(np.clip(shares / total, 0.0, 1.0), dtype=float)
+
+
+def family_labels(shares: FloatArray) -> list[str]:
+    """``flap k``, ``edge k``, ``torsion k`` or ``axial k`` for each mode: the family with the
+    largest share (:func:`field_shares`), numbered within it.
+
+    Parameters
+    ----------
+    shares
+        The shares, (count, 4).
+
+    Returns
+    -------
+    list of str
+        One label per mode.
+
+    Examples
+    --------
+    >>> family_labels(np.array([[0.9, 0.1, 0.0, 0.0], [0.2, 0.1, 0.7, 0.0], [0.6, 0.4, 0.0, 0.0]]))
+    ['flap 1', 'torsion 1', 'flap 2']
+    """
+    counts = dict.fromkeys(FAMILIES, 0)
+    labels = []
+    for row in np.asarray(shares):
+        family = FAMILIES[int(np.argmax(row))]
         counts[family] += 1
         labels.append(f"{family} {counts[family]}")
     return labels

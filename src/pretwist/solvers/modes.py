@@ -147,6 +147,20 @@ class Modes:
         s = self._shapes(_stations(xi), derived=False)
         return s.W, s.V
 
+    def extension(self, xi: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """The twist Φ̂n and the axial Ûn of a coupled beam's modes at ``xi``; (n_modes, n_xi)
+        each, zeros for a field the beam does not have (bending only, or inextensible) or a
+        solver that does not compute it.
+
+        Examples
+        --------
+        >>> from pretwist import natural_frequencies
+        >>> modes = natural_frequencies(Beam.uniform(), Ends.from_restraints(left="clamped", right="free"), 1)
+        >>> [float(np.max(np.abs(f))) for f in modes.extension([0.5, 1.0])]
+        [0.0, 0.0]
+        """
+        return extension_shapes(self._shapes, _stations(xi))
+
     def norms(self) -> FloatArray:
         """εn = ∫ M (Ŵn² + V̂n²) dξ (Eq. 44; 1 after normalisation), by the modal layer's
         quadrature (:class:`ModalQuadrature`, split at the beam's breakpoints)."""
@@ -207,6 +221,16 @@ class Modes:
         shapes = self.shapes(x)
         return {"frequencies": self.frequencies, "error_estimate": self.error_estimate, "xi": x,
                 "W": shapes.W, "V": shapes.V}  # fmt: skip
+
+
+def extension_shapes(shapes: Shapes, xi: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Φ and U of the modes of ``shapes`` at ``xi`` (zeros where it does not compute them)."""
+    extension = getattr(shapes, "extension", None)
+    if extension is not None:
+        phi, u = extension(xi)
+        return np.asarray(phi, dtype=float), np.asarray(u, dtype=float)
+    n = shapes(xi[:1], False).W.shape[0]
+    return np.zeros((n, xi.size)), np.zeros((n, xi.size))
 
 
 def end_quantities(modes: Modes) -> FloatArray:
@@ -294,6 +318,9 @@ class ModalQuadrature:
     shape_v: FloatArray
     end_shapes: FloatArray = field(default_factory=lambda: np.zeros((0, 8)))  # modes' q_i, (n_modes, 8)
     end_mass: FloatArray = field(default_factory=lambda: np.zeros(8))  # the end masses on q_i, (8,)
+    #: a coupled beam's twist and axial shapes at the points, (n_modes, n_q) each, with the
+    #: operator's mass terms in them (weighted) and its end bodies' masses on (Φ(0), U(0), Φ(1), U(1))
+    coupled: tuple[dict[str, FloatArray], tuple[tuple[FloatArray, str, str], ...], FloatArray, FloatArray] | None = None
 
     @classmethod
     def of(cls, beam: Beam, modes: Modes, stations: tuple[float, ...] = ()) -> ModalQuadrature:
@@ -302,15 +329,41 @@ class ModalQuadrature:
         shape_w, shape_v = modes.displacements(points)
         end_mass = beam.end_mass_matrix()
         end_shapes = end_quantities(modes) if np.any(end_mass) else np.zeros((modes.count, 8))
-        return cls(points, weights, beam.M(points) * weights, shape_w, shape_v, end_shapes, end_mass)
+        coupled = None
+        if beam.is_coupled:  # the full kinetic energy: + J Φ² + M U² + the cg's cross terms
+            from ..model.operator import BeamOperator, mass_terms
+            from ..model.structure import Structure
+
+            phi, u = modes.extension(points)
+            fields = {"W": shape_w, "V": shape_v, "P": phi, "U": u}
+            bending = {("W", "W"), ("V", "V")}
+            terms = tuple(
+                (coefficient * weights, a, b)
+                for coefficient, a, b in mass_terms(BeamOperator.of(beam).at(points))
+                if (a, b) not in bending
+            )
+            ends = Structure(beam, modes.ends).extension_terms
+            ext_mass = np.zeros(4) if ends is None else np.where(ends.held, 0.0, ends.mass)
+            at_ends = modes.extension(np.array([0.0, 1.0]))
+            ext_shapes = np.stack([at_ends[0][:, 0], at_ends[1][:, 0], at_ends[0][:, 1], at_ends[1][:, 1]], axis=1)
+            coupled = (fields, terms, ext_shapes, ext_mass)
+        return cls(points, weights, beam.M(points) * weights, shape_w, shape_v, end_shapes, end_mass, coupled)
 
     def gram(self, other: ModalQuadrature) -> FloatArray:
         """The mass products (Eq. 44, :func:`pretwist.model.operator.mass_product`) of these modes with
-        ``other``'s at the same points, end masses included; (n_modes, n_other)."""
-        return mass_product(
+        ``other``'s at the same points, end masses included; (n_modes, n_other).  For a coupled
+        beam, the full kinetic energy's product (the operator's mass terms in Φ and U too)."""
+        out = mass_product(
             (self.shape_w, self.shape_v, self.end_shapes), (other.shape_w, other.shape_v, other.end_shapes),
             self.mass, self.end_mass,
         )  # fmt: skip
+        if self.coupled is not None and other.coupled is not None:
+            mine, terms, ext_a, ext_mass = self.coupled
+            theirs, _, ext_b, _ = other.coupled
+            for weighted, a, b in terms:
+                out = out + (mine[a] * weighted) @ theirs[b].T
+            out = out + (ext_a * ext_mass) @ ext_b.T
+        return np.asarray(out, dtype=float)
 
     def mass_projection(self, w: FloatArray, v: FloatArray, ends: FloatArray | None = None) -> FloatArray:
         """∫ M (Ŵₙ w + V̂ₙ v) dξ + Σᵢ mᵢ qᵢ(Ŵₙ) qᵢ(field) for fields w, v at the points, (n_q, ...)
@@ -352,3 +405,7 @@ class _TruncatedShapes:
     def __call__(self, xi: FloatArray, derived: bool = True) -> ModeShapes:
         full = self.shapes(xi, derived)
         return ModeShapes(*(field[: self.count] for field in full))
+
+    def extension(self, xi: FloatArray) -> tuple[FloatArray, FloatArray]:
+        phi, u = extension_shapes(self.shapes, xi)
+        return phi[: self.count], u[: self.count]
