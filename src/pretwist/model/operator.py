@@ -157,10 +157,21 @@ class BeamOperator:
             eta2, sin2 = rotation.speed**2, math.sin(rotation.precone) ** 2
             tension = tension + self.centrifugal_tension(x)
             kW, kV = k - eta2 * sin2 * section.M, k - eta2 * section.M
+        coupled = self._coupled_at(x, section.M)
+        byy, bzz, byz = section.Byy, section.Bzz, section.Byz
+        if coupled is not None and self._bmodes and np.any(coupled.Aet != 0):
+            # BModes's energy has no A e_t² κ² (its rigidities act about the elastic axis): the full
+            # square A (U' − e_t κ)² with B − A e_t² κκᵀ is that energy exactly, for both solvers
+            byy, bzz, byz, czz, cyz, cyy = _without_offset_bending(byy, bzz, byz, coupled)
         return Coefficients(
-            Byy=section.Byy, Bzz=section.Bzz, Byz=section.Byz, Czz=czz, Cyz=cyz, Cyy=cyy,
-            M=section.M, T=tension, kW=kW, kV=kV, coupled=self._coupled_at(x, section.M),
+            Byy=byy, Bzz=bzz, Byz=byz, Czz=czz, Cyz=cyz, Cyy=cyy,
+            M=section.M, T=tension, kW=kW, kV=kV, coupled=coupled,
         )  # fmt: skip
+
+    @property
+    def _bmodes(self) -> bool:
+        """BModes v3.00's energy (``CoupledSection.bmodes``, ``--bmodes-compat``)."""
+        return self.beam.coupled is not None and self.beam.coupled.bmodes
 
     def _coupled_at(self, x: FloatArray, mass: FloatArray) -> CoupledCoefficients | None:
         """The coupled section's coefficients at ``x`` (:class:`CoupledCoefficients`), or None."""
@@ -182,7 +193,7 @@ class BeamOperator:
             Mcg=mass * section.offset("cg_offset", x), Aet=axial * section.offset("tension_offset", x),
             propeller=eta2 * cos2 * difference * np.cos(2 * theta_i),
             spin_cg=eta2 * mass * section.offset("cg_offset", x), radius=delta + x,
-            axial_softening=(-eta2 * cos2 * mass) if section.axial is not None else zero,
+            axial_softening=(-eta2 * cos2 * mass) if section.axial is not None and not section.bmodes else zero,
         )  # fmt: skip
 
     def centrifugal_tension(self, xi: ArrayLike) -> FloatArray:
@@ -208,7 +219,8 @@ class BeamOperator:
         beyond = np.concatenate([np.cumsum(panels[::-1])[::-1], [0.0]])  # ∫ from edge j to 1
         flat = x.ravel()
         j = np.clip(np.searchsorted(edges, flat, side="right") - 1, 0, edges.size - 2)
-        tip = sum(m.mass for m in self.beam.end_masses if m.at == 1)  # a tip mass pulls on the whole span
+        # a tip mass pulls on the whole span (BModes leaves its rotation out: CoupledSection.bmodes)
+        tip = 0.0 if self._bmodes else sum(m.mass for m in self.beam.end_masses if m.at == 1)
         out = integral(flat, edges[j + 1]) + beyond[j + 1] + tip * (delta + c) * c
         return np.asarray(rotation.speed**2 * out.reshape(x.shape), dtype=float)
 
@@ -249,7 +261,7 @@ class BeamOperator:
         mass = self.beam.end_mass_matrix()
         stiffness = np.zeros(8)
         rotation = self.beam.rotation
-        if rotation is not None and not rotation.is_zero:
+        if rotation is not None and not rotation.is_zero and not self._bmodes:
             eta2, sin2 = rotation.speed**2, math.sin(rotation.precone) ** 2
             for q in BOUNDARY_QUANTITIES:
                 if q.kind is QuantityKind.TRANSLATION:  # the end mass spins: −η² μ in plane, −η² μ sin²βp out
@@ -338,6 +350,23 @@ class PointTerms:
     def kinetic(self, qa: FloatArray, qb: FloatArray) -> FloatArray:
         """Σᵢ mᵢ qᵢ(a) qᵢ(b): the end bodies' share of the mass product (Eq. 44); (n_a, n_b)."""
         return np.asarray((qa * np.where(self.held, 0.0, self.mass)) @ qb.T, dtype=float)
+
+
+def _without_offset_bending(
+    byy: FloatArray, bzz: FloatArray, byz: FloatArray, k: CoupledCoefficients
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+    """B − A e_t² κκᵀ (κ = c V'' + s W'') and its inverse, for BModes's energy; refused where it is
+    not positive definite (BModes's energy is then not positive either)."""
+    ae2 = k.Aet**2 / np.where(k.A != 0, k.A, 1.0)
+    byy, bzz, byz = byy - ae2 * k.s**2, bzz - ae2 * k.c**2, byz - ae2 * k.c * k.s
+    det = byy * bzz - byz**2
+    if np.any(det <= 0) or np.any(byy <= 0):
+        raise InvalidInputError(
+            "beam.tension_offset", "A e_t^2 above the bending rigidity",
+            "an energy that stays positive: BModes's model (--bmodes-compat) leaves A e_t^2 out of the bending "
+            "rigidities, which then lose their positivity at this tension-centre offset",
+        )  # fmt: skip
+    return byy, bzz, byz, bzz / det, -byz / det, byy / det
 
 
 def mass_product(
@@ -556,6 +585,140 @@ def state_matrix(c: Coefficients) -> tuple[FloatArray, FloatArray]:
     A0[..., 6, 7], A0[..., 6, 5] = 1.0, c.T  # Mv' = Sv + T V'
     A0[..., 7, 4] = -c.kV  # Sv' = λ M V − kV V
     return A0, c.M
+
+
+#: Row of each field in the state y of a coupled beam (:func:`coupled_state_matrix`): the eight
+#: bending states, the twist Φ ("P") and its torque Tφ = G Φ' ("Tp"), and, with an axial field,
+#: U and the axial force N = A (U' − e_t κ).  Without one the state stops at "Tp" (10 states).
+COUPLED_STATE_INDEX = {**STATE_INDEX, "P": 8, "Tp": 9, "U": 10, "N": 11}
+
+
+def coupled_state_size(c: Coefficients) -> int:
+    """The length of a coupled beam's state: 12 with an axial field, 10 without (8: bending only)."""
+    if c.coupled is None:
+        return 8
+    return 12 if bool(np.any(c.coupled.A != 0)) else 10
+
+
+def coupled_state_matrix(c: Coefficients) -> tuple[FloatArray, FloatArray]:
+    """The state equation y' = (A0 + λ A1) y of a coupled beam; returns A0, A1 (…, n, n).
+
+    The Euler–Lagrange equations of :func:`stiffness_terms` and :func:`mass_terms` (2U and 2T/λ
+    of :mod:`pretwist.model.coupling`), for y = (W, W', Mw, Sw, V, V', Mv, Sv, Φ, Tφ, U, N) of
+    :data:`COUPLED_STATE_INDEX` (n = 12; n = 10 without an axial field).  With κ = c V'' + s W''
+    (c, s = cos θ, sin θ), the axial force N = A (U' − e_t κ) and the moments
+    Mw = Byy W'' + Byz V'' − e_t s N, Mv = Byz W'' + Bzz V'' − e_t c N (the derivatives of the
+    energy density with respect to W'', V'', U'), so that::
+
+        W'' = Czz m̃w + Cyz m̃v,  V'' = Cyz m̃w + Cyy m̃v,   m̃ = (Mw + e_t s N, Mv + e_t c N)
+        U'  = N / A + e_t (c V'' + s W'')
+        Mw' = Sw + T W' + gw Φ,       Sw' = λ (M W + M e_g c Φ) − kW W
+        Mv' = Sv + T V' + gv Φ,       Sv' = λ (M V − M e_g s Φ) − kV V − hv Φ
+        Φ'  = Tφ / G,                 Tφ' = p Φ + hv V + gw W' + gv V' − λ (J Φ + M e_g (c W − s V))
+        N'  = ka U − λ M U
+
+    with the cg's centrifugal coefficients gw = η² M e_g (δ + ξ) c, gv = −η² M e_g (δ + ξ) s,
+    hv = η² M e_g s, the propeller moment p and the axial spin softening ka
+    (:class:`CoupledCoefficients`).  The shears Sw = Mw' − T W' − gw Φ and Sv = Mv' − T V' − gv Φ,
+    the torque Tφ and N are the forces conjugate to W, V, Φ and U: the boundary terms of the
+    first variation are [Mw δW' − Sw δW + Mv δV' − Sv δV + Tφ δΦ + N δU] from 0 to 1, so a
+    twist or an axial end condition reads γ1 q ∓ γ2 (Tφ or N) = F̄ with the signs of a slope's
+    (−Mw at ξ = 0, +Mw at ξ = 1).  The bending rows are :func:`state_matrix`'s when the
+    section has no offsets.
+
+    Parameters
+    ----------
+    c
+        The operator's coefficients at the stations (``c.coupled`` not None).
+
+    Returns
+    -------
+    (A0, A1)
+        Each (…, n, n).
+
+    Examples
+    --------
+    >>> from pretwist.model.coupling import CoupledSection
+    >>> beam = Beam.principal(B1=1.0, B2=4.0).with_coupling(
+    ...     CoupledSection.of(torsion=0.5, flap_inertia=1e-4, edge_inertia=3e-4, axial=1e4))
+    >>> a0, a1 = coupled_state_matrix(BeamOperator.of(beam).at(np.array([0.5])))
+    >>> a0.shape, float(a0[0, 8, 9]), float(a0[0, 10, 11]), round(float(a1[0, 9, 8]), 12)
+    ((1, 12, 12), 2.0, 0.0001, -0.0004)
+    """
+    k = c.coupled
+    if k is None:
+        raise ValueError("coupled_state_matrix: the beam has no coupled section (use state_matrix)")
+    n = coupled_state_size(c)
+    shape = c.M.shape + (n, n)
+    A0, A1 = np.zeros(shape), np.zeros(shape)
+    gw, gv, hv = k.spin_cg * k.radius * k.c, -k.spin_cg * k.radius * k.s, k.spin_cg * k.s
+    # bending: W'' = Czz m̃w + Cyz m̃v, V'' = Cyz m̃w + Cyy m̃v, with m̃ = (Mw + e_t s N, Mv + e_t c N)
+    A0[..., 0, 1] = 1.0
+    A0[..., 1, 2], A0[..., 1, 6] = c.Czz, c.Cyz
+    A0[..., 2, 3], A0[..., 2, 1], A0[..., 2, 8] = 1.0, c.T, gw  # Mw' = Sw + T W' + gw Φ
+    A0[..., 3, 0] = -c.kW  # Sw' = λ (M W + M e_g c Φ) − kW W
+    A1[..., 3, 0], A1[..., 3, 8] = c.M, k.Mcg * k.c
+    A0[..., 4, 5] = 1.0
+    A0[..., 5, 2], A0[..., 5, 6] = c.Cyz, c.Cyy
+    A0[..., 6, 7], A0[..., 6, 5], A0[..., 6, 8] = 1.0, c.T, gv  # Mv' = Sv + T V' + gv Φ
+    A0[..., 7, 4], A0[..., 7, 8] = -c.kV, -hv  # Sv' = λ (M V − M e_g s Φ) − kV V − hv Φ
+    A1[..., 7, 4], A1[..., 7, 8] = c.M, -k.Mcg * k.s
+    # torsion: Φ' = Tφ/G, Tφ' = p Φ + hv V + gw W' + gv V' − λ (J Φ + M e_g (c W − s V))
+    A0[..., 8, 9] = 1.0 / k.G
+    A0[..., 9, 8], A0[..., 9, 4], A0[..., 9, 1], A0[..., 9, 5] = k.propeller, hv, gw, gv
+    A1[..., 9, 8], A1[..., 9, 0], A1[..., 9, 4] = -k.J, -k.Mcg * k.c, k.Mcg * k.s
+    if n == 12:
+        axial = np.where(k.A != 0, k.A, 1.0)
+        e_t = k.Aet / axial
+        # the tension centre: N enters the bending rows through m̃, and U' = N/A + e_t κ
+        A0[..., 1, 11] = e_t * (k.s * c.Czz + k.c * c.Cyz)
+        A0[..., 5, 11] = e_t * (k.s * c.Cyz + k.c * c.Cyy)
+        for col in (2, 6, 11):  # U' = N/A + e_t (s W'' + c V''), W'' and V'' from their rows
+            A0[..., 10, col] = e_t * (k.s * A0[..., 1, col] + k.c * A0[..., 5, col])
+        A0[..., 10, 11] += 1.0 / axial
+        A0[..., 11, 10] = k.axial_softening  # N' = ka U − λ M U
+        A1[..., 11, 10] = -c.M
+    return A0, A1
+
+
+def coupled_state_terms(c: Coefficients) -> tuple[tuple[FloatArray, str, str], ...]:
+    """The bilinear terms of 2U for a coupled beam in the fields of its state (its moment form).
+
+    The bending, axial and torsional energy in the forces of the state (the complementary form
+    of :func:`stiffness_terms`' curvature terms, as ``bending="moment"`` gives for a bending
+    beam)::
+
+        m̃ᵀ B⁻¹ m̃ + N²/A + Tφ²/G,   m̃ = (Mw + e_t s N, Mv + e_t c N)
+
+    and then :func:`stiffness_terms`' own terms in the values and slopes (tension, springs,
+    propeller moment, the cg's centrifugal terms, axial softening), which are fields of the
+    state.  Field names are keys of :data:`COUPLED_STATE_INDEX`.
+
+    Examples
+    --------
+    >>> from pretwist.model.coupling import CoupledSection
+    >>> beam = Beam.principal(B1=1.0, B2=4.0).with_coupling(
+    ...     CoupledSection.of(torsion=0.5, flap_inertia=1e-4, edge_inertia=3e-4))
+    >>> sorted({a for _, a, _ in coupled_state_terms(BeamOperator.of(beam).at(np.array([0.5])))})
+    ['Mv', 'Mw', 'Tp']
+    """
+    k = c.coupled
+    if k is None:
+        raise ValueError("coupled_state_terms: the beam has no coupled section (use stiffness_terms)")
+    terms: list[tuple[FloatArray, str, str]] = [
+        (c.Czz, "Mw", "Mw"), (c.Cyz, "Mw", "Mv"), (c.Cyz, "Mv", "Mw"), (c.Cyy, "Mv", "Mv"), (1.0 / k.G, "Tp", "Tp"),
+    ]  # fmt: skip
+    if coupled_state_size(c) == 12:
+        axial = np.where(k.A != 0, k.A, 1.0)
+        e_t = k.Aet / axial
+        mw_n, mv_n = e_t * (k.s * c.Czz + k.c * c.Cyz), e_t * (k.s * c.Cyz + k.c * c.Cyy)
+        nn = e_t * (k.s * mw_n + k.c * mv_n) + 1.0 / axial
+        terms += _symmetric(mw_n, "Mw", "N") + _symmetric(mv_n, "Mv", "N") + [(nn, "N", "N")]
+    strains = {"W''", "V''", "P'", "U'"}
+    for coefficient, a, b in stiffness_terms(c):
+        if a not in strains and b not in strains:
+            terms.append((coefficient, a, b))
+    return tuple(terms)
 
 
 def moments(c: Coefficients, curvature_W: FloatArray, curvature_V: FloatArray) -> tuple[FloatArray, FloatArray]:

@@ -16,10 +16,17 @@ static states of the general boundary-value path (:func:`static_states`), the sh
 functions' twins at λ ≠ 0 (:func:`boundary_states`) and the direct steady harmonic solution
 (:func:`harmonic_state`), each refined until two collocation degrees agree.  The transfer
 eigen-solver (:mod:`pretwist.solvers.transfer`) builds its dynamic stiffness on the same sub-elements.
+
+A coupled beam's state has n = 12 rows (10 without an axial field;
+:func:`pretwist.model.operator.coupled_state_matrix`): the pencil, the fundamental matrices and
+the shooting take any n, :func:`boundary_rows` adds the twist and axial conditions to the
+bending ones (:class:`StateLayout` lists the end quantities), and :func:`model_for` cuts the
+sub-elements by the coupled Rayleigh bound of :func:`coupled_clamped_bound`.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property, lru_cache
@@ -28,9 +35,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
-from ..errors import ConvergenceError
+from ..errors import ConvergenceError, InvalidInputError
 from ..model.beam import Beam
-from ..model.operator import BeamOperator, state_matrix
+from ..model.ends import BOUNDARY_QUANTITIES
+from ..model.operator import BeamOperator, PointTerms, coupled_state_matrix, state_matrix
 from ..model.structure import Structure
 
 if TYPE_CHECKING:
@@ -38,7 +46,8 @@ if TYPE_CHECKING:
 
 __all__ = [
     "CollocationModel", "model_for", "highest_frequency", "quadrature_weights", "interpolate", "harmonic_state",
-    "boundary_states", "static_states", "static_point_states", "MAX_SUBELEMENTS",
+    "boundary_states", "static_states", "static_point_states", "MAX_SUBELEMENTS", "StateLayout", "layout_of",
+    "end_terms", "boundary_rows", "coupled_clamped_bound",
 ]  # fmt: skip
 
 FloatArray = NDArray[np.float64]
@@ -111,8 +120,15 @@ class CollocationModel:
         """A Λ below every sub-element's clamped–clamped frequencies (the Rayleigh bound of
         :func:`model_for`, β1²/h² · √(bmin/mmax) for the longest h): Wittrick–Williams counts on
         this model hold for frequencies up to it."""
+        if self.beam.is_coupled:  # the coupled Rayleigh bound of :func:`coupled_clamped_bound`
+            return float(np.sqrt(max(coupled_clamped_bound(self.beam, float(np.max(np.diff(self.edges)))), 0.0)))
         bmin, _, _, mmax = self.beam.rigidity_bounds
         return float(_BETA1_CC**2 / float(np.max(np.diff(self.edges))) ** 2 * np.sqrt(bmin / mmax))
+
+    @property
+    def size(self) -> int:
+        """The length n of the state (8 bending, 10 with twist, 12 with twist and extension)."""
+        return layout_of(self.beam).size
 
     def stations(self) -> FloatArray:
         """Collocation stations of every sub-element; shape (n_sub, points)."""
@@ -121,7 +137,7 @@ class CollocationModel:
         return np.asarray(a + 0.5 * (b - a) * (x[None, :] + 1), dtype=float)
 
     def fundamental(self, lam: float) -> FloatArray:
-        """Y(ξ) with y(ξ) = Y(ξ) y(a) at the collocation stations; shape (n_sub, points, 8, 8)."""
+        """Y(ξ) with y(ξ) = Y(ξ) y(a) at the collocation stations; shape (n_sub, points, n, n)."""
         return _fundamental(self, lam)
 
     @cached_property
@@ -131,6 +147,42 @@ class CollocationModel:
 
 
 def _collocation_pencil(model: CollocationModel) -> tuple[FloatArray, NDArray[np.int_], FloatArray]:
+    if model.beam.is_coupled:
+        return _coupled_pencil(model)
+    return _bending_pencil(model)
+
+
+def _coupled_pencil(model: CollocationModel) -> tuple[FloatArray, NDArray[np.int_], FloatArray]:
+    """The pencil of :func:`_bending_pencil` for a coupled beam's n states
+    (:func:`~pretwist.model.operator.coupled_state_matrix`): A1 has the entries of λ in
+    Sw', Sv', Tφ' and N', its nonzero pattern the same at every station."""
+    n = model.points
+    _, D, _ = chebyshev(n)
+    xi = model.stations()
+    A0, A1 = coupled_state_matrix(BeamOperator.of(model.beam).at(xi))
+    ns = A0.shape[-1]
+    h = np.diff(model.edges)
+    n_sub = h.size
+    eye = np.eye(ns)
+    L = (2.0 / h)[:, None, None, None, None] * D[None, :, None, :, None] * eye[None, None, :, None, :]
+    idx = np.arange(n)
+    L[:, idx, :, idx, :] -= np.transpose(A0, (1, 0, 2, 3))
+    L[:, 0] = 0.0
+    L[:, 0, :, 0, :] = eye
+    size = ns * n
+    pattern_rows, pattern_cols = np.nonzero(np.any(A1 != 0, axis=(0, 1)))
+    e, j, k = np.meshgrid(np.arange(n_sub), np.arange(1, n), np.arange(pattern_rows.size), indexing="ij")
+    rows = j * ns + pattern_rows[k]
+    cols = j * ns + pattern_cols[k]
+    flat = ((e * size + rows) * size + cols).ravel()
+    values = A1[e, j, pattern_rows[k], pattern_cols[k]].ravel()
+    L0 = np.ascontiguousarray(L.reshape(n_sub, size, size))
+    for a in (L0, flat, values):
+        a.flags.writeable = False
+    return L0, flat, values
+
+
+def _bending_pencil(model: CollocationModel) -> tuple[FloatArray, NDArray[np.int_], FloatArray]:
     """The collocation matrix L(λ) = L0 − λ L1 of the state equation on every sub-element.
 
     Rows of node j ≥ 1 read (2/h) Σₖ D[j,k] Yₖ − A(ξⱼ; λ) Yⱼ = 0 and node 0 reads
@@ -172,27 +224,29 @@ def _fundamental(model: CollocationModel, lam: float) -> FloatArray:
 def collocation_solve(
     model: CollocationModel, lam: float, forcing: FloatArray | None
 ) -> tuple[FloatArray, FloatArray | None]:
-    """Fundamental matrices and, for k ``forcing`` columns f (n_sub, points, 8, k), the
+    """Fundamental matrices and, for k ``forcing`` columns f (n_sub, points, n, k), the
     particular solutions of y' = A y + f with y(a) = 0 on each sub-element.
 
-    Returns Y (n_sub, points, 8, 8) and y_p (n_sub, points, 8, k), or None.
+    Returns Y (n_sub, points, n, n) and y_p (n_sub, points, n, k), or None (n = 8 for a bending
+    beam, :attr:`CollocationModel.size` in general).
     """
     L0, flat, values = model.pencil
     n_sub, size, _ = L0.shape
+    ns = size // model.points
     L = L0.copy()
     L.reshape(-1)[flat] -= lam * values
     loads = 0 if forcing is None else forcing.shape[-1]
-    rhs = np.zeros((n_sub, size, 8 + loads))
-    rhs[:, :8, :8] = np.eye(8)
+    rhs = np.zeros((n_sub, size, ns + loads))
+    rhs[:, :ns, :ns] = np.eye(ns)
     if forcing is not None:
         f = forcing.copy()
         f[:, 0] = 0.0  # node 0 carries y(a) = 0
-        rhs[:, :, 8:] = f.reshape(n_sub, size, loads)
+        rhs[:, :, ns:] = f.reshape(n_sub, size, loads)
     solution = np.linalg.solve(L, rhs)
-    Y = np.asarray(solution[:, :, :8].reshape(n_sub, model.points, 8, 8), dtype=float)
+    Y = np.asarray(solution[:, :, :ns].reshape(n_sub, model.points, ns, ns), dtype=float)
     if forcing is None:
         return Y, None
-    return Y, np.asarray(solution[:, :, 8:].reshape(n_sub, model.points, 8, loads), dtype=float)
+    return Y, np.asarray(solution[:, :, ns:].reshape(n_sub, model.points, ns, loads), dtype=float)
 
 
 def model_for(beam: Beam, lam_max: float, points: int = COLLOCATION) -> CollocationModel:
@@ -206,9 +260,11 @@ def model_for(beam: Beam, lam_max: float, points: int = COLLOCATION) -> Collocat
     """
     bmin, _, _, mmax = beam.rigidity_bounds
     h_max = min(0.5, 4.0 * BeamOperator.of(beam).boundary_layer)
-    if lam_max > 0:
+    if beam.is_coupled:
+        h_max = _coupled_length(beam, lam_max, min(h_max, 4.0 * _coupled_bounds(beam).layer))
+    elif lam_max > 0:
         h_max = min(h_max, _BETA1_CC * (bmin / mmax) ** 0.25 / np.sqrt(_MARGIN * np.sqrt(lam_max)))
-    panels = sorted({0.0, 1.0, *beam.breakpoints, *beam.coefficient_panels})
+    panels = sorted({0.0, 1.0, *beam.breakpoints, *beam.coefficient_panels, *_coupled_panels(beam)})
     if len(panels) + 1.0 / h_max > MAX_SUBELEMENTS:
         raise ConvergenceError(
             f"the frequency {np.sqrt(max(lam_max, 0.0)):.3g} needs sub-elements of {h_max:.2g} of the span, more "
@@ -229,9 +285,249 @@ MAX_SUBELEMENTS = 1_500
 def highest_frequency(beam: Beam) -> float:
     """The largest ϖ (or Λ) whose transfer model stays within :data:`MAX_SUBELEMENTS`
     sub-elements (the inverse of :func:`model_for`'s length rule)."""
-    bmin, _, _, mmax = beam.rigidity_bounds
     h = 1.0 / MAX_SUBELEMENTS
+    if beam.is_coupled:
+        return float(np.sqrt(max(coupled_clamped_bound(beam, h), 0.0)) / _MARGIN)
+    bmin, _, _, mmax = beam.rigidity_bounds
     return float((_BETA1_CC * (bmin / mmax) ** 0.25 / h) ** 2 / _MARGIN)
+
+
+# --- coupled beams: the sub-element rule, the state's layout and its boundary rows -------------
+
+
+@dataclass(frozen=True)
+class _CoupledBounds:
+    """What :func:`coupled_clamped_bound` needs of a coupled beam, sampled on its check grid."""
+
+    bmin: float
+    gmin: float
+    amin: float  # 0 without an axial field
+    aet2: float  # max A e_t²
+    potential: FloatArray  # (n_x, k, k): kW, kV, p, ka and hv on (W, V, Φ[, U])
+    g2: FloatArray  # (n_x,): gw² + gv², the cg's centrifugal terms in W'Φ, V'Φ
+    mass: FloatArray  # (n_x, k, k): the section's mass matrix on (W, V, Φ[, U])
+    layer: float  # decay length of a propeller moment's or an axial softening's boundary layer
+
+
+@lru_cache(maxsize=64)
+def _coupled_bounds(beam: Beam) -> _CoupledBounds:
+    x = np.unique(np.concatenate([np.linspace(0.0, 1.0, 2001), np.array(beam.breakpoints, dtype=float)]))
+    c = BeamOperator.of(beam).at(x)
+    k = c.coupled
+    assert k is not None
+    axial = bool(np.any(k.A != 0))
+    size = 4 if axial else 3
+    potential = np.zeros((x.size, size, size))
+    mass = np.zeros((x.size, size, size))
+    hv = k.spin_cg * k.s
+    potential[:, 0, 0], potential[:, 1, 1], potential[:, 2, 2] = c.kW, c.kV, k.propeller
+    potential[:, 1, 2] = potential[:, 2, 1] = hv
+    mass[:, 0, 0], mass[:, 1, 1], mass[:, 2, 2] = c.M, c.M, k.J
+    mass[:, 0, 2] = mass[:, 2, 0] = k.Mcg * k.c
+    mass[:, 1, 2] = mass[:, 2, 1] = -k.Mcg * k.s
+    if axial:
+        potential[:, 3, 3], mass[:, 3, 3] = k.axial_softening, c.M
+    if np.any(np.linalg.eigvalsh(mass)[:, 0] <= 0):
+        i = int(np.argmax(np.linalg.eigvalsh(mass)[:, 0] <= 0))
+        raise InvalidInputError(
+            "beam.flap_inertia + beam.edge_inertia", f"{float(k.J[i]):.6g} at xi = {x[i]:.6g}",
+            f"more than M e_g^2 = {float(k.Mcg[i] ** 2 / c.M[i]):.6g}: the polar inertia about the elastic axis "
+            "includes the centre of mass's own share (the section's mass matrix must be positive definite)",
+        )  # fmt: skip
+    bmin = beam.rigidity_bounds[0]
+    gmin = float(np.min(k.G))
+    amin = float(np.min(k.A)) if axial else 0.0
+    aet2 = float(np.max(k.Aet**2 / np.where(k.A != 0, k.A, 1.0))) if axial else 0.0
+    g2 = (k.spin_cg * k.radius) ** 2  # gw² + gv² = (η² M e_g (δ + ξ))² (c² + s²)
+    softest = [1.0]
+    if np.any(k.propeller != 0):
+        softest.append(float(np.sqrt(gmin / np.max(np.abs(k.propeller)))))
+    if axial and np.any(k.axial_softening != 0):
+        softest.append(float(np.sqrt(amin / np.max(np.abs(k.axial_softening)))))
+    return _CoupledBounds(bmin, gmin, amin, aet2, potential, g2, mass, min(softest))
+
+
+def coupled_clamped_bound(beam: Beam, h: float) -> float:
+    """A λ below every clamped–clamped eigenvalue of a coupled beam's sub-elements of length ≤ h.
+
+    A sub-element held in all six end displacements (W, W', V, V', Φ, U at both ends) has the
+    Rayleigh quotient 2U/(2T/λ) of :func:`~pretwist.model.operator.stiffness_terms` over
+    :func:`~pretwist.model.operator.mass_terms`.  Its strain energy is bounded below, with
+    bmin = min eig B, Gmin = min G, Amin = min A, by:
+
+    * the tension centre, A (U' − e_t κ)² ≥ (1 − δ) A U'² − (1/δ − 1) A e_t² |κ|² (Young), with
+      δ chosen so that (1/δ − 1) max A e_t² = bmin/4 (δ = 0 without an offset);
+    * the cg's centrifugal terms 2Φ (gw W' + gv V') ≥ −ε (W'² + V'²) − (gw² + gv²) Φ²/ε, and
+      ∫ W'² ≤ (h/π)² ∫ W''² for W' zero at both ends, with ε = (bmin/4)(π/h)²;
+    * T (W'² + V'²) ≥ 0, and the clamped–clamped inequalities ∫ W''² ≥ (β1/h)⁴ ∫ W² (β1 = 4.730),
+      ∫ Φ'² ≥ (π/h)² ∫ Φ², ∫ U'² ≥ (π/h)² ∫ U²;
+
+    so 2U ≥ ∫ qᵀ (D + K0(ξ)) q for q = (W, V, Φ, U), with D = diag(f bmin β1⁴/h⁴ (twice),
+    Gmin π²/h², (1 − δ) Amin π²/h²), f = 1 less 1/4 for each of the two terms present, and K0(ξ)
+    the pointwise potential (the springs and spin softening kW, kV, the propeller moment p less
+    4 h² (gw² + gv²)/(π² bmin), the axial softening and the cg's hv VΦ).  The kinetic energy is
+    ∫ qᵀ M(ξ) q with the section's mass matrix M(ξ) (M, with M e_g (c, −s) coupling W, V to Φ,
+    and J).  Hence λcc ≥ min over ξ of the least eigenvalue of the pencil (D + K0(ξ), M(ξ)):
+    the largest eigenvalue of M(ξ) in the norm of D + K0(ξ), inverted.  The laws are sampled on
+    2001 stations and the breakpoints, as :attr:`Beam.rigidity_bounds` samples B and M.  For an
+    uncoupled section (no offsets, no rotation) this is min(bmin β1⁴/(mmax h⁴), Gmin π²/(Jmax h²),
+    Amin π²/(mmax h²)): the bending beam's bound and the shaft's and the bar's.
+    """
+    b = _coupled_bounds(beam)
+    f = 1.0 - (0.25 if b.aet2 > 0 else 0.0) - (0.25 if np.any(b.g2 > 0) else 0.0)
+    delta = 0.0 if b.aet2 == 0 else 1.0 / (1.0 + b.bmin / (4.0 * b.aet2))
+    size = b.mass.shape[-1]
+    stiffness = b.potential.copy()
+    bending = f * b.bmin * (_BETA1_CC / h) ** 4
+    stiffness[:, 0, 0] += bending
+    stiffness[:, 1, 1] += bending
+    stiffness[:, 2, 2] += b.gmin * (math.pi / h) ** 2 - 4.0 * h**2 * b.g2 / (math.pi**2 * b.bmin)
+    if size == 4:
+        stiffness[:, 3, 3] += (1.0 - delta) * b.amin * (math.pi / h) ** 2
+    # least eigenvalue of (K, M) at each station: eig of L⁻¹ K L⁻ᵀ, M = L Lᵀ
+    chol_inv = np.linalg.inv(np.linalg.cholesky(b.mass))
+    reduced = chol_inv @ stiffness @ np.swapaxes(chol_inv, -1, -2)
+    return float(np.min(np.linalg.eigvalsh(0.5 * (reduced + np.swapaxes(reduced, -1, -2)))[:, 0]))
+
+
+def _coupled_length(beam: Beam, lam_max: float, h_max: float) -> float:
+    """The longest h ≤ ``h_max`` whose :func:`coupled_clamped_bound` exceeds MARGIN² · λ
+    (and 0): the bound falls monotonically with h, so bisection finds it."""
+    target = _MARGIN**2 * max(lam_max, 0.0)
+    if coupled_clamped_bound(beam, h_max) > target:
+        return h_max
+    lo, hi = 0.0, h_max
+    while hi - lo > 1e-3 * hi:
+        mid = 0.5 * (lo + hi)
+        if mid <= 0.5 / MAX_SUBELEMENTS:
+            hi = mid
+            break
+        lo, hi = (mid, hi) if coupled_clamped_bound(beam, mid) > target else (lo, mid)
+    if lo == 0.0:
+        raise ConvergenceError(
+            f"the frequency {np.sqrt(max(lam_max, 0.0)):.3g} needs sub-elements shorter than {hi:.2g} of the span, "
+            f"more than {MAX_SUBELEMENTS}: it lies beyond the transfer method's reach on this beam"
+        )
+    return lo
+
+
+@lru_cache(maxsize=64)
+def _coupled_panels(beam: Beam) -> tuple[float, ...]:
+    """Panels on which a coupled section's coefficients are resolved to about 1e-13, as
+    :attr:`Beam.coefficient_panels` resolves the bending ones (none for a bending beam)."""
+    if not beam.is_coupled:
+        return ()
+    from ..model._chebyshev import fit
+
+    def coefficients(x: FloatArray) -> FloatArray:
+        k = BeamOperator.of(beam).at(x).coupled
+        assert k is not None
+        return np.stack([1.0 / k.G, k.A, k.J, k.Mcg, k.Aet, k.propeller, k.spin_cg, k.c, k.s])
+
+    series = fit(coefficients, breakpoints=beam.breakpoints, tolerance=1e-13, max_points=33, max_panels=4096)
+    return tuple(float(e) for e in series.edges)
+
+
+@dataclass(frozen=True)
+class EndQuantity:
+    """A displacement at an end that a boundary condition acts on: its state row, the row of its
+    conjugate force, the sign of that force in the condition (and in the end's virtual work),
+    and its place among a node's displacements (W, W', V, V', Φ, U)."""
+
+    end: int
+    state: int
+    conjugate: int
+    sign: float
+    nodal: int
+
+
+@dataclass(frozen=True)
+class StateLayout:
+    """The state of a beam's strong form and its end quantities: the eight bending ones in the
+    paper's order, then, for a coupled beam, Φ(0) [, U(0)], Φ(1) [, U(1)] (as
+    :attr:`Structure.extension_terms <pretwist.model.structure.Structure.extension_terms>`
+    orders them, without U when there is no axial field)."""
+
+    size: int
+    quantities: tuple[EndQuantity, ...]
+
+    @property
+    def nodal(self) -> int:
+        """Displacements per node: 4 (W, W', V, V'), 5 with Φ, 6 with U."""
+        return self.size // 2
+
+    @cached_property
+    def displacements(self) -> NDArray[np.int_]:
+        """The state rows of a node's displacements, in their nodal order."""
+        left = sorted((q for q in self.quantities if q.end == 0), key=lambda q: q.nodal)
+        return np.array([q.state for q in left])
+
+    def forces(self, end: int) -> FloatArray:
+        """Rows (nodal, n): the end's conjugate forces with their signs, in the nodal order."""
+        out = np.zeros((self.nodal, self.size))
+        for q in self.quantities:
+            if q.end == end:
+                out[q.nodal, q.conjugate] = q.sign
+        return out
+
+    def end_values(self, left: FloatArray, right: FloatArray) -> FloatArray:
+        """The end quantities of states at ξ = 0 and ξ = 1, (…, n) each; (…, n)."""
+        rows = [(left if q.end == 0 else right)[..., q.state] for q in self.quantities]
+        return np.stack(rows, axis=-1)
+
+
+@lru_cache(maxsize=64)
+def layout_of(beam: Beam) -> StateLayout:
+    """The :class:`StateLayout` of ``beam``'s state (8, 10 or 12 rows)."""
+    bending = tuple(EndQuantity(q.end, q.state, q.conjugate, q.sign, q.nodal) for q in BOUNDARY_QUANTITIES)
+    if not beam.is_coupled:
+        return StateLayout(8, bending)
+    assert beam.coupled is not None
+    axial = beam.coupled.has_axial
+    extra: list[EndQuantity] = []
+    for end in (0, 1):
+        sign = 1.0 if end == 1 else -1.0  # [Tφ δΦ + N δU] from 0 to 1: the slopes' signs
+        extra.append(EndQuantity(end, 8, 9, sign, 4))
+        if axial:
+            extra.append(EndQuantity(end, 10, 11, sign, 5))
+    return StateLayout(12 if axial else 10, bending + tuple(extra))
+
+
+def end_terms(structure: Structure) -> PointTerms:
+    """The point terms on every end quantity of :func:`layout_of`: the bending ones' (8) then,
+    for a coupled beam, those of :attr:`Structure.extension_terms` on Φ [and U] (read from the
+    structure each time: it keeps them)."""
+    bending = structure.point_terms
+    extension = structure.extension_terms
+    if extension is None:
+        return bending
+    assert structure.beam.coupled is not None
+    pick = [0, 1, 2, 3] if structure.beam.coupled.has_axial else [0, 2]
+    return PointTerms(
+        *(np.concatenate([getattr(bending, name), getattr(extension, name)[pick]])
+          for name in ("springs", "stiffness", "mass", "held"))
+    )  # fmt: skip
+
+
+def boundary_rows(structure: Structure, lam: float) -> tuple[FloatArray, FloatArray]:
+    """The boundary conditions at λ as rows (n, n) on y(0) and y(1): those of
+    :meth:`Structure.boundary_rows` for a bending beam; for a coupled beam those rows on the
+    bending states and, for each Φ [and U] end quantity q with spring β and end-body terms
+    k − λm, the row γ1 q ± γ2 (Tφ or N) + γ2 (k − λm) q (γ1 = β/(1 + β), γ2 = 1/(1 + β))."""
+    b0, b1 = structure.boundary_rows(lam)
+    layout = layout_of(structure.beam)
+    if layout.size == 8:
+        return b0, b1
+    rows = np.zeros((2, layout.size, layout.size))
+    rows[0, :8, :8], rows[1, :8, :8] = b0, b1
+    terms = end_terms(structure)
+    for i, q in enumerate(layout.quantities[8:], start=8):
+        held = bool(terms.held[i])
+        g1 = 1.0 if held else terms.springs[i] / (1.0 + terms.springs[i])
+        g2 = 0.0 if held else 1.0 / (1.0 + terms.springs[i])
+        rows[q.end, i, q.state] = g1 + g2 * (terms.stiffness[i] - lam * terms.mass[i])
+        rows[q.end, i, q.conjugate] = q.sign * g2
+    return rows[0], rows[1]
 
 
 def quadrature_weights(model: CollocationModel) -> FloatArray:
@@ -375,7 +671,11 @@ def _converged_states(
     """
     edges = np.unique(edges)
     check = np.linspace(0.0, 1.0, 201)
-    rows = structure.boundary_rows(lam)
+    rows = boundary_rows(structure, lam)
+    size = layout_of(structure.beam).size
+    if rhs_boundary.shape[0] < size:  # the twist and axial conditions are homogeneous
+        pad = np.zeros((size - rhs_boundary.shape[0],) + rhs_boundary.shape[1:])
+        rhs_boundary = np.concatenate([rhs_boundary, pad])
     for _ in range(_HARMONIC_PASSES):
         coarse, fine = (
             _harmonic_solve(CollocationModel(structure.beam, edges, points), rows, lam, rhs_boundary, loads, jumps)
@@ -412,7 +712,7 @@ def _harmonic_solve(
     ``rhs_boundary`` (8, k) under the same loads; returns ξ ↦ states (k, 8, n_xi)."""
     xi = model.stations()
     columns = rhs_boundary.shape[1]
-    forcing = np.zeros(xi.shape + (8, columns))
+    forcing = np.zeros(xi.shape + (model.size, columns))
     if loads is not None:
         forcing[..., 3, :] = loads.P(xi)[..., None]
         forcing[..., 7, :] = loads.Q(xi)[..., None]
@@ -434,38 +734,39 @@ def shooting_solve(
 ) -> FloatArray:
     """Solve y' = A(ξ; λ) y + f with B0 y(0) + B1 y(1) = F̂ by multiple shooting, for k columns.
 
-    ``rows`` are (B0, B1), the boundary rows at λ of :meth:`Structure.boundary_rows`.
-    ``forcing`` (n_sub, points, 8, k), ``rhs_boundary`` (8, k); ``jumps`` are shear jumps
-    (at, P, Q) at interior edges, added to every column.  The unknowns are the states at
-    every edge, linked by the sub-element transfer matrices and particular solutions.
-    Returns the states (k, n_sub, points, 8).
+    ``rows`` are (B0, B1), the boundary rows at λ of :func:`boundary_rows`.
+    ``forcing`` (n_sub, points, n, k), ``rhs_boundary`` (n, k) (n = 8 for a bending beam);
+    ``jumps`` are shear jumps (at, P, Q) at interior edges, added to every column.  The unknowns
+    are the states at every edge, linked by the sub-element transfer matrices and particular
+    solutions.  Returns the states (k, n_sub, points, n).
     """
     edges = model.edges
     Y, particular = collocation_solve(model, lam, forcing)
-    assert particular is not None  # (n_sub, points, 8, k)
+    assert particular is not None  # (n_sub, points, n, k)
     n = model.elements
+    ns = Y.shape[-1]
     k_cols = forcing.shape[-1]
-    size = 8 * (n + 1)
+    size = ns * (n + 1)
     A = np.zeros((size, size))
     b = np.zeros((size, k_cols))
-    eye = np.eye(8)
+    eye = np.eye(ns)
     for k in range(n):
-        link = slice(8 * k, 8 * k + 8)
-        A[link, 8 * (k + 1) : 8 * (k + 2)] = eye
-        A[link, 8 * k : 8 * k + 8] = -Y[k, -1]
+        link = slice(ns * k, ns * k + ns)
+        A[link, ns * (k + 1) : ns * (k + 2)] = eye
+        A[link, ns * k : ns * k + ns] = -Y[k, -1]
         b[link] = particular[k, -1]
         if k + 1 < n:
             for at, p_w, q_v in jumps:
                 if at == edges[k + 1]:
-                    b[8 * k + 3] += p_w
-                    b[8 * k + 7] += q_v
+                    b[ns * k + 3] += p_w
+                    b[ns * k + 7] += q_v
     b0, b1 = rows
-    last = slice(8 * n, 8 * n + 8)
-    A[last, 0:8] = b0
-    A[last, 8 * n : 8 * n + 8] = b1
+    last = slice(ns * n, ns * n + ns)
+    A[last, 0:ns] = b0
+    A[last, ns * n : ns * n + ns] = b1
     b[last] = rhs_boundary
     # balance the rows before solving (transfer and boundary rows have different scales)
     scale = 1.0 / np.maximum(np.max(np.abs(A), axis=1), np.finfo(float).tiny)
-    starts = np.linalg.solve(A * scale[:, None], b * scale[:, None]).reshape(n + 1, 8, k_cols)
+    starts = np.linalg.solve(A * scale[:, None], b * scale[:, None]).reshape(n + 1, ns, k_cols)
     states = np.einsum("spij,sjk->kspi", Y, starts[:n]) + np.moveaxis(particular, -1, 0)
     return np.asarray(states, dtype=float)

@@ -125,6 +125,8 @@ class TransferSolver:
     tolerance_floor: ClassVar[float] = 1e-11
     name: ClassVar[str] = "transfer"
     description: ClassVar[str] = "the transfer method"
+    #: it solves coupled beams: the 12-state equation of :func:`pretwist.model.operator.coupled_state_matrix`
+    coupled: ClassVar[bool] = True
 
     def __call__(self, beam: Beam, ends: Ends, count: int, tolerance: float) -> Modes:
         from .transfer import transfer_modes

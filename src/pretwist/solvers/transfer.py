@@ -36,6 +36,20 @@ so here:
 Sub-elements are cut at least as fine as :attr:`Beam.coefficient_panels`, so
 that fast-varying laws are resolved.  This module shares no numerical code
 with the Galerkin solver.
+
+A coupled beam (:mod:`pretwist.model.coupling`) takes the same steps on its 12 states
+(W, W', Mw, Sw, V, V', Mv, Sv, Φ, Tφ, U, N; 10 without an axial field) of
+:func:`~pretwist.model.operator.coupled_state_matrix`: each node has the six displacements
+(W, W', V, V', Φ, U) with the torque Tφ and the axial force N conjugate to the last two (signed
+as the moments), the twist and axial springs and end bodies enter from
+:attr:`Structure.extension_terms <pretwist.model.structure.Structure.extension_terms>`, the
+sub-elements follow the coupled Rayleigh bound of
+:func:`~pretwist.solvers._collocation.coupled_clamped_bound`, the Rayleigh quotient sums
+:func:`~pretwist.model.operator.coupled_state_terms` (the complementary energy in Mw, Mv, N, Tφ)
+over :func:`~pretwist.model.operator.mass_terms`, and a free twist or a free axial translation
+is a rigid mode (:func:`rigid_count`).  The mode shapes keep every state
+(``modes._shapes.fields(xi)``: ``"P"`` the twist, ``"Tp"``, ``"U"``, ``"N"``), and are
+orthonormal in the coupled mass product.
 """
 
 from __future__ import annotations
@@ -51,12 +65,26 @@ from numpy.typing import NDArray
 from ..errors import ConvergenceError, UnstableError
 from ..model.beam import Beam
 from ..model.ends import BOUNDARY_QUANTITIES, Ends, Plane, end_quantities
-from ..model.operator import STATE_INDEX, BeamOperator, PointTerms, mass_product, stiffness_terms
+from ..model.operator import (
+    COUPLED_STATE_INDEX,
+    STATE_INDEX,
+    BeamOperator,
+    PointTerms,
+    coupled_state_matrix,
+    coupled_state_terms,
+    mass_product,
+    mass_terms,
+    stiffness_terms,
+)
 from ..model.structure import Structure
 from ._collocation import (
     CHECK_COLLOCATION,
     CollocationModel,
+    StateLayout,
+    boundary_rows,
+    end_terms,
     interpolate,
+    layout_of,
     model_for,
     quadrature_weights,
     shooting_solve,
@@ -79,11 +107,15 @@ _NODAL = tuple(sorted(BOUNDARY_QUANTITIES[:4], key=lambda q: q.nodal)), tuple(
 _DISPLACEMENT = np.array([q.state for q in _NODAL[0]])
 
 
-def _element_stiffness(T: FloatArray) -> FloatArray:
+def _element_stiffness(T: FloatArray, layout: StateLayout | None = None) -> FloatArray:
     """Dynamic stiffness of each sub-element from its transfer matrix T; (n_sub, 8, 8).
 
-    Order of the end displacements: (W, W', V, V') at the left, then at the right.
+    Order of the end displacements: (W, W', V, V') at the left, then at the right; for a coupled
+    beam (``layout``) (W, W', V, V', Φ[, U]) at each end, with the conjugate forces Tφ, N signed
+    as the slopes' moments, (n_sub, n, n).
     """
+    if layout is not None and layout.size != 8:
+        return _coupled_element_stiffness(T, layout)
     n_sub = T.shape[0]
     eye = np.eye(8)
     G = np.concatenate([np.broadcast_to(eye[_DISPLACEMENT], (n_sub, 4, 8)), T[:, _DISPLACEMENT, :]], axis=1)
@@ -98,6 +130,17 @@ def _element_stiffness(T: FloatArray) -> FloatArray:
     return np.asarray(0.5 * (Dyn + np.swapaxes(Dyn, 1, 2)), dtype=float)
 
 
+def _coupled_element_stiffness(T: FloatArray, layout: StateLayout) -> FloatArray:
+    """:func:`_element_stiffness` for the n states of a coupled beam; (n_sub, n, n)."""
+    n_sub, n = T.shape[0], layout.size
+    d = layout.nodal
+    rows = layout.displacements
+    G = np.concatenate([np.broadcast_to(np.eye(n)[rows], (n_sub, d, n)), T[:, rows, :]], axis=1)
+    F = np.concatenate([np.broadcast_to(layout.forces(0), (n_sub, d, n)), layout.forces(1) @ T], axis=1)
+    Dyn = F @ np.linalg.inv(G)
+    return np.asarray(0.5 * (Dyn + np.swapaxes(Dyn, 1, 2)), dtype=float)
+
+
 def _global_stiffness(model: CollocationModel, structure: Structure, lam: float) -> FloatArray:
     """S K(λ) S: the assembled dynamic stiffness (springs added, rigid dofs removed),
     congruence-scaled by a fixed diagonal S.
@@ -107,45 +150,59 @@ def _global_stiffness(model: CollocationModel, structure: Structure, lam: float)
     keeps the inertia (Sylvester) and the monotone eigenvalue branches, and makes
     the branch that crosses zero far less sensitive to round-off.
     """
-    K, _ = _assembled(model.fundamental(lam), structure.point_terms, lam, model.elements + 1)
+    K, _ = _assembled(model.fundamental(lam), end_terms(structure), lam, model.elements + 1, model.beam)
     scale = _static_scale(model, structure)
     return np.asarray(K * scale[:, None] * scale[None, :], dtype=float)
 
 
 def _static_scale(model: CollocationModel, structure: Structure) -> FloatArray:
     """The congruence scale S of :func:`_global_stiffness`, kept on the model per ends."""
-    beta = structure.ends.beta
-    hit = model.cache.get(("static scale", beta))
+    layout = layout_of(model.beam)
+    held = end_terms(structure).held
+    key = ("static scale", tuple(bool(h) for h in held))
+    hit = model.cache.get(key)
     if hit is not None:
         return hit
-    free = PointTerms.of(Ends(beta=(0.0,) * 8), np.zeros(8), np.zeros(8))
-    K, _ = _assembled(model.fundamental(0.0), free, 0.0, model.elements + 1)
+    if layout.size == 8:
+        free = PointTerms.of(Ends(beta=(0.0,) * 8), np.zeros(8), np.zeros(8))
+    else:
+        zero = np.zeros(layout.size)
+        free = PointTerms(zero, zero, zero, np.zeros(layout.size, dtype=bool))
+    K, _ = _assembled(model.fundamental(0.0), free, 0.0, model.elements + 1, model.beam)
     keep = np.ones(K.shape[0], dtype=bool)
-    keep[_boundary_dofs(model.elements + 1)[np.isinf(beta)]] = False
+    keep[_boundary_dofs(model.elements + 1, layout)[held]] = False
     scale = 1.0 / np.sqrt(np.abs(np.diag(K))[keep])
-    model.cache[("static scale", beta)] = scale
+    model.cache[key] = scale
     return scale
 
 
-def _assembled(Y: FloatArray, terms: PointTerms, lam: float, n_nodes: int) -> tuple[FloatArray, NDArray[np.bool_]]:
+def _assembled(
+    Y: FloatArray, terms: PointTerms, lam: float, n_nodes: int, beam: Beam
+) -> tuple[FloatArray, NDArray[np.bool_]]:
     """The global dynamic stiffness at λ with the point terms on the boundary quantities (the
-    springs and the end bodies' k − λm), held dofs removed."""
-    k = _element_stiffness(Y[:, -1])
-    K = np.zeros((4 * n_nodes, 4 * n_nodes))
+    springs and the end bodies' k − λm), held dofs removed (``beam`` gives the state's layout)."""
+    layout = layout_of(beam)
+    d = layout.nodal
+    k = _element_stiffness(Y[:, -1], layout)
+    K = np.zeros((d * n_nodes, d * n_nodes))
     for e in range(n_nodes - 1):
-        s = slice(4 * e, 4 * e + 8)
+        s = slice(d * e, d * e + 2 * d)
         K[s, s] += k[e]
-    dofs = _boundary_dofs(n_nodes)
+    dofs = _boundary_dofs(n_nodes, layout)
     K[dofs, dofs] += terms.dynamic(lam)
     keep = np.ones(K.shape[0], dtype=bool)
     keep[dofs[terms.held]] = False
     return K[np.ix_(keep, keep)], keep
 
 
-def _boundary_dofs(n_nodes: int) -> NDArray[np.int_]:
-    """Global index of each boundary quantity i = 1..8: the end node's nodal value (W, W', V, V')."""
+def _boundary_dofs(n_nodes: int, layout: StateLayout | None = None) -> NDArray[np.int_]:
+    """Global index of each boundary quantity i = 1..8: the end node's nodal value (W, W', V, V');
+    with a coupled ``layout``, of each of its end quantities (Φ and U after the eight)."""
     node = (0, n_nodes - 1)
-    return np.array([4 * node[q.end] + q.nodal for q in BOUNDARY_QUANTITIES])
+    if layout is None or layout.size == 8:
+        return np.array([4 * node[q.end] + q.nodal for q in BOUNDARY_QUANTITIES])
+    return np.array([layout.nodal * node[q.end] + q.nodal for q in layout.quantities])
+
 
 
 def count_below(structure: Structure, frequency: float, model: CollocationModel | None = None) -> int:
@@ -186,7 +243,7 @@ def count_below_zero(structure: Structure) -> int:
     """Number of modes with Λ² < 0 (Wittrick–Williams at λ = 0: the static stiffness's negative
     eigenvalues; no sub-element has a clamped–clamped mode below 0)."""
     model = model_for(structure.beam, 1.0)
-    K, _ = _assembled(model.fundamental(0.0), structure.point_terms, 0.0, model.elements + 1)
+    K, _ = _assembled(model.fundamental(0.0), end_terms(structure), 0.0, model.elements + 1, model.beam)
     scale = _static_scale(model, structure)
     values = np.linalg.eigvalsh(K * scale[:, None] * scale[None, :])
     return int(np.sum(values < -1e-10 * np.max(np.abs(values))))  # zero modes' round-off is not negative
@@ -194,6 +251,28 @@ def count_below_zero(structure: Structure) -> int:
 
 def _negative_count(K: FloatArray) -> int:
     return int(np.sum(np.linalg.eigvalsh(K) < 0))
+
+
+def _extension_rigid(structure: Structure) -> tuple[bool, bool]:
+    """Whether a coupled beam twists rigidly (Φ = 1) and translates axially (U = 1) at λ = 0:
+    no spring on Φ (or U) at either end, and no propeller moment or cg centrifugal term (or no
+    axial spin softening) to resist it."""
+    beam = structure.beam
+    if not beam.is_coupled:
+        return False, False
+    assert beam.coupled is not None
+    k = BeamOperator.of(beam).at(np.linspace(0.0, 1.0, 201)).coupled
+    assert k is not None
+    (t0, t1), (a0, a1) = structure.ends.torsion_springs, structure.ends.axial_springs
+    twist = t0 == 0.0 and t1 == 0.0 and not np.any(k.propeller) and not np.any(k.spin_cg)
+    axial = beam.coupled.has_axial and a0 == 0.0 and a1 == 0.0 and not np.any(k.axial_softening)
+    return bool(twist), bool(axial)
+
+
+def rigid_count(structure: Structure) -> int:
+    """The rigid motions of :attr:`Structure.rigid_count`, with a coupled beam's rigid twist and
+    axial translation (:func:`_extension_rigid`)."""
+    return structure.rigid_count + sum(_extension_rigid(structure))
 
 
 def _upper_bound(beam: Beam, count: int) -> float:
@@ -214,8 +293,13 @@ def transfer_roots(structure: Structure, count: int) -> tuple[FloatArray, Colloc
     soft springs put roots of 1e-8) until each bracket holds one root, or
     holds a cluster narrower than 1e-13 relative (an exact degeneracy).
     """
-    rigid, beam = structure.rigid_count, structure.beam
+    rigid, beam = rigid_count(structure), structure.beam
     hi = _upper_bound(beam, count)
+    if beam.is_coupled:  # no a-priori bound on the twist and axial modes: raise until the count holds
+        for _ in range(40):
+            if count_below(structure, np.sqrt(hi)) >= count:
+                break
+            hi *= 4.0
     if count_below(structure, np.sqrt(hi)) < count:
         raise ConvergenceError(f"transfer-matrix count found fewer than {count} modes below the bound {hi:g}")
     # tighten the bound (each count uses a model valid at its own λ), so fewer sub-elements serve
@@ -303,7 +387,7 @@ def transfer_modes(structure: Structure, count: int, tolerance: float) -> Modes:
     >>> np.round(modes.frequencies, 8)
     array([3.51601527, 3.51601527])
     """
-    rigid, beam = structure.rigid_count, structure.beam
+    rigid, beam = rigid_count(structure), structure.beam
     if beam.is_rotating and count_below_zero(structure) > 0:  # only spin softening can make it indefinite
         raise UnstableError(
             "the beam is statically unstable: its dynamic stiffness at Lambda = 0 has a negative eigenvalue "
@@ -378,18 +462,32 @@ def _rayleigh_ritz(model: CollocationModel, structure: Structure, lam: FloatArra
     weight = quadrature_weights(model)
     coefficients = BeamOperator.of(model.beam).at(xi)
     m_xi = coefficients.M
+    coupled = model.beam.is_coupled
     # the energies of the operator (its weak form in the state's fields), summed by quadrature
-    strain_terms = [
-        (weight * c, STATE_INDEX[a], STATE_INDEX[b]) for c, a, b in stiffness_terms(coefficients, bending="moment")
-    ]
-    terms = structure.point_terms
+    if coupled:  # its complementary (moment) form in the state's forces
+        index = COUPLED_STATE_INDEX
+        strain_terms = [(weight * c, index[a], index[b]) for c, a, b in coupled_state_terms(coefficients)]
+        A1 = coupled_state_matrix(coefficients)[1]
+    else:
+        strain_terms = [
+            (weight * c, STATE_INDEX[a], STATE_INDEX[b]) for c, a, b in stiffness_terms(coefficients, bending="moment")
+        ]
+    terms = end_terms(structure)
+    layout = layout_of(model.beam)
     weighted_mass = (weight * m_xi).ravel()
     bmin, _, _, mmax = model.beam.rigidity_bounds
     near_rigid = 5.0 * bmin / mmax  # 1% of the free-free beam's first elastic λ (≥ 500 bmin/mmax)
     motions = structure.rigid_motions()
-    rigid = rigid_states(model, motions) if any(m.shape[0] for m in motions.values()) else np.zeros((0,))
+    extension = _extension_rigid(structure)
+    rigid = (
+        rigid_states(model, motions, extension)
+        if any(m.shape[0] for m in motions.values()) or any(extension) else np.zeros((0,))
+    )  # fmt: skip
+
     def mass_product(a: FloatArray, b: FloatArray) -> FloatArray:
-        """Eq. (44)'s product of states (m, n_sub, points, 8); (m_a, m_b)."""
+        """Eq. (44)'s product of states (m, n_sub, points, n); (m_a, m_b)."""
+        if coupled:
+            return _coupled_mass_product(a, b, model, terms)
         return _state_mass_product(a, b, weighted_mass, terms)
 
     if rigid.shape[0]:
@@ -412,19 +510,22 @@ def _rayleigh_ritz(model: CollocationModel, structure: Structure, lam: FloatArra
                 break
             # one step of shifted inverse iteration on the continuous problem, (L − σM) y₁ = M y₀:
             # it damps the round-off that the null vector of K(λ) leaves in near-null directions
-            forcing = np.zeros(xi.shape + (8, stop - start))
-            forcing[..., 3, :] = np.moveaxis(states[..., 0] * m_xi, 0, -1)
-            forcing[..., 7, :] = np.moveaxis(states[..., 4] * m_xi, 0, -1)
+            if coupled:  # M y₀ is A1 y₀ in the state equation
+                forcing = np.einsum("spij,mspj->spim", A1, states)
+            else:
+                forcing = np.zeros(xi.shape + (8, stop - start))
+                forcing[..., 3, :] = np.moveaxis(states[..., 0] * m_xi, 0, -1)
+                forcing[..., 7, :] = np.moveaxis(states[..., 4] * m_xi, 0, -1)
             # an end mass's share of M y₀ is an end force mᵢ qᵢ(y₀), seen through its spring (Eq. 13)
-            end_forces = (structure.ends.gamma2 * terms.mass)[:, None] * _end_quantities(states).T
+            end_forces = (_gamma2(structure, terms) * terms.mass)[:, None] * _end_quantities(states, layout).T
             try:
-                states = shooting_solve(model, structure.boundary_rows(shift), shift, forcing, end_forces)
+                states = shooting_solve(model, boundary_rows(structure, shift), shift, forcing, end_forces)
             except np.linalg.LinAlgError:  # the shift is a root of the discrete model to the last bit
                 nudged = shift * (1.0 - 1e-9)  # (inverse iteration still amplifies the mode 1e9-fold)
-                states = shooting_solve(model, structure.boundary_rows(nudged), nudged, forcing, end_forces)
+                states = shooting_solve(model, boundary_rows(structure, nudged), nudged, forcing, end_forces)
             orthonormal = np.linalg.inv(np.linalg.cholesky(mass_product(states, states)))
             states = np.einsum("ij,jspk->ispk", orthonormal, states)
-        ends_q = _end_quantities(states)  # (m, 8)
+        ends_q = _end_quantities(states, layout)  # (m, n_q)
         strain = _energy_gram(strain_terms, states, states) + terms.strain(ends_q, ends_q)
         kinetic = mass_product(states, states)
         if stop - start == 1:
@@ -443,9 +544,37 @@ def _energy_gram(terms: Sequence[tuple[FloatArray, int, int]], a: FloatArray, b:
     return out
 
 
-def _end_quantities(states: FloatArray) -> FloatArray:
-    """The boundary quantities i = 1..8 of states (m, n_sub, points, 8); (m, 8)."""
+def _end_quantities(states: FloatArray, layout: StateLayout | None = None) -> FloatArray:
+    """The boundary quantities i = 1..8 of states (m, n_sub, points, 8); (m, 8); with a coupled
+    ``layout``, all its end quantities (m, n)."""
+    if layout is not None and layout.size != 8:
+        return layout.end_values(states[:, 0, 0], states[:, -1, -1])
     return end_quantities(states[:, 0, 0], states[:, -1, -1])
+
+
+def _gamma2(structure: Structure, terms: PointTerms) -> FloatArray:
+    """γ2 = 1/(1 + β) of every end quantity (0 where held): Eq. (13)'s factor of an end force."""
+    if terms.springs.size == 8:
+        return structure.ends.gamma2
+    return np.where(terms.held, 0.0, 1.0 / (1.0 + terms.springs))
+
+
+def _coupled_mass_product(a: FloatArray, b: FloatArray, model: CollocationModel, terms: PointTerms) -> FloatArray:
+    """The kinetic product of a coupled beam's states (m, n_sub, points, n), from
+    :func:`~pretwist.model.operator.mass_terms` (M (W² + V² + U²) + 2 M e_g (c W − s V) Φ + J Φ²)
+    by quadrature, with the end bodies' masses on the end quantities; (m_a, m_b)."""
+    weight = quadrature_weights(model)
+    values, pairs = model.cache.get(("mass terms",)), model.cache.get(("mass pairs",))
+    if values is None or pairs is None:
+        c = BeamOperator.of(model.beam).at(model.stations())
+        flat = mass_terms(c)
+        values = np.array([weight * k for k, _, _ in flat])
+        pairs = np.array([(COUPLED_STATE_INDEX[p], COUPLED_STATE_INDEX[q]) for _, p, q in flat], dtype=float)
+        model.cache[("mass terms",)], model.cache[("mass pairs",)] = values, pairs
+    layout = layout_of(model.beam)
+    out = _energy_gram([(values[t], int(i), int(j)) for t, (i, j) in enumerate(pairs)], a, b)
+    out += terms.kinetic(_end_quantities(a, layout), _end_quantities(b, layout))
+    return out
 
 
 def _state_mass_product(a: FloatArray, b: FloatArray, weighted_mass: FloatArray, terms: PointTerms) -> FloatArray:
@@ -463,37 +592,49 @@ def null_states(model: CollocationModel, structure: Structure, lam: float, multi
     """States y at the collocation stations of the modes at ``lam``; (m, n_sub, points, 8)."""
     Y = model.fundamental(lam)
     n_nodes = model.elements + 1
-    reduced, keep = _assembled(Y, structure.point_terms, lam, n_nodes)
+    layout = layout_of(model.beam)
+    reduced, keep = _assembled(Y, end_terms(structure), lam, n_nodes, model.beam)
     # null vectors of the scaled S K S (balanced, so "smallest eigenvalue" means "null"), d = S u
     scale = _static_scale(model, structure)
     w, v = np.linalg.eigh(reduced * scale[:, None] * scale[None, :])
     order = np.argsort(np.abs(w))[:multiplicity]
-    full = np.zeros((multiplicity, 4 * n_nodes))
+    nodal, n = layout.nodal, layout.size
+    full = np.zeros((multiplicity, nodal * n_nodes))
     full[:, keep] = (v[:, order] * scale[:, None]).T
-    states = np.empty((multiplicity, model.elements, model.points, 8))
-    eye = np.eye(8)
+    states = np.empty((multiplicity, model.elements, model.points, n))
+    eye = np.eye(n)
+    rows = layout.displacements
     for e in range(model.elements):
         T = Y[e, -1]
-        G = np.concatenate([eye[_DISPLACEMENT], T[_DISPLACEMENT]], axis=0)
-        d = full[:, 4 * e : 4 * e + 8]  # (m, 8): left (W, W', V, V'), right
+        G = np.concatenate([eye[rows], T[rows]], axis=0)
+        d = full[:, nodal * e : nodal * e + 2 * nodal]  # (m, n): left (W, W', V, V'[, Φ, U]), right
         y0 = np.linalg.solve(G, d.T).T  # (m, 8)
         states[:, e] = np.einsum("pij,mj->mpi", Y[e], y0)
     return states
 
 
-def rigid_states(model: CollocationModel, motions: dict[Plane, FloatArray]) -> FloatArray:
-    """States of the rigid motions a + bξ; (n_rigid, n_sub, points, 8)."""
+def rigid_states(
+    model: CollocationModel, motions: dict[Plane, FloatArray], extension: tuple[bool, bool] = (False, False)
+) -> FloatArray:
+    """States of the rigid motions a + bξ, then of a coupled beam's rigid twist Φ = 1 and axial
+    translation U = 1 where ``extension`` says so; (n_rigid, n_sub, points, n)."""
     xi = model.stations()
+    n = model.size
     rows = []
     for plane in (Plane.Z, Plane.Y):
         offset = 4 * plane.index  # the plane's (value, slope) rows of the state
         basis = motions[plane]
         for a, b in basis if basis.shape[0] < 2 else np.eye(2):
-            y = np.zeros(xi.shape + (8,))
+            y = np.zeros(xi.shape + (n,))
             y[..., offset] = a + b * xi
             y[..., offset + 1] = b
             rows.append(y)
-    return np.array(rows).reshape((len(rows),) + xi.shape + (8,))
+    for rigid, row in zip(extension, (8, 10), strict=True):
+        if rigid:
+            y = np.zeros(xi.shape + (n,))
+            y[..., row] = 1.0
+            rows.append(y)
+    return np.array(rows).reshape((len(rows),) + xi.shape + (n,))
 
 
 # --- mode shapes, under the conventions of the Galerkin ones --------------------------------------
@@ -506,7 +647,7 @@ def transfer_shapes(
     blocks: list[FloatArray] = []
     clusters: list[tuple[int, int]] = []
     if rigid:
-        blocks.append(rigid_states(model, structure.rigid_motions()))
+        blocks.append(rigid_states(model, structure.rigid_motions(), _extension_rigid(structure)))
     freq = np.sqrt(np.maximum(lam, 0.0))
     i = rigid
     while i < lam.size:
@@ -517,17 +658,20 @@ def transfer_shapes(
         if j - i > 1:
             clusters.append((i, j))
         i = j
-    states = np.concatenate(blocks, axis=0)  # (n, n_sub, points, 8)
+    states = np.concatenate(blocks, axis=0)  # (n, n_sub, points, n_state)
     # the mass product of the operator (Eq. 44), at the collocation stations
     operator = BeamOperator.of(model.beam)
     weighted_mass = (quadrature_weights(model) * operator.at(model.stations()).M).ravel()
-    terms = structure.point_terms
+    terms = end_terms(structure)
+    coupled = model.beam.is_coupled
 
     def mass_gram(block: FloatArray) -> FloatArray:  # with the end masses' terms (Eq. 44 with them)
+        if coupled:
+            return _coupled_mass_product(block, block, model, terms)
         return _state_mass_product(block, block, weighted_mass, terms)
 
     def share_w(block: FloatArray) -> FloatArray:  # ∫ M Wₐ W_b: the W plane's share
-        w = block.reshape(block.shape[0], -1, 8)[..., 0]
+        w = block.reshape(block.shape[0], -1, block.shape[-1])[..., 0]
         return np.asarray((w * weighted_mass) @ w.T, dtype=float)
 
     # mass-orthonormalise: rigid motions among themselves, each cluster among itself, scale the rest
@@ -542,6 +686,13 @@ def transfer_shapes(
         _, rotation = np.linalg.eigh(share)
         states[a:b] = np.einsum("ji,j...->i...", rotation[:, ::-1], states[a:b])
     shapes = _TransferShapes(model, states)
+    if coupled:  # the largest of W, V, Φ, U (in the units of the beam) is positive where largest
+        values = shapes.states(SIGN_GRID)[:, [0, 4, 8] + ([10] if model.size == 12 else [])]  # (n, k, n_xi)
+        for n in range(states.shape[0]):
+            largest = np.unravel_index(int(np.argmax(np.abs(values[n]))), values[n].shape)
+            if values[n][largest] < 0:
+                states[n] = -states[n]
+        return _TransferShapes(model, states)
     s = shapes(SIGN_GRID)
     amplitude = s.W**2 + s.V**2
     for n in range(states.shape[0]):
@@ -555,10 +706,25 @@ def transfer_shapes(
 @dataclass(frozen=True)
 class _TransferShapes:
     model: CollocationModel
-    states: FloatArray  # (n_modes, n_sub, points, 8)
+    states_at_stations: FloatArray  # (n_modes, n_sub, points, n)
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """The state's fields (keys of :data:`~pretwist.model.operator.COUPLED_STATE_INDEX`), in order."""
+        return tuple(COUPLED_STATE_INDEX)[: self.model.size]
+
+    def states(self, xi: FloatArray) -> FloatArray:
+        """Every state of the modes at ``xi`` (a coupled beam's twist Φ, torque Tφ, U and N
+        besides the bending fields of :class:`ModeShapes`); (n_modes, n, n_xi)."""
+        return np.moveaxis(interpolate(self.model, np.moveaxis(self.states_at_stations, -1, 0), xi), 0, 1)
+
+    def fields(self, xi: FloatArray) -> dict[str, FloatArray]:
+        """:meth:`states` by name: ``"P"`` the twist Φ, ``"Tp"`` the torque, ``"U"``, ``"N"``, …"""
+        values = self.states(xi)
+        return {name: values[:, i] for i, name in enumerate(self.names)}
 
     def __call__(self, xi: FloatArray, derived: bool = True) -> ModeShapes:
-        values = interpolate(self.model, np.moveaxis(self.states, -1, 0), xi)
+        values = interpolate(self.model, np.moveaxis(self.states_at_stations, -1, 0), xi)
         return ModeShapes(
             W=values[0], V=values[4], slope_W=values[1], slope_V=values[5],
             moment_W=values[2], moment_V=values[6], shear_W=values[3], shear_V=values[7],

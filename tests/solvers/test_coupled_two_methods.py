@@ -1,0 +1,46 @@
+"""Two methods that share no code agree on coupled blades: the Galerkin p-FEM of the operator's
+weak form against the transfer method on its strong form (collocation, dynamic stiffness,
+Wittrick–Williams), on random twisted, tapered, offset blades, with springs and rotation."""
+
+import math
+
+import numpy as np
+import pytest
+
+from pretwist import Beam, CoupledSection, Ends, natural_frequencies
+
+
+def random_blade(seed: int) -> tuple[Beam, Ends]:
+    rng = np.random.default_rng(seed)
+    taper = rng.uniform(0.2, 0.6)
+    b2 = 10 ** rng.uniform(0.5, 2.0)
+    beam = Beam.principal(
+        B1=f"1 - {taper:.4f}*xi", B2=f"{b2:.4f}*(1 - {taper:.4f}*xi)", twist=f"{rng.uniform(-1.5, 1.5):.4f}*xi",
+        M=f"1 - {0.5 * taper:.4f}*xi",
+    )  # fmt: skip
+    ratio = 10 ** rng.uniform(-3, 1)  # GJ/EI
+    section = CoupledSection.of(
+        torsion=f"{ratio:.6g}*(1 - {taper:.4f}*xi)", axial=f"{10 ** rng.uniform(3, 5):.6g}",
+        flap_inertia=f"{rng.uniform(1e-4, 5e-4):.6g}", edge_inertia=f"{rng.uniform(1e-3, 4e-3):.6g}",
+        cg_offset=f"{rng.uniform(-0.03, 0.03):.5f}*(1 - xi/2)", tension_offset=f"{rng.uniform(-0.02, 0.02):.5f}",
+        inertial_twist=f"{rng.uniform(-1.5, 1.5):.4f}*xi",
+    )  # fmt: skip
+    beam = beam.with_coupling(section)
+    if rng.uniform() < 0.7:
+        beam = beam.rotating(rng.uniform(0.5, 4.0), hub_radius=rng.uniform(0.0, 0.2))
+    beta = [math.inf] * 4 + [0.0] * 4
+    if rng.uniform() < 0.5:  # soft or stiff root springs
+        beta[0], beta[2] = 10 ** rng.uniform(-8, 8), 10 ** rng.uniform(-2, 8)
+    twist_root = 10 ** rng.uniform(-2, 8) if rng.uniform() < 0.5 else math.inf
+    return beam, Ends(beta=tuple(beta), torsion=(twist_root, 0.0))
+
+
+@pytest.mark.parametrize("seed", [1, 3, 8, 9, 11])  # rotating or not, soft and stiff springs (seed 11: 1.6e-6)
+def test_galerkin_and_transfer_agree_on_random_coupled_blades(seed):
+    beam, ends = random_blade(seed)
+    galerkin = natural_frequencies(beam, ends, 6)
+    transfer = natural_frequencies(beam, ends, 6, method="transfer")
+    difference = np.abs(galerkin.frequencies - transfer.frequencies)
+    allowed = galerkin.error_estimate + transfer.error_estimate + 1e-12 * galerkin.frequencies
+    assert np.all(difference <= allowed), (seed, difference / galerkin.frequencies)
+    assert np.all(difference <= 1e-9 * galerkin.frequencies)
