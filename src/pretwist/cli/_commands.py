@@ -115,19 +115,25 @@ class _Source:
     name: str
     main: Any = None  # pretwist.io.elastodyn.MainFile of --elastodyn
     rpm: float | None = None  # the rotor speed solved at, for an SI source
+    deck: Any = None  # pretwist.io.bmodes.BModesDeck of --bmi
+    compat: bool = False  # --bmodes-compat: the deck read as BModes reads it
 
 
 def _modal_source(args: argparse.Namespace) -> _Source:
     """The beam, ends and SI scaling of ``modes``: a problem file, an ElastoDyn main file, or
-    a blade file with its length (clamped at the root, free at the tip), at ``--rpm``."""
-    given = [name for name in ("problem", "elastodyn", "blade") if getattr(args, name, None)]
+    a blade file with its length (clamped at the root, free at the tip), at ``--rpm``; or a
+    BModes deck (:func:`_bmi_source`)."""
+    given = [name for name in ("problem", "elastodyn", "blade", "bmi") if getattr(args, name, None)]
     if len(given) != 1:
         raise InvalidInputError(
             args.command,
             " and ".join(given) or "nothing",
-            "one of a problem file, --elastodyn MAIN.dat or --blade BLADE.dat",
+            "one of a problem file, --elastodyn MAIN.dat, --blade BLADE.dat or --bmi DECK.bmi",
         )
     rpm_text = getattr(args, "rpm", None)
+    if args.bmi:
+        return _bmi_source(args, {"--length": getattr(args, "length", None), "--rpm": rpm_text})
+    _refuse_bmodes_compat(args)
     if args.problem:
         for option, value in (("--length", getattr(args, "length", None)), ("--no-twist", args.no_twist),
                               ("--rpm", rpm_text)):  # fmt: skip
@@ -165,6 +171,27 @@ def _modal_source(args: argparse.Namespace) -> _Source:
     return _Source(beam, cantilever, scaling, blade_file, main=main, rpm=rpm)
 
 
+def _bmi_source(args: argparse.Namespace, refused: dict[str, object]) -> _Source:
+    """A BModes blade deck (``--bmi``) as a coupled beam at the deck's rotor speed, its root as
+    hub_conn says (:func:`pretwist.io.bmodes.bmodes_beam`); ``refused`` are options that a deck
+    sets itself, refused when given."""
+    from ..io.bmodes import bmodes_beam, read_bmodes
+
+    for option, value in {**refused, "--no-twist": args.no_twist}.items():
+        if value:
+            raise InvalidInputError(
+                option, value, "not with --bmi (the deck gives the length, rot_rpm*rpm_mult and the twist)"
+            )
+    deck = read_bmodes(args.bmi, field="--bmi")
+    beam, ends, scaling = bmodes_beam(deck, compat=args.bmodes_compat)
+    return _Source(beam, ends, scaling, args.bmi, rpm=deck.rotor_speed_rpm, deck=deck, compat=args.bmodes_compat)
+
+
+def _refuse_bmodes_compat(args: argparse.Namespace) -> None:
+    if getattr(args, "bmodes_compat", False):
+        raise InvalidInputError("--bmodes-compat", True, "only with --bmi DECK.bmi (how a BModes deck is read)")
+
+
 def _parse_rpm(text: str | None, main: Any) -> float:
     """``--rpm``: a speed in rpm, or ``rated`` (the main file's RotSpeed); none is 0 (parked)."""
     if text is None:
@@ -198,7 +225,13 @@ def run_modes(args: argparse.Namespace) -> str:
     source = _modal_source(args)
     beam, ends, scaling = source.beam, source.ends, source.scaling
     tolerance = _parse_tolerance(args.tolerance, solver=args.method)
+    if source.deck is not None and args.polynomials:
+        raise InvalidInputError(
+            "--polynomials", True, "not with --bmi (ElastoDyn's polynomials are of bending-only blades)"
+        )
     modes = ModalProblem(beam=beam, ends=ends, count=count, method=args.method, tolerance=tolerance).solve()
+    if source.deck is not None:
+        return _bmi_modes_output(args, source, modes, xi)
     report: dict[str, Any] = modal_report(modes, scaling, polynomials=args.polynomials)
     if scaling is not None:
         warn_implausible(scaling, float(report["frequencies_hz"][0]))
@@ -214,10 +247,48 @@ def run_modes(args: argparse.Namespace) -> str:
     return modes.to_table(xi, report, speed="" if source.rpm is None else _speed_line(source))
 
 
+def _bmi_modes_output(args: argparse.Namespace, source: _Source, modes: Modes, xi: np.ndarray) -> str:
+    """What ``modes --bmi`` prints: the frequencies and their error estimates in Hz, the labels,
+    whether the deck was read as BModes reads it, and the shapes, as text or JSON."""
+    scaling = source.scaling
+    assert scaling is not None and source.deck is not None
+    hertz = scaling.hertz(modes.frequencies)
+    warn_implausible(scaling, float(hertz[0]))
+    if args.csv:
+        write_mode_csv(args.csv, modes, scaling)
+    if args.plot:
+        from ..report.plotting import plot_modes
+
+        plot_modes(modes, args.plot, scaling=scaling)
+    from ..solvers.identification import FAMILIES, family_labels, field_shares
+
+    shares = field_shares(modes)  # kinetic energy shares: flap, edge, torsion, axial
+    labels = family_labels(shares)
+    twist, axial = modes.extension(xi)
+    report: dict[str, Any] = {
+        "frequencies_hz": hertz, "error_estimate_hz": scaling.hertz(modes.error_estimate), "labels": labels,
+        "energy_shares": {family: shares[:, k] for k, family in enumerate(FAMILIES)},
+        "scaling": scaling.to_dict(), "bmodes_compat": source.compat, "deck": source.deck.path,
+        "hub_conn": source.deck.hub_conn, "rpm": source.rpm,
+    }  # fmt: skip
+    if args.json:
+        shapes = {"twist": twist, "axial": axial}  # Φ in radians, U over L, as W and V are
+        return to_json({**modes.to_dict(xi), "shapes_twist_axial": shapes, **report})
+    deck = source.deck
+    reading = "read as BModes v3.00 reads it (--bmodes-compat)" if source.compat else "read as its labels say"
+    speed = f"{deck.path}: {reading}; hub_conn {deck.hub_conn}; " + _speed_line(source)
+    table = {"frequencies_hz": hertz, "labels": labels, "flap_fraction": shares[:, 0]}
+    return modes.to_table(xi, table, speed=speed)
+
+
 def _speed_line(source: _Source) -> str:
     """Which rotor speed was solved, and where the rated speed would come from."""
     if source.rpm:
         text = f"rotor speed {source.rpm:g} rpm"
+        if source.deck is not None:
+            deck = source.deck
+            precone = "0 (ignored, as BModes does)" if source.compat else f"{deck.precone:g}"
+            text += f" (hub radius {deck.hub_rad:g} m, precone {precone} deg, from the deck)"
         if source.main is not None:
             main = source.main
             text += f" (hub radius {main.hub_radius:g} m, precone {main.precone_deg:g} deg, from the main file)"
@@ -273,9 +344,13 @@ def run_campbell(args: argparse.Namespace) -> str:
     from ..responses.campbell import campbell_diagram
 
     count = _parse_count(args.count)
-    given = [name for name in ("problem", "elastodyn") if getattr(args, name)]
+    given = [name for name in ("problem", "elastodyn", "bmi") if getattr(args, name)]
     if len(given) != 1:
-        raise InvalidInputError("campbell", " and ".join(given) or "nothing", "a problem file or --elastodyn MAIN.dat")
+        raise InvalidInputError(
+            "campbell", " and ".join(given) or "nothing", "a problem file, --elastodyn MAIN.dat or --bmi DECK.bmi"
+        )
+    if not args.bmi:
+        _refuse_bmodes_compat(args)
     if args.problem:
         if args.no_twist:
             raise InvalidInputError("--no-twist", True, "only with --elastodyn")
@@ -287,6 +362,15 @@ def run_campbell(args: argparse.Namespace) -> str:
         if args.speeds is None:
             raise InvalidInputError("--speeds", None, "the rotor speeds to sweep (eta, or rpm for an SI problem)")
         default_speeds: float | None = None
+    elif args.bmi:
+        source = _bmi_source(args, {})
+        # the deck's rotor (its hub radius and precone) turns at each speed; the beam is solved at rest
+        assert source.scaling is not None and source.beam.rotation is not None
+        scaling, ends, beam = source.scaling, source.ends, source.beam
+        hub_radius, precone = source.beam.rotation.hub_radius, source.beam.rotation.precone
+        default_speeds = source.rpm
+        if args.speeds is None and not default_speeds:
+            raise InvalidInputError("--speeds", None, f"rotor speeds in rpm ({args.bmi} has rot_rpm*rpm_mult = 0)")
     else:
         from ..io.elastodyn import blade_beam, read_blade_file, read_main_file
 
@@ -323,6 +407,11 @@ def run_campbell(args: argparse.Namespace) -> str:
         payload = {**diagram.to_dict(), "speeds": speeds, "frequencies": frequencies}
         if scaling is not None:
             payload.update({"units": "SI (rpm, Hz)", "eta": eta, "Lambda": diagram.frequencies, "rpm": speeds})
+        if args.bmi and scaling is not None:
+            payload.update({  # (the diagram's labels are flap, edge, torsion or axial: family_labels)
+                "error_estimate_hz": scaling.hertz(diagram.error_estimate),
+                "bmodes_compat": args.bmodes_compat, "deck": args.bmi,
+            })  # fmt: skip
         return to_json(payload)
     return diagram.to_table(scaling)
 

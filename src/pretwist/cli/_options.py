@@ -55,6 +55,16 @@ JSON = flag("--json", action="store_true", help="print JSON")
 NO_PROGRESS = flag("--no-progress", action="store_true", help="no progress bar, even on a terminal")
 NO_TWIST = flag("--no-twist", action="store_true", help="drop the structural twist (ElastoDyn practice)")
 ELASTODYN = flag("--elastodyn", metavar="MAIN.dat", help="an OpenFAST ElastoDyn main file and the blade file it names")
+BMI = flag(
+    "--bmi", metavar="DECK.bmi",
+    help="a BModes v3 blade deck (.bmi) and the section-property file it names: a coupled flap-lag-torsion-axial "
+    "beam at the deck's rotor speed, root as its hub_conn",
+)  # fmt: skip
+BMODES_COMPAT = flag(
+    "--bmodes-compat", action="store_true",
+    help="with --bmi: read the deck as BModes v3.00 does (cg offset from the reference line, precone ignored, "
+    "the tip offset from the cm_axial line), not as its labels say",
+)  # fmt: skip
 COUNT = flag("--count", default="6", help=f"number of modes, 1..{MAX_MODES} (default 6)")
 EIGENSOLVER = flag("--method", default="galerkin", choices=["galerkin", "transfer"], help="eigen-solver")
 MODE_ACCURACY = flag(

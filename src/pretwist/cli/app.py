@@ -24,6 +24,8 @@ from ..errors import ConvergenceError, InvalidInputError, PretwistError
 from ..io.output import check_output
 from . import _commands as run
 from ._options import (
+    BMI,
+    BMODES_COMPAT,
     COUNT,
     CSV,
     DAMPING,
@@ -85,7 +87,7 @@ COMMANDS: tuple[Command, ...] = (
     Command("shifting", "shifting functions g_i and gbar_i (Eqs. 16-25, A1-A8)", run.run_shifting, (PROBLEM, XI, JSON)),
     Command("modes", "natural frequencies and mode shapes (Eqs. 38-44)", run.run_modes, (
         (PROBLEM, {"nargs": "?", "help": "a problem file (or give --elastodyn, or --blade with --length)"}),
-        ELASTODYN,
+        ELASTODYN, BMI, BMODES_COMPAT,
         flag("--blade", metavar="BLADE.dat", help="an ElastoDyn blade file alone (with --length)"),
         flag("--length", help="the blade length in metres (with --blade)"),
         NO_TWIST,
@@ -102,6 +104,8 @@ COMMANDS: tuple[Command, ...] = (
         (PROBLEM, {"nargs": "?",
                    "help": "a problem file; [rotation] gives hub_radius and precone (or give --elastodyn)"}),
         (ELASTODYN, {"help": "an ElastoDyn main file: its blade, HubRad, PreCone(1) and RotSpeed"}),
+        (BMI, {"help": "a BModes v3 blade deck: its coupled blade, hub_rad, precone and rot_rpm*rpm_mult"}),
+        BMODES_COMPAT,
         (NO_TWIST, {"help": "with --elastodyn: drop the structural twist"}),
         flag("--speeds", help=_SPEEDS_HELP),
         (COUNT, {"help": "number of tracked modes (default 6)"}),

@@ -37,7 +37,8 @@ import codecs
 import math
 import os
 import re
-from dataclasses import dataclass, field
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import NamedTuple, NoReturn, TypedDict
 
@@ -46,10 +47,14 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._values import freeze_arrays
 from ..errors import InvalidInputError
+from ..model.beam import Beam
+from ..model.coupling import MAX_OFFSET, CoupledSection
+from ..model.ends import Ends
+from ..units import Scaling
 
 __all__ = [
     "SectionTable", "TipMass", "PropertyMultipliers", "TensionWires", "Platform", "TowerSupport", "BModesDeck",
-    "read_bmodes",
+    "read_bmodes", "bmodes_beam", "bmodes_ends",
 ]  # fmt: skip
 
 FloatArray = NDArray[np.float64]
@@ -1323,3 +1328,256 @@ def _example_deck(folder: Path) -> Path:
     path = folder / "uniform.bmi"
     path.write_text("\n".join(bmi) + "\n", encoding="utf-8")
     return path
+
+
+# --- the deck as a pretwist beam ---------------------------------------------------------------------
+
+#: What the tip body's offsets and products of inertia wait for.
+_END_BODY = "not modelled yet (issue 24's end body)"
+
+
+def bmodes_beam(deck: BModesDeck, *, compat: bool = False) -> tuple[Beam, Ends, Scaling]:
+    """A blade deck (beam_type 1) as a coupled pretwist beam, its ends and its SI scaling.
+
+    The deck is read as its labels say (``compat=False``), with the multipliers applied
+    (:attr:`BModesDeck.scaled_sections`); L = radius − hub_rad, ξ = sec_loc, EI_ref = flp_stff
+    and m_ref = mass_den at the root, every law piecewise linear in ξ (BModes interpolates
+    linearly):
+
+    * B1 = flp_stff/EI_ref (flap), B2 = edge_stff/EI_ref, M = mass_den/m_ref;
+      θ = str_tw + bl_thp and θᵢ = tw_iner + bl_thp, in radians, positive as given;
+    * G = tor_stff/EI_ref, A = axial_stff·L²/EI_ref, I_f = flp_iner/(m_ref L²),
+      I_e = edge_iner/(m_ref L²);
+    * the offsets from the shear centre (pretwist's fields are motions of the elastic axis), over
+      L: e_g = (cg − sc)/L and e_t = (tc − sc)/L, each offset times its own multiplier;
+    * the rotation: η of rot_rpm·rpm_mult, δ = hub_rad/L, the precone in radians;
+    * hub_conn (:func:`bmodes_ends`) at the root, the tip free; the tip mass at the tip, with
+      iyy_tip (flap, about the axis of W'), ixx_tip (lag, about the axis of V') and izz_tip
+      (torsion) as its rotary inertias over m_ref L³.
+
+    With ``compat=True`` the deck is read as BModes v3.00 reads it: e_g = cg/L (BModes keeps the
+    cg from the reference line), e_t = tc_offst_mult·sc_offst_mult·(tc − sc)/L, the precone 0
+    (it has no effect on BModes's modes), and the tip mass's transverse offset taken from the
+    cm_axial line (:meth:`TipMass.bmodes_offsets`).  What BModes leaves out of the physics (the
+    tip mass's centrifugal tension, the axial spin softening, the tension-centre term A e_t² κ²)
+    stays in: ``compat`` changes how the deck is read, not the model.
+
+    Refused, each with the file and line: a tower deck; a tip mass whose c.m. lies off the tip's
+    axis (cm_loc, cm_axial as read) or that has products of inertia; an offset from the shear
+    centre longer than the span; a zero polar inertia; and whatever :class:`Beam` refuses (a coned
+    blade with an offset centre of mass, for now), named by the deck.
+
+    Parameters
+    ----------
+    deck
+        A deck, as :func:`read_bmodes` reads it.
+    compat
+        Read the deck as BModes v3.00 does (see above) rather than as its labels say.
+
+    Returns
+    -------
+    (Beam, Ends, Scaling)
+        The coupled beam (carrying its scaling and turning at the deck's speed), the ends of
+        hub_conn, and the scaling L, EI_ref, m_ref.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     beam, ends, scaling = bmodes_beam(read_bmodes(_example_deck(Path(folder))))
+    >>> scaling.length, round(scaling.mass, 9), beam.is_coupled, ends.torsion  # m_ref: 100 kg/m x sec_mass_mult 1.1
+    (9.5, 110.0, True, (inf, 0.0))
+    >>> round(float(beam.coupled.torsion(np.array([0.5]))[0]), 6)  # GJ / EI_ref = 1e6 / 1e7
+    0.1
+    >>> round(float(beam.coupled.axial(np.array([0.0]))[0]), 3)  # EA L^2 / EI_ref = 1e9 * 9.5^2 / 1e7
+    9025.0
+    """
+    if deck.beam_type != 1:
+        raise InvalidInputError(
+            _line(deck, "beam_type"), deck.beam_type, "beam_type: a blade deck (1); towers come with issue 24"
+        )
+    _refuse_tip_body(deck, compat)
+    table = deck.scaled_sections
+    length = deck.length
+    try:
+        scaling = Scaling(length=length, rigidity=float(table.flap_stiffness[0]), mass=float(table.mass[0]))
+    except InvalidInputError as exc:
+        raise _named(exc, f"{deck.sec_props_file}:{deck.section_lines[0]}") from None
+    xi = table.span.copy()
+    xi[0], xi[-1] = 0.0, 1.0  # the reader admits 1e-9 at the ends; the laws span [0, 1] exactly
+    cg, tc = _offsets(deck, table, compat)
+    _check_section(deck, table, cg, tc, length, compat)
+    theta = np.deg2rad(table.structural_twist_deg + deck.bl_thp)
+    inertial = np.deg2rad(table.inertial_twist_deg + deck.bl_thp)
+    inertia = scaling.mass * length**2
+
+    def law(values: FloatArray) -> dict[str, FloatArray]:
+        return {"xi": xi, "value": np.asarray(values, dtype=np.float64)}
+
+    try:
+        beam = Beam.principal(
+            B1=law(scaling.rigidity_ratio(table.flap_stiffness)), B2=law(scaling.rigidity_ratio(table.edge_stiffness)),
+            twist=law(theta), M=law(scaling.mass_ratio(table.mass)),
+        )  # fmt: skip
+        flap_inertia: object = law(table.flap_inertia / inertia)
+        edge_inertia: object = law(table.edge_inertia / inertia)
+        if compat:  # BModes interpolates the radii of gyration I/m, not the inertias (BModes.f90:1114-1140)
+            flap_inertia, edge_inertia = (
+                _mass_times_ratio(xi, scaling.mass_ratio(table.mass), column / inertia / scaling.mass_ratio(table.mass))
+                for column in (table.flap_inertia, table.edge_inertia)
+            )
+        section = CoupledSection.of(
+            torsion=law(scaling.rigidity_ratio(table.torsion_stiffness)),
+            flap_inertia=flap_inertia, edge_inertia=edge_inertia,
+            axial=law(table.axial_stiffness * length**2 / scaling.rigidity), inertial_twist=law(inertial),
+            # a zero offset is no offset: Beam refuses a coned blade only with an offset centre of mass
+            cg_offset=law(cg / length) if np.any(cg) else None,
+            tension_offset=law(tc / length) if np.any(tc) else None,
+            bmodes=compat,  # BModes's energy too: no A e_t² κ², no axial spin softening, no tip-mass rotation
+        )  # fmt: skip
+    except InvalidInputError as exc:
+        raise _named(exc, deck.sec_props_file) from None
+    beam = beam.with_coupling(section).with_scaling(scaling)
+    beam = _rotating(deck, beam, scaling, compat)
+    return _with_tip_mass(deck, beam, scaling), bmodes_ends(deck.hub_conn), scaling
+
+
+def bmodes_ends(hub_conn: int) -> Ends:
+    """The ends of a blade deck's ``hub_conn``, the tip free.
+
+    1 cantilevered: W, W', V, V', Φ and U held at the root; 2 free–free: nothing held, Φ and U
+    included; 3 only the axial motion U and the twist Φ held at the root, bending free
+    (β1..β4 = 0).
+
+    Parameters
+    ----------
+    hub_conn
+        1, 2 or 3, as in the deck.
+
+    Returns
+    -------
+    Ends
+        β1..β8 with the springs on the twist and the axial motion, (root, tip).
+
+    Examples
+    --------
+    >>> ends = bmodes_ends(3)
+    >>> ends.beta[:4], ends.torsion, ends.axial
+    ((0.0, 0.0, 0.0, 0.0), (inf, 0.0), (inf, 0.0))
+    """
+    held, free = (math.inf, 0.0), (0.0, 0.0)
+    if hub_conn == 1:
+        return Ends(beta=(math.inf,) * 4 + (0.0,) * 4, torsion=held, axial=held)
+    if hub_conn == 2:
+        return Ends(beta=(0.0,) * 8, torsion=free, axial=free)
+    if hub_conn == 3:
+        return Ends(beta=(0.0,) * 8, torsion=held, axial=held)
+    raise InvalidInputError("hub_conn", hub_conn, "1 (cantilevered), 2 (free-free) or 3 (axial and torsion only)")
+
+
+def _line(deck: BModesDeck, key: str) -> str:
+    """``file:line`` of the value ``key`` of the ``.bmi`` file."""
+    return f"{deck.path}:{deck.lines[key]}" if key in deck.lines else deck.path
+
+
+def _named(exc: InvalidInputError, where: str) -> InvalidInputError:
+    """``exc`` of a law or a setting made from a deck, named by the file (and line) it came from."""
+    return InvalidInputError(f"{where} ({exc.field})", exc.value, exc.allowed)
+
+
+def _refuse_tip_body(deck: BModesDeck, compat: bool) -> None:
+    """Refuse a tip mass whose centre of mass lies off the tip's axis, as read (labels: cm_loc and
+    cm_axial; BModes: the cm_axial line read into cm_loc), or that has products of inertia."""
+    tip, what = deck.tip_mass, dict(_TIP)
+    if compat:
+        transverse, _ = tip.bmodes_offsets(deck.beam_type, deck.sections.n_secs)
+        label = "cm_axial (read by BModes into cm_loc, the tip mass's transverse c.m. offset, m)"
+        offsets = [("cm_axial", transverse, label)]
+    else:
+        offsets = [("cm_loc", tip.cm_loc, what["cm_loc"]), ("cm_axial", tip.cm_axial, what["cm_axial"])]
+    products = [(key, getattr(tip, key), what[key]) for key in ("ixy", "izx", "iyz")]
+    for key, value, label in offsets + products:
+        if value != 0:
+            raise InvalidInputError(
+                _line(deck, key), value, f"{label}: 0; a tip mass off the tip's axis, or its products of inertia, "
+                f"are {_END_BODY}",
+            )  # fmt: skip
+
+
+def _offsets(deck: BModesDeck, table: SectionTable, compat: bool) -> tuple[FloatArray, FloatArray]:
+    """The chordwise offsets [m] of the centre of mass and the tension centre that the beam takes:
+    from the shear centre, each times its own multiplier (the labels), or as BModes takes them
+    (the cg from the reference line; the tension centre from the shear centre, times both
+    multipliers, as :meth:`PropertyMultipliers.apply` has already formed it)."""
+    if compat:
+        return np.asarray(table.cg_offset), np.asarray(table.tc_offset - table.sc_offset)
+    m, raw = deck.multipliers, deck.sections
+    shear = m.sc_offst_mult * raw.sc_offset
+    return np.asarray(m.cg_offst_mult * raw.cg_offset - shear), np.asarray(m.tc_offst_mult * raw.tc_offset - shear)
+
+
+def _check_section(
+    deck: BModesDeck, table: SectionTable, cg: FloatArray, tc: FloatArray, length: float, compat: bool
+) -> None:
+    """Refuse, at its row of the section file, an offset from the shear centre longer than the
+    span, or a station without polar inertia (no torsion inertia)."""
+    name = deck.sec_props_file
+    cg_label = "cg_offst" if compat else "cg_offst - sc_offst"
+    for label, values in ((cg_label, cg), ("tc_offst - sc_offst", tc)):
+        bad = np.abs(values) > MAX_OFFSET * length
+        if np.any(bad):
+            i = int(np.argmax(bad))
+            raise InvalidInputError(
+                f"{name}:{deck.section_lines[i]}", float(values[i]),
+                f"{label} (the offset the beam takes, m, with the multipliers): within the flexible length "
+                f"{length:g} m",
+            )  # fmt: skip
+    polar = table.flap_inertia + table.edge_inertia
+    if np.any(polar <= 0):
+        i = int(np.argmax(polar <= 0))
+        raise InvalidInputError(
+            f"{name}:{deck.section_lines[i]}", float(polar[i]),
+            "flp_iner + edge_iner (the polar mass inertia, with the multipliers): positive, for the torsion",
+        )  # fmt: skip
+
+
+def _rotating(deck: BModesDeck, beam: Beam, scaling: Scaling, compat: bool) -> Beam:
+    """The beam turning at the deck's speed, hub radius and precone (0 with ``compat``)."""
+    precone = 0.0 if compat else math.radians(deck.precone)
+    try:
+        return beam.rotating(
+            scaling.eta(deck.rotor_speed_rpm), hub_radius=scaling.hub_radius(deck.hub_rad), precone=precone
+        )
+    except InvalidInputError as exc:
+        key = {"rotation.precone": "precone", "rotation.hub_radius": "hub_rad"}.get(exc.field, "rot_rpm")
+        raise _named(exc, _line(deck, key)) from None
+
+
+def _with_tip_mass(deck: BModesDeck, beam: Beam, scaling: Scaling) -> Beam:
+    """The beam with the deck's tip mass and its rotary inertias (none when they are all 0)."""
+    tip = deck.tip_mass
+    if not any((tip.tip_mass, tip.ixx, tip.iyy, tip.izz)):
+        return beam
+    try:
+        beam = beam.with_end_mass(
+            "tip", mass=scaling.end_mass(tip.tip_mass), inertia_W=scaling.end_inertia(tip.iyy),
+            inertia_V=scaling.end_inertia(tip.ixx),
+        )  # fmt: skip
+        *others, added = beam.end_masses
+        torsion = replace(added, inertia_torsion=scaling.end_inertia(tip.izz))
+    except InvalidInputError as exc:
+        raise _named(exc, _line(deck, "tip_mass")) from None
+    return replace(beam, end_masses=(*others, torsion))
+
+
+def _mass_times_ratio(xi: FloatArray, mass: FloatArray, ratio: FloatArray) -> Callable[[FloatArray], FloatArray]:
+    """M(ξ)·r(ξ), each read piecewise linearly between the stations: an inertia as BModes forms it
+    from its interpolated radius of gyration (the product is piecewise quadratic; the stations,
+    which the mass law already makes breakpoints, are where its pieces meet)."""
+    xs, ms, rs = (np.array(a, dtype=np.float64) for a in (xi, mass, ratio))
+
+    def inertia(x: FloatArray) -> FloatArray:
+        x = np.asarray(x, dtype=np.float64)
+        return np.asarray(np.interp(x, xs, ms) * np.interp(x, xs, rs), dtype=np.float64)
+
+    return inertia

@@ -127,6 +127,8 @@ class Structure:
         mass, stiffness = np.zeros(4), np.zeros(4)
         rotation = self.beam.rotation
         softening = 0.0 if rotation is None else rotation.speed**2 * math.cos(rotation.precone) ** 2
+        if self.beam.coupled is not None and self.beam.coupled.bmodes:
+            softening = 0.0  # BModes leaves the end bodies' rotation out
         axial = self.beam.coupled is not None and self.beam.coupled.has_axial
         for body in self.beam.end_masses:
             k = 0 if body.at == 0 else 2

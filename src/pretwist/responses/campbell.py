@@ -39,12 +39,11 @@ from .._values import freeze_arrays
 from ..defaults import MODE_TOLERANCE
 from ..errors import InvalidInputError
 from ..model.beam import Beam
-from ..model.coupling import require_bending_only
 from ..model.ends import Ends
 from ..model.rotation import MAX_SPEED, Rotation
 from ..model.structure import Structure
 from ..solvers._galerkin import SampledBeam, assemble
-from ..solvers.identification import mode_labels, quadrature_flap_fractions
+from ..solvers.identification import family_labels, mode_labels, quadrature_field_shares, quadrature_flap_fractions
 from ..solvers.modes import ModalQuadrature
 from ..units import Scaling
 
@@ -188,7 +187,6 @@ def campbell_diagram(
     >>> np.round(c.frequencies[-1], 4), c.labels
     (array([4.1373, 3.6218]), ('flap 1', 'edge 1'))
     """
-    require_bending_only(beam, "a Campbell diagram")
     from ..solvers.frequencies import natural_frequencies
 
     eta = np.asarray(speeds, dtype=float).ravel()
@@ -211,7 +209,7 @@ def campbell_diagram(
         modes = natural_frequencies(rotating(speed), ends, computed, method=method, tolerance=tolerance)
         return _Speed(modes.frequencies, modes.error_estimate, ModalQuadrature.of(modes.beam, modes))
 
-    if method == "galerkin":
+    if method == "galerkin" and not beam.is_coupled:  # (a coupled blade: a converged model per speed)
         shared = _shared_model(rotating, ends, float(eta[-1]), computed, tolerance)
         if shared is not None:
             try:
@@ -329,6 +327,8 @@ def _tracked(
     step(1)
     fractions0 = fractions(first)[:count]
     labels = tuple(mode_labels(fractions0))
+    if beam.is_coupled:  # flap, edge, torsion or axial, by the kinetic energy shares at the first speed
+        labels = tuple(family_labels(quadrature_field_shares(first.quadrature, beam.twist)[:count]))
     tracked = np.arange(count)
     rows_f, rows_e, rows_ff = [first.frequencies[:count]], [first.error_estimate[:count]], [fractions0]
     refined: list[float] = []

@@ -143,22 +143,27 @@ def field_shares(modes: Modes) -> FloatArray:
     >>> np.round(field_shares(modes), 12)  # Λ = (π/2) √(G/J) = 4.97 < 3.516 √50: the first mode twists
     array([[0., 0., 1., 0.]])
     """
-    q = ModalQuadrature.of(modes.beam, modes)
+    return quadrature_field_shares(ModalQuadrature.of(modes.beam, modes), modes.beam.twist)
+
+
+def quadrature_field_shares(q: ModalQuadrature, twist: Law | None) -> FloatArray:
+    """:func:`field_shares` of the modes held at the points of ``q``, for a beam of pretwist ``twist``."""
     bending = np.diag(mass_product(
         (q.shape_w, q.shape_v, q.end_shapes), (q.shape_w, q.shape_v, q.end_shapes), q.mass, q.end_mass
     ))  # fmt: skip
-    flap = quadrature_flap_fractions(q, modes.beam.twist) * bending
-    twist, axial = np.zeros(modes.count), np.zeros(modes.count)
+    flap = quadrature_flap_fractions(q, twist) * bending
+    count = q.shape_w.shape[0]
+    rotation, axial = np.zeros(count), np.zeros(count)
     if q.coupled is not None:
         fields, terms, ends, end_mass = q.coupled
         for weighted, a, b in terms:
             if a == b == "P":
-                twist = twist + np.sum(fields["P"] ** 2 * weighted, axis=1)
+                rotation = rotation + np.sum(fields["P"] ** 2 * weighted, axis=1)
             elif a == b == "U":
                 axial = axial + np.sum(fields["U"] ** 2 * weighted, axis=1)
-        twist = twist + ends[:, [0, 2]] ** 2 @ end_mass[[0, 2]]
+        rotation = rotation + ends[:, [0, 2]] ** 2 @ end_mass[[0, 2]]
         axial = axial + ends[:, [1, 3]] ** 2 @ end_mass[[1, 3]]
-    shares = np.stack([flap, bending - flap, twist, axial], axis=1)
+    shares = np.stack([flap, bending - flap, rotation, axial], axis=1)
     total = np.maximum(np.sum(shares, axis=1, keepdims=True), np.finfo(float).tiny)
     return np.asarray(np.clip(shares / total, 0.0, 1.0), dtype=float)
 
