@@ -295,8 +295,10 @@ def transfer_roots(structure: Structure, count: int) -> tuple[FloatArray, Colloc
     """
     rigid, beam = rigid_count(structure), structure.beam
     hi = _upper_bound(beam, count)
-    if beam.is_coupled:  # no a-priori bound on the twist and axial modes: raise until the count holds
-        for _ in range(40):
+    if beam.is_coupled:  # no a-priori bound on the twist and axial modes: from below the first bending
+        bmin, _, _, mmax = beam.rigidity_bounds  # mode, raised until the (exact) count holds, so the
+        hi = 1.875**4 * bmin / mmax  # model stays as short as the modes asked for need
+        for _ in range(60):
             if count_below(structure, np.sqrt(hi)) >= count:
                 break
             hi *= 4.0
