@@ -46,7 +46,7 @@ test: lint typecheck unit
 # (each also writes benchmarks/results/NAME.json, which the report's benchmark table reads)
 bench: $(STAMP_BENCH)
 	mkdir -p benchmarks/results
-	for name in modes blades response campbell sweep; do \
+	for name in modes blades response campbell sweep bmodes_decks; do \
 	  $(BIN)/python benchmarks/$$name.py --json > benchmarks/results/$$name.json.tmp && \
 	  mv benchmarks/results/$$name.json.tmp benchmarks/results/$$name.json && \
 	  cat benchmarks/results/$$name.json || exit 1; \
