@@ -57,6 +57,8 @@ _LAZY = {
     "read_blade_file": ".io.elastodyn",
     "read_main_file": ".io.elastodyn",
     "blade_beam": ".io.elastodyn",
+    "read_bmodes": ".io.bmodes",
+    "bmodes_beam": ".io.bmodes",
     "elastodyn_polynomials": ".io.polynomials",
     "load_problem": ".io.problem_file",
     "parse_problem": ".io.problem_file",
