@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 
 from ..errors import InvalidInputError
 from ..model.ends import Ends
-from ..solvers.identification import flap_fractions, mode_labels
+from ..solvers.identification import FAMILIES, family_labels, field_shares, flap_fractions, mode_labels
 from ..solvers.modes import Modes
 from ..units import Scaling
 from .elastodyn import POLYNOMIAL_BLOCKS, BladeFile, mode_polynomial
@@ -237,12 +237,25 @@ def modal_report(modes: Modes, scaling: Scaling | None, *, polynomials: bool | N
     >>> sorted(modal_report(modes, None, polynomials=True)["elastodyn"])
     ['BldEdgSh', 'BldFl1Sh', 'BldFl2Sh', 'absent', 'fitted', 'residual']
     """
-    fractions = flap_fractions(modes)
-    report: dict[str, Any] = {"labels": mode_labels(fractions), "flap_fraction": fractions}
+    if modes.beam.is_coupled:  # flap, edge, torsion or axial, by the kinetic energy shares
+        shares = field_shares(modes)
+        report: dict[str, Any] = {
+            "labels": family_labels(shares), "flap_fraction": shares[:, 0],
+            "energy_shares": {family: shares[:, k] for k, family in enumerate(FAMILIES)},
+        }  # fmt: skip
+    else:
+        fractions = flap_fractions(modes)
+        report = {"labels": mode_labels(fractions), "flap_fraction": fractions}
     if scaling is not None:
         report["frequencies_hz"] = scaling.hertz(modes.frequencies)
         report["scaling"] = scaling.to_dict()
     wanted = scaling is not None if polynomials is None else polynomials
+    if modes.beam.is_coupled:  # ElastoDyn's blade polynomials are of blades in bending only
+        if polynomials:
+            raise InvalidInputError(
+                "--polynomials", True, "a blade in bending only: ElastoDyn's polynomials are not of blades that twist"
+            )
+        wanted = False
     if wanted and modes.ends == Ends.from_restraints(left="clamped", right="free"):
         report["elastodyn"] = elastodyn_polynomials(modes_for_polynomials(modes))
     return report

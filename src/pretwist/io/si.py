@@ -33,6 +33,7 @@ import numpy as np
 from .._numbers import MAX_SQUARABLE, as_float, number_array
 from ..errors import InvalidInputError
 from ..model.beam import Beam
+from ..model.coupling import CoupledSection
 from ..model.ends import BOUNDARY_QUANTITIES, Ends, QuantityKind
 from ..model.expressions import parse_expression
 from ..responses.damping import FamilyDamping
@@ -43,6 +44,16 @@ FloatArray = np.ndarray
 SI_BEAM_KEYS = {
     "units", "length", "EI1", "EI2", "E", "I1", "I2", "mass", "rho", "area", "twist", "twist_deg",
     "table", "interpolation", "elastodyn", "structural_twist",
+    *("GJ", "EA", "flap_inertia", "edge_inertia", "inertial_twist", "inertial_twist_deg", "cg_offset",
+      "tension_offset"),
+}  # fmt: skip
+#: The SI laws of torsion, extension and the offsets (a coupled blade, :mod:`pretwist.model.coupling`):
+#: each key, the CoupledSection law it becomes, and what it is divided by (of EI_ref, m_ref, L).
+_COUPLED = {
+    "GJ": ("torsion", "N m^2"), "EA": ("axial", "N"), "flap_inertia": ("flap_inertia", "kg m"),
+    "edge_inertia": ("edge_inertia", "kg m"), "inertial_twist": ("inertial_twist", "rad"),
+    "inertial_twist_deg": ("inertial_twist", "deg"), "cg_offset": ("cg_offset", "m"),
+    "tension_offset": ("tension_offset", "m"),
 }  # fmt: skip
 #: The keys of a beam read from an OpenFAST ElastoDyn blade file.
 _ELASTODYN_KEYS = {"units", "length", "elastodyn", "structural_twist"}
@@ -219,7 +230,38 @@ def parse_si_beam(table: Mapping[str, Any], base: Path | None) -> tuple[Beam, Sc
                 float(np.max(theta)),
                 "twist in radians, |twist| <= 2 pi (these look like degrees: give twist_deg)",
             )
-    return beam.with_scaling(scaling), scaling, None
+    return _with_coupling(table, beam, scaling).with_scaling(scaling), scaling, None
+
+
+def _with_coupling(table: Mapping[str, Any], beam: Beam, scaling: Scaling) -> Beam:
+    """The beam with the torsion, extension and offsets of ``GJ`` [N m²], ``EA`` [N],
+    ``flap_inertia``, ``edge_inertia`` [kg m], ``inertial_twist`` [rad] (or ``_deg``),
+    ``cg_offset`` and ``tension_offset`` [m, along the chord from the elastic axis], when given:
+    G = GJ/EI_ref, A = EA L²/EI_ref, the inertias over m_ref L², the offsets over L."""
+    given = [key for key in _COUPLED if key in table]
+    if not given:
+        return beam
+    for key in ("GJ", "flap_inertia", "edge_inertia"):
+        if key not in table:
+            raise InvalidInputError(
+                f"beam.{key}", None, f"a blade that twists needs GJ (N m^2), flap_inertia and edge_inertia (kg m) "
+                f"(it gave {', '.join(given)})",
+            )  # fmt: skip
+    if "inertial_twist" in table and "inertial_twist_deg" in table:
+        raise InvalidInputError("beam.inertial_twist", table["inertial_twist"], "give it in rad or in deg, not both")
+    length, ei, m = scaling.length, scaling.rigidity, scaling.mass
+    divide = {"N m^2": ei, "N": ei / length**2, "kg m": m * length**2, "rad": 1.0, "deg": 1.0, "m": length}
+    laws: dict[str, object] = {}
+    names: dict[str, str] = {}
+    for key in given:
+        law, unit = _COUPLED[key]
+        si = _Law(table[key], f"beam.{key}", length, unit=math.pi / 180 if unit == "deg" else 1.0)
+        laws[law], names[f"beam.{law}"] = si.scaled(divide[unit]), si.field
+    try:
+        section = CoupledSection.of(interpolation=table.get("interpolation", "linear"), **laws)  # type: ignore[arg-type]
+        return beam.with_coupling(section)
+    except InvalidInputError as exc:  # CoupledSection names its laws; the file wrote GJ, EA, ...
+        raise _as_written(exc, names) from None
 
 
 def _si_length(table: Mapping[str, Any]) -> float:

@@ -1,0 +1,75 @@
+"""SI problem files for blades that twist and stretch: GJ, EA, the mass inertias and the offsets,
+against the closed forms of a uniform clamped–free blade in Hz."""
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from conftest import assert_cli_rejects
+from pretwist.cli import main
+
+LENGTH, EI1, EI2, MASS, GJ, EA, IF, IE = 7.3, 2.3e6, 9.1e6, 41.0, 3.7e5, 5.3e8, 1.2, 2.5
+
+BLADE = f"""
+[beam]
+units = "SI"
+length = {LENGTH}
+EI1 = {EI1}
+EI2 = {EI2}
+mass = {MASS}
+GJ = {GJ}
+EA = {EA}
+flap_inertia = {IF}
+edge_inertia = {IE}
+[ends]
+left = "clamped"
+right = "free"
+"""
+
+
+def write(tmp_path: Path, text: str) -> Path:
+    path = tmp_path / "blade.toml"
+    path.write_text(text)
+    return path
+
+
+def test_a_uniform_si_blade_twists_stretches_and_bends_at_its_closed_forms(tmp_path, capsys):
+    assert main(["modes", str(write(tmp_path, BLADE)), "--count", "10", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    hz, labels = np.array(data["frequencies_hz"]), data["labels"]
+    torsion = [(2 * n - 1) / (4 * LENGTH) * math.sqrt(GJ / (IF + IE)) for n in (1, 2, 3)]
+    flap = [b**2 / (2 * math.pi * LENGTH**2) * math.sqrt(EI1 / MASS) for b in (1.8751040687, 4.6940911330)]
+    edge = [b**2 / (2 * math.pi * LENGTH**2) * math.sqrt(EI2 / MASS) for b in (1.8751040687, 4.6940911330)]
+    for family, exact in (("torsion", torsion), ("flap", flap), ("edge", edge)):
+        got = [hz[k] for k, label in enumerate(labels) if label.startswith(family)][: len(exact)]
+        np.testing.assert_allclose(got, exact, rtol=1e-9)  # the betas above to 11 digits
+    assert "elastodyn" not in data  # no ElastoDyn polynomials for a blade that twists
+    np.testing.assert_allclose(np.sum([data["energy_shares"][f] for f in data["energy_shares"]], axis=0), 1.0)
+
+
+def test_the_axial_mode_of_a_softer_bar(tmp_path, capsys):
+    soft = BLADE.replace(f"EA = {EA}", "EA = 2.0e6")
+    assert main(["modes", str(write(tmp_path, soft)), "--count", "6", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    axial = [hz for hz, label in zip(data["frequencies_hz"], data["labels"], strict=True) if label.startswith("axial")]
+    assert axial and axial[0] == pytest.approx(1 / (4 * LENGTH) * math.sqrt(2.0e6 / MASS), rel=1e-10)
+
+
+@pytest.mark.parametrize(
+    "change, field",
+    [
+        (("flap_inertia = 1.2\n", ""), "beam.flap_inertia"),
+        ((f"GJ = {GJ}", "GJ = -3.7e5"), "beam.GJ"),
+        (("mass = 41.0", "mass = 41.0\ncg_offset = 9.0"), "beam.cg_offset"),
+    ],
+)
+def test_a_bad_coupled_law_is_refused_by_its_si_name(tmp_path, change, field):
+    assert_cli_rejects(["modes", str(write(tmp_path, BLADE.replace(*change)))], field)
+
+
+def test_a_response_of_a_blade_that_twists_is_refused_by_name(tmp_path):
+    text = BLADE + '[excitation]\nP = "100*sin(t)"\n'
+    assert_cli_rejects(["response", str(write(tmp_path, text)), "--tau", "0:1:0.5"], "beam.coupled")
