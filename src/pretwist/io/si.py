@@ -6,6 +6,9 @@ The laws are converted to the paper's dimensionless form by :class:`~pretwist.un
 * ``EI1``, ``EI2`` [N m²] (flapwise and edgewise), or ``E`` [Pa] with ``I1``, ``I2`` [m⁴];
 * ``mass`` [kg/m], or ``rho`` [kg/m³] with ``area`` [m²];
 * ``twist`` [rad] or ``twist_deg`` [deg];
+* for a blade that twists and stretches (:mod:`pretwist.model.coupling`): ``GJ`` [N m²],
+  ``flap_inertia``, ``edge_inertia`` [kg m], and optionally ``EA`` [N], ``inertial_twist`` [rad]
+  or ``inertial_twist_deg``, ``cg_offset`` and ``tension_offset`` [m, from the elastic axis];
 * ``table = "blade.csv"``: a CSV with a header naming span position and properties, with
   units in brackets (``x [m]``, ``EI1 [N m^2]``, ``twist [deg]``) or in ``[beam.units]``;
 * or ``elastodyn = "blade.dat"``: an OpenFAST ElastoDyn blade file, with ``length`` (TipRad −
