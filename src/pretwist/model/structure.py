@@ -28,7 +28,7 @@ from numpy.typing import NDArray
 
 from .beam import Beam
 from .ends import BOUNDARY_QUANTITIES, Ends, Plane, QuantityKind
-from .operator import BeamOperator, PointTerms
+from .operator import BeamOperator, PointTerms, stiffness_terms
 
 __all__ = ["Structure"]
 
@@ -138,6 +138,26 @@ class Structure:
                 stiffness[k + 1] -= softening * body.mass
         held = np.isinf(springs)
         return PointTerms(np.where(held, 0.0, springs), stiffness, mass, held)
+
+    @cached_property
+    def extension_rigid(self) -> tuple[bool, bool]:
+        """Whether a coupled beam twists rigidly (Φ = 1) and moves axially (U = 1) at no cost:
+        neither end holds the field or puts a spring or a stiffness on it, and the operator has no
+        term in the field itself, only in its slope (no propeller moment, no cg centrifugal term, no
+        axial spin softening); (False, False) for a beam in bending only or without an axial field."""
+        terms = self.extension_terms
+        if self.beam.coupled is None or terms is None:
+            return False, False
+        grid = np.linspace(0.0, 1.0, 201)
+        x = np.unique(np.concatenate([grid, np.array(self.beam.breakpoints, dtype=np.float64)]))
+        strain = stiffness_terms(self.operator.at(x))
+        out = []
+        for name, ends in (("P", (0, 2)), ("U", (1, 3))):
+            held = any(bool(terms.held[i]) or terms.springs[i] != 0 or terms.stiffness[i] != 0 for i in ends)
+            resisted = any(name in (a, b) and np.any(coefficient != 0) for coefficient, a, b in strain)
+            present = name == "P" or self.beam.coupled.has_axial
+            out.append(present and not (held or resisted))
+        return out[0], out[1]
 
     def describe(self) -> str:
         return self.ends.describe()

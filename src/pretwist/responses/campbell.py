@@ -326,9 +326,10 @@ def _tracked(
     first = solve(float(eta[0]))
     step(1)
     fractions0 = fractions(first)[:count]
-    labels = tuple(mode_labels(fractions0))
     if beam.is_coupled:  # flap, edge, torsion or axial, by the kinetic energy shares at the first speed
         labels = tuple(family_labels(quadrature_field_shares(first.quadrature, beam.twist)[:count]))
+    else:
+        labels = tuple(mode_labels(fractions0))
     tracked = np.arange(count)
     rows_f, rows_e, rows_ff = [first.frequencies[:count]], [first.error_estimate[:count]], [fractions0]
     refined: list[float] = []

@@ -23,7 +23,7 @@ from numpy.typing import NDArray
 from ..errors import ConvergenceError, UnstableError
 from ..model.beam import Beam
 from ..model.ends import Plane
-from ..model.operator import BeamOperator, shears, stiffness_terms
+from ..model.operator import BeamOperator, shears
 from ..model.operator import moments as operator_moments
 from ..model.structure import Structure
 from ._galerkin import (
@@ -50,7 +50,7 @@ from .modes import (
 
 __all__ = [
     "galerkin_modes", "eigen_shift", "nested_estimate", "stable_modes", "sturm_missed", "full_mass",
-    "canonical_degenerate", "GalerkinShapes", "extension_rigid",
+    "canonical_degenerate", "GalerkinShapes",
 ]  # fmt: skip
 
 FloatArray = NDArray[np.float64]
@@ -70,26 +70,6 @@ def eigen_shift(beam: Beam) -> float:
         if section.axial is not None:
             sigma = min(sigma, 10.0 * float(np.min(section.axial(x))) / mmax)
     return sigma
-
-
-def extension_rigid(structure: Structure) -> tuple[int, ...]:
-    """The field families (2: Φ, 3: U) of a coupled beam whose constant is a rigid motion:
-    neither end holds it or puts a spring or a stiffness on it, and the operator has no term in
-    the field itself (only in its slope): a free–free twist Φ = 1 or axial U = 1, no strain."""
-    beam, terms = structure.beam, structure.extension_terms
-    if beam.coupled is None or terms is None:
-        return ()
-    x = np.unique(np.concatenate([np.linspace(0.0, 1.0, 201), np.array(beam.breakpoints, dtype=float)]))
-    strain = stiffness_terms(BeamOperator.of(beam).at(x))
-    out = []
-    for plane, name, ends in ((2, "P", (0, 2)), (3, "U", (1, 3))):
-        if plane == 3 and not beam.coupled.has_axial:
-            continue
-        held = any(bool(terms.held[i]) or terms.springs[i] != 0 or terms.stiffness[i] != 0 for i in ends)
-        resisted = any(name in (a, b) and np.any(coefficient != 0) for coefficient, a, b in strain)
-        if not (held or resisted):
-            out.append(plane)
-    return tuple(out)
 
 
 def _initial_degree(count: int, elements: int) -> int:
@@ -123,7 +103,8 @@ def galerkin_modes(
         edges = element_edges(beam.breakpoints)
     elements = edges.size - 1
     rigid = structure.rigid_motions()
-    extension = extension_rigid(structure)
+    # the field families (2: Φ, 3: U) whose constant is a rigid motion
+    extension = tuple(plane for plane, rigid in zip((2, 3), structure.extension_rigid, strict=True) if rigid)
     n_rigid = sum(m.shape[0] for m in rigid.values()) + len(extension)
     if count <= n_rigid:  # the estimate needs an elastic mode: solve for one more, keep the rigid ones
         more = galerkin_modes(structure, n_rigid + 1, tolerance, start_degree, max_unknowns=max_unknowns, edges=edges)
@@ -587,7 +568,7 @@ def _rigid_coefficients(
     rigid: dict[Plane, FloatArray], disc: Discretisation, extension: tuple[int, ...] = ()
 ) -> FloatArray:
     """Coefficient vectors of the allowed motions a + bξ; z plane first, translation first,
-    then the constant twist and axial motions of the families ``extension`` (:func:`extension_rigid`).
+    then the constant twist and axial motions of the families ``extension`` (:attr:`Structure.extension_rigid`).
 
     A plane free of all restraint gets 1 and ξ (mass Gram–Schmidt in
     :func:`_normalise` then makes them orthonormal in that order); a plane

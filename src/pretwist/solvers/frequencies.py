@@ -187,18 +187,16 @@ def natural_frequencies(
     """
     if isinstance(count, bool) or not isinstance(count, int | np.integer) or not 1 <= count <= MAX_MODES:
         raise InvalidInputError("count", count, f"a whole number of modes from 1 to {MAX_MODES}")
-    if beam.is_coupled and not getattr(method, "coupled", False) and not (
-        isinstance(method, str) and getattr(METHODS.get(method), "coupled", False)
-    ):
+    if isinstance(method, str):
+        if method not in METHODS:
+            raise InvalidInputError("method", method, f"{' or '.join(map(repr, METHODS))} or an EigenSolver")
+        method = METHODS[method]()
+    if beam.is_coupled and not getattr(method, "coupled", False):
         raise InvalidInputError(
             "beam.coupled", "torsion and extension",
             f"a beam in bending only for method {getattr(method, 'name', method)!r}: it does not solve "
             "torsion and extension yet",
         )  # fmt: skip
-    if isinstance(method, str):
-        if method not in METHODS:
-            raise InvalidInputError("method", method, f"{' or '.join(map(repr, METHODS))} or an EigenSolver")
-        method = METHODS[method]()
     name = str(getattr(method, "description", "it"))
     tolerance = check_tolerance(tolerance, float(getattr(method, "tolerance_floor", 0.0)), name)
     if start is not None:

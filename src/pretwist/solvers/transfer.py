@@ -253,26 +253,10 @@ def _negative_count(K: FloatArray) -> int:
     return int(np.sum(np.linalg.eigvalsh(K) < 0))
 
 
-def _extension_rigid(structure: Structure) -> tuple[bool, bool]:
-    """Whether a coupled beam twists rigidly (Φ = 1) and translates axially (U = 1) at λ = 0:
-    no spring on Φ (or U) at either end, and no propeller moment or cg centrifugal term (or no
-    axial spin softening) to resist it."""
-    beam = structure.beam
-    if not beam.is_coupled:
-        return False, False
-    assert beam.coupled is not None
-    k = BeamOperator.of(beam).at(np.linspace(0.0, 1.0, 201)).coupled
-    assert k is not None
-    (t0, t1), (a0, a1) = structure.ends.torsion_springs, structure.ends.axial_springs
-    twist = t0 == 0.0 and t1 == 0.0 and not np.any(k.propeller) and not np.any(k.spin_cg)
-    axial = beam.coupled.has_axial and a0 == 0.0 and a1 == 0.0 and not np.any(k.axial_softening)
-    return bool(twist), bool(axial)
-
-
 def rigid_count(structure: Structure) -> int:
     """The rigid motions of :attr:`Structure.rigid_count`, with a coupled beam's rigid twist and
-    axial translation (:func:`_extension_rigid`)."""
-    return structure.rigid_count + sum(_extension_rigid(structure))
+    axial translation (:attr:`Structure.extension_rigid`)."""
+    return structure.rigid_count + sum(structure.extension_rigid)
 
 
 def _upper_bound(beam: Beam, count: int) -> float:
@@ -480,7 +464,7 @@ def _rayleigh_ritz(model: CollocationModel, structure: Structure, lam: FloatArra
     bmin, _, _, mmax = model.beam.rigidity_bounds
     near_rigid = 5.0 * bmin / mmax  # 1% of the free-free beam's first elastic λ (≥ 500 bmin/mmax)
     motions = structure.rigid_motions()
-    extension = _extension_rigid(structure)
+    extension = structure.extension_rigid
     rigid = (
         rigid_states(model, motions, extension)
         if any(m.shape[0] for m in motions.values()) or any(extension) else np.zeros((0,))
@@ -649,7 +633,7 @@ def transfer_shapes(
     blocks: list[FloatArray] = []
     clusters: list[tuple[int, int]] = []
     if rigid:
-        blocks.append(rigid_states(model, structure.rigid_motions(), _extension_rigid(structure)))
+        blocks.append(rigid_states(model, structure.rigid_motions(), structure.extension_rigid))
     freq = np.sqrt(np.maximum(lam, 0.0))
     i = rigid
     while i < lam.size:
