@@ -73,3 +73,33 @@ def test_a_bad_coupled_law_is_refused_by_its_si_name(tmp_path, change, field):
 def test_a_response_of_a_blade_that_twists_is_refused_by_name(tmp_path):
     text = BLADE + '[excitation]\nP = "100*sin(t)"\n'
     assert_cli_rejects(["response", str(write(tmp_path, text)), "--tau", "0:1:0.5"], "beam.coupled")
+
+
+def test_tip_springs_and_a_tip_body_on_the_twist_and_the_stretch_at_their_closed_forms(tmp_path, capsys):
+    """A uniform bar clamped at the root with, at the tip, a torsion spring k_t [N m/rad], an axial
+    spring k_a [N/m] and a body of mass m and polar inertia J: the twist's frequencies solve
+    GJ β cos βL = (ω² J − k_t) sin βL with ω = β √(GJ/(I_f + I_e)), the stretch's
+    EA β cos βL = (ω² m − k_a) sin βL with ω = β √(EA/mass); ``[ends] torsion = [inf, k_t]``,
+    ``[ends.tip] axial = k_a`` and ``[[ends.mass]] inertia_torsion = J`` in SI."""
+    from scipy.optimize import brentq
+
+    k_t, k_a, body, polar = 4.0e4, 3.0e7, 15.0, 2.0
+    text = BLADE.replace(f"EA = {EA}", "EA = 2.0e7") + (
+        f"torsion = [inf, {k_t}]\n[ends.tip]\naxial = {k_a}\n"
+        f'[[ends.mass]]\nat = "tip"\nmass = {body}\ninertia_torsion = {polar}\n'
+    )
+    assert main(["modes", str(write(tmp_path, text)), "--count", "12", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+
+    def first(rigidity: float, inertia: float, spring: float, tip: float) -> float:
+        def equation(b: float) -> float:
+            omega2 = b**2 * rigidity / inertia
+            return rigidity * b * math.cos(b * LENGTH) - (omega2 * tip - spring) * math.sin(b * LENGTH)
+
+        beta = brentq(equation, 1e-9, math.pi / LENGTH, xtol=1e-15, rtol=1e-15)  # f > 0 near 0, f < 0 at π/L
+        return beta * math.sqrt(rigidity / inertia) / (2 * math.pi)
+
+    exact = {"torsion 1": first(GJ, IF + IE, k_t, polar), "axial 1": first(2.0e7, MASS, k_a, body)}
+    for label, hz in exact.items():
+        assert label in data["labels"], data["labels"]
+        assert data["frequencies_hz"][data["labels"].index(label)] == pytest.approx(hz, rel=1e-9)

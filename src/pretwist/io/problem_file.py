@@ -16,6 +16,13 @@ whitelist of :mod:`pretwist.model.expressions`, never evaluated as code.
     [ends]
     beta = [inf, inf, inf, inf, 0, 0, 0, 0]   # or: left = "clamped", right = "free"
 
+A blade that twists and stretches (:class:`~pretwist.model.coupling.CoupledSection`) adds its
+laws in the same units: ``torsion`` G = GJ/EI_ref, ``flap_inertia`` and ``edge_inertia`` (over
+m_ref L²), and optionally ``axial`` A = EA L²/EI_ref, ``inertial_twist`` (radians),
+``cg_offset`` and ``tension_offset`` (over L); [ends] then takes ``torsion = [root, tip]`` and
+``axial = [root, tip]``, the springs on the twist Φ and the axial U, and [[ends.mass]]
+``inertia_torsion``, an end body's rotary inertia about the beam's axis.
+
 Each law is a number, an expression string in ``xi``, or a table
 ``{ xi = [...], value = [...] }``, read piecewise linear (as the blade codes
 read stations) unless it says ``interpolation = "pchip"``, or the [beam]
@@ -37,6 +44,7 @@ from .._numbers import MAX_SQUARABLE, number_array, refuse_huge_integers
 from ..defaults import HARMONIC_TOLERANCE, MODE_TOLERANCE, TRANSIENT_TOLERANCE
 from ..errors import InvalidInputError
 from ..model.beam import Beam
+from ..model.coupling import CoupledSection
 from ..model.ends import Ends, Restraint
 from ..model.excitation import Excitation, HarmonicLoads, HarmonicPoint, InitialConditions, PointLoad
 from ..model.rotation import EndMass, Rotation
@@ -51,8 +59,19 @@ __all__ = ["Problem", "load_problem", "parse_problem"]
 
 _SECTIONS = {"beam", "ends", "title", "excitation", "initial", "damping", "harmonic", "rotation"}
 _ROTATION_KEYS = {"speed", "rpm", "hub_radius", "precone", "precone_deg"}
-_BEAM_KEYS = {"B1", "B2", "twist", "M", "Byy", "Bzz", "Byz", "interpolation", "foundation", "tension"}
-_ENDS_KEYS = {"beta", "left", "right"}
+#: The laws of a blade that twists and stretches, as :meth:`CoupledSection.of` takes them
+#: (dimensionless: G = GJ/EI_ref, A = EA L²/EI_ref, inertias over m_ref L², offsets over L).
+COUPLED_BEAM_KEYS = (
+    "torsion", "flap_inertia", "edge_inertia", "axial", "inertial_twist", "cg_offset", "tension_offset",
+)  # fmt: skip
+#: The laws a coupled beam cannot do without.
+COUPLED_REQUIRED = ("torsion", "flap_inertia", "edge_inertia")
+_BEAM_KEYS = {
+    "B1", "B2", "twist", "M", "Byy", "Bzz", "Byz", "interpolation", "foundation", "tension", *COUPLED_BEAM_KEYS,
+}  # fmt: skip
+#: The springs on the twist Φ and on the axial U of a coupled beam, [root, tip], in both unit systems.
+FIELD_SPRINGS = ("torsion", "axial")
+_ENDS_KEYS = {"beta", "left", "right", *FIELD_SPRINGS}
 _EXCITATION_KEYS = {"F", "Fstar", "P", "Q", "point"}
 _POINT_KEYS = {"at", "P", "Q"}
 _INITIAL_KEYS = {"W0", "V0", "W0_rate", "V0_rate"}
@@ -260,6 +279,8 @@ def _beam_and_ends(
     beam = _parse_beam(beam_table)
     given = with_ends and "ends" in data
     ends = _parse_ends({k: v for k, v in _table(data["ends"], "ends").items() if k != "mass"}) if given else None
+    if ends is not None:
+        check_field_springs(beam, ends, "torsion, flap_inertia and edge_inertia", "axial")
     return beam, ends, None, None, data
 
 
@@ -274,14 +295,31 @@ def _si_beam_and_ends(
     beam, scaling, deck_damping = parse_si_beam(beam_table, base)
     given = with_ends and "ends" in data
     ends_table = {k: v for k, v in _table(data["ends"], "ends").items() if k != "mass"} if given else {}
-    ends = parse_si_ends(ends_table, scaling, _spring, _parse_ends) if given else None
+    ends = parse_si_ends(ends_table, scaling, _spring, _parse_ends, with_field_springs) if given else None
+    if ends is not None:
+        check_field_springs(beam, ends, "GJ, flap_inertia and edge_inertia", "EA")
     return beam, ends, scaling, deck_damping, si_sections(data, scaling)
+
+
+def check_field_springs(beam: Beam, ends: Ends, twist_laws: str, axial_law: str) -> None:
+    """Refuse springs on the twist (``ends.torsion``) of a beam in bending only, and on the axial
+    motion (``ends.axial``) of one without an axial rigidity: a spring on a field the beam does
+    not have would be dropped unread.  ``twist_laws`` and ``axial_law`` name the laws as the
+    file's unit system spells them."""
+    if ends.torsion is not None and beam.coupled is None:
+        raise InvalidInputError(
+            "ends.torsion", list(ends.torsion), f"springs on the twist need a beam that twists (give {twist_laws})"
+        )
+    if ends.axial is not None and (beam.coupled is None or not beam.coupled.has_axial):
+        raise InvalidInputError(
+            "ends.axial", list(ends.axial), f"springs on the axial motion need a beam that stretches (give {axial_law})"
+        )
 
 
 def _with_operation(beam: Beam, data: Mapping[str, Any], scaling: Scaling | None) -> Beam:
     """``beam`` with the end masses of [[ends.mass]] and the rotation of [rotation], if any."""
     if "ends" in data:
-        for mass in _parse_end_masses(_table(data["ends"], "ends"), scaling):
+        for mass in _parse_end_masses(_table(data["ends"], "ends"), scaling, beam.is_coupled):
             beam = replace(beam, end_masses=(*beam.end_masses, mass))
     rotation = _parse_rotation(_table(data.get("rotation", {}), "rotation"), scaling)
     if rotation is not None:
@@ -289,15 +327,16 @@ def _with_operation(beam: Beam, data: Mapping[str, Any], scaling: Scaling | None
     return beam
 
 
-_MASS_KEYS = {"at", "mass", "inertia", "inertia_W", "inertia_V"}
+_MASS_KEYS = {"at", "mass", "inertia", "inertia_W", "inertia_V", "inertia_torsion"}
 #: ``at = "root"`` and ``at = "tip"`` name the ends in both unit systems (ξ = 0 and ξ = 1)
 _END_NAMES = {"root": 0.0, "tip": 1.0}
 
 
-def _parse_end_masses(table: Mapping[str, Any], scaling: Scaling | None) -> list[EndMass]:
+def _parse_end_masses(table: Mapping[str, Any], scaling: Scaling | None, coupled: bool) -> list[EndMass]:
     """[[ends.mass]]: ``at`` ("root" or "tip", or 0 or 1; in SI, 0 or the length in metres), ``mass`` μ = m/(ρA(0)L)
-    and ``inertia`` j = J/(ρA(0)L³) for both planes, or ``inertia_W`` and ``inertia_V``; in SI,
-    kg and kg m²."""
+    and ``inertia`` j = J/(ρA(0)L³) for both planes, or ``inertia_W`` and ``inertia_V``, and, on
+    a beam that twists (``coupled``), ``inertia_torsion`` about its axis, over ρA(0)L³ too; in
+    SI, kg and kg m²."""
     raw = table.get("mass", [])
     if not isinstance(raw, list):
         raise InvalidInputError("ends.mass", raw, "an array of tables [[ends.mass]]")
@@ -319,20 +358,29 @@ def _parse_end_masses(table: Mapping[str, Any], scaling: Scaling | None) -> list
             at = float(scaling.station(at)) if at != 0 else 0.0
             at = 1.0 if abs(at - 1.0) < 1e-12 else at
         values = {}
-        for key in ("mass", "inertia", "inertia_W", "inertia_V"):
+        for key in ("mass", "inertia", "inertia_W", "inertia_V", "inertia_torsion"):
             v = entry.get(key, 0.0)
             if isinstance(v, bool) or not isinstance(v, int | float):
                 raise InvalidInputError(f"{where}.{key}", v, "a number >= 0")
             values[key] = float(v)
-        mass, inertia_W, inertia_V = (
-            values["mass"], values["inertia"] or values["inertia_W"], values["inertia"] or values["inertia_V"]
+        if values["inertia_torsion"] != 0 and not coupled:
+            raise InvalidInputError(
+                f"{where}.inertia_torsion", entry["inertia_torsion"],
+                "a rotary inertia about the beam's axis needs a beam that twists (give its torsion laws)",
+            )  # fmt: skip
+        mass, inertia_W, inertia_V, inertia_torsion = (
+            values["mass"], values["inertia"] or values["inertia_W"], values["inertia"] or values["inertia_V"],
+            values["inertia_torsion"],
         )  # fmt: skip
         if scaling is not None:  # SI: kg and kg m^2
-            mass, inertia_W, inertia_V = (
-                scaling.end_mass(mass), scaling.end_inertia(inertia_W), scaling.end_inertia(inertia_V)
+            mass, inertia_W, inertia_V, inertia_torsion = (
+                scaling.end_mass(mass), scaling.end_inertia(inertia_W), scaling.end_inertia(inertia_V),
+                scaling.end_inertia(inertia_torsion),
             )  # fmt: skip
         try:
-            out.append(EndMass(at=at, mass=mass, inertia_W=inertia_W, inertia_V=inertia_V))
+            out.append(
+                EndMass(at=at, mass=mass, inertia_W=inertia_W, inertia_V=inertia_V, inertia_torsion=inertia_torsion)
+            )
         except InvalidInputError as exc:
             raise InvalidInputError(f"{where}.{exc.field.split('.')[-1]}", exc.value, exc.allowed) from None
     return out
@@ -469,15 +517,23 @@ def _parse_beam(table: Mapping[str, Any]) -> Beam:
         )
     mass = table.get("M", 1.0)
     rule = table.get("interpolation", "linear")
-    if principal:
+    coupled = [key for key in COUPLED_BEAM_KEYS if key in table]
+    if coupled and fixed:
+        raise InvalidInputError(
+            f"beam.{coupled[0]}", table[coupled[0]],
+            "a beam that twists is given by its principal rigidities B1, B2 and twist, not Byy, Bzz, Byz "
+            "(its offsets lie along the chord, their axis)",
+        )  # fmt: skip
+    if principal or coupled:
         for key in ("B1", "B2"):
             if key not in table:
                 raise InvalidInputError(f"beam.{key}", None, "B1 and B2 are both required")
-        return Beam.principal(
+        beam = Beam.principal(
             B1=table["B1"], B2=table["B2"], twist=table.get("twist", 0.0), M=mass, interpolation=rule,
             foundation=table.get("foundation"),
             tension=table.get("tension"),
         )  # fmt: skip
+        return beam.with_coupling(_coupled_section(table, coupled, rule)) if coupled else beam
     for key in ("Byy", "Bzz"):
         if key not in table:
             raise InvalidInputError(f"beam.{key}", None, "give Byy and Bzz (Byz defaults to 0), or B1 and B2")
@@ -488,8 +544,46 @@ def _parse_beam(table: Mapping[str, Any]) -> Beam:
     )  # fmt: skip
 
 
+def _coupled_section(table: Mapping[str, Any], given: list[str], rule: Any) -> CoupledSection:
+    """The :class:`CoupledSection` of the dimensionless laws ``given`` (keys of [beam])."""
+    for key in COUPLED_REQUIRED:
+        if key not in table:
+            raise InvalidInputError(
+                f"beam.{key}", None,
+                "a beam that twists needs torsion (GJ/EI_ref), flap_inertia and edge_inertia (over m_ref L^2) "
+                f"(it gave {', '.join(given)})",
+            )  # fmt: skip
+    return CoupledSection.of(interpolation=rule, **{key: table[key] for key in given})
+
+
 def _parse_ends(table: Mapping[str, Any]) -> Ends:
     _check_keys(table, _ENDS_KEYS, "ends", "an end restraint")
+    restraints = {k: v for k, v in table.items() if k not in FIELD_SPRINGS}
+    return with_field_springs(_parse_restraints(restraints), table, _spring)
+
+
+def with_field_springs(
+    ends: Ends, table: Mapping[str, Any], spring: Any, scale: Mapping[str, Any] | None = None
+) -> Ends:
+    """``ends`` with [ends] ``torsion = [root, tip]`` and ``axial = [root, tip]``, the springs on
+    the twist Φ and the axial U of a coupled beam (0 to inf; ``scale`` maps each name to the
+    conversion of a finite SI spring, N m/rad and N/m)."""
+    for name in FIELD_SPRINGS:
+        if name not in table:
+            continue
+        pair = table[name]
+        if not isinstance(pair, list) or len(pair) != 2:
+            unit = {"torsion": " (N m/rad in SI)", "axial": " (N/m in SI)"}[name] if scale else ""
+            raise InvalidInputError(f"ends.{name}", pair, f"two spring constants [root, tip] in [0, inf]{unit}")
+        values = [float(spring(v, f"ends.{name}[{k}]")) for k, v in enumerate(pair, start=1)]
+        if scale is not None:
+            values = [v if math.isinf(v) else float(scale[name](v)) for v in values]
+        ends = replace(ends, **{name: (values[0], values[1])})
+    return ends
+
+
+def _parse_restraints(table: Mapping[str, Any]) -> Ends:
+    """The β1..β8 of [ends]: ``beta = [...]``, or ``left`` and ``right`` restraints."""
     if "beta" in table:
         if "left" in table or "right" in table:
             raise InvalidInputError("ends", sorted(table), "give either beta = [...] or left/right, not both")

@@ -10,7 +10,10 @@ The laws are converted to the paper's dimensionless form by :class:`~pretwist.un
   ``flap_inertia``, ``edge_inertia`` [kg m], and optionally ``EA`` [N], ``inertial_twist`` [rad]
   or ``inertial_twist_deg``, ``cg_offset`` and ``tension_offset`` [m, from the elastic axis];
 * ``table = "blade.csv"``: a CSV with a header naming span position and properties, with
-  units in brackets (``x [m]``, ``EI1 [N m^2]``, ``twist [deg]``) or in ``[beam.units]``;
+  units in brackets (``x [m]``, ``EI1 [N m^2]``, ``twist [deg]``) or in ``[beam.units_of]``;
+  the coupled laws are columns of the same names (``GJ [N m^2]``, ``EA [N]``,
+  ``flap_inertia [kg m]``, ``edge_inertia [kg m]``, ``inertial_twist [deg]``, ``cg_offset [m]``,
+  ``tension_offset [m]``), and a key of ``[beam]`` replaces the column of its name;
 * or ``elastodyn = "blade.dat"``: an OpenFAST ElastoDyn blade file, with ``length`` (TipRad −
   HubRad) and ``structural_twist = false`` to drop StrcTwst.
 
@@ -18,7 +21,9 @@ Each law is a number, an expression in ``x`` (whitelisted, never evaluated as co
 table ``{ x = [...], value = [...] }``.  An expression in x becomes the expression in ξ
 ``(text with x → (xi*L)) / reference``, so it keeps comparing and pickling by its text.
 End springs are in N/m and N m/rad: ``beta = [...]`` or by name, ``root.flap_rotation``,
-``tip.edge_translation``, ... (flap is W, the z plane; edge is V, the y plane).
+``tip.edge_translation``, ... (flap is W, the z plane; edge is V, the y plane); a coupled blade's
+springs on its twist, ``torsion = [root, tip]`` [N m/rad], and on its axial motion,
+``axial = [root, tip]`` [N/m], or by name, ``root.torsion``, ``tip.axial``.
 """
 
 from __future__ import annotations
@@ -28,8 +33,9 @@ import io
 import math
 import tokenize
 from collections.abc import Mapping
+from dataclasses import replace
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -63,12 +69,16 @@ _ELASTODYN_KEYS = {"units", "length", "elastodyn", "structural_twist"}
 
 #: Span-position column names of a CSV table, with what they measure.
 _SPAN_COLUMNS = {"x": "length", "span": "length", "r": "length", "xi": "fraction", "BlFract": "fraction"}
+#: The columns of a coupled blade's laws: the SI keys of :data:`_COUPLED`, in the units of their
+#: headers (``inertial_twist [deg]`` for degrees, as ``twist [deg]``).
+_COUPLED_COLUMNS = ("GJ", "EA", "flap_inertia", "edge_inertia", "inertial_twist", "cg_offset", "tension_offset")
 #: Property column names and the quantity each is.
 _PROPERTY_COLUMNS = {
     "EI1": "EI1", "flap_stiffness": "EI1", "FlpStff": "EI1",
     "EI2": "EI2", "edge_stiffness": "EI2", "EdgStff": "EI2",
     "mass": "mass", "BMassDen": "mass",
     "twist": "twist", "StrcTwst": "twist",
+    **{name: name for name in _COUPLED_COLUMNS},
 }  # fmt: skip
 #: Units each quantity may be given in, and the factor to SI.
 _UNITS: dict[str, dict[str, float]] = {
@@ -78,13 +88,30 @@ _UNITS: dict[str, dict[str, float]] = {
     "mass": {"kg/m": 1.0, "g/m": 1e-3, "t/m": 1e3},
     "twist": {"rad": 1.0, "deg": math.pi / 180},
 }
-_UNITS["EI2"] = _UNITS["EI1"]
-_DEFAULT_UNITS = {"length": "m", "fraction": "-", "EI1": "N m^2", "EI2": "N m^2", "mass": "kg/m", "twist": "rad"}
+_UNITS["EI2"] = _UNITS["GJ"] = _UNITS["EI1"]
+_UNITS["EA"] = {"N": 1.0, "kN": 1e3, "MN": 1e6, "GN": 1e9}
+_UNITS["flap_inertia"] = _UNITS["edge_inertia"] = {"kg m": 1.0, "kg*m": 1.0, "kgm": 1.0, "kg m^2/m": 1.0}
+_UNITS["cg_offset"] = _UNITS["tension_offset"] = _UNITS["length"]
+_UNITS["inertial_twist"] = _UNITS["twist"]
+_DEFAULT_UNITS = {
+    "length": "m", "fraction": "-", "EI1": "N m^2", "EI2": "N m^2", "mass": "kg/m", "twist": "rad",
+    "GJ": "N m^2", "EA": "N", "flap_inertia": "kg m", "edge_inertia": "kg m", "inertial_twist": "rad",
+    "cg_offset": "m", "tension_offset": "m",
+}  # fmt: skip
+#: What each column's values must be (the rest, twist and inertial_twist, may take any sign).
+_POSITIVE_COLUMNS = {"EI1", "EI2", "mass", "GJ", "EA"}
+_NONNEGATIVE_COLUMNS = {"flap_inertia", "edge_inertia"}
+_OFFSET_COLUMNS = {"cg_offset", "tension_offset"}
 _DEGREES = "twist in radians, |twist| <= 2 pi (these look like degrees: give twist_deg, or [deg] in the header)"
 _SPRINGS = {
     "root.flap_rotation": 1, "root.flap_translation": 2, "root.edge_rotation": 3, "root.edge_translation": 4,
     "tip.flap_rotation": 5, "tip.flap_translation": 6, "tip.edge_rotation": 7, "tip.edge_translation": 8,
 }  # fmt: skip
+#: A coupled blade's springs by name: (which pair of :class:`Ends`, the end's index in it).
+_FIELD_SPRINGS = {"root.torsion": ("torsion", 0), "tip.torsion": ("torsion", 1),
+                  "root.axial": ("axial", 0), "tip.axial": ("axial", 1)}  # fmt: skip
+#: The keys of an SI [ends] table (besides [[ends.mass]]).
+_SI_ENDS_KEYS = {"beta", "left", "right", "root", "tip", "torsion", "axial"}
 
 
 def _positive(value: Any, field: str) -> float:
@@ -233,38 +260,64 @@ def parse_si_beam(table: Mapping[str, Any], base: Path | None) -> tuple[Beam, Sc
                 float(np.max(theta)),
                 "twist in radians, |twist| <= 2 pi (these look like degrees: give twist_deg)",
             )
-    return _with_coupling(table, beam, scaling).with_scaling(scaling), scaling, None
+    return _with_coupling(table, laws, beam, scaling).with_scaling(scaling), scaling, None
 
 
-def _with_coupling(table: Mapping[str, Any], beam: Beam, scaling: Scaling) -> Beam:
-    """The beam with the torsion, extension and offsets of ``GJ`` [N m²], ``EA`` [N],
-    ``flap_inertia``, ``edge_inertia`` [kg m], ``inertial_twist`` [rad] (or ``_deg``),
-    ``cg_offset`` and ``tension_offset`` [m, along the chord from the elastic axis], when given:
-    G = GJ/EI_ref, A = EA L²/EI_ref, the inertias over m_ref L², the offsets over L."""
-    given = [key for key in _COUPLED if key in table]
-    if not given:
-        return beam
-    for key in ("GJ", "flap_inertia", "edge_inertia"):
-        if key not in table:
-            raise InvalidInputError(
-                f"beam.{key}", None, f"a blade that twists needs GJ (N m^2), flap_inertia and edge_inertia (kg m) "
-                f"(it gave {', '.join(given)})",
-            )  # fmt: skip
+def _coupled_laws(table: Mapping[str, Any], length: float) -> dict[str, _Law]:
+    """The SI laws of a coupled blade given as keys of ``[beam]``, by their column names
+    (``inertial_twist_deg`` becomes ``inertial_twist``, in radians)."""
     if "inertial_twist" in table and "inertial_twist_deg" in table:
         raise InvalidInputError("beam.inertial_twist", table["inertial_twist"], "give it in rad or in deg, not both")
+    laws = {}
+    for key, (_, unit) in _COUPLED.items():
+        if key in table:
+            name = "inertial_twist" if key == "inertial_twist_deg" else key
+            laws[name] = _Law(table[key], f"beam.{key}", length, unit=math.pi / 180 if unit == "deg" else 1.0)
+    return laws
+
+
+def _with_coupling(table: Mapping[str, Any], si_laws: Mapping[str, _Law], beam: Beam, scaling: Scaling) -> Beam:
+    """The beam with the torsion, extension and offsets of ``GJ`` [N m²], ``EA`` [N],
+    ``flap_inertia``, ``edge_inertia`` [kg m], ``inertial_twist`` [rad] (or ``_deg``),
+    ``cg_offset`` and ``tension_offset`` [m, along the chord from the elastic axis], when given
+    (as keys of ``table`` or CSV columns, in ``si_laws``): G = GJ/EI_ref, A = EA L²/EI_ref, the
+    inertias over m_ref L², the offsets over L."""
+    given = {key: si_laws[key] for key in _COUPLED_COLUMNS if key in si_laws}
+    if not given:
+        return beam
+    missing = [key for key in ("GJ", "flap_inertia", "edge_inertia") if key not in given]
+    if missing:
+        first = next(iter(given.values()))
+        if not first.field.startswith("beam."):  # a CSV column: name it
+            raise InvalidInputError(
+                first.field, f"without {', '.join(missing)}",
+                "a blade that twists needs GJ [N m^2], flap_inertia and edge_inertia [kg m] too, as columns of the "
+                "table or keys of [beam]",
+            )  # fmt: skip
+        raise InvalidInputError(
+            f"beam.{missing[0]}", None, f"a blade that twists needs GJ (N m^2), flap_inertia and edge_inertia (kg m) "
+            f"(it gave {', '.join(law.field.removeprefix('beam.') for law in given.values())})",
+        )  # fmt: skip
     length, ei, m = scaling.length, scaling.rigidity, scaling.mass
     divide = {"N m^2": ei, "N": ei / length**2, "kg m": m * length**2, "rad": 1.0, "deg": 1.0, "m": length}
     laws: dict[str, object] = {}
     names: dict[str, str] = {}
-    for key in given:
+    for key, si in given.items():
         law, unit = _COUPLED[key]
-        si = _Law(table[key], f"beam.{key}", length, unit=math.pi / 180 if unit == "deg" else 1.0)
         laws[law], names[f"beam.{law}"] = si.scaled(divide[unit]), si.field
     try:
         section = CoupledSection.of(interpolation=table.get("interpolation", "linear"), **laws)  # type: ignore[arg-type]
-        return beam.with_coupling(section)
     except InvalidInputError as exc:  # CoupledSection names its laws; the file wrote GJ, EA, ...
         raise _as_written(exc, names) from None
+    if section.inertial_twist is not None:
+        theta = np.abs(section.inertial_twist(np.linspace(0.0, 1.0, 201)))
+        if np.max(theta) > 2 * math.pi:
+            raise InvalidInputError(
+                given["inertial_twist"].field, float(np.max(theta)),
+                "an inertial twist in radians, |twist| <= 2 pi (these look like degrees: give inertial_twist_deg, "
+                "or [deg] in the header)",
+            )  # fmt: skip
+    return beam.with_coupling(section)
 
 
 def _si_length(table: Mapping[str, Any]) -> float:
@@ -286,6 +339,7 @@ def _si_laws(table: Mapping[str, Any], length: float, base: Path | None) -> dict
     laws: dict[str, _Law] = {}
     if "table" in table:
         laws.update(_csv_laws(table["table"], length, base, table.get("units_of", {})))
+    laws.update(_coupled_laws(table, length))
     for name in ("EI1", "EI2", "mass"):
         if name in table:
             laws[name] = _Law(table[name], f"beam.{name}", length)
@@ -371,11 +425,23 @@ def _csv_laws(name: Any, length: float, base: Path | None, units_of: Any) -> dic
         if j == span:
             continue
         values = data[:, j] * factor
-        if quantity != "twist" and np.any(values <= 0):
-            i = int(np.argmax(values <= 0))
-            raise InvalidInputError(f"{path}:{i + 2}", float(data[i, j]), f"{label}: a positive value")
+        bad, allowed = _column_rule(quantity, values, length)
+        if np.any(bad):
+            i = int(np.argmax(bad))
+            raise InvalidInputError(f"{path}:{i + 2}", float(data[i, j]), f"{label}: {allowed}")
         laws[quantity] = _Law({"x": x, "value": values}, f"{path}:{label}", length)
     return laws
+
+
+def _column_rule(quantity: str, values: np.ndarray, length: float) -> tuple[np.ndarray, str]:
+    """Where a CSV column's SI ``values`` are inadmissible, and what they must be."""
+    if quantity in _POSITIVE_COLUMNS:
+        return values <= 0, "a positive value"
+    if quantity in _NONNEGATIVE_COLUMNS:
+        return values < 0, "a value >= 0"
+    if quantity in _OFFSET_COLUMNS:
+        return np.abs(values) > length, f"an offset from the elastic axis within +-{length:g} m (the span)"
+    return np.zeros(values.shape, dtype=bool), "any value"
 
 
 def _csv_rows(name: Any, base: Path | None, units_of: Any) -> tuple[Path, list[list[str]]]:
@@ -449,13 +515,20 @@ def _csv_numbers(path: Path, rows: list[list[str]], columns: list[_Column]) -> n
     return data
 
 
-def parse_si_ends(table: Mapping[str, Any], scaling: Scaling, spring: Any, restraints: Any) -> Ends:
+def parse_si_ends(table: Mapping[str, Any], scaling: Scaling, spring: Any, restraints: Any, field_springs: Any) -> Ends:
     """The ends of an SI problem: restraints as usual, and springs in N/m (translation) and
-    N m/rad (rotation), as ``beta = [...]`` or by name (``root.flap_rotation = 1e9``).
-    ``spring`` and ``restraints`` are the dimensionless reader's parsers of one spring value
-    and of left/right restraints."""
+    N m/rad (rotation), as ``beta = [...]`` or by name (``root.flap_rotation = 1e9``); a coupled
+    blade's ``torsion = [root, tip]`` [N m/rad] and ``axial = [root, tip]`` [N/m], or
+    ``root.torsion``, ``tip.axial``, ... by name.  ``spring``, ``restraints`` and
+    ``field_springs`` are the dimensionless reader's parsers of one spring value, of left/right
+    restraints and of the torsion and axial pairs."""
+    for key in table:
+        if key not in _SI_ENDS_KEYS:
+            known = ", ".join(sorted(_SI_ENDS_KEYS))
+            raise InvalidInputError(f"ends.{key}", table[key], f"unknown key; in SI an end restraint is one of {known}")
     named = {k: v for k, v in table.items() if k in ("root", "tip")}
-    rest = {k: v for k, v in table.items() if k not in ("root", "tip")}
+    pairs = {k: v for k, v in table.items() if k in ("torsion", "axial")}
+    rest = {k: v for k, v in table.items() if k not in ("root", "tip", "torsion", "axial")}
     if "beta" in rest:
         values = rest["beta"]
         if not isinstance(values, list) or len(values) != 8:
@@ -470,15 +543,29 @@ def parse_si_ends(table: Mapping[str, Any], scaling: Scaling, spring: Any, restr
         ends = Ends.from_restraints(left="clamped", right="free") if named else None  # type: ignore[assignment]
         if ends is None:
             raise InvalidInputError("ends", dict(table), "beta = [...], left/right, or springs by name")
+    fields: list[tuple[str, int, float]] = []
     for end, springs in named.items():
         if not isinstance(springs, Mapping):
             raise InvalidInputError(f"ends.{end}", springs, "a table of springs: { flap_rotation = 1e9 }")
         for key, value in springs.items():
             name = f"{end}.{key}"
+            if name in _FIELD_SPRINGS:  # after the betas, which the other end's default follows
+                pair, k = _FIELD_SPRINGS[name]
+                v = float(spring(value, f"ends.{name}"))
+                convert = scaling.rotational_spring if pair == "torsion" else scaling.translational_spring
+                fields.append((pair, k, v if math.isinf(v) else convert(v)))
+                continue
             if name not in _SPRINGS:
-                raise InvalidInputError(f"ends.{name}", value, f"a spring name: {', '.join(_SPRINGS)}")
+                known = ", ".join([*_SPRINGS, *_FIELD_SPRINGS])
+                raise InvalidInputError(f"ends.{name}", value, f"a spring name: {known}")
             i = _SPRINGS[name]
             ends = ends.with_spring(i, _si_spring(value, i, f"ends.{name}", scaling, spring))
+    scale = {"torsion": scaling.rotational_spring, "axial": scaling.translational_spring}
+    ends = cast(Ends, field_springs(ends, pairs, spring, scale))
+    for pair, k, value in fields:  # a named spring replaces its end of the pair; the other keeps its default
+        current = list(ends.torsion_springs if pair == "torsion" else ends.axial_springs)
+        current[k] = value
+        ends = replace(ends, **{pair: (current[0], current[1])})
     return ends
 
 
