@@ -109,7 +109,7 @@ def test_a_missing_deck_names_the_option(tmp_path: Path) -> None:
     assert_cli_rejects(["modes", "--bmi", str(tmp_path / "none.bmi")], "--bmi")
 
 
-# --- what the beam cannot be yet ----------------------------------------------------------------------
+# --- what the beam cannot be yet, and what it can ----------------------------------------------------------------------
 
 
 @pytest.mark.parametrize("command", ["modes", "campbell"])
@@ -117,14 +117,30 @@ def test_a_tower_deck_is_refused(command: str) -> None:
     _rejects([command, "--bmi", str(TEST03)], f"{TEST03}:6", "towers come with issue 24")
 
 
-def test_a_tip_mass_off_the_axis_as_labelled(tmp_path: Path) -> None:
-    _rejects(["modes", "--bmi", str(TEST02)], f"{TEST02}:20", "cm_loc", "not modelled yet (issue 24's end body)")
+def test_a_tip_mass_off_the_axis_as_labelled(capsys: pytest.CaptureFixture[str]) -> None:
+    """Test02's tip mass, 0.05 m off the axis as labelled (line 20): a rigid end body with that
+    offset; BModes reads the cm_axial line (0) instead, so --bmodes-compat has it on the axis."""
+    runs = {}
+    for compat in (False, True):
+        assert main(["modes", "--bmi", str(TEST02), "--count", "10", "--json"] + ["--bmodes-compat"] * compat) == 0
+        runs[compat] = np.array(json.loads(capsys.readouterr().out)["frequencies_hz"])
+    assert runs[False].size == runs[True].size == 10
+    # the offset couples the tip's flap with its twist; the tip mass's rotation (labelled only) stiffens
+    assert np.all(np.abs(runs[False] / runs[True] - 1) < 0.1) and np.any(np.abs(runs[False] / runs[True] - 1) > 1e-3)
 
 
-def test_a_coned_blade_with_an_offset_cg_names_the_precone_line(tmp_path: Path) -> None:
+def test_a_coned_blade_with_an_offset_cg(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Test01 coned by 2.5 deg: its offset centre of mass's coned centrifugal terms are modelled
+    (as labelled), and BModes ignores the precone (--bmodes-compat gives the unconed deck)."""
     bmi, _ = _damaged(tmp_path)
     _replace(bmi, 11, "0.        precone", "2.5       precone")
-    _rejects(["modes", "--bmi", str(bmi)], f"{bmi}:11", "rotation.precone")
+    runs = {}
+    for deck in (bmi, TEST01):
+        for compat in (False, True):
+            assert main(["modes", "--bmi", str(deck), "--count", "6", "--json"] + ["--bmodes-compat"] * compat) == 0
+            runs[deck, compat] = np.array(json.loads(capsys.readouterr().out)["frequencies_hz"])
+    np.testing.assert_allclose(runs[bmi, True], runs[TEST01, True], rtol=1e-12)
+    assert np.max(np.abs(runs[bmi, False] / runs[TEST01, False] - 1)) > 1e-5
 
 
 # --- the options beside --bmi -----------------------------------------------------------------------

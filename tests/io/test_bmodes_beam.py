@@ -117,10 +117,8 @@ def test_multipliers_pitch_and_precone(tmp_path: Path) -> None:
     for line, key, value in multipliers:
         _set(bmi, line, f"1.0       {key}", f"{value}       {key}")
     deck = read_bmodes(bmi)
-    # a cg off the shear centre on a coned blade: Beam refuses it for now, named by the deck's precone line
-    with pytest.raises(InvalidInputError) as refused:
-        bmodes_beam(deck)
-    assert refused.value.field.startswith(f"{bmi}:11") and "rotation.precone" in str(refused.value)
+    coned, _, _ = bmodes_beam(deck)  # a cg off the shear centre on a coned blade: its centrifugal terms are modelled
+    assert coned.rotation is not None and coned.rotation.precone == pytest.approx(math.radians(2.5), rel=1e-14)
     beam, _, scaling = bmodes_beam(deck, compat=True)  # BModes ignores the precone
     m_ref, ei_ref = 2.0 * M01, 0.5 * EI01
     assert (scaling.mass, scaling.rigidity) == (pytest.approx(m_ref), pytest.approx(ei_ref))
@@ -191,52 +189,53 @@ def test_bmodes_ends_refuses_another_hub_conn() -> None:
         bmodes_ends(4)
 
 
-def test_the_tip_mass_as_bmodes_reads_it() -> None:
+def test_the_tip_mass_as_labelled_and_as_bmodes_reads_it() -> None:
     # Test02: the sections of Test01; tip_mass 40, cm_loc 0.05 (line 20), cm_axial 0 (line 21),
-    # ixx_tip 10 (lag), iyy_tip 1.75 (flap), izz_tip 2.5 (torsion)
+    # ixx_tip 10 (lag), iyy_tip 1.75 (flap), izz_tip 2.5 (torsion); the tip's twist is 0
     deck = read_bmodes(TEST02)
-    with pytest.raises(InvalidInputError) as refused:
-        bmodes_beam(deck)  # as labelled: the c.m. lies 0.05 m off the tip's axis
-    message = str(refused.value)
-    assert refused.value.field == f"{TEST02}:20" and "cm_loc" in message and "issue 24's end body" in message
-    beam, _, scaling = bmodes_beam(deck, compat=True)  # BModes reads the cm_axial line (0) into cm_loc
+    beam, _, scaling = bmodes_beam(deck)  # as labelled: the c.m. 0.05 m along the tip chord (V at zero twist)
     (tip,) = beam.end_masses
-    assert tip.at == 1.0
+    assert tip.at == 1.0 and tip.offset == pytest.approx((0.0, 0.05 / L01, 0.0), abs=1e-15)
     assert tip.mass == pytest.approx(40.0 / (M01 * L01), rel=1e-14)
     assert tip.inertia_W == pytest.approx(1.75 / (M01 * L01**3), rel=1e-14)  # flap: about the axis of W'
     assert tip.inertia_V == pytest.approx(10.0 / (M01 * L01**3), rel=1e-14)  # lag: about the axis of V'
     assert tip.inertia_torsion == pytest.approx(2.5 / (M01 * L01**3), rel=1e-14)
-    assert scaling.length == L01
+    assert tip.products == (0.0, 0.0, 0.0) and scaling.length == L01
+    compat, _, _ = bmodes_beam(deck, compat=True)  # BModes reads the cm_axial line (0) into cm_loc
+    (tip,) = compat.end_masses
+    assert tip.offset == (0.0, 0.0, 0.0) and tip.mass == pytest.approx(40.0 / (M01 * L01), rel=1e-14)
 
 
-@pytest.mark.parametrize(
-    "line, old, new, compat, key",
-    [
-        (21, "0.        cm_axial", "0.3       cm_axial", False, "cm_axial"),
-        (21, "0.        cm_axial", "0.3       cm_axial", True, "cm_axial"),  # BModes: cm_loc = 0.3 (21 rows: -0.3)
-        (25, "0.        ixy_tip", "0.5       ixy_tip", False, "ixy_tip"),
-        (26, "0.        izx_tip", "0.5       izx_tip", True, "izx_tip"),
-        (27, "0.        iyz_tip", "-0.5      iyz_tip", False, "iyz_tip"),
-    ],
-)
-def test_tip_offsets_and_products_of_inertia_are_refused(
-    tmp_path: Path, line: int, old: str, new: str, compat: bool, key: str
-) -> None:
-    bmi, _ = _copy(tmp_path, TEST01)
-    _set(bmi, line, old, new)
+def test_tip_offsets_and_products_turn_with_the_tip_section(tmp_path: Path) -> None:
+    """As labelled, the offsets and the tensor are in the tip section's axes (x_r flapwise, y_r
+    the chord, z_r the span), turned by the tip's twist plus the pitch into the beam's; BModes
+    keeps them in the blade's axes and reads the cm_axial line as the transverse offset."""
+    bmi, section = _copy(tmp_path, TEST02)
+    _set(bmi, 12, "0.        bl_thp", "30.0      bl_thp")
+    _set(bmi, 21, "0.        cm_axial", "0.3       cm_axial")
+    _set(bmi, 25, "0.        ixy_tip", "0.5       ixy_tip")
+    _set(bmi, 26, "0.        izx_tip", "0.2       izx_tip")
+    _set(bmi, 27, "0.        iyz_tip", "-0.4      iyz_tip")
+    deck = read_bmodes(bmi)
+    beam, _, _ = bmodes_beam(deck)
+    (tip,) = beam.end_masses
+    c, s = math.cos(math.radians(30.0)), math.sin(math.radians(30.0))
+    assert tip.offset == pytest.approx((0.3 / L01, 0.05 * c / L01, 0.05 * s / L01), rel=1e-13)
+    j = M01 * L01**3
+    # the blade-axes tensor (x span, y lag, z flap): J_xy = iyz, J_yz = -ixy, J_zx = izx; turned by 30 deg about x
+    blade = np.array([[2.5, 0.4, -0.2], [0.4, 1.75, 0.5], [-0.2, 0.5, 10.0]])
+    turn = np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+    tensor = turn @ blade @ turn.T / j
+    np.testing.assert_allclose(tip.inertia_tensor(), tensor, rtol=1e-13, atol=1e-18)
+    compat, _, _ = bmodes_beam(deck, compat=True)
+    (tip,) = compat.end_masses
+    assert tip.offset == pytest.approx((0.0, -0.3 / L01, 0.0), rel=1e-13)  # 21 rows: cm_loc = -cm_axial
+    np.testing.assert_allclose(tip.inertia_tensor(), blade / j, rtol=1e-13, atol=1e-18)
+    # a tensor that no body has is refused at its line
+    _set(bmi, 25, "0.5       ixy_tip", "50.0      ixy_tip")
     with pytest.raises(InvalidInputError) as refused:
-        bmodes_beam(read_bmodes(bmi), compat=compat)
-    message = str(refused.value)
-    assert refused.value.field == f"{bmi}:{line}" and key in message
-    assert "not modelled yet (issue 24's end body)" in message
-
-
-def test_a_labelled_cm_loc_that_bmodes_overwrites_is_admitted_in_compat(tmp_path: Path) -> None:
-    bmi, _ = _copy(tmp_path, TEST01)
-    _set(bmi, 20, "0.        cm_loc", "0.2       cm_loc")
-    with pytest.raises(InvalidInputError, match="cm_loc"):
         bmodes_beam(read_bmodes(bmi))
-    bmodes_beam(read_bmodes(bmi), compat=True)  # the cm_axial line, 0, is what BModes uses
+    assert refused.value.field == f"{bmi}:25" and "inertia tensor" in str(refused.value)
 
 
 @pytest.mark.parametrize("tower", [TEST03, DATA / "pybmodes" / "tower_topmass.bmi"])

@@ -45,7 +45,9 @@ def test_the_issue_rotor_at_90_degrees_precone_is_unstable_by_name() -> None:
     rotor = beam.rotating(10.0, hub_radius=0.70, precone=math.pi / 2)
     with pytest.raises(UnstableError, match=r"statically unstable at speed eta = 10 ") as caught:
         natural_frequencies(rotor, SPRINGS, 6)
-    assert _lambda2(caught.value) == pytest.approx(-77.5911, abs=1e-4)
+    # −77.5911 before the tip body's inertias had their centrifugal terms: at βp = 90° the spin axis is
+    # the span, and the body (j_W, j_V, none about the span: a rod along it) is softened by η² (j_W + j_V)/2
+    assert _lambda2(caught.value) == pytest.approx(-90.8751, abs=1e-4)
     with pytest.raises(UnstableError, match="statically unstable"):
         natural_frequencies(rotor, SPRINGS, 6, method="transfer")
     tip = HarmonicLoads.of(points=(HarmonicPoint(at=1.0, P=1.0),))
@@ -62,7 +64,7 @@ def test_the_issue_rotor_at_90_degrees_precone_is_unstable_by_name() -> None:
 def test_the_issue_rotor_as_a_table_is_refused_by_the_sparse_solver() -> None:
     """The same blade read from 41 stations (40 elements: the sparse model, Lanczos about −σ):
     the pivots of the LDLᵀ of K + σM show the indefinite operator (Lanczos about −σ need not
-    find a Λ² < −σ), and the solve shifted past the softening finds Λ² = −77.5891, as the
+    find a Λ² < −σ), and the solve shifted past the softening finds Λ² = −90.8727, as the
     transfer method's own (refused) root.  Slower it is stable, and both methods agree."""
     x = np.linspace(0.0, 1.0, 41)
     taper = 0.5955 * (1 - 0.7655 * x) ** 2
@@ -72,7 +74,7 @@ def test_the_issue_rotor_as_a_table_is_refused_by_the_sparse_solver() -> None:
     ).with_end_mass(1.0, 0.0125, inertia_W=0.0025, inertia_V=0.0053)  # fmt: skip
     with pytest.raises(UnstableError, match="eta = 10 ") as caught:
         natural_frequencies(table.rotating(10.0, hub_radius=0.7, precone=math.pi / 2), SPRINGS, 4)
-    assert _lambda2(caught.value) == pytest.approx(-77.5891, abs=1e-4)
+    assert _lambda2(caught.value) == pytest.approx(-90.8727, abs=1e-4)  # −77.5891 without the body's rotation
     slower = table.rotating(3.0, hub_radius=0.7, precone=math.pi / 2)
     galerkin = natural_frequencies(slower, SPRINGS, 4)
     assert galerkin.resolution.startswith("40 elements")

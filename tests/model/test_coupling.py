@@ -166,7 +166,8 @@ def test_the_structure_puts_the_end_bodies_on_twist_and_extension():
     assert terms is not None
     np.testing.assert_array_equal(terms.held, [True, True, False, False])
     np.testing.assert_allclose(terms.mass, [0.0, 0.0, 0.0, 0.3])
-    np.testing.assert_allclose(terms.stiffness, [0.0, 0.0, 0.0, -4.0 * 0.3])
+    # the body's propeller moment η² (J_zz − J_yy) on Φ(1) (J_yy = 0.01, J_zz = 0), its axial spin softening on U(1)
+    np.testing.assert_allclose(terms.stiffness, [0.0, 0.0, 4.0 * (0.0 - 0.01), -4.0 * 0.3])
 
 
 @pytest.mark.parametrize(
@@ -185,9 +186,14 @@ def test_a_bad_section_is_refused_naming_its_law(laws, field):
         CoupledSection.of(**given)
 
 
-def test_a_coupled_beam_is_principal_and_not_coned_with_an_offset_centre_of_mass():
+def test_a_coupled_beam_is_principal_and_only_bmodes_energy_refuses_a_coned_offset_centre_of_mass():
+    """A coned blade's offset centre of mass is modelled (tests/model/test_precone_offsets.py);
+    BModes's energy (--bmodes-compat) has no precone in its stiffness and refuses it."""
     coupled = CoupledSection.of(torsion=0.4, flap_inertia=1e-4, edge_inertia=3e-4, cg_offset=0.01)
     with pytest.raises(InvalidInputError, match="principal rigidities"):
         Beam.fixed_frame(Byy=1.0, Bzz=4.0).with_coupling(coupled)
+    coned = Beam.principal(B1=1.0, B2=4.0).with_coupling(coupled).rotating(2.0, precone=0.05)
+    assert np.any(BeamOperator.of(coned).at(np.array([0.5])).coupled.inertia_slope_V != 0)
+    bmodes = CoupledSection.of(torsion=0.4, flap_inertia=1e-4, edge_inertia=3e-4, cg_offset=0.01, bmodes=True)
     with pytest.raises(InvalidInputError, match="precone"):
-        Beam.principal(B1=1.0, B2=4.0).with_coupling(coupled).rotating(2.0, precone=0.05)
+        Beam.principal(B1=1.0, B2=4.0).with_coupling(bmodes).rotating(2.0, precone=0.05)

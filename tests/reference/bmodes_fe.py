@@ -22,6 +22,11 @@ The model (``Struct.f90``, ``Struct``, the branch ``ielrot(l) /= 1`` with ``indr
 * a tip mass, its offsets and inertia tensor in the mass matrix only (``BldVib.f90`` 677-709);
 * everything non-dimensional with m_ref = 10 kg/m, Ω_ref = 10 rad/s and the radius R.
 
+For converged values of the same model, :data:`CONVERGED` samples the section table's continuous
+law at the Gauss points, :func:`station_mesh` puts a node on every station (graded where a law
+falls steeply) and :func:`refined_frequencies` solves fine meshes without the round-off of a dense
+solver; the elements then converge at their optimal h⁴ (bending, torsion) and h⁶ (axial).
+
 Example
 -------
 >>> import numpy as np
@@ -43,7 +48,9 @@ from typing import Literal
 
 import numpy as np
 import scipy.linalg
+import scipy.sparse
 import scipy.sparse.csgraph
+import scipy.sparse.linalg
 
 RM = 10.0  # BModes.f90:388   rm   = 10.0  reference mass per length, kg/m
 ROMG = 10.0  # BModes.f90:389 romg = 10.0  reference angular speed, rad/s
@@ -188,6 +195,10 @@ class Fidelity:
     ``gauss``
         ``"double"``: the 6-point Gauss rule in double precision; ``"single"``: its table
         rounded to single precision, as default-REAL literals compile without /real_size:64.
+    ``gauss_points``
+        gqi6pt's 6 points per element (exact to degree 11, which holds every product of the
+        shape functions with the piecewise-linear properties, their products and the cubic
+        tension; only the trigonometric factors of θ(x) are not polynomial), or more.
     """
 
     tip_offset_read_into_cm_loc: bool = True
@@ -203,6 +214,7 @@ class Fidelity:
     inertia_about_cg: bool = False
     properties_at_gauss_points: bool = False
     gauss: Literal["double", "single"] = "double"
+    gauss_points: int = 6
 
 
 BMODES = Fidelity()
@@ -265,11 +277,13 @@ class Model:
 # non-dimensional element properties (BModes.f90)
 
 
-def gauss_rule(kind: Literal["double", "single"] = "double") -> tuple[np.ndarray, np.ndarray]:
-    """gqi6pt's 6 points and weights on [0, 1], ascending: (6,), (6,)."""
+def gauss_rule(kind: Literal["double", "single"] = "double", count: int = 6) -> tuple[np.ndarray, np.ndarray]:
+    """gqi6pt's 6 points and weights on [0, 1], ascending: (6,), (6,); or ``count`` Gauss–Legendre points."""
+    if kind == "single" and count != 6:
+        raise ValueError(f"count = {count}: the single-precision table (utilss.f90:238) has 6 points")
     gau = np.array(_GAU6, dtype=np.float32 if kind == "single" else np.float64).astype(np.float64)
     if kind == "double":  # the table's 14 digits are the Gauss–Legendre values to ~2e-15
-        t, w = np.polynomial.legendre.leggauss(6)
+        t, w = np.polynomial.legendre.leggauss(count)
         return 0.5 * (1.0 + t), 0.5 * w
     points = np.concatenate([0.5 * (1.0 - gau[:3]), 0.5 * (1.0 + gau[2::-1])])
     weights = np.concatenate([0.5 * gau[3:], 0.5 * gau[5:2:-1]])
@@ -399,6 +413,11 @@ def _form(coef: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return out if a is b else out + np.swapaxes(out, 1, 2)
 
 
+# One term of an element's energy: (coef (n_el, n_g), a, b), Σ_g coef a(q) b(q), a and b keys of
+# _shape_functions; counted twice when a ≠ b (the symmetric pair).
+_Term = tuple[np.ndarray, str, str]
+
+
 def element_matrices(
     *, xb: np.ndarray, length: np.ndarray, tension: np.ndarray, props: dict[str, np.ndarray],
     stations: _Stations, omega2: float, theta0: float, precone: float, fid: Fidelity,
@@ -410,7 +429,38 @@ def element_matrices(
     :class:`_Stations`, at the Gauss points, (n_el, n_g) (BModes: constant over an element);
     ``theta0`` the pitch th75 (rad, internal sign).
     """
-    points, weights = gauss_rule(fid.gauss)
+    n, k_terms, m_terms = _element_terms(xb=xb, length=length, tension=tension, props=props, stations=stations,
+                                         omega2=omega2, theta0=theta0, precone=precone, fid=fid)  # fmt: skip
+    return _sum_forms(n, k_terms), _sum_forms(n, m_terms)
+
+
+def _sum_forms(n: dict[str, np.ndarray], terms: list[_Term]) -> np.ndarray:
+    """Σ of the terms' :func:`_form`, in order: (n_el, 15, 15)."""
+    total = _form(terms[0][0], n[terms[0][1]], n[terms[0][2]])
+    for coef, a, b in terms[1:]:
+        total = total + _form(coef, n[a], n[b])
+    return total
+
+
+def _energies(n: dict[str, np.ndarray], terms: list[_Term], q: np.ndarray) -> np.ndarray:
+    """Σ over elements and Gauss points of the terms' coef a(q) b(q) (×2 when a ≠ b): (k,).
+
+    ``q`` (n_el, 15, k) holds k vectors' local dofs.  This is qᵀ K q (or qᵀ M q) summed from the
+    fields' values at the Gauss points, where the element matrices' entries, O(EI/h³), would make
+    q's displacements and slopes cancel to the field's curvature in floating point.
+    """
+    at = {key: np.einsum("egi,eik->egk", n[key], q) for key in {t[1] for t in terms} | {t[2] for t in terms}}
+    return sum(((1.0 if a == b else 2.0) * np.einsum("eg,egk,egk->k", coef, at[a], at[b]) for coef, a, b in terms),
+               start=np.zeros(q.shape[2]))  # fmt: skip
+
+
+def _element_terms(
+    *, xb: np.ndarray, length: np.ndarray, tension: np.ndarray, props: dict[str, np.ndarray],
+    stations: _Stations, omega2: float, theta0: float, precone: float, fid: Fidelity,
+) -> tuple[dict[str, np.ndarray], list[_Term], list[_Term]]:  # fmt: skip
+    """The shape-function rows (:func:`_shape_functions`) and the stiffness and mass terms of
+    :func:`element_matrices` (Struct.f90:1150-1306), in the Fortran's order."""
+    points, weights = gauss_rule(fid.gauss, fid.gauss_points)
     n = _shape_functions(points, length)
     x = xb[:, None] + points[None, :] * length[:, None]  # (n_el, n_g) Gauss-point radii
     wl = weights[None, :] * length[:, None]  # gqwl
@@ -438,41 +488,40 @@ def element_matrices(
         propeller = propeller + wm * eg**2 * (ct**2 - st**2) * omega2
         polar = polar + eg**2
 
-    K = (
-        _form(wl * p["axial"], n["u'"], n["u'"])
-        + _form(-wl * ea_tc * ct, n["u'"], n["v''"])
-        + _form(-wl * ea_tc * st, n["u'"], n["w''"])
-        + _form(wl * tension, n["v'"], n["v'"])
-        + _form(wl * ei_v, n["v''"], n["v''"])
-        + _form(-wm * omega2, n["v"], n["v"])
-        + _form(wl * ei_vw, n["v''"], n["w''"])
-        + _form(wl * tension, n["w'"], n["w'"])
-        + _form(wl * ei_w, n["w''"], n["w''"])
-        + _form(wm * omega2 * eg * st, n["v"], n["phi"])
-        + _form(-wm * omega2 * eg * x * st, n["v'"], n["phi"])
-        + _form(wm * omega2 * eg * x * ct, n["w'"], n["phi"])
-        + _form(propeller, n["phi"], n["phi"])
-        + _form(wl * p["torsion"], n["phi'"], n["phi'"])
-    )
+    k_terms: list[_Term] = [
+        (wl * p["axial"], "u'", "u'"),
+        (-wl * ea_tc * ct, "u'", "v''"),
+        (-wl * ea_tc * st, "u'", "w''"),
+        (wl * tension, "v'", "v'"),
+        (wl * ei_v, "v''", "v''"),
+        (-wm * omega2, "v", "v"),
+        (wl * ei_vw, "v''", "w''"),
+        (wl * tension, "w'", "w'"),
+        (wl * ei_w, "w''", "w''"),
+        (wm * omega2 * eg * st, "v", "phi"),
+        (-wm * omega2 * eg * x * st, "v'", "phi"),
+        (wm * omega2 * eg * x * ct, "w'", "phi"),
+        (propeller, "phi", "phi"),
+        (wl * p["torsion"], "phi'", "phi'"),
+    ]
     if fid.precone:  # flap spin softening, −mΩ² sin²β w²
-        K = K + _form(-wm * omega2 * sb**2, n["w"], n["w"])
+        k_terms.append((-wm * omega2 * sb**2, "w", "w"))
     if fid.axial_spin_softening:  # −mΩ² (u cos β − w sin β)²
-        K = K + _form(-wm * omega2 * cb**2, n["u"], n["u"]) + _form(wm * omega2 * cb * sb, n["u"], n["w"])
+        k_terms += [(-wm * omega2 * cb**2, "u", "u"), (wm * omega2 * cb * sb, "u", "w")]
     if fid.twist_rate_coupling:  # aeithp = (eiz + eiy) th0p, ek(i, j12) += gqwl hup hfp aeithp
-        K = K + _form(wl * (p["edge"] + p["flap"]) * twist_rate, n["u'"], n["phi'"])
+        k_terms.append((wl * (p["edge"] + p["flap"]) * twist_rate, "u'", "phi'"))
     if fid.bending_about_tension_centre:  # EA e_A² (v'' cos θ + w'' sin θ)²
         k = wl * ea_tc * p["tc"]
-        K = K + _form(k * ct**2, n["v''"], n["v''"]) + _form(k * ct * st, n["v''"], n["w''"])
-        K = K + _form(k * st**2, n["w''"], n["w''"])
-    M = (
-        _form(wm, n["u"], n["u"])
-        + _form(wm, n["v"], n["v"])
-        + _form(wm, n["w"], n["w"])
-        + _form(-wm * eg * st, n["v"], n["phi"])
-        + _form(wm * eg * ct, n["w"], n["phi"])
-        + _form(wm * polar, n["phi"], n["phi"])
-    )
-    return K, M
+        k_terms += [(k * ct**2, "v''", "v''"), (k * ct * st, "v''", "w''"), (k * st**2, "w''", "w''")]
+    m_terms: list[_Term] = [
+        (wm, "u", "u"),
+        (wm, "v", "v"),
+        (wm, "w", "w"),
+        (-wm * eg * st, "v", "phi"),
+        (wm * eg * ct, "w", "phi"),
+        (wm * polar, "phi", "phi"),
+    ]
+    return n, k_terms, m_terms
 
 
 # ----------------------------------------------------------------------------------------------
@@ -504,17 +553,27 @@ def _tip_mass_matrix(tip: TipMass, radius: float, n_secs: int, fid: Fidelity) ->
     return np.triu(g) + np.triu(g, 1).T
 
 
-def assemble(
-    sections: Sections, *, radius: float, hub_rad: float, rpm: float = 0.0, precone_deg: float = 0.0,
-    pitch_deg: float = 0.0, hub_conn: int = 1, tip_mass: TipMass | None = None,
-    element_edges: np.ndarray, scaling: Scaling | None = None, fidelity: Fidelity = BMODES,
-) -> Model:  # fmt: skip
-    """BModes's global stiffness and mass matrices (BldVib.f90:224-709), constrained per hub_conn.
+@dataclass(frozen=True, kw_only=True)
+class _Discrete:
+    """A blade's elements before assembly: their shape-function rows and energy terms
+    (:func:`_element_terms`), the tip body's 6 × 6 blocks on the tip dofs (u, v, v', w, w', φ),
+    and the dof bookkeeping :class:`Model` keeps."""
 
-    ``element_edges`` (n_el + 1,) are the deck's el_loc, fractions of the flexible length from
-    the root; ``rpm`` the rotor speed (rot_rpm × rpm_mult); ``hub_conn`` 1 cantilevered,
-    2 free-free, 3 axial and torsion held (BModes.f90:912-920, BldVib.f90:384-455).
-    """
+    rows: dict[str, np.ndarray]
+    k_terms: list[_Term]
+    m_terms: list[_Term]
+    tip_stiffness: np.ndarray
+    tip_mass: np.ndarray
+    n_elements: int
+    free: np.ndarray
+    field_of: np.ndarray
+    span: np.ndarray
+
+
+def _discretise(
+    sections: Sections, *, radius: float, hub_rad: float, rpm: float, precone_deg: float, pitch_deg: float,
+    hub_conn: int, tip_mass: TipMass | None, element_edges: np.ndarray, scaling: Scaling | None, fidelity: Fidelity,
+) -> _Discrete:  # fmt: skip
     if hub_conn not in (1, 2, 3):
         raise ValueError(f"hub_conn = {hub_conn!r}; BModes v3.00 accepts 1, 2 or 3")
     if not radius > hub_rad >= 0.0:
@@ -528,7 +587,7 @@ def assemble(
     n_el = edges.size - 1
     length = edges[::-1][:-1] - edges[::-1][1:]  # el(i), element 1 at the tip (626)
     xb = 1.0 - np.cumsum(length)  # BldVib.f90:289 xbi = xbi - el(i), from 1 at the tip
-    points, _ = gauss_rule(fid.gauss)
+    points, _ = gauss_rule(fid.gauss, fid.gauss_points)
     x = xb[:, None] + points[None, :] * length[:, None]  # (n_el, n_g) Gauss-point radii
     names = ("mass", "k1", "k2", "k12", "flap", "edge", "torsion", "axial", "cg", "tc")
     tip_tension = tip.mass / (RM * radius) if fid.tip_mass_rotation else 0.0
@@ -547,25 +606,18 @@ def assemble(
     omega2 = omega * omega
     precone = precone_deg * math.pi / 180.0
     theta0 = -pitch_deg * math.pi / 180.0  # th75 = -bl_thp*d2r (BModes.f90:791)
-    ke, me = element_matrices(xb=xb, length=length, tension=tension, props=props, stations=st,
-                              omega2=omega2, theta0=theta0, precone=precone, fid=fid)  # fmt: skip
-    ndt = 9 * n_el + 6
-    K = np.zeros((ndt, ndt))
-    M = np.zeros((ndt, ndt))
-    for i in range(n_el):  # asbgmk (utilss.f90:2-85)
-        dofs = _IVECBE - 1 + 9 * i
-        K[np.ix_(dofs, dofs)] += ke[i]
-        M[np.ix_(dofs, dofs)] += me[i]
-    M[:6, :6] += _tip_mass_matrix(tip, radius, sections.span.size, fid)
+    rows, k_terms, m_terms = _element_terms(xb=xb, length=length, tension=tension, props=props, stations=st,
+                                            omega2=omega2, theta0=theta0, precone=precone, fid=fid)  # fmt: skip
+    tip_k = np.zeros((6, 6))
     if fid.tip_mass_rotation:  # the tip mass's spin softening, as the distributed mass's
         m_tip = tip.mass / (RM * radius)
         cb, sb = (math.cos(precone), math.sin(precone)) if fid.precone else (1.0, 0.0)
-        K[1, 1] -= m_tip * omega2
-        K[3, 3] -= m_tip * omega2 * sb**2
+        tip_k[1, 1] = -(m_tip * omega2)
+        tip_k[3, 3] = -(m_tip * omega2 * sb**2)
         if fid.axial_spin_softening:
-            K[0, 0] -= m_tip * omega2 * cb**2
-            K[0, 3] += m_tip * omega2 * cb * sb
-            K[3, 0] += m_tip * omega2 * cb * sb
+            tip_k[0, 0] = -(m_tip * omega2 * cb**2)
+            tip_k[0, 3] = tip_k[3, 0] = m_tip * omega2 * cb * sb
+    ndt = 9 * n_el + 6
     root = 9 * n_el + np.arange(6)  # the root node: u, v, v', w, w', φ
     held = {1: root, 2: root[:0], 3: root[[0, 5]]}[hub_conn]
     free = np.setdiff1d(np.arange(ndt), held)
@@ -574,9 +626,38 @@ def assemble(
     block = np.array([3, 1, 1, 0, 0, 2, 3, 2, 3])
     field_of[: 9 * n_el] = np.tile(block, n_el)
     field_of[9 * n_el :] = block[:6]
-    span = (edges * radius - hub_rad) / bl_len
-    return Model(stiffness=K[np.ix_(free, free)], mass=M[np.ix_(free, free)], free=free,
-                 field_of=field_of[free], n_elements=n_el, span=span)  # fmt: skip
+    return _Discrete(rows=rows, k_terms=k_terms, m_terms=m_terms, tip_stiffness=tip_k,
+                     tip_mass=_tip_mass_matrix(tip, radius, sections.span.size, fid), n_elements=n_el, free=free,
+                     field_of=field_of[free], span=(edges * radius - hub_rad) / bl_len)  # fmt: skip
+
+
+def assemble(
+    sections: Sections, *, radius: float, hub_rad: float, rpm: float = 0.0, precone_deg: float = 0.0,
+    pitch_deg: float = 0.0, hub_conn: int = 1, tip_mass: TipMass | None = None,
+    element_edges: np.ndarray, scaling: Scaling | None = None, fidelity: Fidelity = BMODES,
+) -> Model:  # fmt: skip
+    """BModes's global stiffness and mass matrices (BldVib.f90:224-709), constrained per hub_conn.
+
+    ``element_edges`` (n_el + 1,) are the deck's el_loc, fractions of the flexible length from
+    the root; ``rpm`` the rotor speed (rot_rpm × rpm_mult); ``hub_conn`` 1 cantilevered,
+    2 free-free, 3 axial and torsion held (BModes.f90:912-920, BldVib.f90:384-455).
+    """
+    d = _discretise(sections, radius=radius, hub_rad=hub_rad, rpm=rpm, precone_deg=precone_deg, pitch_deg=pitch_deg,
+                    hub_conn=hub_conn, tip_mass=tip_mass, element_edges=element_edges, scaling=scaling,
+                    fidelity=fidelity)  # fmt: skip
+    ke, me = _sum_forms(d.rows, d.k_terms), _sum_forms(d.rows, d.m_terms)
+    n_el = d.n_elements
+    ndt = 9 * n_el + 6
+    K = np.zeros((ndt, ndt))
+    M = np.zeros((ndt, ndt))
+    for i in range(n_el):  # asbgmk (utilss.f90:2-85)
+        dofs = _IVECBE - 1 + 9 * i
+        K[np.ix_(dofs, dofs)] += ke[i]
+        M[np.ix_(dofs, dofs)] += me[i]
+    M[:6, :6] += d.tip_mass
+    K[:6, :6] += d.tip_stiffness  # BModes: none (BldVib.f90:278-279)
+    return Model(stiffness=K[np.ix_(d.free, d.free)], mass=M[np.ix_(d.free, d.free)], free=d.free,
+                 field_of=d.field_of, n_elements=n_el, span=d.span)  # fmt: skip
 
 
 # ----------------------------------------------------------------------------------------------
@@ -652,6 +733,117 @@ def bmodes_frequencies(
 
 
 # ----------------------------------------------------------------------------------------------
+# the converged model: elements refined on the deck's stations, properties at the Gauss points
+
+# BModes's model with the section table's continuous law: every column piecewise linear in the span
+# between the stations, the inertias as the mass times the linear I/m (BModes interpolates the radii
+# of gyration), sampled at the Gauss points, and the tension ∫ m x dx exact.  With nodes on the
+# stations each element sees polynomial properties and the elements converge at their optimal rate.
+CONVERGED = replace(BMODES, properties_at_gauss_points=True)
+
+
+def station_mesh(sections: Sections, subdivisions: int = 1, *, longest: float = 0.05, grading: float = 0.5,
+                 shortest: float = 1e-3) -> np.ndarray:  # fmt: skip
+    """Element edges (fractions of the flexible length, root to tip) with a node on every station.
+
+    The base mesh: within each station interval, elements no longer than ``longest`` and, for each
+    column p of mass, flap, edge, torsion and axial stiffness and polar inertia that is positive,
+    no longer than ``grading`` × p/|p'| but not shorter than ``shortest`` on that account.  A linear
+    law that falls steeply to a small value (CertTest01's root, 1448 to 180 kg/m over 2 % of the
+    span; a tip whose flap stiffness ends at a tenth of the last station's) makes the modes vary on
+    the scale p/|p'|, and the elements shrink geometrically towards it: uniform elements per
+    station interval stay short of their asymptotic rate until they resolve it (on CertTest01,
+    h^2.8 at 2, 4, 8 per interval).  The floor keeps a near-vanishing law (IEA-10's tip flap
+    stiffness, p/|p'| = 6e-6 of the span) from grading the mesh into round-off, where the energy it
+    holds is negligible.  Each base element is then cut into ``subdivisions`` equal parts, so a
+    sequence over subdivisions = 1, 2, 4 is one mesh refined uniformly, h ∝ 1/subdivisions, as
+    Richardson extrapolation needs.
+
+    Returns (n_el + 1,) edges.
+    """
+    stations = np.unique(np.concatenate([[0.0], sections.span, [1.0]]))
+    columns = [sections.mass, sections.flap_stiffness, sections.edge_stiffness, sections.torsion_stiffness,
+               sections.axial_stiffness, sections.flap_inertia + sections.edge_inertia]  # fmt: skip
+    nodes = [0.0]
+    for a, b in zip(stations[:-1], stations[1:], strict=True):
+        t = np.linspace(a, b, 401)
+        density = np.full(t.shape, 1.0 / longest)  # elements per unit span wanted at t
+        for column in columns:
+            if np.all(column > 0):
+                pa, pb = _interp_closed(np.array([a, b]), sections.span, column)
+                p = pa + (pb - pa) * (t - a) / (b - a)  # the law is linear on [a, b]
+                density = np.maximum(density, np.minimum(np.abs(pb - pa) / (b - a) / p / grading, 1.0 / shortest))
+        # equidistribute: count elements by the integral of the density (trapezoids on 400 pieces)
+        g = np.concatenate([[0.0], np.cumsum(0.5 * (density[1:] + density[:-1]) * np.diff(t))])
+        k = max(1, math.ceil(g[-1] - 1e-9))
+        nodes += list(np.interp(np.linspace(0.0, g[-1], k + 1)[1:-1], g, t)) + [b]
+    base = np.array(nodes)
+    cut = base[:-1, None] + np.diff(base)[:, None] * (np.arange(subdivisions) / subdivisions)[None, :]
+    return np.append(cut.ravel(), 1.0)
+
+
+def refined_frequencies(
+    sections: Sections, *, radius: float, hub_rad: float, rpm: float = 0.0, precone_deg: float = 0.0,
+    pitch_deg: float = 0.0, hub_conn: int = 1, tip_mass: TipMass | None = None,
+    element_edges: np.ndarray, count: int = 20, scaling: Scaling | None = None,
+    fidelity: Fidelity = CONVERGED,
+) -> np.ndarray:  # fmt: skip
+    """The ``count`` lowest frequencies (Hz) of the same pencil as :func:`bmodes_frequencies`, for
+    fine meshes: sparse assembly, shift-invert Lanczos about 0 for the vectors, and each frequency
+    from the Rayleigh quotient of its vector, the energies summed from the fields at the Gauss
+    points (:func:`_energies`).
+
+    Why: on a few hundred elements the bending stiffness matrix has a condition number of 1e12 and
+    more, and a dense generalized solver (Cholesky of M) loses up to 1e-3 of the first mode; the
+    shift-invert vectors are accurate far beyond the square root of 1e-16 the quotient needs, and
+    the quotient, stationary at an eigenvector, does not see the matrix's condition.  Cantilevered
+    blades only (hub_conn 1: the stiffness matrix is nonsingular).
+    """
+    if hub_conn != 1:
+        raise ValueError(f"hub_conn = {hub_conn!r}: refined_frequencies takes cantilevered blades (1) only")
+    d = _discretise(sections, radius=radius, hub_rad=hub_rad, rpm=rpm, precone_deg=precone_deg, pitch_deg=pitch_deg,
+                    hub_conn=hub_conn, tip_mass=tip_mass, element_edges=element_edges, scaling=scaling,
+                    fidelity=fidelity)  # fmt: skip
+    n_el = d.n_elements
+    ndt = 9 * n_el + 6
+    dofs = (_IVECBE - 1)[None, :] + 9 * np.arange(n_el)[:, None]  # (n_el, 15)
+    rows = np.repeat(dofs, 15, axis=1).ravel()
+    cols = np.tile(dofs, (1, 15)).ravel()
+    tip_r, tip_c = (a.ravel() for a in np.meshgrid(np.arange(6), np.arange(6), indexing="ij"))
+
+    def global_matrix(terms: list[_Term], tip: np.ndarray) -> scipy.sparse.csr_matrix:
+        data = np.concatenate([_sum_forms(d.rows, terms).ravel(), tip.ravel()])
+        a = scipy.sparse.coo_matrix((data, (np.concatenate([rows, tip_r]), np.concatenate([cols, tip_c]))),
+                                    shape=(ndt, ndt)).tocsr()  # fmt: skip
+        return a[d.free][:, d.free]
+
+    K, M = global_matrix(d.k_terms, d.tip_stiffness), global_matrix(d.m_terms, d.tip_mass)
+    n_parts, part = scipy.sparse.csgraph.connected_components((abs(K) + abs(M)) != 0, directed=False)
+    vec = np.zeros((d.free.size, 0))
+    for c in range(n_parts):
+        sel = np.flatnonzero(part == c)
+        k = min(count, sel.size)
+        v = np.zeros((d.free.size, k))
+        if sel.size <= 3 * count + 20:
+            v[sel] = scipy.linalg.eigh(K[sel][:, sel].toarray(), M[sel][:, sel].toarray())[1][:, :k]
+        else:
+            v[sel] = scipy.sparse.linalg.eigsh(K[sel][:, sel].tocsc(), k=k, M=M[sel][:, sel].tocsc(), sigma=0.0,
+                                               which="LM", tol=0.0)[1]  # fmt: skip
+        vec = np.concatenate([vec, v], axis=1)
+    full = np.zeros((ndt, vec.shape[1]))
+    full[d.free] = vec
+    local = full[dofs]  # (n_el, 15, k)
+    tip = full[:6]
+
+    def quadratic(terms: list[_Term], tip_block: np.ndarray) -> np.ndarray:
+        return _energies(d.rows, terms, local) + np.einsum("ik,ij,jk->k", tip, tip_block, tip)
+
+    lam = quadratic(d.k_terms, d.tip_stiffness) / quadratic(d.m_terms, d.tip_mass)
+    lam = np.sort(np.abs(lam))[:count]
+    return np.sqrt(lam) * ROMG / (2.0 * math.pi)
+
+
+# ----------------------------------------------------------------------------------------------
 # a minimal reader for BModes blade decks (beam_type 1)
 
 
@@ -680,6 +872,15 @@ class Deck:
             deck.sections, radius=deck.radius, hub_rad=deck.hub_rad, rpm=deck.rpm, precone_deg=deck.precone_deg,
             pitch_deg=deck.pitch_deg, hub_conn=deck.hub_conn, tip_mass=deck.tip_mass,
             element_edges=deck.element_edges, count=count or deck.modepr, scaling=deck.scaling, fidelity=fidelity,
+        )  # fmt: skip
+
+    def refined(self, count: int, subdivisions: int, fidelity: Fidelity = CONVERGED, **mesh: float) -> np.ndarray:
+        """:func:`refined_frequencies` of this deck on :func:`station_mesh` (``mesh`` its options)."""
+        return refined_frequencies(
+            self.sections, radius=self.radius, hub_rad=self.hub_rad, rpm=self.rpm, precone_deg=self.precone_deg,
+            pitch_deg=self.pitch_deg, hub_conn=self.hub_conn, tip_mass=self.tip_mass,
+            element_edges=station_mesh(self.sections, subdivisions, **mesh), count=count, scaling=self.scaling,
+            fidelity=fidelity,
         )  # fmt: skip
 
 

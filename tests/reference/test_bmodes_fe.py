@@ -12,6 +12,11 @@
   cantilever with a cg offset (Banerjee 1989), solved here independently.
 * The element's convergence orders: h⁴ for torsion (quadratic) and bending (Hermite cubic),
   h⁶ for axial (cubic Lagrange), fitted and held to ±0.1.
+* The converged model (CONVERGED on station_mesh, solved by refined_frequencies): the refined
+  solver equals the dense one on the decks' meshes; the dense one loses up to 6e-3 on the graded
+  meshes, the refined one does not; 6 Gauss points suffice; and uniform elements per station
+  interval converge only at about h^2.8 on CertTest01/02, the graded mesh at h⁴
+  (tests/io/test_bmodes_compat_converged.py compares the limit with pretwist).
 """
 
 from __future__ import annotations
@@ -28,6 +33,7 @@ import scipy.optimize
 
 from reference.bmodes_fe import (
     BMODES,
+    CONVERGED,
     FIELDS,
     Deck,
     Fidelity,
@@ -36,6 +42,8 @@ from reference.bmodes_fe import (
     assemble,
     bmodes_frequencies,
     read_deck,
+    refined_frequencies,
+    station_mesh,
 )
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "bmodes"
@@ -440,3 +448,75 @@ def test_convergence_on_a_tapered_blade(at_gauss_points: bool, meshes: tuple[int
 
 def test_fidelity_defaults_are_bmodes() -> None:
     assert Fidelity() == BMODES
+
+
+# ------------------------------------------------------------------------------------------------
+# the converged model: station meshes and the refined solver
+
+
+def refined(deck: Deck, edges: np.ndarray, count: int = 20, fidelity: Fidelity = CONVERGED) -> np.ndarray:
+    return refined_frequencies(deck.sections, radius=deck.radius, hub_rad=deck.hub_rad, rpm=deck.rpm,
+                               tip_mass=deck.tip_mass, element_edges=edges, count=count, fidelity=fidelity)  # fmt: skip
+
+
+def per_interval(deck: Deck, n: int) -> np.ndarray:
+    """n uniform elements in each station interval (the stations' kinks on element edges)."""
+    stations = np.unique(np.concatenate([[0.0], deck.sections.span, [1.0]]))
+    return np.unique(
+        np.concatenate([np.linspace(a, b, n + 1) for a, b in zip(stations[:-1], stations[1:], strict=True)])
+    )
+
+
+def test_station_mesh(decks: dict[str, Deck]) -> None:
+    """A node on every station; s subdivisions cut each base element into s equal parts."""
+    s = decks["Test01"].sections
+    base, fine = station_mesh(s), station_mesh(s, 4)
+    assert base[0] == 0.0 and base[-1] == 1.0 and np.all(np.diff(base) > 0)
+    assert np.all(np.isin(s.span, base))
+    np.testing.assert_array_equal(fine[::4], base)
+    np.testing.assert_allclose(np.diff(fine).reshape(-1, 4), np.repeat(np.diff(base)[:, None] / 4, 4, 1), rtol=1e-12)
+    assert base.size - 1 == 47 and np.min(np.diff(base)) >= 1e-3 - 1e-12  # graded at the root and the tip
+
+
+@pytest.mark.parametrize("name, dense_round_off", [("Test01", 2.2e-11), ("Test02", 4.5e-11)])
+def test_refined_solver_is_the_dense_one(decks: dict[str, Deck], name: str, dense_round_off: float) -> None:
+    """The same pencil: on the deck's 12 elements the refined solver (sparse shift-invert, Rayleigh
+    quotients) and the dense one agree to the dense one's round-off (measured 2.2e-11 and 4.5e-11,
+    as against pybmodes).  On the graded station mesh cut in 2 (94 elements, the shortest 1e-3/2 of
+    the span) the dense Cholesky-of-M solve loses 5.6e-3 (Test01) and 3.9e-3 (Test02) of the first
+    mode, where the refined one keeps its h⁴ sequence (tests/io/test_bmodes_compat_converged.py)."""
+    d = decks[name]
+    f = refined(d, d.element_edges, fidelity=BMODES)
+    assert np.max(np.abs(f / d.frequencies(20)[0] - 1)) == pytest.approx(dense_round_off, rel=0.05)
+    edges = station_mesh(d.sections, 2)
+    lost = np.abs(d.frequencies(20, fidelity=CONVERGED, element_edges=edges)[0] / refined(d, edges) - 1)
+    assert np.argmax(lost) == 0 and lost[0] == pytest.approx({"Test01": 5.64e-3, "Test02": 3.94e-3}[name], rel=0.01)
+
+
+def test_six_gauss_points_suffice(decks: dict[str, Deck]) -> None:
+    """The piecewise-linear properties, their products (the inertias, m e_g, EA e_A) and the cubic
+    tension keep every integrand a polynomial of degree <= 8 on an element with nodes on the stations,
+    which 6 points integrate exactly; only the trigonometric factors of θ(x) are not: 9 points change
+    the frequencies by 2.3e-14 at most (measured, round-off)."""
+    d = decks["Test01"]
+    edges = station_mesh(d.sections, 2)
+    nine = refined(d, edges, fidelity=dataclasses.replace(CONVERGED, gauss_points=9))
+    assert np.max(np.abs(nine / refined(d, edges) - 1)) < 1e-13
+
+
+@pytest.mark.parametrize("name, slowest, fastest", [("Test01", 2.72, 2.95), ("Test02", 2.70, 2.83)])
+def test_uniform_elements_per_interval_are_preasymptotic(
+    decks: dict[str, Deck], name: str, slowest: float, fastest: float
+) -> None:
+    """Why the earlier refinement (2, 4, 8 uniform elements per station interval, properties at the
+    Gauss points) stalled at 1.5e-6: it converges at h^2.7-2.95 over the first 10 modes (measured
+    2.72-2.95 and 2.70-2.83), not yet h⁴, because its elements do not resolve the scale p/|p'| of the
+    steep root and light tip (0.4 % and 0.5 % of the span); the graded station mesh at s = 1, 2, 4
+    gives 3.78-3.98 (3.79-3.97)."""
+    d = decks[name]
+    f = [refined(d, per_interval(d, n), count=10) for n in (2, 4, 8)]
+    observed = np.log2((f[0] - f[1]) / (f[1] - f[2]))
+    assert observed.min() == pytest.approx(slowest, abs=0.01) and observed.max() == pytest.approx(fastest, abs=0.01)
+    g = [refined(d, station_mesh(d.sections, s), count=10) for s in (1, 2, 4)]
+    graded = np.log2((g[0] - g[1]) / (g[1] - g[2]))
+    assert np.all(np.abs(graded - 4) < 0.25), graded

@@ -33,9 +33,14 @@ def _frobenius_flap(
     """Independent: W = Σ aₖ ξᵏ solves W'''' − (T W')' = λ W with T = η² (δ(1 − ξ) + (1 − ξ²)/2)
     + μ η² (δ + 1) (a tip mass μ pulls on the whole span), clamped (a0 = a1 = 0); the roots λ of
     the tip's 2×2 determinant by brentq on a scan.  The tip conditions are the natural ones of the
-    energy with ½ μ Ẇ(1)² + ½ j Ẇ'(1)²: W''(1) = λ j W'(1), W'''(1) − T(1) W'(1) = −λ μ W(1)."""
+    energy with ½ μ Ẇ(1)² + ½ j Ẇ'(1)² and the tip body's centrifugal potential ½ k W'(1)²:
+    W''(1) = (λ j − k) W'(1), W'''(1) − T(1) W'(1) = −λ μ W(1).  The body has j about the axes of
+    W' and V' and none about the span (J_xx = 0: a rod along the span, second moment Σ dm x² = j),
+    so flapping it by θ lowers its particles' radial distance x by x θ²/2 and
+    k = η² Σ dm x² = η² j (the rigid body's η² (J_zz − J_xx), J_zz about the spin axis)."""
     c0, c1, c2 = eta**2 * (hub + 0.5) + mu * eta**2 * (hub + 1), -(eta**2) * hub, -(eta**2) / 2
     t1 = c0 + c1 + c2
+    k_tip = eta**2 * j
 
     def series(lam, a2: float, a3: float) -> np.ndarray:
         """The coefficients aₖ for every λ of ``lam`` (scalar or array); shape (terms + 4, *λ)."""
@@ -55,7 +60,7 @@ def _frobenius_flap(
         w, w1 = np.sum(a, axis=0), np.sum(k * a, axis=0)
         w2 = np.sum(k * (k - 1) * a, axis=0)
         w3 = np.sum(k * (k - 1) * (k - 2) * a, axis=0)
-        return w2 - lam * j * w1, w3 - t1 * w1 + lam * mu * w
+        return w2 - (lam * j - k_tip) * w1, w3 - t1 * w1 + lam * mu * w
 
     def determinant(lam):
         m2, s2 = tip(series(lam, 1.0, 0.0), lam)
@@ -275,7 +280,8 @@ def test_a_tip_mass_at_rest_is_the_closed_form_frequency_equation(mu: float, j: 
 
 def test_a_rotating_tip_mass_pulls_on_the_span_against_the_frobenius_series() -> None:
     """η = 4, hub radius 0.5, tip mass 0.4 with rotary inertia 0.01: its centrifugal tension
-    μ η² (δ + 1) enters T along the whole span; flap frequencies against the series to 1e-9."""
+    μ η² (δ + 1) enters T along the whole span, and its inertia's centrifugal moment η² j W'(1)
+    the tip's; flap frequencies against the series to 1e-9."""
     beam = UNIFORM.with_end_mass(1.0, 0.4, inertia=0.01).rotating(4.0, hub_radius=0.5)
     reference = _frobenius_flap(4.0, 0.5, 2, mu=0.4, j=0.01)
     for method in ("galerkin", "transfer"):

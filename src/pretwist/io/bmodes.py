@@ -50,6 +50,7 @@ from ..errors import InvalidInputError
 from ..model.beam import Beam
 from ..model.coupling import MAX_OFFSET, CoupledSection
 from ..model.ends import Ends
+from ..model.rotation import EndMass
 from ..units import Scaling
 
 __all__ = [
@@ -1332,10 +1333,6 @@ def _example_deck(folder: Path) -> Path:
 
 # --- the deck as a pretwist beam ---------------------------------------------------------------------
 
-#: What the tip body's offsets and products of inertia wait for.
-_END_BODY = "not modelled yet (issue 24's end body)"
-
-
 def bmodes_beam(deck: BModesDeck, *, compat: bool = False) -> tuple[Beam, Ends, Scaling]:
     """A blade deck (beam_type 1) as a coupled pretwist beam, its ends and its SI scaling.
 
@@ -1362,10 +1359,10 @@ def bmodes_beam(deck: BModesDeck, *, compat: bool = False) -> tuple[Beam, Ends, 
     tip mass's centrifugal tension, the axial spin softening, the tension-centre term A e_t² κ²)
     stays in: ``compat`` changes how the deck is read, not the model.
 
-    Refused, each with the file and line: a tower deck; a tip mass whose c.m. lies off the tip's
-    axis (cm_loc, cm_axial as read) or that has products of inertia; an offset from the shear
-    centre longer than the span; a zero polar inertia; and whatever :class:`Beam` refuses (a coned
-    blade with an offset centre of mass, for now), named by the deck.
+    The tip mass is a rigid end body with its offsets and inertia tensor (:func:`_with_tip_body`).
+    Refused, each with the file and line: a tower deck; tip inertias and products that make no
+    inertia tensor; an offset from the shear centre longer than the span; a zero polar inertia;
+    and whatever :class:`Beam` refuses, named by the deck.
 
     Parameters
     ----------
@@ -1396,7 +1393,6 @@ def bmodes_beam(deck: BModesDeck, *, compat: bool = False) -> tuple[Beam, Ends, 
         raise InvalidInputError(
             _line(deck, "beam_type"), deck.beam_type, "beam_type: a blade deck (1); towers come with issue 24"
         )
-    _refuse_tip_body(deck, compat)
     table = deck.scaled_sections
     length = deck.length
     try:
@@ -1430,7 +1426,7 @@ def bmodes_beam(deck: BModesDeck, *, compat: bool = False) -> tuple[Beam, Ends, 
             torsion=law(scaling.rigidity_ratio(table.torsion_stiffness)),
             flap_inertia=flap_inertia, edge_inertia=edge_inertia,
             axial=law(table.axial_stiffness * length**2 / scaling.rigidity), inertial_twist=law(inertial),
-            # a zero offset is no offset: Beam refuses a coned blade only with an offset centre of mass
+            # a zero offset is no offset (BModes's energy refuses a coned blade with an offset centre of mass)
             cg_offset=law(cg / length) if np.any(cg) else None,
             tension_offset=law(tc / length) if np.any(tc) else None,
             bmodes=compat,  # BModes's energy too: no A e_t² κ², no axial spin softening, no tip-mass rotation
@@ -1439,7 +1435,7 @@ def bmodes_beam(deck: BModesDeck, *, compat: bool = False) -> tuple[Beam, Ends, 
         raise _named(exc, deck.sec_props_file) from None
     beam = beam.with_coupling(section).with_scaling(scaling)
     beam = _rotating(deck, beam, scaling, compat)
-    return _with_tip_mass(deck, beam, scaling), bmodes_ends(deck.hub_conn), scaling
+    return _with_tip_body(deck, beam, scaling, float(theta[-1]), compat), bmodes_ends(deck.hub_conn), scaling
 
 
 def bmodes_ends(hub_conn: int) -> Ends:
@@ -1483,25 +1479,6 @@ def _line(deck: BModesDeck, key: str) -> str:
 def _named(exc: InvalidInputError, where: str) -> InvalidInputError:
     """``exc`` of a law or a setting made from a deck, named by the file (and line) it came from."""
     return InvalidInputError(f"{where} ({exc.field})", exc.value, exc.allowed)
-
-
-def _refuse_tip_body(deck: BModesDeck, compat: bool) -> None:
-    """Refuse a tip mass whose centre of mass lies off the tip's axis, as read (labels: cm_loc and
-    cm_axial; BModes: the cm_axial line read into cm_loc), or that has products of inertia."""
-    tip, what = deck.tip_mass, dict(_TIP)
-    if compat:
-        transverse, _ = tip.bmodes_offsets(deck.beam_type, deck.sections.n_secs)
-        label = "cm_axial (read by BModes into cm_loc, the tip mass's transverse c.m. offset, m)"
-        offsets = [("cm_axial", transverse, label)]
-    else:
-        offsets = [("cm_loc", tip.cm_loc, what["cm_loc"]), ("cm_axial", tip.cm_axial, what["cm_axial"])]
-    products = [(key, getattr(tip, key), what[key]) for key in ("ixy", "izx", "iyz")]
-    for key, value, label in offsets + products:
-        if value != 0:
-            raise InvalidInputError(
-                _line(deck, key), value, f"{label}: 0; a tip mass off the tip's axis, or its products of inertia, "
-                f"are {_END_BODY}",
-            )  # fmt: skip
 
 
 def _offsets(deck: BModesDeck, table: SectionTable, compat: bool) -> tuple[FloatArray, FloatArray]:
@@ -1553,21 +1530,51 @@ def _rotating(deck: BModesDeck, beam: Beam, scaling: Scaling, compat: bool) -> B
         raise _named(exc, _line(deck, key)) from None
 
 
-def _with_tip_mass(deck: BModesDeck, beam: Beam, scaling: Scaling) -> Beam:
-    """The beam with the deck's tip mass and its rotary inertias (none when they are all 0)."""
+def _with_tip_body(deck: BModesDeck, beam: Beam, scaling: Scaling, tip_twist: float, compat: bool) -> Beam:
+    """The beam with the deck's tip mass as a rigid end body (none when the block is all 0).
+
+    As the labels say (``compat=False``): the centre of mass lies ``cm_axial`` beyond the tip
+    along the span and ``cm_loc`` along the tip section's y reference axis, the chord, which
+    turns with the tip's structural twist and the pitch (``tip_twist``, the angle of
+    :class:`CoupledSection`'s chord direction (cos θ, sin θ)); the inertias and products are
+    about the tip section's axes x_r (flapwise normal), y_r (chord), z_r (span), turned with
+    it.  With ``compat``, BModes v3.00's reading (``BldVib.f90``:679-724): the offset of
+    :meth:`TipMass.bmodes_offsets` along V and nothing along the span, in the blade's axes at
+    every twist.  Both take the products into pretwist's tensor as BModes's code maps them:
+    (J_xy, J_yz, J_zx) = (iyz_tip, −ixy_tip, izx_tip) in the beam's axes (x span, y lag, z
+    flap), before the turn to the tip section."""
     tip = deck.tip_mass
-    if not any((tip.tip_mass, tip.ixx, tip.iyy, tip.izz)):
+    values = (tip.tip_mass, tip.cm_loc, tip.cm_axial, tip.ixx, tip.iyy, tip.izz, tip.ixy, tip.izx, tip.iyz)
+    if not any(values):
         return beam
-    try:
-        beam = beam.with_end_mass(
-            "tip", mass=scaling.end_mass(tip.tip_mass), inertia_W=scaling.end_inertia(tip.iyy),
-            inertia_V=scaling.end_inertia(tip.ixx),
+    if compat:
+        transverse, axial = tip.bmodes_offsets(deck.beam_type, deck.sections.n_secs)
+        offset, angle = np.array([axial, transverse, 0.0]), 0.0
+    else:
+        offset, angle = np.array([tip.cm_axial, tip.cm_loc, 0.0]), tip_twist
+    # the tensor in the blade's axes at zero twist (x span, y lag, z flap), then turned about x
+    tensor = np.array([[tip.izz, -tip.iyz, -tip.izx], [-tip.iyz, tip.iyy, tip.ixy], [-tip.izx, tip.ixy, tip.ixx]])
+    if np.linalg.eigvalsh(tensor)[0] < -1e-12 * float(np.trace(tensor)):
+        raise InvalidInputError(
+            _line(deck, "ixy"), tip.ixy,
+            "ixy_tip, izx_tip, iyz_tip (the tip mass's products of inertia, kg m^2): with ixx_tip, iyy_tip and "
+            "izz_tip, an inertia tensor (positive semi-definite)",
         )  # fmt: skip
-        *others, added = beam.end_masses
-        torsion = replace(added, inertia_torsion=scaling.end_inertia(tip.izz))
+    c, s = math.cos(angle), math.sin(angle)
+    turn = np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+    tensor, offset = turn @ tensor @ turn.T, turn @ offset
+    j, length = scaling.end_inertia, scaling.length
+    try:
+        body = EndMass(
+            at=1.0, mass=scaling.end_mass(tip.tip_mass),
+            inertia_torsion=j(float(tensor[0, 0])), inertia_W=j(float(tensor[1, 1])), inertia_V=j(float(tensor[2, 2])),
+            offset=(float(offset[0]) / length, float(offset[1]) / length, float(offset[2]) / length),
+            products=(j(-float(tensor[0, 1])), j(-float(tensor[1, 2])), j(-float(tensor[2, 0]))),
+        )  # fmt: skip
     except InvalidInputError as exc:
-        raise _named(exc, _line(deck, "tip_mass")) from None
-    return replace(beam, end_masses=(*others, torsion))
+        key = {"ends.mass.offset": "cm_loc", "ends.mass.products": "ixy"}.get(exc.field, "tip_mass")
+        raise _named(exc, _line(deck, key)) from None
+    return replace(beam, end_masses=(*beam.end_masses, body))
 
 
 def _mass_times_ratio(xi: FloatArray, mass: FloatArray, ratio: FloatArray) -> Callable[[FloatArray], FloatArray]:

@@ -126,11 +126,13 @@ class Beam:
                     "(the chord, along which its offsets lie, is their axis)",
                 )  # fmt: skip
             rotation = self.rotation
-            if rotation is not None and rotation.precone != 0 and self.coupled.cg_offset is not None:
+            bmodes_offset = self.coupled.bmodes and self.coupled.cg_offset is not None
+            if rotation is not None and rotation.precone != 0 and bmodes_offset:
                 raise InvalidInputError(
                     "rotation.precone", rotation.precone,
-                    "0 for a blade whose centre of mass lies off its elastic axis: the centrifugal terms of "
-                    "a coned blade's offset centre of mass are not modelled yet (give precone 0, or no cg offset)",
+                    "0 for BModes's energy (CoupledSection.bmodes, --bmodes-compat) with an offset centre of "
+                    "mass: BModes has no precone in its stiffness and reads a deck's precone as 0 (pretwist's "
+                    "own model, bmodes=False, takes the coned blade's offset terms)",
                 )  # fmt: skip
         fixed = (self.Byy, self.Bzz, self.Byz)
         principal = (self.B1, self.B2, self.twist)

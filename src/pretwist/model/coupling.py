@@ -25,7 +25,10 @@ e_g (cos θ, sin θ) and its velocity is (V̇ − e_g sin θ Φ̇, Ẇ + e_g cos
 The bending rigidities are about the tension centre, so the full square of the axial strain
 at the elastic axis enters; rotating, the propeller moment η² cos²βp (I_e − I_f) cos 2θᵢ Φ², the
 centrifugal terms of the offset centre of mass and the axial spin softening join them
-(:class:`~pretwist.model.operator.CoupledCoefficients`).
+(:class:`~pretwist.model.operator.CoupledCoefficients`), and on a coned blade (precone βp ≠ 0)
+the further terms of its centrifugal potential: the offset centre of mass's with U, W and Φ²,
+the section's second moments against the slopes, and the cross term of −η² M (U cos βp − W sin βp)²
+(docs/theory_coupled.md, section 0, derives them).
 
 Examples
 --------

@@ -41,6 +41,7 @@ static solutions come from the general boundary-value path of
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
 from typing import NamedTuple
@@ -50,11 +51,11 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..errors import InvalidInputError
 from .beam import Beam
-from .ends import BOUNDARY_QUANTITIES, Ends, Plane, QuantityKind
+from .ends import QUANTITY_NAMES, Ends, Plane
 
 __all__ = [
-    "BeamOperator", "Coefficients", "CoupledCoefficients", "PointTerms", "mass_product", "stiffness_terms",
-    "mass_terms", "state_matrix", "shears",
+    "BeamOperator", "BodyCoupling", "Coefficients", "CoupledCoefficients", "PointTerms", "mass_product",
+    "stiffness_terms", "mass_terms", "state_matrix", "shears",
 ]  # fmt: skip
 
 FloatArray = NDArray[np.float64]
@@ -72,8 +73,15 @@ class CoupledCoefficients(NamedTuple):
     Each is an array over the stations.  ``c``, ``s`` are cos θ, sin θ of the structural twist;
     ``G``, ``A`` the torsional and axial rigidities (A = 0 without an axial field); ``J`` the polar
     inertia; ``Mcg`` = M e_g and ``Aet`` = A e_t the offsets' moments; ``propeller`` =
-    η² cos²βp (I_e − I_f) cos 2θᵢ; ``spin_cg`` = η² M e_g and ``radius`` = δ + ξ (the centrifugal
-    terms of the offset centre of mass); ``axial_softening`` = −η² M cos²βp.
+    η² cos²βp (I_e − I_f) cos 2θᵢ − η² sin βp r M e_g sin θ, the whole coefficient of Φ², with
+    r = δ + ξ cos βp the axis's distance from the rotation axis; ``spin_cg`` = η² M e_g and
+    ``radius`` = r cos βp (δ + ξ unconed: the centrifugal terms of the offset centre of mass);
+    ``axial_softening`` = −η² M cos²βp.  The coned blade's further terms (each 2·k·a·b in 2U,
+    zero at βp = 0; docs/theory_coupled.md, section 0): ``twist_axial`` = η² sin βp cos βp M e_g cos θ
+    on UΦ, ``twist_flap`` = −η² sin²βp M e_g cos θ on WΦ, ``axial_flap`` = η² sin βp cos βp M on
+    UW, and the section's second moments on the slopes, ``inertia_slope_V`` = η² sin βp cos βp I_zz on
+    V'Φ and ``inertia_slope_W`` = −η² sin βp cos βp I_yz on W'Φ (I_zz = I_e sin²θᵢ + I_f cos²θᵢ,
+    I_yz = (I_e − I_f) sin θᵢ cos θᵢ).
 
     Examples
     --------
@@ -96,6 +104,11 @@ class CoupledCoefficients(NamedTuple):
     spin_cg: FloatArray
     radius: FloatArray
     axial_softening: FloatArray
+    twist_axial: FloatArray
+    twist_flap: FloatArray
+    axial_flap: FloatArray
+    inertia_slope_V: FloatArray
+    inertia_slope_W: FloatArray
 
 
 class Coefficients(NamedTuple):
@@ -123,6 +136,15 @@ class Coefficients(NamedTuple):
     kV: FloatArray
     #: torsion, extension and offsets, for a coupled beam (None: bending only)
     coupled: CoupledCoefficients | None = None
+
+
+#: The end quantities of the end bodies' matrices (:attr:`BeamOperator.end_bodies`): the eight
+#: bending ones in the paper's order, then the twist and the axial motion at each end.
+END_QUANTITIES: tuple[str, ...] = (*QUANTITY_NAMES, "Phi(0)", "U(0)", "Phi(1)", "U(1)")
+
+#: Where an end's body quantities (W', W, V', V, Φ, U; :data:`BODY_QUANTITIES
+#: <pretwist.model.rotation.BODY_QUANTITIES>`) sit among :data:`END_QUANTITIES`, per end.
+_BODY_SLOTS: tuple[list[int], list[int]] = ([0, 1, 2, 3, 8, 9], [4, 5, 6, 7, 10, 11])
 
 
 @dataclass(frozen=True)
@@ -156,6 +178,8 @@ class BeamOperator:
             # centrifugal tension, and spin softening: −η² M V in plane, −η² M sin²βp W out of it
             eta2, sin2 = rotation.speed**2, math.sin(rotation.precone) ** 2
             tension = tension + self.centrifugal_tension(x)
+            if rotation.precone != 0 and self.beam.coupled is not None and self.beam.coupled.cg_offset is not None:
+                tension = tension + self._coned_offset_tension(x)
             kW, kV = k - eta2 * sin2 * section.M, k - eta2 * section.M
         coupled = self._coupled_at(x, section.M)
         byy, bzz, byz = section.Byy, section.Bzz, section.Byz
@@ -188,16 +212,53 @@ class BeamOperator:
         cos2 = 1.0 if rotation is None else math.cos(rotation.precone) ** 2
         delta = 0.0 if rotation is None else rotation.hub_radius
         difference = section.edge_inertia(x) - section.flap_inertia(x)
+        c, s = np.cos(theta), np.sin(theta)
+        e_g = section.offset("cg_offset", x)
+        propeller = eta2 * cos2 * difference * np.cos(2 * theta_i)
+        radius = delta + x
+        extensible = section.axial is not None and not section.bmodes
+        names = ("twist_axial", "twist_flap", "axial_flap", "inertia_slope_V", "inertia_slope_W")
+        cone = {name: zero for name in names}
+        if rotation is not None and rotation.precone != 0 and not section.bmodes:
+            # the coned blade (docs/theory_coupled.md, section 0): −½η² Σ m [(δ + cβ x − sβ z)² + y²]
+            # of the section's particles, (x, y, z) in the blade's frame, to second order; r = δ + ξ cβ
+            # is the axis's distance from the rotation axis, and r cβ the lever of the cg's W'Φ, V'Φ
+            cb, sb = math.cos(rotation.precone), math.sin(rotation.precone)
+            r = delta + x * cb
+            radius = r * cb
+            propeller = propeller - eta2 * sb * r * mass * e_g * s  # the twisted cg drops toward the axis
+            flap, edge, si, ci = section.flap_inertia(x), section.edge_inertia(x), np.sin(theta_i), np.cos(theta_i)
+            cone["twist_flap"] = -eta2 * sb**2 * mass * e_g * c  # (cβ U − sβ W) against the cg's −sβ e_g c Φ
+            cone["inertia_slope_V"] = eta2 * sb * cb * (edge * si**2 + flap * ci**2)  # I_zz V'Φ
+            cone["inertia_slope_W"] = -eta2 * sb * cb * (edge - flap) * si * ci  # −I_yz W'Φ
+            if extensible:
+                cone["twist_axial"] = eta2 * sb * cb * mass * e_g * c
+                cone["axial_flap"] = eta2 * sb * cb * mass  # −η² M (cβ U − sβ W)²'s cross term
         return CoupledCoefficients(
-            c=np.cos(theta), s=np.sin(theta), G=section.torsion(x), A=axial, J=section.polar_inertia(x),
-            Mcg=mass * section.offset("cg_offset", x), Aet=axial * section.offset("tension_offset", x),
-            propeller=eta2 * cos2 * difference * np.cos(2 * theta_i),
-            spin_cg=eta2 * mass * section.offset("cg_offset", x), radius=delta + x,
-            axial_softening=(-eta2 * cos2 * mass) if section.axial is not None and not section.bmodes else zero,
+            c=c, s=s, G=section.torsion(x), A=axial, J=section.polar_inertia(x),
+            Mcg=mass * e_g, Aet=axial * section.offset("tension_offset", x),
+            propeller=propeller, spin_cg=eta2 * mass * e_g, radius=radius,
+            axial_softening=(-eta2 * cos2 * mass) if extensible else zero, **cone,
         )  # fmt: skip
 
+    def _coned_offset_tension(self, x: FloatArray) -> FloatArray:
+        """ΔT(ξ) = −η² sin βp cos βp ∫ξ¹ M e_g sin θ ds: a coned blade's section particles sit at
+        r − sβ z from the rotation axis (z = e_g sin θ for the centre of mass), so the offset
+        centre of mass pulls on the span with less (βp e_g sin θ > 0) or more than M r cos βp.
+        Gauss–Legendre on the panels between the beam's breakpoints, as the tension's."""
+        rotation, section, twist = self.beam.rotation, self.beam.coupled, self.beam.twist
+        assert rotation is not None and section is not None and twist is not None
+        cb, sb = math.cos(rotation.precone), math.sin(rotation.precone)
+
+        def density(s: FloatArray) -> FloatArray:
+            return np.asarray(self.beam.M(s) * section.offset("cg_offset", s) * np.sin(twist(s)), dtype=float)
+
+        edges = np.array([0.0, *self.beam.breakpoints, 1.0])
+        return -(rotation.speed**2) * sb * cb * _outboard_integral(density, x, edges)
+
     def centrifugal_tension(self, xi: ArrayLike) -> FloatArray:
-        """T(ξ) = η² ∫ξ¹ M(s) (δ + s cos βp) cos βp ds + η² μ (δ + cos βp) cos βp (a tip mass μ).
+        """T(ξ) = η² ∫ξ¹ M(s) (δ + s cos βp) cos βp ds + the tip bodies' pull (μ η² (δ + cos βp) cos βp
+        for a point mass μ; :meth:`EndMass.axial_pull <pretwist.model.rotation.EndMass.axial_pull>`).
 
         Gauss–Legendre on [ξ, b] inside the panel of ξ (between the beam's breakpoints, where M
         is smooth) plus the panels' exact sums beyond it: rounding-level for smooth M."""
@@ -220,8 +281,8 @@ class BeamOperator:
         flat = x.ravel()
         j = np.clip(np.searchsorted(edges, flat, side="right") - 1, 0, edges.size - 2)
         # a tip mass pulls on the whole span (BModes leaves its rotation out: CoupledSection.bmodes)
-        tip = 0.0 if self._bmodes else sum(m.mass for m in self.beam.end_masses if m.at == 1)
-        out = integral(flat, edges[j + 1]) + beyond[j + 1] + tip * (delta + c) * c
+        pull = 0.0 if self._bmodes else sum(m.axial_pull(rotation) for m in self.beam.end_masses if m.at == 1)
+        out = integral(flat, edges[j + 1]) + beyond[j + 1] + pull
         return np.asarray(rotation.speed**2 * out.reshape(x.shape), dtype=float)
 
     @property
@@ -254,19 +315,33 @@ class BeamOperator:
             scale = min(scale, float((bmin / kmax) ** 0.25))
         return scale
 
-    def end_terms(self) -> tuple[FloatArray, FloatArray]:
-        """Point terms of the beam's end bodies on the boundary quantities i = 1..8: stiffness
-        (the spin softening of the end masses, −η² μ on V and −η² μ sin²βp on W) and mass (μ, j);
-        two arrays of shape (8,).  With the springs of some ends they make :meth:`point_terms`."""
-        mass = self.beam.end_mass_matrix()
-        stiffness = np.zeros(8)
-        rotation = self.beam.rotation
-        if rotation is not None and not rotation.is_zero and not self._bmodes:
-            eta2, sin2 = rotation.speed**2, math.sin(rotation.precone) ** 2
-            for q in BOUNDARY_QUANTITIES:
-                if q.kind is QuantityKind.TRANSLATION:  # the end mass spins: −η² μ in plane, −η² μ sin²βp out
-                    stiffness[q.index - 1] = -eta2 * (sin2 if q.plane is Plane.Z else 1.0) * mass[q.index - 1]
+    @cached_property
+    def end_bodies(self) -> tuple[FloatArray, FloatArray]:
+        """The end bodies' stiffness and mass on every end quantity: (K, M), each (12, 12), in
+        the order of :data:`END_QUANTITIES` (the eight bending ones i = 1..8, then Φ(0), U(0),
+        Φ(1), U(1)); each body's :meth:`EndMass.mass_matrix <pretwist.model.rotation.EndMass.mass_matrix>`
+        and, rotating, its :meth:`~pretwist.model.rotation.EndMass.centrifugal_stiffness`, on its
+        end's six.  BModes's energy (``CoupledSection.bmodes``) leaves the bodies' rotation out.
+        The rows of a field the beam lacks (Φ, U of a bending beam) are there and unused: the
+        field is held at zero."""
+        stiffness, mass = np.zeros((12, 12)), np.zeros((12, 12))
+        rotation = None if self._bmodes else self.beam.rotation
+        for body in self.beam.end_masses:
+            at = _BODY_SLOTS[int(body.at)]
+            mass[np.ix_(at, at)] += body.mass_matrix()
+            stiffness[np.ix_(at, at)] += body.centrifugal_stiffness(rotation)
+        stiffness.flags.writeable = False
+        mass.flags.writeable = False
         return stiffness, mass
+
+    def end_terms(self) -> tuple[FloatArray, FloatArray]:
+        """Point terms of the beam's end bodies on the boundary quantities i = 1..8: the diagonals
+        of :attr:`end_bodies` there (a point mass's spin softening −η² μ on V and −η² μ sin²βp
+        on W; its mass μ and rotary inertias j); two arrays of shape (8,).  With the springs of
+        some ends they make :meth:`point_terms`; the off-diagonal rest of the bodies is
+        :attr:`Structure.body_coupling <pretwist.model.structure.Structure.body_coupling>`."""
+        stiffness, mass = self.end_bodies
+        return np.diag(stiffness)[:8].copy(), np.diag(mass)[:8].copy()
 
     def point_terms(self, ends: Ends) -> PointTerms:
         """The boundary terms of this beam with ``ends``: Σ βᵢ qᵢ² with the end bodies (Eq. 44)."""
@@ -287,6 +362,35 @@ class BeamOperator:
     def rigid_count(self, ends: Ends) -> int:
         """How many rigid motions the beam has with ``ends`` (the leading zero-frequency modes)."""
         return sum(basis.shape[0] for basis in _rigid_motions(self.beam, ends).values())
+
+
+@dataclass(frozen=True)
+class BodyCoupling:
+    """The end bodies' off-diagonal stiffness and mass on a structure's end quantities
+    (:attr:`Structure.end_quantities`): 2U ⊃ qᵀ K q, 2T/λ ⊃ qᵀ M q beside the diagonal point
+    terms; rows and columns of held quantities are zero.
+
+    Examples
+    --------
+    >>> c = BodyCoupling(np.zeros((8, 8)), np.eye(8)[::-1])
+    >>> float(c.kinetic(np.ones((1, 8)), np.ones((1, 8)))[0, 0]), c.dynamic(2.0)[0, 7]
+    (8.0, np.float64(-2.0))
+    """
+
+    stiffness: FloatArray
+    mass: FloatArray
+
+    def dynamic(self, lam: float) -> FloatArray:
+        """K − λ M; (n, n)."""
+        return np.asarray(self.stiffness - lam * self.mass, dtype=float)
+
+    def strain(self, qa: FloatArray, qb: FloatArray) -> FloatArray:
+        """qa K qbᵀ of end quantities (n_a, n), (n_b, n); (n_a, n_b)."""
+        return np.asarray(qa @ self.stiffness @ qb.T, dtype=float)
+
+    def kinetic(self, qa: FloatArray, qb: FloatArray) -> FloatArray:
+        """qa M qbᵀ: the bodies' off-diagonal share of the mass product; (n_a, n_b)."""
+        return np.asarray(qa @ self.mass @ qb.T, dtype=float)
 
 
 @dataclass(frozen=True)
@@ -322,6 +426,9 @@ class PointTerms:
     stiffness: FloatArray
     mass: FloatArray
     held: NDArray[np.bool_]
+    #: the end bodies' off-diagonal terms on the same quantities (an offset centre, products of
+    #: inertia), or None (:attr:`Structure.body_coupling <pretwist.model.structure.Structure.body_coupling>`)
+    coupling: BodyCoupling | None = None
 
     @staticmethod
     def of(ends: Ends, stiffness: FloatArray, mass: FloatArray) -> PointTerms:
@@ -344,12 +451,18 @@ class PointTerms:
         return bool(np.any(self.mass))
 
     def strain(self, qa: FloatArray, qb: FloatArray) -> FloatArray:
-        """Σᵢ (βᵢ + kᵢ) qᵢ(a) qᵢ(b) of end quantities (n_a, 8), (n_b, 8); (n_a, n_b)."""
-        return np.asarray((qa * self.total_stiffness) @ qb.T, dtype=float)
+        """Σᵢ (βᵢ + kᵢ) qᵢ(a) qᵢ(b) (+ the bodies' Σᵢⱼ kᵢⱼ qᵢ(a) qⱼ(b)) of end quantities (n_a, n), (n_b, n)."""
+        out = (qa * self.total_stiffness) @ qb.T
+        if self.coupling is not None:
+            out = out + self.coupling.strain(qa, qb)
+        return np.asarray(out, dtype=float)
 
     def kinetic(self, qa: FloatArray, qb: FloatArray) -> FloatArray:
-        """Σᵢ mᵢ qᵢ(a) qᵢ(b): the end bodies' share of the mass product (Eq. 44); (n_a, n_b)."""
-        return np.asarray((qa * np.where(self.held, 0.0, self.mass)) @ qb.T, dtype=float)
+        """Σᵢ mᵢ qᵢ(a) qᵢ(b) (+ Σᵢⱼ mᵢⱼ qᵢ(a) qⱼ(b)): the end bodies' share of the mass product (Eq. 44)."""
+        out = (qa * np.where(self.held, 0.0, self.mass)) @ qb.T
+        if self.coupling is not None:
+            out = out + self.coupling.kinetic(qa, qb)
+        return np.asarray(out, dtype=float)
 
 
 def _without_offset_bending(
@@ -437,6 +550,22 @@ def _translations(basis: FloatArray) -> FloatArray:
     return np.zeros((0, 2))
 
 
+def _outboard_integral(f: Callable[[FloatArray], FloatArray], xi: FloatArray, edges: FloatArray) -> FloatArray:
+    """∫ξ¹ f(s) ds at every ``xi``, for f smooth between ``edges`` (0, the breakpoints, 1):
+    Gauss–Legendre on [ξ, b] inside the panel of ξ plus the panels' sums beyond it."""
+    x = np.asarray(xi, dtype=float)
+    t, w = np.polynomial.legendre.leggauss(_TENSION_POINTS)
+
+    def integral(a: FloatArray, b: FloatArray) -> FloatArray:
+        s = 0.5 * (a + b)[..., None] + 0.5 * (b - a)[..., None] * t
+        return np.asarray(0.5 * (b - a) * (f(s) @ w), dtype=float)
+
+    beyond = np.concatenate([np.cumsum(integral(edges[:-1], edges[1:])[::-1])[::-1], [0.0]])
+    flat = x.ravel()
+    j = np.clip(np.searchsorted(edges, flat, side="right") - 1, 0, edges.size - 2)
+    return np.asarray((integral(flat, edges[j + 1]) + beyond[j + 1]).reshape(x.shape), dtype=float)
+
+
 @lru_cache(maxsize=32)
 def _operator_of(beam: Beam) -> BeamOperator:
     return BeamOperator(beam)
@@ -499,6 +628,13 @@ def _coupled_stiffness_terms(k: CoupledCoefficients) -> list[tuple[FloatArray, s
         + η² cos²βp (I_e − I_f) cos 2θᵢ Φ²                      (the propeller moment)
         + 2 η² M e_g Φ [sin θ V + (δ + ξ)(cos θ W' − sin θ V')]   (the offset centre of mass)
         − η² cos²βp M U²                                         (axial spin softening)
+
+    and, coned (βp ≠ 0; r = δ + ξ cos βp, cβ, sβ = cos βp, sin βp; the cg's lever δ + ξ above
+    becomes r cβ)::
+
+        + 2 η² sβ cβ M U W                                    (−η² M (cβ U − sβ W)²'s cross term)
+        − η² sβ r M e_g sin θ Φ² + 2 η² sβ M e_g cos θ Φ (cβ U − sβ W)     (the offset cg)
+        + 2 η² sβ cβ Φ (I_zz V' − I_yz W')                    (the section's second moments)
     """
     terms: list[tuple[FloatArray, str, str]] = [(k.G, "P'", "P'")]
     if np.any(k.A != 0):
@@ -510,11 +646,17 @@ def _coupled_stiffness_terms(k: CoupledCoefficients) -> list[tuple[FloatArray, s
             terms += _symmetric(aet2 * k.c * k.s, "V''", "W''")
         if np.any(k.axial_softening != 0):
             terms.append((k.axial_softening, "U", "U"))
+        for coefficient, a, b in ((k.axial_flap, "U", "W"), (k.twist_axial, "U", "P")):  # coned
+            if np.any(coefficient != 0):
+                terms += _symmetric(coefficient, a, b)
     if np.any(k.propeller != 0):
         terms.append((k.propeller, "P", "P"))
     if np.any(k.spin_cg != 0):
         terms += _symmetric(k.spin_cg * k.s, "V", "P")
         terms += _symmetric(k.spin_cg * k.radius * k.c, "W'", "P") + _symmetric(-k.spin_cg * k.radius * k.s, "V'", "P")
+    for coefficient, a in ((k.twist_flap, "W"), (k.inertia_slope_V, "V'"), (k.inertia_slope_W, "W'")):  # coned
+        if np.any(coefficient != 0):
+            terms += _symmetric(coefficient, a, "P")
     return terms
 
 
@@ -612,17 +754,20 @@ def coupled_state_matrix(c: Coefficients) -> tuple[FloatArray, FloatArray]:
 
         W'' = Czz m̃w + Cyz m̃v,  V'' = Cyz m̃w + Cyy m̃v,   m̃ = (Mw + e_t s N, Mv + e_t c N)
         U'  = N / A + e_t (c V'' + s W'')
-        Mw' = Sw + T W' + gw Φ,       Sw' = λ (M W + M e_g c Φ) − kW W
+        Mw' = Sw + T W' + gw Φ,       Sw' = λ (M W + M e_g c Φ) − kW W − hw Φ − kuw U
         Mv' = Sv + T V' + gv Φ,       Sv' = λ (M V − M e_g s Φ) − kV V − hv Φ
-        Φ'  = Tφ / G,                 Tφ' = p Φ + hv V + gw W' + gv V' − λ (J Φ + M e_g (c W − s V))
-        N'  = ka U − λ M U
+        Φ'  = Tφ / G,                 Tφ' = p Φ + hv V + hw W + hu U + gw W' + gv V'
+                                            − λ (J Φ + M e_g (c W − s V))
+        N'  = ka U + kuw W + hu Φ − λ M U
 
     with the cg's centrifugal coefficients gw = η² M e_g (δ + ξ) c, gv = −η² M e_g (δ + ξ) s,
     hv = η² M e_g s, the propeller moment p and the axial spin softening ka
-    (:class:`CoupledCoefficients`).  The shears Sw = Mw' − T W' − gw Φ and Sv = Mv' − T V' − gv Φ,
-    the torque Tφ and N are the forces conjugate to W, V, Φ and U: the boundary terms of the
-    first variation are [Mw δW' − Sw δW + Mv δV' − Sv δV + Tφ δΦ + N δU] from 0 to 1, so a
-    twist or an axial end condition reads γ1 q ∓ γ2 (Tφ or N) = F̄ with the signs of a slope's
+    (:class:`CoupledCoefficients`); coned, the lever δ + ξ is ``radius`` = r cos βp, gw and gv
+    gain the second moments' ``inertia_slope_W`` and ``inertia_slope_V``, and hw = ``twist_flap``,
+    hu = ``twist_axial``, kuw = ``axial_flap`` (0 unconed).  The shears Sw = Mw' − T W' − gw Φ
+    and Sv = Mv' − T V' − gv Φ, the torque Tφ and N are the forces conjugate to W, V, Φ and U:
+    the boundary terms of the first variation are [Mw δW' − Sw δW + Mv δV' − Sv δV + Tφ δΦ + N δU]
+    from 0 to 1, so a twist or an axial end condition reads γ1 q ∓ γ2 (Tφ or N) = F̄ with the signs of a slope's
     (−Mw at ξ = 0, +Mw at ξ = 1).  The bending rows are :func:`state_matrix`'s when the
     section has no offsets.
 
@@ -652,6 +797,8 @@ def coupled_state_matrix(c: Coefficients) -> tuple[FloatArray, FloatArray]:
     shape = c.M.shape + (n, n)
     A0, A1 = np.zeros(shape), np.zeros(shape)
     gw, gv, hv = k.spin_cg * k.radius * k.c, -k.spin_cg * k.radius * k.s, k.spin_cg * k.s
+    if np.any(k.inertia_slope_W != 0) or np.any(k.inertia_slope_V != 0):  # coned: the second moments
+        gw, gv = gw + k.inertia_slope_W, gv + k.inertia_slope_V
     # bending: W'' = Czz m̃w + Cyz m̃v, V'' = Cyz m̃w + Cyy m̃v, with m̃ = (Mw + e_t s N, Mv + e_t c N)
     A0[..., 0, 1] = 1.0
     A0[..., 1, 2], A0[..., 1, 6] = c.Czz, c.Cyz
@@ -667,6 +814,8 @@ def coupled_state_matrix(c: Coefficients) -> tuple[FloatArray, FloatArray]:
     A0[..., 8, 9] = 1.0 / k.G
     A0[..., 9, 8], A0[..., 9, 4], A0[..., 9, 1], A0[..., 9, 5] = k.propeller, hv, gw, gv
     A1[..., 9, 8], A1[..., 9, 0], A1[..., 9, 4] = -k.J, -k.Mcg * k.c, k.Mcg * k.s
+    if np.any(k.twist_flap != 0):  # coned: Sw' −= hw Φ, Tφ' += hw W
+        A0[..., 3, 8], A0[..., 9, 0] = -k.twist_flap, k.twist_flap
     if n == 12:
         axial = np.where(k.A != 0, k.A, 1.0)
         e_t = k.Aet / axial
@@ -676,8 +825,11 @@ def coupled_state_matrix(c: Coefficients) -> tuple[FloatArray, FloatArray]:
         for col in (2, 6, 11):  # U' = N/A + e_t (s W'' + c V''), W'' and V'' from their rows
             A0[..., 10, col] = e_t * (k.s * A0[..., 1, col] + k.c * A0[..., 5, col])
         A0[..., 10, 11] += 1.0 / axial
-        A0[..., 11, 10] = k.axial_softening  # N' = ka U − λ M U
+        A0[..., 11, 10] = k.axial_softening  # N' = ka U + kuw W + hu Φ − λ M U
         A1[..., 11, 10] = -c.M
+        if np.any(k.axial_flap != 0) or np.any(k.twist_axial != 0):  # coned
+            A0[..., 3, 10], A0[..., 11, 0] = -k.axial_flap, k.axial_flap  # Sw' −= kuw U
+            A0[..., 9, 10], A0[..., 11, 8] = k.twist_axial, k.twist_axial  # Tφ' += hu U
     return A0, A1
 
 

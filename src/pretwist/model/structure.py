@@ -18,7 +18,6 @@ its guards and its solves, so none of them derives the ends' terms again.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -28,7 +27,7 @@ from numpy.typing import NDArray
 
 from .beam import Beam
 from .ends import BOUNDARY_QUANTITIES, Ends, Plane, QuantityKind
-from .operator import BeamOperator, PointTerms, stiffness_terms
+from .operator import BeamOperator, BodyCoupling, PointTerms, stiffness_terms
 
 __all__ = ["Structure"]
 
@@ -82,18 +81,24 @@ class Structure:
         """The conditions (5)–(12) at λ as rows on y(0) and y(1), with the end bodies on them.
 
         An end body's point stiffness kᵢ − λ mᵢ on quantity i joins that quantity's spring:
-        γᵢ₁ qᵢ + γᵢ₂ (kᵢ − λ mᵢ) qᵢ ∓ γᵢ₂ (force) = F̄ᵢ.  Returns ``(B0, B1)``, each (8, 8), as
+        γᵢ₁ qᵢ + γᵢ₂ Σⱼ (kᵢⱼ − λ mᵢⱼ) qⱼ ∓ γᵢ₂ (force) = F̄ᵢ, the sum over the quantities j that
+        the body couples with i (:attr:`body_coupling`).  Returns ``(B0, B1)``, each (8, 8), as
         :meth:`Ends.boundary_matrices` with those terms added.
         """
         b0, b1 = self.ends.boundary_matrices()
         terms = self.point_terms
-        point = terms.stiffness - lam * terms.mass
+        point = np.diag(terms.stiffness - lam * terms.mass)
+        coupling = self.body_coupling
+        if coupling is not None:
+            point = point + coupling.dynamic(lam)[:8, :8]
         if not np.any(point):
             return b0, b1
         b0, b1 = b0.copy(), b1.copy()
         g2 = self.ends.gamma2
         for q in BOUNDARY_QUANTITIES:
-            (b0, b1)[q.end][q.index - 1, q.state] += g2[q.index - 1] * point[q.index - 1]
+            for p in BOUNDARY_QUANTITIES:
+                if point[q.index - 1, p.index - 1] != 0:
+                    (b0, b1)[p.end][q.index - 1, p.state] += g2[q.index - 1] * point[q.index - 1, p.index - 1]
         return b0, b1
 
     def end_forces(
@@ -117,27 +122,48 @@ class Structure:
     @cached_property
     def extension_terms(self) -> PointTerms | None:
         """A coupled beam's point terms on (Φ(0), U(0), Φ(1), U(1)): the springs of
-        :attr:`Ends.torsion_springs` and :attr:`Ends.axial_springs`, and the end bodies' torsional
-        inertia and mass (their axial spin softening, −η² cos²βp μ, when rotating); None without
-        torsion."""
+        :attr:`Ends.torsion_springs` and :attr:`Ends.axial_springs`, and the diagonal of the end
+        bodies there (:attr:`BeamOperator.end_bodies`: their torsional inertia, with μ |r⊥|² of an
+        offset centre, and mass; rotating, their propeller moment and axial spin softening,
+        −η² cos²βp μ); None without torsion."""
         if not self.beam.is_coupled:
             return None
         (t0, t1), (a0, a1) = self.ends.torsion_springs, self.ends.axial_springs
         springs = np.array([t0, a0, t1, a1])
-        mass, stiffness = np.zeros(4), np.zeros(4)
-        rotation = self.beam.rotation
-        softening = 0.0 if rotation is None else rotation.speed**2 * math.cos(rotation.precone) ** 2
-        if self.beam.coupled is not None and self.beam.coupled.bmodes:
-            softening = 0.0  # BModes leaves the end bodies' rotation out
-        axial = self.beam.coupled is not None and self.beam.coupled.has_axial
-        for body in self.beam.end_masses:
-            k = 0 if body.at == 0 else 2
-            mass[k] += body.inertia_torsion
-            if axial:
-                mass[k + 1] += body.mass
-                stiffness[k + 1] -= softening * body.mass
+        body_stiffness, body_mass = self.operator.end_bodies
+        mass, stiffness = np.diag(body_mass)[8:].copy(), np.diag(body_stiffness)[8:].copy()
+        if self.beam.coupled is None or not self.beam.coupled.has_axial:
+            mass[[1, 3]], stiffness[[1, 3]] = 0.0, 0.0  # no axial field: U is held at zero
         held = np.isinf(springs)
         return PointTerms(np.where(held, 0.0, springs), stiffness, mass, held)
+
+    @cached_property
+    def end_quantities(self) -> NDArray[np.int_]:
+        """Which of :data:`END_QUANTITIES <pretwist.model.operator.END_QUANTITIES>` the beam has:
+        the eight bending ones, then Φ(0), Φ(1) for a coupled beam and U(0), U(1) with its axial
+        field, in that table's order (the order of the collocation engine's end quantities)."""
+        keep = list(range(8))
+        if self.beam.coupled is not None:
+            keep += [8, 9, 10, 11] if self.beam.coupled.has_axial else [8, 10]
+        return np.array(keep)
+
+    @cached_property
+    def body_coupling(self) -> BodyCoupling | None:
+        """The end bodies' off-diagonal terms on :attr:`end_quantities` (an offset centre of mass,
+        products of inertia, their centrifugal pendulum terms): what the diagonal point terms
+        (:attr:`point_terms`, :attr:`extension_terms`) leave out; None for point bodies."""
+        stiffness, mass = self.operator.end_bodies
+        keep = self.end_quantities
+        k, m = stiffness[np.ix_(keep, keep)].copy(), mass[np.ix_(keep, keep)].copy()
+        np.fill_diagonal(k, 0.0)
+        np.fill_diagonal(m, 0.0)
+        if not (np.any(k) or np.any(m)):
+            return None
+        extension = self.extension_terms
+        twist_axial = np.zeros(0, dtype=bool) if extension is None else extension.held[keep[8:] - 8]
+        held = np.concatenate([self.point_terms.held, twist_axial])
+        k[held, :], k[:, held], m[held, :], m[:, held] = 0.0, 0.0, 0.0, 0.0
+        return BodyCoupling(k, m)
 
     @cached_property
     def extension_rigid(self) -> tuple[bool, bool]:

@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property, lru_cache
 from typing import TYPE_CHECKING
 
@@ -322,11 +322,14 @@ def _coupled_bounds(beam: Beam) -> _CoupledBounds:
     hv = k.spin_cg * k.s
     potential[:, 0, 0], potential[:, 1, 1], potential[:, 2, 2] = c.kW, c.kV, k.propeller
     potential[:, 1, 2] = potential[:, 2, 1] = hv
+    potential[:, 0, 2] = potential[:, 2, 0] = k.twist_flap  # coned: the cg's W Φ (0 unconed)
     mass[:, 0, 0], mass[:, 1, 1], mass[:, 2, 2] = c.M, c.M, k.J
     mass[:, 0, 2] = mass[:, 2, 0] = k.Mcg * k.c
     mass[:, 1, 2] = mass[:, 2, 1] = -k.Mcg * k.s
     if axial:
         potential[:, 3, 3], mass[:, 3, 3] = k.axial_softening, c.M
+        potential[:, 0, 3] = potential[:, 3, 0] = k.axial_flap  # coned: U W and the cg's U Φ
+        potential[:, 2, 3] = potential[:, 3, 2] = k.twist_axial
     if np.any(np.linalg.eigvalsh(mass)[:, 0] <= 0):
         i = int(np.argmax(np.linalg.eigvalsh(mass)[:, 0] <= 0))
         raise InvalidInputError(
@@ -338,7 +341,10 @@ def _coupled_bounds(beam: Beam) -> _CoupledBounds:
     gmin = float(np.min(k.G))
     amin = float(np.min(k.A)) if axial else 0.0
     aet2 = float(np.max(k.Aet**2 / np.where(k.A != 0, k.A, 1.0))) if axial else 0.0
-    g2 = (k.spin_cg * k.radius) ** 2  # gw² + gv² = (η² M e_g (δ + ξ))² (c² + s²)
+    # gw² + gv²: the cg's slope terms η² M e_g r_c (c, −s) with the coned second moments'
+    gw = k.spin_cg * k.radius * k.c + k.inertia_slope_W
+    gv = -k.spin_cg * k.radius * k.s + k.inertia_slope_V
+    g2 = gw**2 + gv**2
     softest = [1.0]
     if np.any(k.propeller != 0):
         softest.append(float(np.sqrt(gmin / np.max(np.abs(k.propeller)))))
@@ -365,7 +371,8 @@ def coupled_clamped_bound(beam: Beam, h: float) -> float:
     so 2U ≥ ∫ qᵀ (D + K0(ξ)) q for q = (W, V, Φ, U), with D = diag(f bmin β1⁴/h⁴ (twice),
     Gmin π²/h², (1 − δ) Amin π²/h²), f = 1 less 1/4 for each of the two terms present, and K0(ξ)
     the pointwise potential (the springs and spin softening kW, kV, the propeller moment p less
-    4 h² (gw² + gv²)/(π² bmin), the axial softening and the cg's hv VΦ).  The kinetic energy is
+    4 h² (gw² + gv²)/(π² bmin), the axial softening, the cg's hv VΦ and, coned, the terms in WΦ,
+    UΦ and UW; gw, gv then hold the second moments' slope terms too).  The kinetic energy is
     ∫ qᵀ M(ξ) q with the section's mass matrix M(ξ) (M, with M e_g (c, −s) coupling W, V to Φ,
     and J).  Hence λcc ≥ min over ξ of the least eigenvalue of the pencil (D + K0(ξ), M(ξ)):
     the largest eigenvalue of M(ξ) in the norm of D + K0(ξ), inverted.  The laws are sampled on
@@ -422,7 +429,8 @@ def _coupled_panels(beam: Beam) -> tuple[float, ...]:
     def coefficients(x: FloatArray) -> FloatArray:
         k = BeamOperator.of(beam).at(x).coupled
         assert k is not None
-        return np.stack([1.0 / k.G, k.A, k.J, k.Mcg, k.Aet, k.propeller, k.spin_cg, k.c, k.s])
+        coned = (k.twist_axial, k.twist_flap, k.axial_flap, k.inertia_slope_V, k.inertia_slope_W)
+        return np.stack([1.0 / k.G, k.A, k.J, k.Mcg, k.Aet, k.propeller, k.spin_cg, k.radius, k.c, k.s, *coned])
 
     series = fit(coefficients, breakpoints=beam.breakpoints, tolerance=1e-13, max_points=33, max_panels=4096)
     return tuple(float(e) for e in series.edges)
@@ -495,17 +503,18 @@ def layout_of(beam: Beam) -> StateLayout:
 
 def end_terms(structure: Structure) -> PointTerms:
     """The point terms on every end quantity of :func:`layout_of`: the bending ones' (8) then,
-    for a coupled beam, those of :attr:`Structure.extension_terms` on Φ [and U] (read from the
-    structure each time: it keeps them)."""
+    for a coupled beam, those of :attr:`Structure.extension_terms` on Φ [and U], with the end
+    bodies' coupling among them all (read from the structure each time: it keeps them)."""
     bending = structure.point_terms
     extension = structure.extension_terms
     if extension is None:
-        return bending
+        return replace(bending, coupling=structure.body_coupling)
     assert structure.beam.coupled is not None
     pick = [0, 1, 2, 3] if structure.beam.coupled.has_axial else [0, 2]
     return PointTerms(
         *(np.concatenate([getattr(bending, name), getattr(extension, name)[pick]])
-          for name in ("springs", "stiffness", "mass", "held"))
+          for name in ("springs", "stiffness", "mass", "held")),
+        coupling=structure.body_coupling,
     )  # fmt: skip
 
 
@@ -513,7 +522,8 @@ def boundary_rows(structure: Structure, lam: float) -> tuple[FloatArray, FloatAr
     """The boundary conditions at λ as rows (n, n) on y(0) and y(1): those of
     :meth:`Structure.boundary_rows` for a bending beam; for a coupled beam those rows on the
     bending states and, for each Φ [and U] end quantity q with spring β and end-body terms
-    k − λm, the row γ1 q ± γ2 (Tφ or N) + γ2 (k − λm) q (γ1 = β/(1 + β), γ2 = 1/(1 + β))."""
+    k − λm, the row γ1 q ± γ2 (Tφ or N) + γ2 (k − λm) q (γ1 = β/(1 + β), γ2 = 1/(1 + β)), with
+    the end bodies' coupling γ2 Σⱼ (kᵢⱼ − λmᵢⱼ) qⱼ (:attr:`Structure.body_coupling`) in every row."""
     b0, b1 = structure.boundary_rows(lam)
     layout = layout_of(structure.beam)
     if layout.size == 8:
@@ -527,6 +537,14 @@ def boundary_rows(structure: Structure, lam: float) -> tuple[FloatArray, FloatAr
         g2 = 0.0 if held else 1.0 / (1.0 + terms.springs[i])
         rows[q.end, i, q.state] = g1 + g2 * (terms.stiffness[i] - lam * terms.mass[i])
         rows[q.end, i, q.conjugate] = q.sign * g2
+    coupling = structure.body_coupling
+    if coupling is not None:  # the bodies' terms between bending and Φ, U (those among bending are in b0, b1)
+        g2 = np.where(terms.held, 0.0, 1.0 / (1.0 + terms.springs))
+        dynamic = coupling.dynamic(lam)
+        for i, j in zip(*np.nonzero(dynamic), strict=True):
+            if i >= 8 or j >= 8:
+                q = layout.quantities[j]
+                rows[q.end, i, q.state] += g2[i] * dynamic[i, j]
     return rows[0], rows[1]
 
 

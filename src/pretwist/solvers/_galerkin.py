@@ -32,7 +32,7 @@ from numpy.typing import NDArray
 from ..model.beam import Beam
 from ..model.ends import BOUNDARY_QUANTITIES, Ends
 from ..model.operator import BeamOperator, Coefficients, CoupledCoefficients, PointTerms, mass_terms, stiffness_terms
-from ..model.structure import Structure
+from ..model.structure import BodyCoupling, Structure
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int_]
@@ -305,6 +305,10 @@ class SampledBeam:
     ends: Ends | None = None
     #: a coupled beam's point terms on (Φ(0), U(0), Φ(1), U(1)) (:attr:`Structure.extension_terms`)
     extension: PointTerms | None = None
+    #: the end bodies' off-diagonal terms (:attr:`Structure.body_coupling`) and the global dofs of
+    #: the end quantities they are on (:attr:`Structure.end_quantities`)
+    coupling: BodyCoupling | None = None
+    coupling_dofs: IntArray | None = None
 
     @classmethod
     def of(cls, structure: Structure, disc: Discretisation, *, relative: bool = False) -> SampledBeam:
@@ -375,7 +379,13 @@ class SampledBeam:
             )
         terms = structure.point_terms
         extension = structure.extension_terms
-        return cls(disc, tuple(groups), terms.stiffness, terms.mass, anchor, scale, structure.ends, extension)
+        coupling = structure.body_coupling
+        at = None
+        if coupling is not None:
+            at = np.concatenate([disc.boundary_dofs(), disc.extension_dofs()])[structure.end_quantities]
+        return cls(
+            disc, tuple(groups), terms.stiffness, terms.mass, anchor, scale, structure.ends, extension, coupling, at
+        )
 
     def point_terms(self) -> PointTerms:
         """The boundary terms of this model: its end bodies' terms with the springs of its ends."""
@@ -422,6 +432,12 @@ class SampledBeam:
             c = max(c, float(np.max(-self.extension.stiffness[moving] / self.extension.mass[moving], initial=0.0)))
         return c
 
+    def coupled_point_dofs(self) -> tuple[FloatArray, FloatArray, IntArray] | None:
+        """The end bodies' off-diagonal stiffness and mass with the global dofs they are on, or None."""
+        if self.coupling is None or self.coupling_dofs is None:
+            return None
+        return self.coupling.stiffness, self.coupling.mass, self.coupling_dofs
+
     def blended(self, other: SampledBeam, fraction: float) -> SampledBeam:
         """The sampling whose coefficients are (1 − f)·``self`` + f·``other`` on the same discretisation.
 
@@ -451,12 +467,19 @@ class SampledBeam:
                 stiffness=mix(extension.stiffness, other.extension.stiffness),
                 mass=mix(extension.mass, other.extension.mass),
             )
+        coupling = self.coupling if self.coupling is not None else other.coupling
+        if coupling is not None:  # a body's centrifugal terms vanish at rest: mix with zeros there
+            zero = np.zeros_like(coupling.stiffness)
+            a, b = (zero if c is None else c.stiffness for c in (self.coupling, other.coupling))
+            coupling = BodyCoupling(mix(a, b), coupling.mass)
         return replace(
             self,
             groups=groups,
             end_stiffness=mix(self.end_stiffness, other.end_stiffness),
             end_mass=mix(self.end_mass, other.end_mass),
             extension=extension,
+            coupling=coupling,
+            coupling_dofs=self.coupling_dofs if self.coupling_dofs is not None else other.coupling_dofs,
         )
 
 
@@ -687,8 +710,20 @@ def assemble(sampled: SampledBeam) -> tuple[Matrix, Matrix, IntArray]:
             (int(position[ext_dofs[i]]), float(ext_stiffness[i]), float(extension.mass[i]))
             for i in np.flatnonzero(~extension.held & (ext_dofs >= 0))
         ]
+    coupled = sampled.coupled_point_dofs()
+    if coupled is not None:  # and the end bodies' off-diagonal terms (offsets, products of inertia)
+        body_k, body_m, at_body = coupled
+        rows, cols = np.nonzero((body_k != 0) | (body_m != 0))
+        springs_off = [
+            (int(position[at_body[i]]), int(position[at_body[j]]), float(body_k[i, j]), float(body_m[i, j]))
+            for i, j in zip(rows, cols, strict=True)
+            if position[at_body[i]] >= 0 and position[at_body[j]] >= 0
+        ]
+    else:
+        springs_off = []
+    entries = [(at_spring, at_spring, beta, point_mass) for at_spring, beta, point_mass in springs] + springs_off
     if sparse:
-        return (*_banded_csc(blocks, springs, free.size), free)
+        return (*_banded_csc(blocks, entries, free.size), free)
     K = np.zeros((free.size, free.size))
     M = np.zeros((free.size, free.size))
     for _, at, block_k, block_m in blocks:
@@ -697,14 +732,16 @@ def assemble(sampled: SampledBeam) -> tuple[Matrix, Matrix, IntArray]:
         kept = (r >= 0) & (c >= 0)
         np.add.at(K, (r[kept], c[kept]), block_k[kept])
         np.add.at(M, (r[kept], c[kept]), block_m[kept])
-    for at_spring, beta, point_mass in springs:
-        K[at_spring, at_spring] += beta
-        M[at_spring, at_spring] += point_mass
+    for row, col, beta, point_mass in entries:
+        K[row, col] += beta
+        M[row, col] += point_mass
     return K, M, free
 
 
 def _banded_csc(
-    blocks: list[tuple[IntArray, IntArray, FloatArray, FloatArray]], springs: list[tuple[int, float, float]], size: int
+    blocks: list[tuple[IntArray, IntArray, FloatArray, FloatArray]],
+    springs: list[tuple[int, int, float, float]],
+    size: int,
 ) -> tuple[Matrix, Matrix]:
     """K and M as CSC matrices, summed into band storage first.
 
@@ -729,9 +766,9 @@ def _banded_csc(
         flat.append(np.where(valid, (r - c + width) * columns + c, size).ravel())
         k_values.append(block_k.ravel())
         m_values.append(block_m.ravel())
-    for at_spring, beta, point_mass in springs:
-        if at_spring >= 0:
-            flat.append(np.array([width * columns + at_spring]))
+    for row, col, beta, point_mass in springs:  # the point terms (row, column, k, m)
+        if row >= 0 and col >= 0:
+            flat.append(np.array([(row - col + width) * columns + col]))
             k_values.append(np.array([beta]))
             m_values.append(np.array([point_mass]))
     index = np.concatenate(flat)
@@ -789,4 +826,8 @@ def projected_matrices(sampled: SampledBeam, vectors: FloatArray) -> tuple[Float
         qe = np.where(at >= 0, vectors[:, np.maximum(at, 0)], 0.0)
         stiffness = stiffness + sampled.extension.strain(qe, qe)
         mass = mass + sampled.extension.kinetic(qe, qe)
+    if sampled.coupling is not None and sampled.coupling_dofs is not None:  # and the bodies' coupling
+        qc = vectors[:, sampled.coupling_dofs]
+        stiffness = stiffness + sampled.coupling.strain(qc, qc)
+        mass = mass + sampled.coupling.kinetic(qc, qc)
     return stiffness, mass

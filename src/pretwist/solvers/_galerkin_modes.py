@@ -400,7 +400,8 @@ def _refined_modes(
 
     Returns λ (count,) and coefficient rows in the numbering of ``disc`` (count, size).
     """
-    lam, vec = _eig(K, M, count, sigma, sampled.softening(), 3 if sampled.disc.twist else 0)
+    widen = 3 if sampled.disc.twist or sampled.coupling is not None else 0  # bounds of the diagonal terms only
+    lam, vec = _eig(K, M, count, sigma, sampled.softening(), widen)
     full = np.zeros((count, sampled.disc.size))
     full[:, free] = vec.T
     return _quadrature_refined(sampled, full, lam, sigma, n_rigid)

@@ -190,6 +190,8 @@ def _assembled(
         K[s, s] += k[e]
     dofs = _boundary_dofs(n_nodes, layout)
     K[dofs, dofs] += terms.dynamic(lam)
+    if terms.coupling is not None:  # the end bodies' offsets and products of inertia
+        K[np.ix_(dofs, dofs)] += terms.coupling.dynamic(lam)
     keep = np.ones(K.shape[0], dtype=bool)
     keep[dofs[terms.held]] = False
     return K[np.ix_(keep, keep)], keep
@@ -571,7 +573,10 @@ def _state_mass_product(a: FloatArray, b: FloatArray, weighted_mass: FloatArray,
         flat = y.reshape(y.shape[0], -1, 8)
         return flat[..., 0], flat[..., 4], _end_quantities(y)
 
-    return mass_product(fields(a), fields(b), weighted_mass, np.where(terms.held, 0.0, terms.mass))
+    out = mass_product(fields(a), fields(b), weighted_mass, np.where(terms.held, 0.0, terms.mass))
+    if terms.coupling is not None:  # the end bodies' off-diagonal mass
+        out = out + terms.coupling.kinetic(_end_quantities(a), _end_quantities(b))
+    return out
 
 
 def null_states(model: CollocationModel, structure: Structure, lam: float, multiplicity: int) -> FloatArray:
