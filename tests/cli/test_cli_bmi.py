@@ -109,7 +109,7 @@ def test_a_missing_deck_names_the_option(tmp_path: Path) -> None:
     assert_cli_rejects(["modes", "--bmi", str(tmp_path / "none.bmi")], "--bmi")
 
 
-# --- what the beam cannot be yet, and what it can ----------------------------------------------------------------------
+# --- what the beam cannot be yet, and what it can ------------------------------------------------------
 
 
 @pytest.mark.parametrize("command", ["modes", "campbell"])

@@ -70,9 +70,13 @@ def test_a_bad_coupled_law_is_refused_by_its_si_name(tmp_path, change, field):
     assert_cli_rejects(["modes", str(write(tmp_path, BLADE.replace(*change)))], field)
 
 
-def test_a_response_of_a_blade_that_twists_is_refused_by_name(tmp_path):
+def test_a_response_of_a_blade_that_twists_gives_its_twist(tmp_path, capsys):
+    """A flap load on the SI blade: the response runs and reports the twist beside W and V (its
+    values are checked against an independent FE in tests/responses/test_coupled_responses.py)."""
     text = BLADE + '[excitation]\nP = "100*sin(t)"\n'
-    assert_cli_rejects(["response", str(write(tmp_path, text)), "--tau", "0:1:0.5"], "beam.coupled")
+    assert main(["response", str(write(tmp_path, text)), "--tau", "0:1:0.5"]) == 0
+    out = capsys.readouterr().out
+    assert "Phi" in out and "rad" in out
 
 
 def test_tip_springs_and_a_tip_body_on_the_twist_and_the_stretch_at_their_closed_forms(tmp_path, capsys):

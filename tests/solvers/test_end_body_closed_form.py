@@ -118,11 +118,6 @@ def test_the_modes_are_orthonormal_in_the_bodys_full_kinetic_energy(case, method
     assert np.allclose(_kinetic_gram(modes, cloud), np.eye(6), rtol=0, atol=1e-8)
 
 
-@pytest.mark.xfail(
-    reason="Modes.norms() (ModalQuadrature) takes only the diagonal of an end body's mass matrix "
-    "(Beam.end_mass_matrix, EndMass.quantities): 0.78, 0.86, 1.10, ... for the full case",
-    strict=False,
-)
 def test_the_modal_norms_of_an_offset_body_are_one():
     coupled, cloud = CASES["full"]
     modes = natural_frequencies(pretwist_beam(coupled, cloud), CANTILEVER, 6)

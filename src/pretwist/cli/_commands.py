@@ -32,6 +32,7 @@ from ..responses.harmonic import frequency_response
 from ..responses.problems import ModalProblem
 from ..solvers.frequencies import MAX_MODES, Modes, natural_frequencies
 from ..solvers.identification import flap_fractions, mode_labels
+from ..solvers.modes import field_names
 from ..solvers.statics import shifting_functions, stiffness_matrix
 from ..units import Scaling
 
@@ -585,12 +586,13 @@ def run_response(args: argparse.Namespace) -> str:
     ).solve()
     w, v = result.displacements(xi)
     qw, qv = result.quasi_static(xi)
-    # an SI problem answers in seconds and metres
+    # an SI problem answers in seconds and metres (a coupled blade's twist Phi in radians)
     unit = 1.0 if scaling is None else scaling.length
+    extension = _extension_columns(result.field_names, *result.extension(xi), unit)
     if args.csv:
         from ..io.output import write_csv
 
-        columns = {"W": w * unit, "V": v * unit, "W_quasi_static": qw * unit, "V_quasi_static": qv * unit}
+        columns = {"W": w * unit, "V": v * unit, **extension, "W_quasi_static": qw * unit, "V_quasi_static": qv * unit}
         write_csv(args.csv, seconds, xi * unit, columns, names=("tau", "xi") if scaling is None else ("t_s", "x_m"))
     if args.plot:
         from ..report.plotting import plot_response
@@ -599,9 +601,22 @@ def run_response(args: argparse.Namespace) -> str:
     if args.json:
         payload = {**result.to_dict(xi), "damping": _damping_payload(problem.damping)}
         if scaling is not None:
-            payload.update({"t": seconds, "x": xi * unit, "W": w * unit, "V": v * unit, "units": "SI (s, m)"})
+            payload.update({"t": seconds, "x": xi * unit, "W": w * unit, "V": v * unit, **extension})
+            payload["units"] = "SI (s, m, rad)" if extension else "SI (s, m)"
         return to_json(payload)
     return result.to_table(xi, scaling=scaling, note=_damping_note(problem.damping))
+
+
+def _extension_columns(
+    fields: tuple[str, ...], phi: np.ndarray, u: np.ndarray, unit: float
+) -> dict[str, np.ndarray]:
+    """A coupled blade's twist Phi (radians) and axial U (in the length unit), when it has them."""
+    out: dict[str, np.ndarray] = {}
+    if "Phi" in fields:
+        out["Phi"] = np.asarray(phi, dtype=float)
+    if "U" in fields:
+        out["U"] = np.asarray(u, dtype=float) * unit
+    return out
 
 
 def _parse_tolerance(text: str, field: str = "--tolerance", solver: str | None = None) -> float:
@@ -649,30 +664,37 @@ def run_harmonic(args: argparse.Namespace) -> str:
         hertz = band
         if scaling is not None:  # an SI problem: --band is in Hz
             band = scaling.frequency(band)
-        w, v = frequency_response(
+        w, v, phi, u = frequency_response(
             problem.beam, ends, band, problem.harmonic, xi, damping=problem.damping, tolerance=tolerance, modes=modes,
-            **_eigen_options(args),  # type: ignore[arg-type]
+            extension=True, **_eigen_options(args),  # type: ignore[arg-type]
         )  # fmt: skip
+        fields = field_names(problem.beam)
+        extension = {name: f for name, f in (("Phi", phi), ("U", u * unit)) if name in fields}  # Phi in radians
         if args.plot:
             from ..report.plotting import plot_frf
 
             plot_frf(band, xi, w, v, args.plot, scaling=scaling)
         payload: dict[str, object] = {
             "omega": band, "xi": xi, "W": w.real * unit, "V": v.real * unit,
-            "damping": _damping_payload(problem.damping),
+            **{name: f.real for name, f in extension.items()}, "damping": _damping_payload(problem.damping),
         }  # fmt: skip
-        if np.any(w.imag) or np.any(v.imag):
+        if np.any(w.imag) or np.any(v.imag) or any(np.any(f.imag) for f in extension.values()):
             payload.update({"W_cos": w.imag * unit, "V_cos": v.imag * unit})
+            payload.update({f"{name}_cos": f.imag for name, f in extension.items()})
         if scaling is not None:
-            payload.update({"frequency_hz": hertz, "x": xi * unit, "units": "SI (Hz, m)"})
+            units = "SI (Hz, m, rad)" if extension else "SI (Hz, m)"
+            payload.update({"frequency_hz": hertz, "x": xi * unit, "units": units})
         if args.json:
             return to_json(payload)
         rows = [
-            [o, x * unit, unit * abs(w[i, j]), unit * abs(v[i, j])]
+            [o, x * unit, unit * abs(w[i, j]), unit * abs(v[i, j]), *(abs(f[i, j]) for f in extension.values())]
             for i, o in enumerate(hertz)
             for j, x in enumerate(xi)
         ]
-        header = ["omega", "xi", "|W|", "|V|"] if scaling is None else ["f (Hz)", "x (m)", "|W| (m)", "|V| (m)"]
+        si = ["|Phi| (rad)" if name == "Phi" else f"|{name}| (m)" for name in extension]
+        header = ["omega", "xi", "|W|", "|V|", *(f"|{name}|" for name in extension)]
+        if scaling is not None:
+            header = ["f (Hz)", "x (m)", "|W| (m)", "|V| (m)", *si]
         return _damping_note(problem.damping) + "\n\n" + format_table(header, rows)
     if args.plot:
         raise InvalidInputError("--plot", args.plot, "harmonic plots draw a frequency response: give --band too")
@@ -688,8 +710,15 @@ def run_harmonic(args: argparse.Namespace) -> str:
         payload = {**r.to_dict(xi), "damping": _damping_payload(problem.damping)}
         if scaling is not None:
             payload.update({"x": xi * unit, "W": w.real * unit, "V": v.real * unit, "units": "SI (m)"})
-            if np.any(w.imag) or np.any(v.imag):
+            if "W_cos" in payload:  # damped: the cosine parts too
                 payload.update({"W_cos": w.imag * unit, "V_cos": v.imag * unit})
+            if "U" in r.fields:  # a coupled blade's axial motion in metres (its twist Phi in radians)
+                u = r.extension(xi)[1]
+                payload.update({"U": u.real * unit, "units": "SI (m, rad)"})
+                if "U_cos" in payload:
+                    payload["U_cos"] = u.imag * unit
+            elif "Phi" in r.fields:
+                payload["units"] = "SI (m, rad)"
             payload["frequency_hz"] = float(scaling.hertz(omega))
         return to_json(payload)
     return r.to_table(xi, scaling=scaling, note=_damping_note(problem.damping))

@@ -16,6 +16,10 @@ Choices that cannot work are refused with the reason: a condition no chosen
 input can move (for example V at a station of an untwisted beam driven only by
 z-plane inputs), or a system so ill-conditioned that the inputs would be
 meaningless.  :func:`search_controls` ranks every admissible subset by effort.
+
+A coupled beam (twist and extension, :mod:`pretwist.model.coupling`) is controlled the same way,
+through its coupled harmonic responses: the conditions hold its W and V at the stations (its
+twist and axial motion are not held; :meth:`Control.extension` reports them).
 """
 
 from __future__ import annotations
@@ -87,26 +91,44 @@ class Control:
             w, v = w + value * dw, v + value * dv
         return np.asarray(w.real, dtype=float), np.asarray(v.real, dtype=float)
 
-    def to_table(self, xi: ArrayLike, omega: float) -> str:
-        """The inputs, their conditioning and the controlled Ŵ, V̂ at ``xi`` as text: what
-        ``pretwist control`` prints."""
-        x = np.atleast_1d(np.asarray(xi, dtype=float))
+    def extension(self, xi: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """A coupled beam's controlled twist Φ̂ and axial Û at ``xi`` (zeros for a field it does not
+        have): the same combination of the uncontrolled and unit responses as :meth:`amplitudes`."""
+        phi, u = self.uncontrolled.extension(xi)
+        for (_, value), response in zip(self.inputs.items(), self.influence, strict=True):
+            dphi, du = response.extension(xi)
+            phi, u = phi + value * dphi, u + value * du
+        return np.asarray(phi.real, dtype=float), np.asarray(u.real, dtype=float)
+
+    def _columns(self, x: FloatArray) -> dict[str, FloatArray]:
+        """The controlled fields at ``x`` by name: W, V, and a coupled beam's Phi (and U)."""
         w, v = self.amplitudes(x)
+        out = {"W": w, "V": v}
+        fields = self.uncontrolled.fields
+        if len(fields) > 2:
+            out["Phi"], out["U"] = self.extension(x)
+        return {name: out[name] for name in fields}
+
+    def to_table(self, xi: ArrayLike, omega: float) -> str:
+        """The inputs, their conditioning and the controlled Ŵ, V̂ (and a coupled beam's Φ̂, Û) at
+        ``xi`` as text: what ``pretwist control`` prints."""
+        x = np.atleast_1d(np.asarray(xi, dtype=float))
+        columns = self._columns(x)
         lines = [f"control at omega = {omega:g}: {self.kind}, condition number {self.condition_number:.4g}, "
                  f"residual {self.residual:.2g}"]  # fmt: skip
         lines += [f"  F^{i} = {value:.10g}" for i, value in self.inputs.items()]
-        lines += ["", format_table(["xi", "W", "V"], [[p, w[j], v[j]] for j, p in enumerate(x)])]
+        rows = [[p, *(f[j] for f in columns.values())] for j, p in enumerate(x)]
+        lines += ["", format_table(["xi", *columns], rows)]
         return "\n".join(lines)
 
     def to_dict(self, xi: ArrayLike) -> dict[str, object]:
         """The inputs, their conditioning and the controlled Ŵ, V̂ at ``xi``: what
         ``pretwist control --json`` prints."""
         x = np.atleast_1d(np.asarray(xi, dtype=float))
-        w, v = self.amplitudes(x)
         out: dict[str, object] = {
             "inputs": {str(i): value for i, value in self.inputs.items()},
             "condition_number": self.condition_number, "kind": self.kind, "residual": self.residual,
-            "xi": x, "W": w, "V": v,
+            "xi": x, **self._columns(x),
         }  # fmt: skip
         if self.kind == "minimum-norm":
             out["note"] = "more inputs than conditions: these are the minimum-norm inputs"

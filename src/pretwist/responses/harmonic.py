@@ -17,6 +17,14 @@ and W = Ŵ sin ϖτ, the paper's amplitude.
   with the number of modes raised until the last quarter's contribution is
   below the tolerance; vectorised over ϖ for frequency responses.  Takes
   modal damping ζₙ.
+
+A coupled beam (twist Φ and extension U with bending, :mod:`pretwist.model.coupling`) takes
+both methods through the same code: the direct method solves its 12-state equation
+(:func:`~pretwist.model.operator.coupled_state_matrix`) with homogeneous twist and axial
+conditions, the modal series uses its coupled modes with the full kinetic energy's mass
+product (:meth:`ModalQuadrature.mass_projection`), and the boundary field is the coupled static
+(or shifted) boundary-value solution.  The loads act on W and V; :meth:`HarmonicResponse.extension`
+gives Φ̂ and Û.
 """
 
 from __future__ import annotations
@@ -25,7 +33,7 @@ import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, NamedTuple
+from typing import TYPE_CHECKING, NamedTuple, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -35,13 +43,12 @@ from .._values import freeze_arrays
 from ..defaults import HARMONIC_TOLERANCE, MODE_TOLERANCE
 from ..errors import ConvergenceError, InvalidInputError, ResonanceError, check_tolerance
 from ..model.beam import Beam
-from ..model.coupling import require_bending_only
 from ..model.ends import Ends, end_quantities
 from ..model.excitation import HarmonicLoads
 from ..model.operator import STATE_INDEX
 from ..model.structure import Structure
 from ..solvers.frequencies import MAX_MODES, EigenSolver, Modes, natural_frequencies
-from ..solvers.modes import ModalQuadrature
+from ..solvers.modes import ModalQuadrature, extension_end_values, field_names, state_extension
 from ..solvers.statics import check_statically_determinate, shifting_functions
 from ..units import Scaling
 from .damping import FamilyDamping, is_damped, modal_damping
@@ -53,6 +60,14 @@ __all__ = ["HarmonicResponse", "harmonic_response", "frequency_response"]
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
+
+
+class _Fields(Protocol):
+    """What a harmonic solution evaluates: Ŵ, V̂ at stations, and a coupled beam's Φ̂, Û."""
+
+    def __call__(self, x: FloatArray) -> tuple[ArrayLike, ArrayLike]: ...
+
+    def extension(self, x: FloatArray) -> tuple[ArrayLike, ArrayLike]: ...
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -70,9 +85,12 @@ class HarmonicResponse:
     modes_used
         For the modal method, the number of modes (0 for the direct method).
     truncation_estimate
-        The estimated max-norm error of Ŵ, V̂: the modal series' truncation
-        estimate, or the direct method's discretisation estimate (the difference
-        between two collocation degrees on its final sub-elements).
+        The estimated max-norm error of Ŵ, V̂ (and of a coupled beam's Φ̂, Û): the modal
+        series' truncation estimate, or the direct method's discretisation estimate (the
+        difference between two collocation degrees on its final sub-elements).
+    fields
+        The displacement fields it has (:func:`field_names`): ("W", "V"), with "Phi" (and "U")
+        for a coupled beam.
 
     Examples
     --------
@@ -88,7 +106,8 @@ class HarmonicResponse:
     method: str
     modes_used: int
     truncation_estimate: float
-    _evaluate: Callable[[FloatArray], tuple[ArrayLike, ArrayLike]] = field(repr=False, compare=False)
+    fields: tuple[str, ...] = ("W", "V")
+    _evaluate: _Fields = field(repr=False, compare=False)
 
     def __post_init__(self) -> None:
         freeze_arrays(self)  # results are values: read-only arrays
@@ -101,30 +120,56 @@ class HarmonicResponse:
         w, v = self._evaluate(x)
         return np.asarray(w, dtype=complex), np.asarray(v, dtype=complex)
 
+    def extension(self, xi: ArrayLike) -> tuple[ComplexArray, ComplexArray]:
+        """Complex amplitudes Φ̂ (the twist) and Û (the axial motion) of a coupled beam at
+        ``xi``; zeros for a field the beam does not have.  Shapes (n_xi,)."""
+        x = np.atleast_1d(np.asarray(xi, dtype=float))
+        if x.ndim != 1 or not np.all(np.isfinite(x)) or np.any((x < 0) | (x > 1)):
+            raise InvalidInputError("xi", np.asarray(xi).tolist(), "stations must be finite and lie in [0, 1]")
+        phi, u = self._evaluate.extension(x)
+        return np.asarray(phi, dtype=complex), np.asarray(u, dtype=complex)
+
+    def _columns(self, x: FloatArray) -> dict[str, ComplexArray]:
+        """Every field of :attr:`fields` at ``x``, by name."""
+        w, v = self.amplitudes(x)
+        out = {"W": w, "V": v}
+        if len(self.fields) > 2:
+            phi, u = self.extension(x)
+            out.update({"Phi": phi, "U": u})
+        return {name: out[name] for name in self.fields}
+
     def to_table(self, xi: ArrayLike, *, scaling: Scaling | None = None, note: str = "") -> str:
         """Ŵ, V̂ at ``xi`` as text, in metres for an SI ``scaling``, under a line with ϖ, the
         method, the estimate and ``note`` (how it was damped): what ``pretwist harmonic`` prints."""
         x = np.atleast_1d(np.asarray(xi, dtype=float))
-        w, v = self.amplitudes(x)
+        columns = self._columns(x)
         unit = 1.0 if scaling is None else scaling.length
         head = (
             f"steady harmonic response at omega = {self.omega:g} ({self.method}, error estimate "
             f"{self.truncation_estimate:.2g}); W(tau) = W sin + W_cos cos; {note}"
         )
-        rows = [[p * unit, w[j].real * unit, v[j].real * unit] for j, p in enumerate(x)]
-        header = ["xi", "W", "V"] if scaling is None else ["x (m)", "W (m)", "V (m)"]
+        units = {name: 1.0 if name == "Phi" else unit for name in columns}  # the twist in radians
+        rows = [[p * unit, *(columns[name][j].real * units[name] for name in columns)] for j, p in enumerate(x)]
+        header = ["xi", *columns] if scaling is None else ["x (m)", *(_si_label(name) for name in columns)]
         return head + "\n\n" + format_table(header, rows)
 
     def to_dict(self, xi: ArrayLike) -> dict[str, object]:
         """Ŵ, V̂ at ``xi`` (the sine parts, and the cosine parts when damping makes them
         non-zero), the method and the estimate: what ``pretwist harmonic --json`` prints."""
         x = np.atleast_1d(np.asarray(xi, dtype=float))
-        w, v = self.amplitudes(x)
+        columns = self._columns(x)
+        w, v = columns["W"], columns["V"]
         out: dict[str, object] = {"omega": self.omega, "xi": x, "W": w.real, "V": v.real, "method": self.method,
                                   "error_estimate": self.truncation_estimate}  # fmt: skip
-        if np.any(w.imag) or np.any(v.imag):
-            out.update({"W_cos": w.imag, "V_cos": v.imag})
+        out.update({name: columns[name].real for name in self.fields[2:]})  # a coupled beam's Phi (and U)
+        if any(np.any(f.imag) for f in columns.values()):
+            out.update({f"{name}_cos": f.imag for name, f in columns.items()})
         return out
+
+
+def _si_label(name: str) -> str:
+    """A field's column heading in SI: the twist in radians, the rest in metres."""
+    return "Phi (rad)" if name == "Phi" else f"{name} (m)"
 
 
 def _check_omega(omega: float) -> float:
@@ -192,7 +237,8 @@ def harmonic_response(
     Returns
     -------
     HarmonicResponse
-        The amplitudes Ŵ, V̂ at any stations, with their error estimate.
+        The amplitudes Ŵ, V̂ at any stations (and a coupled beam's Φ̂, Û,
+        :meth:`HarmonicResponse.extension`), with their error estimate.
 
     Examples
     --------
@@ -203,7 +249,6 @@ def harmonic_response(
     >>> round(float(r.amplitudes([0.5])[0][0].real), 8)
     0.3125
     """
-    require_bending_only(beam, "a harmonic response")
     omega = _check_omega(omega)
     if method not in ("direct", "modal"):
         raise InvalidInputError("method", method, "'direct' or 'modal'")
@@ -233,16 +278,35 @@ def _direct(
 
     model = functools.cache(lambda: model_for(structure.beam, max(omega**2, 1.0)))
     amplification = _resonance_refusal(structure, omega, given, eigen, model)
-    evaluate, estimate = harmonic_state(structure, omega**2, boundary, loads, tolerance, model())
+    states, estimate = harmonic_state(structure, omega**2, boundary, loads, tolerance, model())
+    evaluate = _StateFields(states)
     # near a resonance the shooting system's round-off is amplified by the distance to it
     # (its condition grows like Λn²/|Λn² − ϖ²|): the estimate's round-off floor grows with it
-    w, v = evaluate(np.linspace(0.0, 1.0, 41))
+    check = np.linspace(0.0, 1.0, 41)
+    w, v = evaluate(check)
     peak = float(max(np.max(np.abs(w)), np.max(np.abs(v))))
+    if structure.beam.is_coupled:  # the twist and the axial motion share the estimate
+        peak = max(peak, *(float(np.max(np.abs(f))) for f in evaluate.extension(check)))
     estimate = estimate + _ROUNDOFF_FLOOR * (amplification - 1.0) * peak
     return HarmonicResponse(
         omega=omega, boundary=boundary, method="direct", modes_used=0, truncation_estimate=estimate,
-        _evaluate=evaluate,
+        fields=field_names(structure.beam), _evaluate=evaluate,
     )  # fmt: skip
+
+
+@dataclass(frozen=True)
+class _StateFields:
+    """A solution's states ξ ↦ (n, n_xi) of the strong form (:func:`~pretwist.solvers._collocation.harmonic_state`)
+    read as fields: Ŵ (row 0), V̂ (row 4) and a coupled beam's Φ̂, Û (rows 8, 10)."""
+
+    states: Callable[[FloatArray], FloatArray]
+
+    def __call__(self, x: FloatArray) -> tuple[FloatArray, FloatArray]:
+        y = self.states(x)
+        return y[0], y[4]
+
+    def extension(self, x: FloatArray) -> tuple[FloatArray, FloatArray]:
+        return state_extension(self.states(x))
 
 
 @dataclass(frozen=True)
@@ -282,7 +346,7 @@ def _resonance_refusal(
     Wittrick–Williams count on the direct solve's ``model`` says whether they can be reached.
     """
     if omega == 0.0:
-        if structure.rigid_count > 0:
+        if _rigid_count(structure) > 0:
             raise ResonanceError(
                 "omega = 0 with ends that allow rigid-body motion (Lambda = 0): a static load has no "
                 "steady solution; restrain the beam or give omega > 0"
@@ -333,10 +397,13 @@ def frequency_response(
     modes: int | Modes | None = None,
     eigensolver: str | EigenSolver = "galerkin",
     mode_tolerance: float = MODE_TOLERANCE,
-) -> tuple[ComplexArray, ComplexArray]:
+    extension: bool = False,
+) -> tuple[ComplexArray, ...]:
     """Complex amplitudes Ŵ, V̂ over a band of ϖ by the modal series: (n_omega, n_xi) each.
 
     Undamped sweeps stay finite off the resonances; a grid point on a resonance raises.
+    With ``extension=True`` a coupled beam's twist Φ̂ and axial Û follow (zeros for a field
+    the beam does not have): (Ŵ, V̂, Φ̂, Û).
 
     Parameters
     ----------
@@ -348,10 +415,12 @@ def frequency_response(
         Stations in [0, 1].
     damping, tolerance, modes, eigensolver, mode_tolerance
         As in :func:`harmonic_response` (modal series).
+    extension
+        Also return Φ̂ and Û.
 
     Returns
     -------
-    (W, V)
+    (W, V) or (W, V, Phi, U)
         Complex amplitudes, each (n_omega, n_xi).
 
     Examples
@@ -363,7 +432,6 @@ def frequency_response(
     >>> w.shape, round(float(w[0, 0].real), 8)
     ((2, 1), 0.33333333)
     """
-    require_bending_only(beam, "a frequency response")
     w = np.atleast_1d(np.asarray(omegas, dtype=float))
     if w.ndim != 1 or w.size == 0 or not np.all(np.isfinite(w)) or np.any(w < 0):
         raise InvalidInputError("omega", w.tolist()[:8], "finite excitation frequencies >= 0")
@@ -379,16 +447,23 @@ def frequency_response(
     # the shapes once, for every frequency: (n_omega, n_modes) @ (n_modes, n_xi)
     first = responses[0]._evaluate
     assert isinstance(first, ModalEvaluator)
-    shape_w, shape_v = first.modes.displacements(x)
     modal = np.array([r._evaluate.modal for r in responses if isinstance(r._evaluate, ModalEvaluator)])
-    W, V = modal @ shape_w, modal @ shape_v
-    if first.static is not None:
-        sw, sv = first.static(x)
-        W, V = W + sw[None, :], V + sv[None, :]
-    if first.boundary_field is not None:
-        bw, bv = first.boundary_field.displacements(x)
-        W, V = W + bw[None, :], V + bv[None, :]
-    return np.asarray(W, dtype=complex), np.asarray(V, dtype=complex)
+    fields = [modal @ shape for shape in _shape_fields(first.modes, x, extension)]
+    for part in (first.static, first.boundary_field):  # the exact parts, in the evaluator's order
+        if part is not None:
+            fields = [f + e[None, :] for f, e in zip(fields, _state_fields(part.states(x), extension), strict=True)]
+    return tuple(np.asarray(f, dtype=complex) for f in fields)
+
+
+def _shape_fields(modes: Modes, x: FloatArray, extension: bool) -> list[FloatArray]:
+    """The modes' Ŵn, V̂n (and, with ``extension``, Φ̂n, Ûn) at ``x``; (n_modes, n_x) each."""
+    w, v = modes.displacements(x)
+    return [w, v, *modes.extension(x)] if extension else [w, v]
+
+
+def _state_fields(states: FloatArray, extension: bool) -> list[FloatArray]:
+    """W, V (and, with ``extension``, Φ, U) of states (n, n_x) of the strong form."""
+    return [states[0], states[4], *state_extension(states)] if extension else [states[0], states[4]]
 
 
 def _modal(
@@ -403,13 +478,14 @@ def _modal(
 ) -> list[HarmonicResponse]:
     count = _series_count(structure, omegas, fixed)
     check = np.linspace(0.0, 1.0, 41)
+    coupled = structure.beam.is_coupled  # its twist and axial motion share the estimates
     exact: _ExactParts | None = None
     modes: Modes | None = None
     while True:
         modes = fixed if isinstance(fixed, Modes) else eigen.modes(structure, count, modes)
         if exact is None:  # the exact parts, once, at the shift the first modes call for
             exact = _ExactParts.solve(structure, modes, omegas, loads, boundary, tolerance, check)
-        shift2, static, field, static_w, field_w = exact
+        shift2, static, field, static_check, field_check = exact
         zeta = modal_damping(damping, modes)
         for omega in omegas:
             _resonance_check(modes, float(omega), zeta)
@@ -425,7 +501,7 @@ def _modal(
             loads_part = loads_part - force[None, :] / (lam[None, :] ** 2 + shift2)  # the series the rest
         # u = w − field obeys (K − ϖ²M)u = (ϖ² + σ²) M field: at σ = 0, Eq. (61)'s ϖ² aₙᵢ F̂ᵢ
         modal = loads_part + (omegas[:, None] ** 2 + shift2) * a[None, :] / denominator
-        cw, cv = modes.displacements(check)
+        shapes = _shape_fields(modes, check, coupled)  # W, V (and Φ, U) of the modes on the check grid
         # each Λn's own error δΛn moves its term by |∂term/∂Λn| δΛn (Eqs. 61-63 differentiated):
         # near a resonance, where 1/(Λn² − ϖ²) is steep, this is what the answer is uncertain by
         slope = -(force[None, :] + (omegas[:, None] ** 2 + shift2) * a[None, :]) * (
@@ -433,15 +509,16 @@ def _modal(
         ) / denominator**2
         if static is not None:
             slope = slope + 2 * force[None, :] * lam[None, :] / (lam[None, :] ** 2 + shift2) ** 2
-        shape_peak = np.maximum(np.max(np.abs(cw), axis=1), np.max(np.abs(cv), axis=1))
+        shape_peak = np.max([np.max(np.abs(f), axis=1) for f in shapes], axis=0)
         eigen_error = np.abs(slope) * modes.error_estimate[None, :] @ shape_peak
         # twice the last quarter's contribution: for terms decaying like n⁻⁴ (a point load) the
         # remainder of the series is about 2.3 times the last quarter's share
         quarter = max(2, count // 4)
-        tail = 2 * np.max(np.abs(modal[:, -quarter:] @ cw[-quarter:]), axis=1)
-        tail = np.maximum(tail, 2 * np.max(np.abs(modal[:, -quarter:] @ cv[-quarter:]), axis=1))
-        total = np.abs(modal @ cw + static_w + field_w)
-        scale = float(np.max(total)) if total.size else 0.0
+        tail = np.max([2 * np.max(np.abs(modal[:, -quarter:] @ f[-quarter:]), axis=1) for f in shapes], axis=0)
+        # the scale: |W| for a bending beam (as always), every field for a coupled one
+        scaled = range(len(shapes)) if coupled else range(1)
+        peak = np.max([np.abs(modal @ shapes[k] + static_check[k] + field_check[k]) for k in scaled], axis=0)
+        scale = float(np.max(peak)) if peak.size else 0.0
         if fixed is not None or np.all(tail <= tolerance * max(scale, np.finfo(float).tiny)):
             break
         if count >= MAX_MODES:
@@ -452,8 +529,7 @@ def _modal(
     # the projections f̂ₙ, aₙᵢ are Gauss sums (split at the breakpoints) of shapes accurate to
     # ~1e-13, which a stiff, twisted beam amplifies: the reported estimate has a floor of 1e-10
     # of the peak (see benchmarks/DESIGN_MEASUREMENTS.md)
-    peak = np.abs(modal @ cw + static_w + field_w)
-    floor = PROJECTION_FLOOR * np.max(peak, axis=1) + (static[1] if static is not None else 0.0)
+    floor = PROJECTION_FLOOR * np.max(peak, axis=1) + (static.estimate if static is not None else 0.0)
     floor = floor + (field.estimate if field is not None else 0.0)
     responses = []
     for k, omega in enumerate(omegas):
@@ -464,7 +540,8 @@ def _modal(
                 method="modal",
                 modes_used=count,
                 truncation_estimate=float(tail[k] + floor[k] + eigen_error[k]),
-                _evaluate=ModalEvaluator(modes, modal[k], field, None if static is None else static[0]),
+                fields=field_names(structure.beam),
+                _evaluate=ModalEvaluator(modes, modal[k], field, static),
             )  # fmt: skip
         )
     return responses
@@ -502,13 +579,14 @@ def _modal_force(modes: Modes, loads: HarmonicLoads, quadrature: ModalQuadrature
 
 class _ExactParts(NamedTuple):
     """The parts of the steady response solved exactly beside the series: the loads' static (or
-    shifted) response and the boundary inputs' field, at the shift σ², with their W on ``check``."""
+    shifted) response and the boundary inputs' field, at the shift σ², with their fields on
+    ``check`` (W, V, and a coupled beam's Φ, U; (fields, n_check) each)."""
 
     shift2: float
-    static: tuple[Callable[[FloatArray], tuple[FloatArray, FloatArray]], float] | None
+    static: _BoundaryField | None
     field: _BoundaryField | None
-    static_w: FloatArray
-    field_w: FloatArray
+    static_check: FloatArray
+    field_check: FloatArray
 
     @classmethod
     def solve(
@@ -517,14 +595,15 @@ class _ExactParts(NamedTuple):
     ) -> _ExactParts:  # fmt: skip
         shift2 = _acceleration_shift(structure, modes, float(np.max(omegas)))
         static, field = None, None
-        static_w, field_w = np.zeros(check.size), np.zeros(check.size)
+        coupled = structure.beam.is_coupled
+        static_check = field_check = np.zeros((4 if coupled else 2, check.size))
         if loads.has_distributed or loads.points:
             static = _static_load_response(structure, loads, tolerance, shift2)
-            static_w = static[0](check)[0]
+            static_check = np.array(_state_fields(static.states(check), coupled))
         if np.any(boundary != 0):
             field = _BoundaryField.solve(structure, boundary, shift2, tolerance)
-            field_w = field.displacements(check)[0]
-        return cls(shift2, static, field, static_w, field_w)
+            field_check = np.array(_state_fields(field.states(check), coupled))
+        return cls(shift2, static, field, static_check, field_check)
 
 
 def _acceleration_shift(structure: Structure, modes: Modes, omega: float) -> float:
@@ -534,9 +613,17 @@ def _acceleration_shift(structure: Structure, modes: Modes, omega: float) -> flo
     series must cancel.  The static form loses about (ϖ/Λ1)² of its digits that way: it is kept
     while that is below :data:`_STATIC_LOSS` (1e3, three of the static solution's ~15 digits)."""
     elastic = modes.frequencies[modes.frequencies > 0]
-    if not structure.rigid_count and elastic.size and omega**2 <= _STATIC_LOSS * float(elastic[0]) ** 2:
+    if not _rigid_count(structure) and elastic.size and omega**2 <= _STATIC_LOSS * float(elastic[0]) ** 2:
         return 0.0
     return max(omega**2, 1.0)
+
+
+def _rigid_count(structure: Structure) -> int:
+    """The rigid motions of the structure: those of bending and a coupled beam's rigid twist and
+    axial motion (:func:`pretwist.solvers.transfer.rigid_count`)."""
+    from ..solvers.transfer import rigid_count
+
+    return rigid_count(structure)
 
 
 #: The most digits (as a factor) the static mode-acceleration form may lose to cancellation.
@@ -545,10 +632,10 @@ _STATIC_LOSS = 1e3
 
 def _static_load_response(
     structure: Structure, loads: HarmonicLoads, tolerance: float, shift2: float = 0.0
-) -> tuple[Callable[[FloatArray], tuple[FloatArray, FloatArray]], float]:
+) -> _BoundaryField:
     """The response to the loads' amplitudes P̂, Q̂ and point loads at λ = −σ² (σ² = ``shift2``;
     0 is the static deflection), with its error estimate, for the mode-acceleration form of
-    the series.
+    the series: its states ξ ↦ (n, n_xi) (a coupled beam's with Φ and U).
 
     With it the series' load terms are f̂ₙ [1/(Λn² − ϖ² + 2iζΛnϖ) − 1/(Λn² + σ²)], which fall
     like (ϖ² + σ²)/Λn⁴ times the plain ones: a point load's plain series converges too slowly to
@@ -560,21 +647,22 @@ def _static_load_response(
     """
     from ..solvers._collocation import harmonic_state
 
-    return harmonic_state(structure, -shift2, np.zeros(8), loads, 1e-2 * tolerance)
+    return _BoundaryField(*harmonic_state(structure, -shift2, np.zeros(8), loads, 1e-2 * tolerance))
 
 
 @dataclass(frozen=True)
 class _BoundaryField:
-    """The exact part of the boundary inputs: the field with boundary values F̂ solving the
-    state equation at λ = −σ² (σ² = 0: Σᵢ gᵢ F̂ᵢ, the shifting functions, Eqs. 16–25), its
-    states ξ ↦ (8, n) (W, W', Mw, Sw, V, V', Mv, Sv) and its error estimate."""
+    """A field solved exactly beside the series, as states ξ ↦ (n, n_xi) of the strong form
+    (W, W', Mw, Sw, V, V', Mv, Sv, and a coupled beam's Φ, Tφ, U, N) with its error estimate:
+    the boundary inputs' part, with boundary values F̂ solving the state equation at λ = −σ²
+    (σ² = 0: Σᵢ gᵢ F̂ᵢ, the shifting functions, Eqs. 16–25), or the loads' static response."""
 
     states: Callable[[FloatArray], FloatArray]
     estimate: float
 
     @classmethod
     def solve(cls, structure: Structure, boundary: FloatArray, shift2: float, tolerance: float) -> _BoundaryField:
-        if shift2 == 0.0:  # the shifting functions themselves (closed forms where they exist)
+        if shift2 == 0.0 and not structure.beam.is_coupled:  # the shifting functions (closed forms where they exist)
             shifting = shifting_functions(structure.beam, structure.ends)
 
             def states(x: FloatArray) -> FloatArray:
@@ -585,6 +673,7 @@ class _BoundaryField:
                 return out
 
             return cls(states, float(shifting.error_estimate) * float(np.max(np.abs(boundary))))
+        # a coupled beam's static field (σ = 0) and every shifted one: the boundary-value path
         from ..solvers._collocation import boundary_states
 
         evaluate, estimate = boundary_states(structure, -shift2, boundary, 1e-2 * tolerance)
@@ -594,27 +683,48 @@ class _BoundaryField:
         y = self.states(np.asarray(x, dtype=float))
         return y[0], y[4]
 
+    def extension(self, x: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Φ and U of the field (zeros for a bending beam)."""
+        return state_extension(self.states(np.asarray(x, dtype=float)))
+
     def projection(self, quadrature: ModalQuadrature) -> FloatArray:
-        """Σᵢ aₙᵢ F̂ᵢ: the field's mass product with each mode, end masses included, (n_modes,)."""
+        """Σᵢ aₙᵢ F̂ᵢ: the field's mass product with each mode, end masses included (for a coupled
+        beam the full kinetic energy's, with the field's twist and axial motion), (n_modes,)."""
         y = self.states(quadrature.points)
         e = self.states(np.array([0.0, 1.0]))
-        return np.asarray(quadrature.mass_projection(y[0], y[4], end_quantities(e[:, 0], e[:, 1])))
+        phi, u = state_extension(y)
+        at_ends = extension_end_values(*state_extension(e))
+        bending_ends = end_quantities(e[:, 0], e[:, 1])
+        return np.asarray(quadrature.mass_projection(y[0], y[4], bending_ends, phi=phi, u=u, extension_ends=at_ends))
 
 
 @dataclass(frozen=True)
 class ModalEvaluator:
+    """The modal series' solution at one ϖ: Σₙ (modal)ₙ (Ŵn, V̂n, Φ̂n, Ûn) plus the exact parts
+    (the boundary field and the loads' static response of the mode-acceleration form)."""
+
     modes: Modes
     modal: ComplexArray
     boundary_field: _BoundaryField | None
-    static: Callable[[FloatArray], tuple[FloatArray, FloatArray]] | None = None
+    static: _BoundaryField | None = None
 
     def __call__(self, x: FloatArray) -> tuple[ComplexArray, ComplexArray]:
         w, v = self.modes.displacements(x)
         W, V = self.modal @ w, self.modal @ v
         if self.static is not None:
-            sw, sv = self.static(x)
+            sw, sv = self.static.displacements(x)
             W, V = W + sw, V + sv
         if self.boundary_field is not None:
             bw, bv = self.boundary_field.displacements(x)
             W, V = W + bw, V + bv
         return W, V
+
+    def extension(self, x: FloatArray) -> tuple[ComplexArray, ComplexArray]:
+        """Φ̂ and Û of a coupled beam (zeros for a bending beam)."""
+        phi, u = self.modes.extension(x)
+        P, U = self.modal @ phi, self.modal @ u
+        for part in (self.static, self.boundary_field):
+            if part is not None:
+                dp, du = part.extension(x)
+                P, U = P + dp, U + du
+        return P, U

@@ -24,6 +24,13 @@ whose first sum, the quasi-static part, is kept apart in the result.  Dropping
 the shifting functions leaves W ≈ Σₙ Uₙ Ŵₙ, the plain modal expansion, which
 converges far more slowly; :attr:`Transient.plain_modal` exposes it for
 comparison.  Sampled inputs are never differentiated.
+
+A coupled beam (twist Φ and extension U with bending, :mod:`pretwist.model.coupling`) takes the
+same steps: its shifting functions solve the coupled static problem (with Φ and U,
+:meth:`~pretwist.solvers.statics.GeneralShiftingFunctions.extension`), its modes are the
+coupled ones, and every projection aₙᵢ, Uₙ(0) is the full kinetic energy's mass product
+(:meth:`~pretwist.solvers.modes.ModalQuadrature.mass_projection`); the loads act on W and V,
+and :meth:`Transient.extension` gives Φ and U.
 """
 
 from __future__ import annotations
@@ -39,13 +46,12 @@ from .._values import freeze_arrays
 from ..defaults import MODE_TOLERANCE, TRANSIENT_TOLERANCE
 from ..errors import ConvergenceError, InvalidInputError, check_tolerance
 from ..model.beam import Beam
-from ..model.coupling import require_bending_only
 from ..model.ends import ROTATIONS, Ends, end_quantities
 from ..model.excitation import Excitation, InitialConditions
 from ..model.structure import Structure
 from ..model.timefunctions import TimeFunction
 from ..solvers.frequencies import MAX_MODES, EigenSolver, Modes, ModeShapes, natural_frequencies
-from ..solvers.modes import ModalQuadrature
+from ..solvers.modes import ModalQuadrature, extension_end_values, field_names, state_extension
 from ..solvers.statics import (
     STATIC_TOLERANCE,
     Shifting,
@@ -119,8 +125,18 @@ class QuasiStatic:
         else:
             parts.append(np.zeros((8, 8, x.size)))
         if self.points is not None:
-            parts.append(np.swapaxes(self.points(x), 0, 1))  # (8 state, 2K, n)
+            parts.append(np.swapaxes(self.points(x), 0, 1)[:8])  # (8 bending states, 2K, n)
         return ShiftingValues(*np.concatenate(parts, axis=1))
+
+    def extension(self, xi: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """A coupled beam's twist Φ and axial U of every column, (columns, n_xi) each (zeros for a
+        bending beam): the shifting functions' and the point loads' static responses'."""
+        x = np.atleast_1d(np.asarray(xi, dtype=float))
+        phi, u = (np.zeros((8, x.size)), np.zeros((8, x.size))) if self.shifting is None else self.shifting.extension(x)
+        if self.points is not None:
+            point_phi, point_u = state_extension(self.points(x))  # (2K, n)
+            phi, u = np.concatenate([phi, point_phi]), np.concatenate([u, point_u])
+        return phi, u
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -211,6 +227,30 @@ class Transient:
     def _has_quasi_static(self) -> bool:
         return self.shifting is not None or self.quasi_static_shapes.point_count > 0
 
+    def extension(self, xi: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """A coupled beam's twist Φ and axial U at the stations ``xi``: (n_tau, n_xi) each, zeros
+        for a field the beam does not have.  Φ = Σ F̄ᵢ Φ(gᵢ) + Σₙ (Uₙ − Σ aₙᵢ F̄ᵢ) Φ̂ₙ, as W."""
+        x = _stations(xi)
+        phi, u = self.modes.extension(x)
+        phi, u = self.modal @ phi, self.modal @ u
+        if self._has_quasi_static:
+            q_phi, q_u = self.quasi_static_shapes.extension(x)
+            phi, u = phi + self.inputs @ q_phi, u + self.inputs @ q_u
+        return phi, u
+
+    @property
+    def field_names(self) -> tuple[str, ...]:
+        """The displacement fields: ("W", "V"), with "Phi" (and "U") for a coupled beam."""
+        return field_names(self.beam)
+
+    def _columns(self, x: FloatArray) -> dict[str, FloatArray]:
+        """Every displacement field at ``x`` by name, (n_tau, n_xi) each."""
+        w, v = self.displacements(x)
+        out = {"W": w, "V": v}
+        if self.beam.is_coupled:
+            out["Phi"], out["U"] = self.extension(x)
+        return {name: out[name] for name in self.field_names}
+
     def velocities(self, xi: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """Ẇ, V̇ at the stations ``xi``: (n_tau, n_xi) each.
 
@@ -250,8 +290,9 @@ class Transient:
         under the mode count, the estimates and ``note`` (how it was damped): what ``pretwist
         response`` prints."""
         x = _stations(xi)
-        w, v = self.displacements(x)
+        columns = self._columns(x)
         unit = 1.0 if scaling is None else scaling.length
+        units = {name: 1.0 if name == "Phi" else unit for name in columns}  # the twist in radians
         times = self.tau if scaling is None else scaling.seconds(self.tau)
         lines = [
             f"transient response: {self.modes.count} modes, truncation estimate {self.truncation_estimate:.2g}, "
@@ -259,16 +300,21 @@ class Transient:
             note,
             "",
         ]
-        rows = [[t, p * unit, w[i, j] * unit, v[i, j] * unit] for i, t in enumerate(times) for j, p in enumerate(x)]
-        header = ["tau", "xi", "W", "V"] if scaling is None else ["t (s)", "x (m)", "W (m)", "V (m)"]
+        rows = [
+            [t, p * unit, *(columns[name][i, j] * units[name] for name in columns)]
+            for i, t in enumerate(times)
+            for j, p in enumerate(x)
+        ]
+        si = ["Phi (rad)" if name == "Phi" else f"{name} (m)" for name in columns]
+        header = ["tau", "xi", *columns] if scaling is None else ["t (s)", "x (m)", *si]
         lines.append(format_table(header, rows))
         return "\n".join(lines)
 
     def to_dict(self, xi: ArrayLike) -> dict[str, object]:
-        """W, V at ``xi`` and every instant, (n_tau, n_xi): what ``pretwist response --json`` prints."""
+        """W, V (and a coupled beam's Phi, U) at ``xi`` and every instant, (n_tau, n_xi): what
+        ``pretwist response --json`` prints."""
         x = _stations(xi)
-        w, v = self.displacements(x)
-        return {"xi": x, "tau": self.tau, "W": w, "V": v}
+        return {"xi": x, "tau": self.tau, **self._columns(x)}
 
 
 def _stations(xi: ArrayLike) -> FloatArray:
@@ -345,7 +391,8 @@ def transient_response(
     -------
     Transient
         The displacements, fields and quasi-static part at any stations and the instants
-        ``tau``, with the truncation and time-integration estimates.
+        ``tau`` (and a coupled beam's twist and axial motion, :meth:`Transient.extension`), with
+        the truncation and time-integration estimates.
 
     Examples
     --------
@@ -357,7 +404,6 @@ def transient_response(
     >>> np.round(r.fields([1.0]).W[:, 0], 4)
     array([0.01, 0.09, 0.25])
     """
-    require_bending_only(beam, "a transient response")
     t = _instants(tau)
     initial = initial or InitialConditions()
     excitation.check_against(ends)
@@ -425,7 +471,9 @@ def _combined_inputs(
 def _quasi_static(structure: Structure, excitation: Excitation, shifting: Shifting | None) -> QuasiStatic:
     """The shifting functions and, unless the beam can move rigidly (no static response),
     the static responses to unit point loads in z and y at each point load's station."""
-    if not excitation.points or structure.rigid_count:
+    from ..solvers.transfer import rigid_count  # with a coupled beam's rigid twist and axial motion
+
+    if not excitation.points or rigid_count(structure):
         return QuasiStatic(shifting=shifting)
     from ..solvers._collocation import static_point_states
 
@@ -439,6 +487,11 @@ def _quasi_static(structure: Structure, excitation: Excitation, shifting: Shifti
 def _end_values(shapes: QuasiStatic) -> FloatArray:
     """The boundary quantities i = 1..8 of every column of the quasi-static shapes; (8, columns)."""
     return end_values(shapes.evaluate(np.array([0.0, 1.0])))
+
+
+def _extension_end_values(shapes: QuasiStatic) -> FloatArray:
+    """(Φ(0), U(0), Φ(1), U(1)) of every column of the quasi-static shapes; (4, columns)."""
+    return extension_end_values(*shapes.extension(np.array([0.0, 1.0])))
 
 
 def _initial_end_values(beam: Beam, initial: InitialConditions, *, rate: bool) -> FloatArray | None:
@@ -510,8 +563,8 @@ _CHECK = np.linspace(0.0, 1.0, 41)
 
 
 def _response_scale(result: Transient) -> float:
-    w, v = result.displacements(_CHECK)
-    return float(max(np.max(np.abs(w)), np.max(np.abs(v))))
+    """The largest |W|, |V| (and a coupled beam's |Φ|, |U|) on the check grid, at any instant."""
+    return float(max(np.max(np.abs(f)) for f in result._columns(_CHECK).values()))
 
 
 def _solve(
@@ -604,7 +657,10 @@ def _participations(
     shapes, (n_modes, columns); and the inputs (i, γᵢ₁, Fᵢ, γᵢ₂, F*ᵢ) of every column."""
     if quasi.shifting is not None or quasi.point_count:
         g = quasi.evaluate(quadrature.points)
-        a = quadrature.mass_projection(g.g.T, g.gbar.T, _end_values(quasi))  # (n_modes, columns)
+        phi, u = quasi.extension(quadrature.points)  # a coupled beam's twist and axial motion (else zeros)
+        a = quadrature.mass_projection(
+            g.g.T, g.gbar.T, _end_values(quasi), phi=phi.T, u=u.T, extension_ends=_extension_end_values(quasi)
+        )  # (n_modes, columns)
     else:
         a = np.zeros((count, quasi.columns))
     specs: list[_InputSpec] = [(i, *spec) for i, spec in excitation.boundary(ends).items()]
@@ -704,22 +760,24 @@ def _free_vibration(
 def _estimates(
     modes: Modes, quasi: QuasiStatic, modal: FloatArray, fbar: FloatArray, integration: FloatArray
 ) -> tuple[float, float, float]:
-    """The truncation and integration error estimates on the check grid, and the response's peak."""
+    """The truncation and integration error estimates on the check grid, and the response's peak
+    (over W, V and a coupled beam's Φ, U)."""
     count = modes.count
+    coupled = modes.beam.is_coupled
     check_w, check_v = modes.displacements(_CHECK)
-    peak = np.maximum(np.max(np.abs(check_w), axis=1), np.max(np.abs(check_v), axis=1))
+    shapes = [check_w, check_v, *modes.extension(_CHECK)] if coupled else [check_w, check_v]
+    peak = np.max([np.max(np.abs(f), axis=1) for f in shapes], axis=0)
     quarter = max(2, count // 4) if count >= 4 else count
-    tail_w = modal[:, -quarter:] @ check_w[-quarter:]
-    tail_v = modal[:, -quarter:] @ check_v[-quarter:]
     # twice the last quarter's contribution: the remainder of a series whose terms fall like
     # n⁻⁴ is about 2.3 times the last quarter's share
-    truncation = 2 * float(max(np.max(np.abs(tail_w)), np.max(np.abs(tail_v))))
+    truncation = 2 * float(max(np.max(np.abs(modal[:, -quarter:] @ f[-quarter:])) for f in shapes))
     if quasi.point_count:  # the static responses' own error, times the loads
         truncation += quasi.error_estimate * float(np.sum(np.max(np.abs(fbar[8:]), axis=1)))
     integration_estimate = float(np.sum(integration * peak))
-    total_w, total_v = modal @ check_w, modal @ check_v
+    totals = [modal @ f for f in shapes]
     if quasi.shifting is not None or quasi.point_count:
         q = quasi.evaluate(_CHECK)
-        total_w, total_v = total_w + fbar.T @ q.g, total_v + fbar.T @ q.gbar
-    scale = max(float(np.max(np.abs(total_w))), float(np.max(np.abs(total_v))))
+        exact = [q.g, q.gbar, *quasi.extension(_CHECK)] if coupled else [q.g, q.gbar]
+        totals = [total + fbar.T @ part for total, part in zip(totals, exact, strict=True)]
+    scale = max(float(np.max(np.abs(total))) for total in totals)
     return truncation, integration_estimate, scale

@@ -511,11 +511,11 @@ def end_terms(structure: Structure) -> PointTerms:
         return replace(bending, coupling=structure.body_coupling)
     assert structure.beam.coupled is not None
     pick = [0, 1, 2, 3] if structure.beam.coupled.has_axial else [0, 2]
-    return PointTerms(
-        *(np.concatenate([getattr(bending, name), getattr(extension, name)[pick]])
-          for name in ("springs", "stiffness", "mass", "held")),
-        coupling=structure.body_coupling,
-    )  # fmt: skip
+    springs, stiffness, mass, held = (
+        np.concatenate([getattr(bending, name), getattr(extension, name)[pick]])
+        for name in ("springs", "stiffness", "mass", "held")
+    )
+    return PointTerms(springs, stiffness, mass, held, coupling=structure.body_coupling)
 
 
 def boundary_rows(structure: Structure, lam: float) -> tuple[FloatArray, FloatArray]:
@@ -581,30 +581,32 @@ def interpolate(model: CollocationModel, values: FloatArray, xi: FloatArray) -> 
 def harmonic_state(
     structure: Structure, lam: float, boundary: FloatArray, loads: HarmonicLoads, tolerance: float,
     model: CollocationModel | None = None,
-) -> tuple[Callable[[FloatArray], tuple[FloatArray, FloatArray]], float]:
+) -> tuple[Callable[[FloatArray], FloatArray], float]:
     """The steady harmonic solution at λ = ϖ², without modal truncation, and its error estimate.
 
-    Solves y' = A(ξ; λ) y + f, f = (0, 0, 0, P̂, 0, 0, 0, Q̂), with B0 y(0) + B1 y(1) = F̂ (the
-    conditions 5–12 at amplitude level), by multiple shooting: the unknowns are the
+    Solves y' = A(ξ; λ) y + f, f = P̂ in the row of Sw' and Q̂ in the row of Sv' (rows 3 and 7 of
+    the bending state and of a coupled beam's, :func:`~pretwist.model.operator.coupled_state_matrix`),
+    with B0 y(0) + B1 y(1) = F̂ (the conditions 5–12 at amplitude level; a coupled beam's twist
+    and axial conditions homogeneous), by multiple shooting: the unknowns are the
     states at the start of every sub-element and at ξ = 1, linked by the sub-element
     transfer matrices and particular solutions, and by the shear jumps P̂ₖ, Q̂ₖ at point
     loads.  The sub-elements are those of :func:`model_for` (short against ϖ and
     against the variation of the laws), cut at point loads.  Each pass solves at
     two collocation degrees; if they differ by more than ``tolerance`` times the
-    peak |Ŵ|, |V̂| on a check grid, every sub-element is halved.  The finer
-    solution is returned with that difference plus a round-off floor of 1024 ε
-    times the peak as its estimate.  ``model`` is the solve's own :func:`model_for` at
-    max(λ, 1), when the caller has built it (its guards count modes on it).
-    Returns a function ξ ↦ (Ŵ, V̂) and the estimate of its max-norm error.
+    peak displacement (|Ŵ|, |V̂|, and a coupled beam's |Φ̂|, |Û|) on a check grid, every
+    sub-element is halved.  The finer solution is returned with that difference plus a
+    round-off floor of 1024 ε times the peak as its estimate.  ``model`` is the solve's own
+    :func:`model_for` at max(λ, 1), when the caller has built it (its guards count modes on it).
+    Returns a function ξ ↦ the states (n, n_xi) (n of :func:`layout_of`: Ŵ is row 0, V̂ row 4,
+    Φ̂ row 8, Û row 10) and the estimate of the displacements' max-norm error.
     """
     rhs_boundary, jumps = structure.end_forces(boundary, [(p.at, p.P, p.Q) for p in loads.points])
     model = model or model_for(structure.beam, max(lam, 1.0))
     edges = np.concatenate([model.edges, [at for at, _, _ in jumps]])
     states, estimate, _ = _converged_states(structure, lam, rhs_boundary[:, None], loads, jumps, tolerance, edges)
 
-    def evaluate(x: FloatArray) -> tuple[FloatArray, FloatArray]:
-        values = states(x)
-        return values[0, 0], values[0, 4]
+    def evaluate(x: FloatArray) -> FloatArray:
+        return np.asarray(states(x)[0])
 
     return evaluate, float(estimate[0])
 
@@ -615,8 +617,9 @@ def boundary_states(
     """The field with boundary values ``boundary`` (F̂, 8) that satisfies the state equation at
     λ (no loads), by the multiple shooting of :func:`harmonic_state`: at λ = 0 it is Σᵢ gᵢ F̂ᵢ,
     the shifting functions' combination; at λ = −σ² < 0 their shifted twin, which exists for
-    every beam (K + σ²M is positive definite).  Returns ξ ↦ the eight states (8, n_xi) and the
-    max-norm error estimate of W and V."""
+    every beam (K + σ²M is positive definite).  A coupled beam's twist and axial conditions are
+    homogeneous.  Returns ξ ↦ the states (n, n_xi) of :func:`layout_of` and the max-norm error
+    estimate of the displacements (W, V, and a coupled beam's Φ, U)."""
     edges = model_for(structure.beam, max(abs(lam), 1.0)).edges
     states, estimate, _ = _converged_states(
         structure, lam, np.asarray(boundary, dtype=float)[:, None], None, [], tolerance, edges
@@ -634,8 +637,8 @@ def static_point_states(
     """The static states under each point load (at, P, Q) alone, by the general path of
     :func:`static_states` with the load's shear jump (or end force).
 
-    Returns a function ξ ↦ states (k, 8, n_xi) for the k loads, and each one's max-norm
-    error estimate of W and V (k,).
+    Returns a function ξ ↦ states (k, n, n_xi) for the k loads (n of :func:`layout_of`), and
+    each one's max-norm error estimate of the displacements (k,).
     """
     solutions = []
     for point in points:
@@ -658,15 +661,21 @@ def static_states(
     """The static states for k sets of boundary values, by the general boundary-value path.
 
     Solves the operator's state equation at λ = 0 (:func:`pretwist.model.operator.state_matrix`,
-    with its tension and springs) with B0 y(0) + B1 y(1) = F̂ for each column of
-    ``rhs_boundary`` (8, k), by the multiple shooting of :func:`harmonic_state`, refined
-    until two collocation degrees agree to ``tolerance`` of each column's peak.
-    Returns a function ξ ↦ states (k, 8, n_xi), the max-norm error estimate of each
-    column's W and V (k,), and error estimates of the end states (k, 8, 2).
+    with its tension and springs; a coupled beam's
+    :func:`~pretwist.model.operator.coupled_state_matrix`) with B0 y(0) + B1 y(1) = F̂ for each
+    column of ``rhs_boundary`` (8, k; a coupled beam's twist and axial conditions homogeneous),
+    by the multiple shooting of :func:`harmonic_state`, refined until two collocation degrees
+    agree to ``tolerance`` of each column's peak.  Returns a function ξ ↦ states (k, n, n_xi)
+    (n of :func:`layout_of`), the max-norm error estimate of each column's displacements (k,),
+    and error estimates of the end states (k, n, 2).
     """
     edges = model_for(structure.beam, 1.0).edges
     advice = "the laws, tension or springs vary too fast for the static solver"
     return _converged_states(structure, 0.0, rhs_boundary, None, [], tolerance, edges, advice)
+
+
+#: The state rows of the displacements W, V, Φ, U (those below the state's length are present).
+_DISPLACEMENT_ROWS = (0, 4, 8, 10)
 
 
 def _converged_states(
@@ -681,16 +690,17 @@ def _converged_states(
 ) -> tuple[Callable[[FloatArray], FloatArray], FloatArray, FloatArray]:
     """Multiple shooting at two collocation degrees, halving every sub-element until they agree.
 
-    If the two differ by more than ``tolerance`` times a column's peak |W|, |V| on a
-    check grid, every sub-element is halved (at most :data:`_HARMONIC_PASSES` times).
-    The finer solution is returned, with that difference plus a round-off floor of
-    1024 ε times the peak as each column's estimate; the same for every component of
-    the end states y(0), y(1) (k, 8, 2).
+    If the two differ by more than ``tolerance`` times a column's peak displacement on a
+    check grid (|W|, |V|, and a coupled beam's |Φ|, |U|: :data:`_DISPLACEMENT_ROWS`), every
+    sub-element is halved (at most :data:`_HARMONIC_PASSES` times).  The finer solution is
+    returned, with that difference plus a round-off floor of 1024 ε times the peak as each
+    column's estimate; the same for every component of the end states y(0), y(1) (k, n, 2).
     """
     edges = np.unique(edges)
     check = np.linspace(0.0, 1.0, 201)
     rows = boundary_rows(structure, lam)
     size = layout_of(structure.beam).size
+    displacements = [row for row in _DISPLACEMENT_ROWS if row < size]  # (0, 4) for a bending beam
     if rhs_boundary.shape[0] < size:  # the twist and axial conditions are homogeneous
         pad = np.zeros((size - rhs_boundary.shape[0],) + rhs_boundary.shape[1:])
         rhs_boundary = np.concatenate([rhs_boundary, pad])
@@ -699,7 +709,7 @@ def _converged_states(
             _harmonic_solve(CollocationModel(structure.beam, edges, points), rows, lam, rhs_boundary, loads, jumps)
             for points in (COLLOCATION, CHECK_COLLOCATION)
         )
-        yc, yf = coarse(check)[:, [0, 4]], fine(check)[:, [0, 4]]  # (k, 2, n)
+        yc, yf = coarse(check)[:, displacements], fine(check)[:, displacements]  # (k, fields, n)
         peak = np.maximum(np.max(np.abs(yf), axis=(1, 2)), np.finfo(float).tiny)
         difference = np.max(np.abs(yc - yf), axis=(1, 2))
         # the floor: at round-off level the two solutions are two draws of the same noise, so the
@@ -727,14 +737,15 @@ def _harmonic_solve(
     jumps: Sequence[tuple[float, float, float]],
 ) -> Callable[[FloatArray], FloatArray]:
     """One multiple-shooting solve of :func:`harmonic_state` on ``model``, for the columns of
-    ``rhs_boundary`` (8, k) under the same loads; returns ξ ↦ states (k, 8, n_xi)."""
+    ``rhs_boundary`` (n, k) under the same loads (P̂, Q̂ in the rows of Sw', Sv', 3 and 7 of any
+    layout); returns ξ ↦ states (k, n, n_xi)."""
     xi = model.stations()
     columns = rhs_boundary.shape[1]
     forcing = np.zeros(xi.shape + (model.size, columns))
     if loads is not None:
         forcing[..., 3, :] = loads.P(xi)[..., None]
         forcing[..., 7, :] = loads.Q(xi)[..., None]
-    states = shooting_solve(model, rows, lam, forcing, rhs_boundary, jumps)  # (k, n_sub, points, 8)
+    states = shooting_solve(model, rows, lam, forcing, rhs_boundary, jumps)  # (k, n_sub, points, n)
 
     def evaluate(x: FloatArray) -> FloatArray:
         return interpolate(model, np.moveaxis(states, -1, 1), x)
@@ -754,7 +765,8 @@ def shooting_solve(
 
     ``rows`` are (B0, B1), the boundary rows at λ of :func:`boundary_rows`.
     ``forcing`` (n_sub, points, n, k), ``rhs_boundary`` (n, k) (n = 8 for a bending beam);
-    ``jumps`` are shear jumps (at, P, Q) at interior edges, added to every column.  The unknowns
+    ``jumps`` are shear jumps (at, P, Q) at interior edges, added to every column (rows 3 and 7,
+    Sw and Sv, in every layout).  The unknowns
     are the states at every edge, linked by the sub-element transfer matrices and particular
     solutions.  Returns the states (k, n_sub, points, n).
     """

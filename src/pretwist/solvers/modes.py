@@ -233,6 +233,45 @@ def extension_shapes(shapes: Shapes, xi: FloatArray) -> tuple[FloatArray, FloatA
     return np.zeros((n, xi.size)), np.zeros((n, xi.size))
 
 
+def field_names(beam: Beam) -> tuple[str, ...]:
+    """The displacement fields a response of ``beam`` has: W, V, and a coupled beam's twist Phi
+    and (with an axial field) U.
+
+    Examples
+    --------
+    >>> field_names(Beam.uniform())
+    ('W', 'V')
+    """
+    if beam.coupled is None:
+        return ("W", "V")
+    return ("W", "V", "Phi", "U") if beam.coupled.has_axial else ("W", "V", "Phi")
+
+
+def state_extension(states: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """The twist Φ and the axial U of states (…, n, m) of a beam's strong form (rows 8 and 10 of
+    a coupled beam's, :data:`~pretwist.model.operator.COUPLED_STATE_INDEX`): (…, m) each, zeros
+    for a field the state does not have (a bending beam's 8 states, an inextensible beam's 10).
+
+    Examples
+    --------
+    >>> phi, u = state_extension(np.arange(20.0).reshape(10, 2))
+    >>> phi.tolist(), u.tolist()
+    ([16.0, 17.0], [0.0, 0.0])
+    """
+    y = np.asarray(states, dtype=float)
+    size = y.shape[-2]
+    zero = np.zeros(y.shape[:-2] + y.shape[-1:])
+    return (y[..., 8, :] if size > 8 else zero), (y[..., 10, :] if size > 10 else zero.copy())
+
+
+def extension_end_values(phi: FloatArray, u: FloatArray) -> FloatArray:
+    """(Φ(0), U(0), Φ(1), U(1)) of fields at ξ = (0, 1), (…, 2) each: the order of a coupled
+    beam's end terms (:attr:`Structure.extension_terms <pretwist.model.structure.Structure.extension_terms>`),
+    (4, …), for :meth:`ModalQuadrature.mass_projection`."""
+    phi, u = np.asarray(phi, dtype=float), np.asarray(u, dtype=float)
+    return np.stack([phi[..., 0], u[..., 0], phi[..., 1], u[..., 1]])
+
+
 def end_quantities(modes: Modes) -> FloatArray:
     """The boundary quantities i = 1..8 (W'(0), W(0), V'(0), V(0), W'(1), ...) of every mode; (n, 8)."""
     s = modes._shapes(np.array([0.0, 1.0]), derived=False)
@@ -321,6 +360,11 @@ class ModalQuadrature:
     #: a coupled beam's twist and axial shapes at the points, (n_modes, n_q) each, with the
     #: operator's mass terms in them (weighted) and its end bodies' masses on (Φ(0), U(0), Φ(1), U(1))
     coupled: tuple[dict[str, FloatArray], tuple[tuple[FloatArray, str, str], ...], FloatArray, FloatArray] | None = None
+    #: the end bodies' off-diagonal mass (:attr:`Structure.body_coupling
+    #: <pretwist.model.structure.Structure.body_coupling>`, an offset centre or products of
+    #: inertia), the modes' values of its end quantities, (n_modes, n), and which of (the eight
+    #: bending quantities, Φ(0), U(0), Φ(1), U(1)) those are; None for point bodies
+    body: tuple[FloatArray, FloatArray, NDArray[np.int_]] | None = None
 
     @classmethod
     def of(cls, beam: Beam, modes: Modes, stations: tuple[float, ...] = ()) -> ModalQuadrature:
@@ -329,10 +373,12 @@ class ModalQuadrature:
         shape_w, shape_v = modes.displacements(points)
         end_mass = beam.end_mass_matrix()
         end_shapes = end_quantities(modes) if np.any(end_mass) else np.zeros((modes.count, 8))
-        coupled = None
+        from ..model.structure import Structure
+
+        structure = Structure(beam, modes.ends)
+        coupled, ext_shapes = None, np.zeros((modes.count, 4))
         if beam.is_coupled:  # the full kinetic energy: + J Φ² + M U² + the cg's cross terms
             from ..model.operator import BeamOperator, mass_terms
-            from ..model.structure import Structure
 
             phi, u = modes.extension(points)
             fields = {"W": shape_w, "V": shape_v, "P": phi, "U": u}
@@ -342,12 +388,16 @@ class ModalQuadrature:
                 for coefficient, a, b in mass_terms(BeamOperator.of(beam).at(points))
                 if (a, b) not in bending
             )
-            ends = Structure(beam, modes.ends).extension_terms
+            ends = structure.extension_terms
             ext_mass = np.zeros(4) if ends is None else np.where(ends.held, 0.0, ends.mass)
             at_ends = modes.extension(np.array([0.0, 1.0]))
             ext_shapes = np.stack([at_ends[0][:, 0], at_ends[1][:, 0], at_ends[0][:, 1], at_ends[1][:, 1]], axis=1)
             coupled = (fields, terms, ext_shapes, ext_mass)
-        return cls(points, weights, beam.M(points) * weights, shape_w, shape_v, end_shapes, end_mass, coupled)
+        body = None
+        if structure.body_coupling is not None:
+            values = np.concatenate([end_shapes, ext_shapes], axis=1)[:, structure.end_quantities]
+            body = (np.asarray(values, dtype=np.float64), structure.body_coupling.mass, structure.end_quantities)
+        return cls(points, weights, beam.M(points) * weights, shape_w, shape_v, end_shapes, end_mass, coupled, body)
 
     def gram(self, other: ModalQuadrature) -> FloatArray:
         """The mass products (Eq. 44, :func:`pretwist.model.operator.mass_product`) of these modes with
@@ -363,12 +413,28 @@ class ModalQuadrature:
             for weighted, a, b in terms:
                 out = out + (mine[a] * weighted) @ theirs[b].T
             out = out + (ext_a * ext_mass) @ ext_b.T
+        if self.body is not None and other.body is not None:  # the bodies' offsets and products
+            out = out + self.body[0] @ self.body[1] @ other.body[0].T
         return np.asarray(out, dtype=float)
 
-    def mass_projection(self, w: FloatArray, v: FloatArray, ends: FloatArray | None = None) -> FloatArray:
+    def mass_projection(
+        self, w: FloatArray, v: FloatArray, ends: FloatArray | None = None, *,
+        phi: FloatArray | None = None, u: FloatArray | None = None, extension_ends: FloatArray | None = None,
+    ) -> FloatArray:  # fmt: skip
         """∫ M (Ŵₙ w + V̂ₙ v) dξ + Σᵢ mᵢ qᵢ(Ŵₙ) qᵢ(field) for fields w, v at the points, (n_q, ...)
         → (n_modes, ...).  ``ends`` are the field's boundary quantities i = 1..8, (8, ...), for
-        the end masses' terms (required when the beam has end masses)."""
+        the end masses' terms (required when the beam has end masses).
+
+        For a coupled beam the product is the full kinetic energy's, as in :meth:`gram` (Eq. 44
+        with the operator's mass terms, :func:`pretwist.model.operator.mass_terms`)::
+
+            ∫ M (Ŵₙ w + V̂ₙ v + Ûₙ u) + M e_g [(cos θ Ŵₙ − sin θ V̂ₙ) φ + Φ̂ₙ (cos θ w − sin θ v)]
+              + J Φ̂ₙ φ dξ + (the end bodies' terms)
+
+        with the field's twist ``phi`` and axial ``u`` at the points (zero when not given: a
+        field in W, V only still meets the modes' twist through the cg offset), and its
+        ``extension_ends`` (Φ(0), U(0), Φ(1), U(1)), (4, ...), for the end bodies' torsional
+        inertia and mass (zero when not given)."""
         w, v = np.asarray(w), np.asarray(v)
         if np.any(self.end_mass) and ends is None:
             raise ValueError("a beam with end masses needs the field's end values in its mass product")
@@ -376,6 +442,23 @@ class ModalQuadrature:
         q = np.zeros((8, columns)) if ends is None else np.asarray(ends, dtype=float).reshape(8, columns)
         fields = (w.reshape(w.shape[0], -1).T, v.reshape(v.shape[0], -1).T, q.T)
         out = mass_product((self.shape_w, self.shape_v, self.end_shapes), fields, self.mass, self.end_mass)
+        if self.coupled is not None:
+            mine, terms, ext_shapes, ext_mass = self.coupled
+
+            def flat(value: FloatArray | None, rows: int) -> FloatArray:
+                if value is None:
+                    return np.zeros((rows, columns))
+                return np.asarray(value, dtype=float).reshape(rows, columns)
+
+            n_q = w.shape[0]
+            field = {"W": fields[0].T, "V": fields[1].T, "P": flat(phi, n_q), "U": flat(u, n_q)}
+            for weighted, a, b in terms:
+                out = out + (mine[a] * weighted) @ field[b]
+            out = out + (ext_shapes * ext_mass) @ flat(extension_ends, 4)
+        if self.body is not None:  # the bodies' offsets and products, on the field's end quantities
+            at_ends, body_mass, keep = self.body
+            extension = np.zeros((4, columns)) if extension_ends is None else np.reshape(extension_ends, (4, columns))
+            out = out + at_ends @ body_mass @ np.concatenate([q, extension])[keep]
         return np.asarray(out.reshape((out.shape[0],) + w.shape[1:]))
 
     def load_projection(self, p: FloatArray, q: FloatArray) -> FloatArray:

@@ -195,6 +195,12 @@ class _ShiftingMethods:
     def evaluate(self, xi: ArrayLike) -> ShiftingValues:
         raise NotImplementedError
 
+    def extension(self, xi: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """Φ and U of each gᵢ, (8, n_xi) each: zeros for a beam in bending only (a coupled
+        beam's come from :meth:`GeneralShiftingFunctions.extension`)."""
+        n = np.atleast_1d(np.asarray(xi, dtype=float)).size
+        return np.zeros((8, n)), np.zeros((8, n))
+
     def g(self, xi: ArrayLike) -> FloatArray:
         """g1..g8 at ``xi``; shape (8, n_xi)."""
         return self.evaluate(xi).g
@@ -297,11 +303,13 @@ class GeneralShiftingFunctions(_ShiftingMethods):
     """The eight pairs of shifting functions of a beam whose operator has a tension or springs.
 
     The closed forms (A1)–(A13) integrate Sw' = 0 and Mw' = Sw, which hold only for
-    T = 0 and k = 0.  These solve the operator's static state equation (Sw' = kW W,
-    Mw' = Sw + T W', :mod:`pretwist.model.operator`) with the boundary conditions
+    T = 0 and k = 0 in bending only.  These solve the operator's static state equation
+    (Sw' = kW W, Mw' = Sw + T W', :mod:`pretwist.model.operator`; a coupled beam's 12-state
+    equation, :func:`~pretwist.model.operator.coupled_state_matrix`) with the boundary conditions
     (18)–(25) by the general boundary-value path,
     :func:`pretwist.solvers._collocation.static_states`.  Same interface as
-    :class:`ShiftingFunctions`; ``shear`` is Sw = Mw' − T W'.
+    :class:`ShiftingFunctions`; ``shear`` is Sw = Mw' − T W' (less gw Φ for a rotating coupled
+    beam), and :meth:`extension` gives a coupled beam's twist and axial fields.
 
     Attributes
     ----------
@@ -310,7 +318,7 @@ class GeneralShiftingFunctions(_ShiftingMethods):
     error_estimate
         Estimated max-norm error of any gi, ḡi on [0, 1].
     end_error
-        Estimated errors of the end states of each gi: (8 i, 8 state, 2 ends).
+        Estimated errors of the end states of each gi: (8 i, n state, 2 ends).
 
     Examples
     --------
@@ -332,8 +340,27 @@ class GeneralShiftingFunctions(_ShiftingMethods):
     def evaluate(self, xi: ArrayLike) -> ShiftingValues:
         """All eight gi, ḡi with slopes, moments and shears at ``xi`` (1-D)."""
         x = np.atleast_1d(np.asarray(xi, dtype=float))
-        s = np.swapaxes(self.states(x), 0, 1)  # (8 state, 8 i, n)
-        return ShiftingValues(*s)
+        s = np.swapaxes(self.states(x), 0, 1)  # (n state, 8 i, n_xi): the bending states are the first 8
+        return ShiftingValues(*s[:8])
+
+    def extension(self, xi: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """A coupled beam's twist and axial shifting functions: Φ and U of each gᵢ at ``xi``,
+        (8 i, n_xi) each (rows 8 and 10 of its state; zeros for a field the beam does not have).
+
+        Examples
+        --------
+        >>> from pretwist.model.coupling import CoupledSection
+        >>> beam = Beam.principal(B1=1.0, B2=4.0, twist=0.3).with_coupling(
+        ...     CoupledSection.of(torsion=0.5, axial=1e3, flap_inertia=1e-3, edge_inertia=2e-3, tension_offset=0.02))
+        >>> phi, u = shifting_functions(beam, Ends.from_restraints(left="clamped", right="free")).extension([1.0])
+        >>> phi.shape, bool(abs(u[5, 0]) > 0)  # a tip force stretches the axis through the tension offset
+        ((8, 1), True)
+        """
+        x = np.atleast_1d(np.asarray(xi, dtype=float))
+        states = self.states(x)  # (8 i, n state, n_xi)
+        zero = np.zeros((states.shape[0], x.size))
+        size = states.shape[1]
+        return (states[:, 8] if size > 8 else zero), (states[:, 10] if size > 10 else zero.copy())
 
 
 #: Shifting functions by either path.
@@ -354,6 +381,10 @@ def check_statically_determinate(structure: Structure) -> None:
     >>> check_statically_determinate(cantilever)  # no rigid motion: passes
     """
     problems = []
+    names = ("the twist (torsion springs, ends.torsion)", "the axial motion (axial springs, ends.axial)")
+    for name, rigid in zip(names, structure.extension_rigid, strict=True):
+        if rigid:  # a coupled beam whose ends hold neither its twist nor its axial motion
+            problems.append(f"{name} can move rigidly: neither end holds it; give a spring at one end")
     for plane, motions in structure.rigid_motions().items():
         if motions.shape[0] == 0:
             continue
@@ -389,8 +420,11 @@ def shifting_functions(
     """Solve Eqs. (16)–(25) for the eight shifting functions of ``beam`` with ``ends``.
 
     For the operator of Eqs. (3)–(4) (no tension, no springs) they come from the closed
-    forms (A1)–(A9) (:class:`ShiftingFunctions`); with a tension or a foundation, or with
-    ``general=True``, from the general boundary-value path (:class:`GeneralShiftingFunctions`).
+    forms (A1)–(A9) (:class:`ShiftingFunctions`); with a tension or a foundation, for a coupled
+    beam (its twist and extension, :mod:`pretwist.model.coupling`: the static problem of its
+    12-state equation, with homogeneous twist and axial conditions), or with ``general=True``,
+    from the general boundary-value path (:class:`GeneralShiftingFunctions`, whose
+    :meth:`~GeneralShiftingFunctions.extension` gives a coupled beam's Φ and U of each gᵢ).
 
     Raises
     ------
@@ -423,7 +457,7 @@ def shifting_functions(
     """
     structure = Structure(beam, ends)
     check_statically_determinate(structure)
-    if general or not structure.operator.is_classical:
+    if general or not structure.operator.is_classical or beam.is_coupled:
         from ._collocation import static_states  # here: the collocation solvers import scipy.optimize
 
         states, estimate, end_error = static_states(structure, np.eye(8), STATIC_TOLERANCE)
