@@ -334,3 +334,30 @@ def test_si_ends_refuse_unknown_keys_beside_beta(tmp_path):
 
 def test_a_bad_coupled_csv_exits_2_from_a_fresh_process(tmp_path):
     assert_cli_rejects(["modes", str(csv_problem(tmp_path, CSV_CASES["EA without GJ"][0]))], "blade.csv:EA")
+
+
+def test_an_end_body_with_offsets_and_products_in_both_unit_systems(tmp_path):
+    """[[ends.mass]] offset and products: the SI file (m, kg m^2) and the dimensionless one give
+    the same body and the same frequencies; a bad triple and a tensor no body has are refused by key."""
+    offset_m, products_si = (0.2, 0.08, -0.05), (0.01, -0.02, 0.015)
+    j = M_REF * L**3
+    dimensionless = tmp_path / "d.toml"
+    dimensionless.write_text(dimensionless_text(mass={
+        "offset": toml_list(np.array(offset_m) / L), "products": toml_list(np.array(products_si) / j)}))  # fmt: skip
+    si = tmp_path / "si.toml"
+    si.write_text(si_text() + f"offset = {toml_list(offset_m)}\nproducts = {toml_list(products_si)}\n")
+    problems = [load_problem(path) for path in (dimensionless, si)]
+    bodies = [problem.beam.end_masses[0] for problem in problems]
+    assert bodies[0].offset == pytest.approx(bodies[1].offset, rel=1e-14)
+    assert bodies[0].offset == pytest.approx(tuple(np.array(offset_m) / L), rel=1e-14)
+    assert bodies[0].products == pytest.approx(bodies[1].products, rel=1e-14)
+    frequencies = [natural_frequencies(p.beam, p.ends, 6).frequencies for p in problems]
+    np.testing.assert_allclose(frequencies[0], frequencies[1], rtol=1e-12)
+    for path, bad, allowed in ((dimensionless, "offset = [0.05, 0.02]", "three finite numbers"),
+                               (si, "products = [0.0, 50.0, 0.0]", "inertia tensor")):  # fmt: skip
+        key = bad.split(" ")[0]
+        lines = path.read_text(encoding="utf-8").splitlines()
+        path.write_text("\n".join(bad if line.startswith(key) else line for line in lines) + "\n", encoding="utf-8")
+        with pytest.raises(InvalidInputError, match=allowed) as refused:
+            load_problem(path)
+        assert refused.value.field == f"ends.mass[1].{key}"

@@ -327,7 +327,7 @@ def _with_operation(beam: Beam, data: Mapping[str, Any], scaling: Scaling | None
     return beam
 
 
-_MASS_KEYS = {"at", "mass", "inertia", "inertia_W", "inertia_V", "inertia_torsion"}
+_MASS_KEYS = {"at", "mass", "inertia", "inertia_W", "inertia_V", "inertia_torsion", "offset", "products"}
 #: ``at = "root"`` and ``at = "tip"`` name the ends in both unit systems (ξ = 0 and ξ = 1)
 _END_NAMES = {"root": 0.0, "tip": 1.0}
 
@@ -336,7 +336,10 @@ def _parse_end_masses(table: Mapping[str, Any], scaling: Scaling | None, coupled
     """[[ends.mass]]: ``at`` ("root" or "tip", or 0 or 1; in SI, 0 or the length in metres), ``mass`` μ = m/(ρA(0)L)
     and ``inertia`` j = J/(ρA(0)L³) for both planes, or ``inertia_W`` and ``inertia_V``, and, on
     a beam that twists (``coupled``), ``inertia_torsion`` about its axis, over ρA(0)L³ too; in
-    SI, kg and kg m²."""
+    SI, kg and kg m².  A rigid body's ``offset = [x, y, z]`` places its centre of mass off the
+    end of the axis (along the span, V and W; over L, in SI metres) and ``products = [xy, yz, zx]``
+    are its products of inertia ∫ x y dm, ... about that centre (over ρA(0)L³, in SI kg m²); the
+    inertias are then about the centre too (:class:`~pretwist.model.rotation.EndMass`)."""
     raw = table.get("mass", [])
     if not isinstance(raw, list):
         raise InvalidInputError("ends.mass", raw, "an array of tables [[ends.mass]]")
@@ -372,18 +375,36 @@ def _parse_end_masses(table: Mapping[str, Any], scaling: Scaling | None, coupled
             values["mass"], values["inertia"] or values["inertia_W"], values["inertia"] or values["inertia_V"],
             values["inertia_torsion"],
         )  # fmt: skip
-        if scaling is not None:  # SI: kg and kg m^2
+        offset, products = (_triple(entry.get(key, [0, 0, 0]), f"{where}.{key}") for key in ("offset", "products"))
+        if scaling is not None:  # SI: kg, kg m^2 and m
             mass, inertia_W, inertia_V, inertia_torsion = (
                 scaling.end_mass(mass), scaling.end_inertia(inertia_W), scaling.end_inertia(inertia_V),
                 scaling.end_inertia(inertia_torsion),
             )  # fmt: skip
+            offset = (offset[0] / scaling.length, offset[1] / scaling.length, offset[2] / scaling.length)
+            products = (
+                scaling.end_inertia(products[0]), scaling.end_inertia(products[1]), scaling.end_inertia(products[2])
+            )
         try:
             out.append(
-                EndMass(at=at, mass=mass, inertia_W=inertia_W, inertia_V=inertia_V, inertia_torsion=inertia_torsion)
+                EndMass(
+                    at=at, mass=mass, inertia_W=inertia_W, inertia_V=inertia_V, inertia_torsion=inertia_torsion,
+                    offset=offset, products=products,
+                )  # fmt: skip
             )
         except InvalidInputError as exc:
             raise InvalidInputError(f"{where}.{exc.field.split('.')[-1]}", exc.value, exc.allowed) from None
     return out
+
+
+def _triple(value: object, where: str) -> tuple[float, float, float]:
+    """Three finite numbers [x, y, z], as a tuple, or the refusal naming ``where``."""
+    if not (
+        isinstance(value, list) and len(value) == 3
+        and all(isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v) for v in value)
+    ):  # fmt: skip
+        raise InvalidInputError(where, value, "three finite numbers [x, y, z]")
+    return float(value[0]), float(value[1]), float(value[2])
 
 
 def _parse_rotation(table: Mapping[str, Any], scaling: Scaling | None) -> Rotation | None:

@@ -305,6 +305,12 @@ class Beam:
         inertia_kg_m2: float | None = None,
         inertia_W_kg_m2: float | None = None,
         inertia_V_kg_m2: float | None = None,
+        inertia_torsion: float | None = None,
+        inertia_torsion_kg_m2: float | None = None,
+        offset: tuple[float, float, float] | None = None,
+        offset_m: tuple[float, float, float] | None = None,
+        products: tuple[float, float, float] | None = None,
+        products_kg_m2: tuple[float, float, float] | None = None,
     ) -> Beam:
         """The same beam with a concentrated mass μ and rotary inertia j (both planes, or each) at ``at``.
 
@@ -316,23 +322,42 @@ class Beam:
         (about the axis of W' or of V'; it overrides the both-planes value there) as
         ``inertia_W``/``inertia_V`` or ``inertia_W_kg_m2``/``inertia_V_kg_m2``.  The SI keywords
         need a beam that carries its scaling (:meth:`with_scaling`).  Missing quantities are 0.
+        A rigid body also takes its rotary inertia about the beam's axis (``inertia_torsion``, a
+        coupled beam's twist), the offset of its centre of mass from the end of the axis along
+        the span, V and W (``offset`` over L, or ``offset_m``) and its products of inertia
+        (``products`` = (J_xy, J_yz, J_zx) over m_ref L³, or ``products_kg_m2``); with an offset
+        the inertias are about the centre of mass (:class:`~pretwist.model.rotation.EndMass`).
 
         >>> from pretwist.units import Scaling
         >>> beam = Beam.uniform().with_scaling(Scaling(length=2.0, rigidity=4.2e4, mass=15.7))
-        >>> beam.with_end_mass("tip", mass_kg=31.4, inertia_kg_m2=12.56).end_masses[0]
-        EndMass(at=1.0, mass=1.0, inertia_W=0.1, inertia_V=0.1, inertia_torsion=0.0)
+        >>> body = beam.with_end_mass("tip", mass_kg=31.4, inertia_kg_m2=12.56, offset_m=(0.5, 0.0, 0.1)).end_masses[0]
+        >>> body.mass, body.inertia_W, body.inertia_V, body.offset  # m/(m_ref L), J/(m_ref L^3), r/L
+        (1.0, 0.1, 0.1, (0.25, 0.0, 0.05))
         """
         if isinstance(at, str):
             if at not in _ENDS:
                 raise InvalidInputError("ends.mass.at", at, "an end: 0 or 'root', 1 or 'tip'")
             at = _ENDS[at]
         given = {"mass": (mass, mass_kg), "inertia": (inertia, inertia_kg_m2),
-                 "inertia_W": (inertia_W, inertia_W_kg_m2), "inertia_V": (inertia_V, inertia_V_kg_m2)}  # fmt: skip
+                 "inertia_W": (inertia_W, inertia_W_kg_m2), "inertia_V": (inertia_V, inertia_V_kg_m2),
+                 "inertia_torsion": (inertia_torsion, inertia_torsion_kg_m2)}  # fmt: skip
         value = {name: _end_quantity(self.scaling, name, *pair) for name, pair in given.items()}
         both = value["inertia"]
+        _not_both("ends.mass", ("offset", offset), ("offset_m", offset_m), "offset (over L) or offset_m (SI), not both")
+        _not_both("ends.mass", ("products", products), ("products_kg_m2", products_kg_m2),
+                  "products (dimensionless) or products_kg_m2 (SI), not both")  # fmt: skip
+        if offset_m is not None:
+            length = require_scaling(self.scaling, "ends.mass.offset_m", offset_m, "or give offset = r/L").length
+            offset = tuple(float(v) / length for v in offset_m)  # type: ignore[assignment]
+        if products_kg_m2 is not None:
+            have = require_scaling(self.scaling, "ends.mass.products_kg_m2", products_kg_m2, "or give products")
+            products = tuple(have.end_inertia(float(v)) for v in products_kg_m2)  # type: ignore[assignment]
         extra = EndMass(
             at=at, mass=0.0 if value["mass"] is None else value["mass"],
             inertia_W=_first_given(value["inertia_W"], both), inertia_V=_first_given(value["inertia_V"], both),
+            inertia_torsion=_first_given(value["inertia_torsion"], None),
+            offset=(0.0, 0.0, 0.0) if offset is None else tuple(offset),  # type: ignore[arg-type]
+            products=(0.0, 0.0, 0.0) if products is None else tuple(products),  # type: ignore[arg-type]
         )  # fmt: skip
         return replace(self, end_masses=(*self.end_masses, extra))
 
