@@ -171,3 +171,27 @@ def test_section_8_table() -> None:
         value, label = row[5].split(" ", 1)
         assert abs(labelled[k] - float(value)) <= 0.5 * 10.0 ** (math.floor(math.log10(float(value))) - 8), k + 1
         assert label == f"({labels[k]})", (k + 1, row[5], labels[k])
+
+
+@pytest.mark.parametrize("name", ["Test01_nonunif_blade", "Test02_blade_with_tip_mass"])
+def test_pybmodes_refined_approaches_compat(name: str) -> None:
+    """pybmodes (the Python port of BModes) on uniform meshes of 48 to 384 elements: its worst
+    error in the first 10 frequencies against --bmodes-compat falls at every doubling (measured
+    1.4e-3, 6.7e-4, 2.4e-4, 6.5e-5 on Test01; 1.1e-5 at 768), to 4 digits at 384 elements, the
+    most that its midpoint properties give at that mesh (the issue's "6e-5 at 385 nodes")."""
+    pytest.importorskip("pybmodes")
+    import dataclasses
+
+    from pybmodes.io.bmi import read_bmi
+    from pybmodes.models._pipeline import run_fem
+
+    path = DATA / "certtest" / f"{name}.bmi"
+    beam, ends, scaling = bmodes_beam(read_bmodes(path), compat=True)
+    exact = scaling.hertz(natural_frequencies(beam, ends, 10).frequencies)
+    errors = []
+    for elements in (48, 96, 192, 384):
+        bmi = dataclasses.replace(read_bmi(path), n_elements=elements, el_loc=np.linspace(0.0, 1.0, elements + 1))
+        theirs = np.sort(np.asarray(run_fem(bmi, n_modes=14).frequencies))[:10]
+        errors.append(float(np.max(np.abs(theirs - exact) / exact)))
+    assert all(b < 0.75 * a for a, b in zip(errors[:-1], errors[1:], strict=False)), errors
+    assert errors[-1] < 1e-4, errors
