@@ -44,3 +44,21 @@ def test_galerkin_and_transfer_agree_on_random_coupled_blades(seed):
     allowed = galerkin.error_estimate + transfer.error_estimate + 1e-12 * galerkin.frequencies
     assert np.all(difference <= allowed), (seed, difference / galerkin.frequencies)
     assert np.all(difference <= 1e-9 * galerkin.frequencies)
+
+
+@pytest.mark.parametrize("seed", [1, 8])
+def test_the_two_methods_give_the_same_twist_and_axial_shapes(seed):
+    """Φ̂ and Û of the normalised modes (εn = 1 with J Φ² and M U² in the kinetic energy) from the
+    Galerkin fields and from the transfer method's states: the same to 1e-8 of the largest field."""
+    beam, ends = random_blade(seed)
+    x = np.linspace(0.0, 1.0, 17)
+    galerkin = natural_frequencies(beam, ends, 6)
+    transfer = natural_frequencies(beam, ends, 6, method="transfer")
+    g, t = galerkin.shapes(x), transfer.shapes(x)
+    (g_phi, g_u), (t_phi, t_u) = galerkin.extension(x), transfer.extension(x)
+    assert np.max(np.abs(t_phi)) > 0.1  # the transfer modes twist (they once gave zeros)
+    for n in range(6):
+        sign = math.copysign(1.0, float(g.W[n] @ t.W[n] + g.V[n] @ t.V[n] + g_phi[n] @ t_phi[n]))
+        scale = max(np.max(np.abs(f[n])) for f in (g.W, g.V, g_phi, g_u))
+        for a, b in ((g_phi, t_phi), (g_u, t_u), (g.W, t.W), (g.V, t.V)):
+            assert np.max(np.abs(a[n] - sign * b[n])) < 1e-8 * scale, (seed, n)

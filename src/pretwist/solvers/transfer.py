@@ -89,7 +89,7 @@ from ._collocation import (
     quadrature_weights,
     shooting_solve,
 )
-from .modes import SIGN_GRID, Modes, ModeShapes, Shapes, same_frequency
+from .modes import SIGN_GRID, Modes, ModeShapes, Shapes, same_frequency, state_extension
 
 __all__ = ["transfer_modes", "count_below"]
 
@@ -708,6 +708,11 @@ class _TransferShapes:
         """Every state of the modes at ``xi`` (a coupled beam's twist Φ, torque Tφ, U and N
         besides the bending fields of :class:`ModeShapes`); (n_modes, n, n_xi)."""
         return np.moveaxis(interpolate(self.model, np.moveaxis(self.states_at_stations, -1, 0), xi), 0, 1)
+
+    def extension(self, xi: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """The twist Φ and the axial U of the modes at ``xi`` (rows of :meth:`states`; zeros for
+        a field the beam lacks), (n_modes, n_xi) each, as the Galerkin modes give them."""
+        return state_extension(self.states(xi))
 
     def fields(self, xi: FloatArray) -> dict[str, FloatArray]:
         """:meth:`states` by name: ``"P"`` the twist Φ, ``"Tp"`` the torque, ``"U"``, ``"N"``, …"""
