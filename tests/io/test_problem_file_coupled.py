@@ -361,3 +361,17 @@ def test_an_end_body_with_offsets_and_products_in_both_unit_systems(tmp_path):
         with pytest.raises(InvalidInputError, match=allowed) as refused:
             load_problem(path)
         assert refused.value.field == f"ends.mass[1].{key}"
+
+
+def test_several_turns_of_twist_in_degrees(tmp_path):
+    """twist_deg = 1080 x/L (three turns) is read as given; only a twist in radians above 2π is
+    taken for degrees by mistake and refused."""
+    text = '[beam]\nunits = "SI"\nlength = 10.0\nEI1 = 1.0e5\nEI2 = 1.0e9\nmass = 50.0\n{twist}\n'
+    text += '[ends]\nleft = "clamped"\nright = "free"\n'
+    path = tmp_path / "turns.toml"
+    path.write_text(text.format(twist='twist_deg = "1080*x/10"'))
+    beam = load_problem(path).beam
+    assert beam.twist is not None and float(beam.twist(np.array([1.0]))[0]) == pytest.approx(6 * math.pi, rel=1e-14)
+    path.write_text(text.format(twist='twist = "18.85*x/10"'))
+    with pytest.raises(InvalidInputError, match="look like degrees"):
+        load_problem(path)

@@ -141,7 +141,7 @@ class _Law:
     """One SI law before scaling: a number, an expression in x, or stations and values."""
 
     def __init__(self, value: Any, field: str, length: float, unit: float = 1.0) -> None:
-        self.field, self.length = field, length
+        self.field, self.length, self.unit = field, length, unit
         if isinstance(value, bool):
             raise InvalidInputError(field, value, "a number, an expression in x, or a table {x = [...], value = [...]}")
         if isinstance(value, int | float):
@@ -239,7 +239,8 @@ def parse_si_beam(table: Mapping[str, Any], base: Path | None) -> tuple[Beam, Sc
         raise InvalidInputError("beam.structural_twist", table["structural_twist"], "only with elastodyn = ...")
     laws = _si_laws(table, length, base)
     twist = laws.get("twist")
-    if twist is not None and twist.kind == "table" and np.max(np.abs(twist.values)) > 2 * math.pi:
+    in_radians = twist is not None and twist.unit == 1.0  # twist_deg may hold several turns
+    if twist is not None and in_radians and twist.kind == "table" and np.max(np.abs(twist.values)) > 2 * math.pi:
         raise InvalidInputError(
             twist.field,
             float(np.max(np.abs(twist.values))),
@@ -252,7 +253,7 @@ def parse_si_beam(table: Mapping[str, Any], base: Path | None) -> tuple[Beam, Sc
         )
     scaling = Scaling(length=length, rigidity=rigidity, mass=mass)
     beam = _si_principal(table, laws, rigidity, mass)
-    if twist is not None and twist.kind != "table":
+    if twist is not None and in_radians and twist.kind != "table":
         theta = np.abs(beam.twist(np.linspace(0, 1, 201))) if beam.twist is not None else np.zeros(1)
         if np.max(theta) > 2 * math.pi:
             raise InvalidInputError(
