@@ -65,3 +65,25 @@ def test_a_transient_settles_on_the_harmonic_response() -> None:
     expected = np.imag(np.exp(1j * omega * tau)[:, None] * w[None, :])
     W, _ = result.displacements(X)
     assert np.max(np.abs(W - expected)) < 1e-7 * np.max(np.abs(expected))
+
+
+def test_a_harmonic_series_out_of_reach_says_so_early(tmp_path) -> None:
+    """A coupled blade on springs of 1e-8 and 1e8 (B2/B1 = 1e4, a turn of twist) whose modal
+    series falls like N^-2: it is refused after three counts with the count its rate needs
+    (it once ran 500 modes, two minutes, before saying so); the direct method solves it."""
+    from pretwist.errors import ConvergenceError
+    from pretwist.io.problem_file import load_problem
+
+    path = tmp_path / "stiff.toml"
+    path.write_text(
+        '[beam]\nB1 = 1.0\nB2 = 1.0e4\ntwist = "2*pi*xi"\ntorsion = 0.2\nflap_inertia = 1e-3\nedge_inertia = 4e-3\n'
+        "axial = 1e4\ncg_offset = 0.02\ntension_offset = 0.01\n"
+        "[ends]\nbeta = [1e8, 1e8, 1e-8, 1e8, 1e-8, 1e-8, 1e8, 1e-8]\ntorsion = [1e8, 1e-8]\naxial = [1e-8, 1e8]\n",
+        encoding="utf-8",
+    )
+    problem = load_problem(path)
+    loads = HarmonicLoads.of(F={2: 0.01}, Fstar={6: 0.001})
+    with pytest.raises(ConvergenceError, match=r"with (12|24|48) modes .*would need about \d+ at its rate"):
+        harmonic_response(problem.beam, problem.ends, 7.0, loads, method="modal")
+    direct = harmonic_response(problem.beam, problem.ends, 7.0, loads)
+    assert np.all(np.isfinite(np.array(direct.amplitudes(X))))

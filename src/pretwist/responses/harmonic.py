@@ -51,6 +51,7 @@ from ..solvers.frequencies import MAX_MODES, EigenSolver, Modes, natural_frequen
 from ..solvers.modes import ModalQuadrature, extension_end_values, field_names, state_extension
 from ..solvers.statics import check_statically_determinate, shifting_functions
 from ..units import Scaling
+from ._series import predicted_count
 from .damping import FamilyDamping, is_damped, modal_damping
 
 if TYPE_CHECKING:
@@ -481,6 +482,7 @@ def _modal(
     coupled = structure.beam.is_coupled  # its twist and axial motion share the estimates
     exact: _ExactParts | None = None
     modes: Modes | None = None
+    history: list[tuple[int, float]] = []  # (count, the tail's estimate) of each try
     while True:
         modes = fixed if isinstance(fixed, Modes) else eigen.modes(structure, count, modes)
         if exact is None:  # the exact parts, once, at the shift the first modes call for
@@ -519,11 +521,17 @@ def _modal(
         scaled = range(len(shapes)) if coupled else range(1)
         peak = np.max([np.abs(modal @ shapes[k] + static_check[k] + field_check[k]) for k in scaled], axis=0)
         scale = float(np.max(peak)) if peak.size else 0.0
-        if fixed is not None or np.all(tail <= tolerance * max(scale, np.finfo(float).tiny)):
+        target = tolerance * max(scale, np.finfo(float).tiny)
+        if fixed is not None or np.all(tail <= target):
             break
-        if count >= MAX_MODES:
+        history.append((count, float(np.max(tail))))
+        needed = predicted_count(history, target)
+        # say so once three counts agree it is far out of reach, not after MAX_MODES modes
+        if count >= MAX_MODES or (len(history) >= 3 and needed > 2 * MAX_MODES):
+            more = f", and would need about {needed} at its rate" if needed > MAX_MODES else ""
             raise ConvergenceError(
-                f"the harmonic modal series did not reach {tolerance:g} with {count} modes; pass modes= or loosen it"
+                f"the harmonic modal series did not reach {tolerance:g} with {count} modes (its tail "
+                f"{float(np.max(tail)):.3g} of {scale:.3g}{more}); pass modes=, use the direct method or loosen it"
             )
         count = min(2 * count, MAX_MODES)
     # the projections f̂ₙ, aₙᵢ are Gauss sums (split at the breakpoints) of shapes accurate to

@@ -62,6 +62,7 @@ from ..solvers.statics import (
 )
 from ..units import Scaling
 from . import _duhamel
+from ._series import predicted_count
 from .damping import FamilyDamping, modal_damping
 
 __all__ = ["Transient", "ResponseFields", "transient_response"]
@@ -438,7 +439,7 @@ def transient_response(
         if result.truncation_estimate <= tolerance * max(scale, np.finfo(float).tiny):
             return Transient(**{**result.__dict__, "convergence": tuple(history)})
         target = tolerance * max(scale, np.finfo(float).tiny)
-        needed = _predicted_count(history, target)
+        needed = predicted_count(history, target)
         # say so once three counts agree it is far out of reach, not after MAX_MODES modes
         if count >= MAX_MODES or (len(history) >= 3 and needed > 2 * MAX_MODES):
             more = f", and would need about {needed} at its rate" if needed > MAX_MODES else ""
@@ -510,16 +511,6 @@ def _initial_end_values(beam: Beam, initial: InitialConditions, *, rate: bool) -
     states = np.zeros((2, 8))  # the fields as states y (W, ·, ·, ·, V, ...) at both ends; slopes not taken
     states[:, 0], states[:, 4] = w(at), v(at)
     return end_quantities(states[0], states[1])
-
-
-def _predicted_count(history: list[tuple[int, float]], target: float) -> int:
-    """The count at which the estimates, falling like N^-α (α from the last two), meet ``target``
-    (0 before two falling estimates)."""
-    if len(history) < 2 or not (history[-1][1] > 0 and history[-2][1] > history[-1][1]):
-        return 0
-    (n0, e0), (n1, e1) = history[-2], history[-1]
-    alpha = float(np.clip(np.log(e0 / e1) / np.log(n1 / n0), 1.0, 8.0))
-    return int(min(np.ceil(n1 * (e1 / target) ** (1.0 / alpha)), 1e9))
 
 
 def _start_jump(excitation: Excitation, initial: InitialConditions, t: FloatArray) -> str:
