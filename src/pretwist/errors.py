@@ -111,6 +111,17 @@ class ConvergenceError(PretwistError, ArithmeticError):
     """
 
 
+class _NotGiven:
+    """The value of an option the user left out: its refusal shows ``(not given)``, not ``None``."""
+
+    def __repr__(self) -> str:
+        return "(not given)"
+
+
+#: The value to refuse a missing option with (``--speeds = (not given): ...``).
+NOT_GIVEN: object = _NotGiven()
+
+
 def _show(value: object) -> str:
     """The value as written, at most 80 characters (300 for a string such as a path, which the
     user needs whole): a longer one keeps its head and its tail."""

@@ -105,6 +105,18 @@ def test_an_offset_from_the_shear_centre_longer_than_the_span(tmp_path: Path) ->
     _rejects(["modes", "--bmi", str(bmi)], f"{section}:8", "cg_offst - sc_offst")
 
 
+def test_a_rotating_deck_free_at_the_root(tmp_path: Path) -> None:
+    bmi, _ = _damaged(tmp_path)
+    _replace(bmi, 13, "1         hub_conn", "2         hub_conn")  # free-free at 60 rpm
+    _rejects(["modes", "--bmi", str(bmi)], f"{bmi}:13", "= 2", "rot_rpm")
+
+
+def test_a_tip_offset_beyond_the_span_names_its_own_line(tmp_path: Path) -> None:
+    bmi, _ = _damaged(tmp_path)
+    _replace(bmi, 21, "0.        cm_axial", "50.       cm_axial")
+    _rejects(["modes", "--bmi", str(bmi)], f"{bmi}:21", "= 50.0", "cm_axial")
+
+
 def test_a_missing_deck_names_the_option(tmp_path: Path) -> None:
     assert_cli_rejects(["modes", "--bmi", str(tmp_path / "none.bmi")], "--bmi")
 
@@ -114,7 +126,7 @@ def test_a_missing_deck_names_the_option(tmp_path: Path) -> None:
 
 @pytest.mark.parametrize("command", ["modes", "campbell"])
 def test_a_tower_deck_is_refused(command: str) -> None:
-    _rejects([command, "--bmi", str(TEST03)], f"{TEST03}:6", "towers come with issue 24")
+    _rejects([command, "--bmi", str(TEST03)], f"{TEST03}:6", "tower decks (2) are not read yet")
 
 
 def test_a_tip_mass_off_the_axis_as_labelled(capsys: pytest.CaptureFixture[str]) -> None:

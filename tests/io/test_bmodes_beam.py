@@ -173,6 +173,11 @@ def test_the_nrel_5mw_pybmodes_deck() -> None:
 def test_the_ends_of_each_hub_conn(tmp_path: Path, hub_conn: int) -> None:
     bmi, _ = _copy(tmp_path, TEST01)
     _set(bmi, 13, "1         hub_conn", f"{hub_conn}         hub_conn")
+    if hub_conn != 1:  # a root free to translate turns at no speed: spin softening has no modes
+        with pytest.raises(InvalidInputError) as refused:
+            bmodes_beam(read_bmodes(bmi))
+        assert refused.value.field == f"{bmi}:13" and "rot_rpm" in str(refused.value)
+        _set(bmi, 7, "60.0      rot_rpm", "0.        rot_rpm")
     _, ends, _ = bmodes_beam(read_bmodes(bmi))
     inf = math.inf
     expected = {
@@ -243,7 +248,7 @@ def test_a_tower_deck_is_refused(tower: Path) -> None:
     for compat in (False, True):
         with pytest.raises(InvalidInputError) as refused:
             bmodes_beam(read_bmodes(tower), compat=compat)
-        assert refused.value.field == f"{tower}:6" and "towers come with issue 24" in str(refused.value)
+        assert refused.value.field == f"{tower}:6" and "tower decks (2) are not read yet" in str(refused.value)
 
 
 def test_an_offset_from_the_shear_centre_longer_than_the_span(tmp_path: Path) -> None:

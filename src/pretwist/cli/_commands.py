@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from .._tables import format_table
-from ..errors import InvalidInputError
+from ..errors import NOT_GIVEN, InvalidInputError
 from ..io.output import parse_grid, progress_bar, to_json, write_atomically
 from ..io.polynomials import modal_report
 from ..io.problem_file import Problem, load_problem
@@ -361,7 +361,7 @@ def run_campbell(args: argparse.Namespace) -> str:
         hub_radius: float | None = None
         precone: float | None = None
         if args.speeds is None:
-            raise InvalidInputError("--speeds", None, "the rotor speeds to sweep (eta, or rpm for an SI problem)")
+            raise InvalidInputError("--speeds", NOT_GIVEN, "the rotor speeds to sweep (eta, or rpm for an SI problem)")
         default_speeds: float | None = None
     elif args.bmi:
         source = _bmi_source(args, {})
@@ -371,7 +371,7 @@ def run_campbell(args: argparse.Namespace) -> str:
         hub_radius, precone = source.beam.rotation.hub_radius, source.beam.rotation.precone
         default_speeds = source.rpm
         if args.speeds is None and not default_speeds:
-            raise InvalidInputError("--speeds", None, f"rotor speeds in rpm ({args.bmi} has rot_rpm*rpm_mult = 0)")
+            raise InvalidInputError("--speeds", NOT_GIVEN, f"rotor speeds in rpm ({args.bmi} has rot_rpm*rpm_mult = 0)")
     else:
         from ..io.elastodyn import blade_beam, read_blade_file, read_main_file
 
@@ -381,7 +381,7 @@ def run_campbell(args: argparse.Namespace) -> str:
         hub_radius, precone = scaling.hub_radius(main.hub_radius), math.radians(main.precone_deg)
         default_speeds = main.rotor_speed_rpm
         if args.speeds is None and not default_speeds > 0:
-            raise InvalidInputError("--speeds", None, f"rotor speeds in rpm ({main.path} has RotSpeed = 0)")
+            raise InvalidInputError("--speeds", NOT_GIVEN, f"rotor speeds in rpm ({main.path} has RotSpeed = 0)")
     if args.speeds is None:
         speeds = np.linspace(0.0, float(default_speeds or 0.0), 25)
     else:

@@ -1391,7 +1391,7 @@ def bmodes_beam(deck: BModesDeck, *, compat: bool = False) -> tuple[Beam, Ends, 
     """
     if deck.beam_type != 1:
         raise InvalidInputError(
-            _line(deck, "beam_type"), deck.beam_type, "beam_type: a blade deck (1); towers come with issue 24"
+            _line(deck, "beam_type"), deck.beam_type, "beam_type: a blade deck (1); tower decks (2) are not read yet"
         )
     table = deck.scaled_sections
     length = deck.length
@@ -1519,7 +1519,15 @@ def _check_section(
 
 
 def _rotating(deck: BModesDeck, beam: Beam, scaling: Scaling, compat: bool) -> Beam:
-    """The beam turning at the deck's speed, hub radius and precone (0 with ``compat``)."""
+    """The beam turning at the deck's speed, hub radius and precone (0 with ``compat``); a
+    rotating blade whose root is not cantilevered (hub_conn 2 or 3 lets it translate rigidly,
+    which the spin softening makes unstable) is refused at its hub_conn line."""
+    if deck.rotor_speed_rpm != 0 and deck.hub_conn != 1:
+        raise InvalidInputError(
+            _line(deck, "hub_conn"), deck.hub_conn,
+            f"hub_conn: 1 (cantilevered) for a rotating blade (rot_rpm*rpm_mult = {deck.rotor_speed_rpm:g}); "
+            "a root free to translate has no modes under spin softening (give rot_rpm = 0 for hub_conn 2 or 3)",
+        )  # fmt: skip
     precone = 0.0 if compat else math.radians(deck.precone)
     try:
         return beam.rotating(
@@ -1547,6 +1555,12 @@ def _with_tip_body(deck: BModesDeck, beam: Beam, scaling: Scaling, tip_twist: fl
     values = (tip.tip_mass, tip.cm_loc, tip.cm_axial, tip.ixx, tip.iyy, tip.izz, tip.ixy, tip.izx, tip.iyz)
     if not any(values):
         return beam
+    for key in ("cm_axial", "cm_loc"):  # as written, before BModes's reading or the turn mixes them
+        if abs(getattr(tip, key)) > deck.length:
+            raise InvalidInputError(
+                _line(deck, key), getattr(tip, key),
+                f"{dict(_TIP)[key]}: within the flexible length {deck.length:g} m of the tip",
+            )  # fmt: skip
     if compat:
         transverse, axial = tip.bmodes_offsets(deck.beam_type, deck.sections.n_secs)
         offset, angle = np.array([axial, transverse, 0.0]), 0.0
