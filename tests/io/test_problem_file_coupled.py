@@ -375,3 +375,30 @@ def test_several_turns_of_twist_in_degrees(tmp_path):
     path.write_text(text.format(twist='twist = "18.85*x/10"'))
     with pytest.raises(InvalidInputError, match="look like degrees"):
         load_problem(path)
+
+
+@pytest.mark.parametrize(
+    "old, new, field, value",
+    [
+        (f"GJ = {{ x = {toml_list(X)}", f"GJ = {{ x = {toml_list(X)}, value = [-5e6, 1, 1, 1, 1] }}\nX", "beam.GJ",
+         "-5e+06 at x = 0 m"),
+        ("inertia_torsion = ", "offset = [30.0, 0.0, 0.0]\ninertia_torsion = ", "ends.mass[1].offset",
+         [30.0, 0.0, 0.0]),
+        ("inertia_torsion = ", "products = [2000.0, 0.0, 0.0]\ninertia_torsion = ", "ends.mass[1].products",
+         [2000.0, 0.0, 0.0]),
+    ],
+)  # fmt: skip
+def test_si_refusals_quote_the_value_as_written(tmp_path, old, new, field, value):
+    """In SI the refusal names the key and the value in the file's units (N m², m, kg m²), not
+    the dimensionless law it becomes."""
+    text = si_text()
+    if new.endswith("\nX"):  # replace the whole GJ line
+        lines = [new[:-2] if line.startswith(old) else line for line in text.splitlines()]
+        text = "\n".join(lines) + "\n"
+    else:
+        text = text.replace(old, new, 1)
+    path = tmp_path / "si.toml"
+    path.write_text(text)
+    with pytest.raises(InvalidInputError) as refused:
+        load_problem(path)
+    assert (refused.value.field, refused.value.value) == (field, value)

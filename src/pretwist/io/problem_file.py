@@ -363,8 +363,8 @@ def _parse_end_masses(table: Mapping[str, Any], scaling: Scaling | None, coupled
         values = {}
         for key in ("mass", "inertia", "inertia_W", "inertia_V", "inertia_torsion"):
             v = entry.get(key, 0.0)
-            if isinstance(v, bool) or not isinstance(v, int | float):
-                raise InvalidInputError(f"{where}.{key}", v, "a number >= 0")
+            if isinstance(v, bool) or not isinstance(v, int | float) or not 0 <= v < math.inf:
+                raise InvalidInputError(f"{where}.{key}", v, "a finite number >= 0" + (" (SI)" if scaling else ""))
             values[key] = float(v)
         if values["inertia_torsion"] != 0 and not coupled:
             raise InvalidInputError(
@@ -376,6 +376,11 @@ def _parse_end_masses(table: Mapping[str, Any], scaling: Scaling | None, coupled
             values["inertia_torsion"],
         )  # fmt: skip
         offset, products = (_triple(entry.get(key, [0, 0, 0]), f"{where}.{key}") for key in ("offset", "products"))
+        if scaling is not None and any(abs(r) > scaling.length for r in offset):
+            raise InvalidInputError(
+                f"{where}.offset", entry["offset"],
+                f"three numbers [x, y, z] in metres, each within the length {scaling.length:g} m",
+            )  # fmt: skip
         if scaling is not None:  # SI: kg, kg m^2 and m
             mass, inertia_W, inertia_V, inertia_torsion = (
                 scaling.end_mass(mass), scaling.end_inertia(inertia_W), scaling.end_inertia(inertia_V),
@@ -393,7 +398,8 @@ def _parse_end_masses(table: Mapping[str, Any], scaling: Scaling | None, coupled
                 )  # fmt: skip
             )
         except InvalidInputError as exc:
-            raise InvalidInputError(f"{where}.{exc.field.split('.')[-1]}", exc.value, exc.allowed) from None
+            key = exc.field.split(".")[-1]
+            raise InvalidInputError(f"{where}.{key}", entry.get(key, exc.value), exc.allowed) from None  # as written
     return out
 
 

@@ -175,6 +175,16 @@ class _Law:
             return float(self.expression(x=np.array([0.0]))[0]) * self.unit
         return float(self.values[0])
 
+    def sample(self, count: int = 201) -> tuple[FloatArray, FloatArray]:
+        """Stations x [m] and the law's SI values there: a table's own stations, else ``count``
+        points over the length (for refusals that quote the value as written)."""
+        if self.kind == "table":
+            return self.x, self.values
+        x = np.linspace(0.0, self.length, count)
+        if self.kind == "constant":
+            return x, np.full_like(x, self.constant)
+        return x, np.asarray(self.expression(x=x), dtype=float) * self.unit
+
     def scaled(self, divide: float) -> object:
         """The law in ξ, divided by ``divide``: what :meth:`Beam.principal` takes."""
         if self.kind == "constant":
@@ -299,6 +309,7 @@ def _with_coupling(table: Mapping[str, Any], si_laws: Mapping[str, _Law], beam: 
             f"beam.{missing[0]}", None, f"a blade that twists needs GJ (N m^2), flap_inertia and edge_inertia (kg m) "
             f"(it gave {', '.join(law.field.removeprefix('beam.') for law in given.values())})",
         )  # fmt: skip
+    _check_coupled_si(given, scaling.length)
     length, ei, m = scaling.length, scaling.rigidity, scaling.mass
     divide = {"N m^2": ei, "N": ei / length**2, "kg m": m * length**2, "rad": 1.0, "deg": 1.0, "m": length}
     laws: dict[str, object] = {}
@@ -319,6 +330,32 @@ def _with_coupling(table: Mapping[str, Any], si_laws: Mapping[str, _Law], beam: 
                 "or [deg] in the header)",
             )  # fmt: skip
     return beam.with_coupling(section)
+
+
+def _check_coupled_si(given: Mapping[str, _Law], length: float) -> None:
+    """Refuse, with the value as written and where [m], a GJ or EA that is not positive, a
+    negative mass inertia and an offset beyond the length: before the scaling, so that the
+    message quotes N m², kg m or m, not the dimensionless law (:class:`CoupledSection` checks the
+    same bounds again, on the scaled laws)."""
+    positive, nonnegative, within = "positive", "nonnegative", "within"
+    rules = {
+        "GJ": (positive, "positive (N m^2)"), "EA": (positive, "positive (N)"),
+        "flap_inertia": (nonnegative, "0 or more (kg m)"), "edge_inertia": (nonnegative, "0 or more (kg m)"),
+        "cg_offset": (within, f"within the length, +-{length:g} m"),
+        "tension_offset": (within, f"within the length, +-{length:g} m"),
+    }  # fmt: skip
+    for key, (rule, allowed) in rules.items():
+        if key in given:
+            x, values = given[key].sample()
+            if rule == positive:
+                bad = ~(values > 0)
+            elif rule == nonnegative:
+                bad = ~(values >= 0)
+            else:
+                bad = ~(np.abs(values) <= length)
+            if np.any(bad):
+                i = int(np.argmax(bad))
+                raise InvalidInputError(given[key].field, f"{values[i]:.6g} at x = {x[i]:.6g} m", allowed)
 
 
 def _si_length(table: Mapping[str, Any]) -> float:
