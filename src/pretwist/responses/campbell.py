@@ -72,7 +72,9 @@ class Campbell:
     labels
         ``flap k`` / ``edge k`` of each column, from its flap fraction at the first speed.
     flap_fraction
-        Each tracked mode's flap fraction at each speed, (n_speeds, count).
+        Each tracked mode's flap fraction at each speed, (n_speeds, count): of its bending
+        energy, or for a coupled beam of its whole kinetic energy (the ``modes`` command's flap
+        share).
     min_mac
         The smallest MAC between neighbouring speeds along any track (after refinement).
     refined_speeds
@@ -321,6 +323,10 @@ def _tracked(
         return order, float(np.min(matched)), ambiguous
 
     def fractions(at: _Speed) -> FloatArray:
+        """φ_flap of each mode: of the bending energy for a bending beam, of the whole kinetic
+        energy (the flap share of :func:`field_shares`) for a coupled one, as ``modes`` reports."""
+        if beam.is_coupled:
+            return quadrature_field_shares(at.quadrature, beam.twist)[:, 0]
         return quadrature_flap_fractions(at.quadrature, beam.twist)
 
     first = solve(float(eta[0]))
