@@ -214,6 +214,9 @@ def test_modes_text(capsys: pytest.CaptureFixture[str]) -> None:
     out, err = capsys.readouterr()
     assert code == 0 and err == "", err
     assert "f (Hz)" in out and str(TEST02) in out and "--bmodes-compat" in out and "60 rpm" in out
+    # each mode's table has the twist and the axial motion beside W and V
+    header = next(line for line in out.splitlines() if line.strip().startswith("x (m)"))
+    assert header.split() == ["x", "(m)", "W", "V", "Phi", "U"]
 
 
 def test_campbell_json(capsys: pytest.CaptureFixture[str]) -> None:

@@ -209,9 +209,12 @@ class Modes:
                 lines.append(f"  {block}: {numbers}   residual {polynomials['residual'][block]:.2e}")
         shapes = self.shapes(x)
         position, at = ("x (m)", scaling.metres(x)) if scaling else ("xi", x)
+        names = field_names(self.beam)  # W, V and a coupled beam's twist Phi [rad] (and U)
+        phi, u = self.extension(x) if len(names) > 2 else (None, None)
+        fields = [shapes.W, shapes.V, *(f for f in (phi, u) if f is not None)][: len(names)]
         for k in range(self.count):
             title = f"mode {k + 1} ({given['labels'][k]})" if labelled else f"mode {k + 1}"
-            table = format_table([position, "W", "V"], [[p, shapes.W[k, j], shapes.V[k, j]] for j, p in enumerate(at)])
+            table = format_table([position, *names], [[p, *(f[k, j] for f in fields)] for j, p in enumerate(at)])
             lines += ["", title, table]
         return "\n".join(lines)
 
