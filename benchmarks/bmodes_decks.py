@@ -1,7 +1,10 @@
 """Benchmark: BModes's CertTest01 blade (a coupled flap-lag-torsion-axial deck), 10 modes.
 
-In one run, on process CPU time with one BLAS thread (medians):
+In one run, on process CPU time with one BLAS thread (medians of 7 warm calls):
 
+* pretwist on the deck read as its labels say: the 10-mode Galerkin solve at the default tolerance
+  and the whole in-process ``modes --bmi DECK --count 10 --json`` command (the issue's target:
+  at most 50 ms of CPU for the solve);
 * pretwist, ``--bmodes-compat`` (BModes's model of the deck, solved exactly), at its default
   tolerance and at 1e-6: the Galerkin solve, and the whole in-process ``modes --bmi`` command;
 * pybmodes (the bench extra) reading the same deck, on uniform meshes of 12 (the deck's own
@@ -62,31 +65,45 @@ def digits(values: np.ndarray, reference: np.ndarray) -> float:
     return 16.0 if worst == 0.0 else min(16.0, -float(np.log10(worst)))
 
 
-def main() -> dict[str, object]:
+REPEATS = 7
+
+
+def command_seconds(*options: str) -> float:
+    """CPU median of the in-process ``pretwist modes --bmi DECK --count 10 --json`` with ``options``."""
     from pretwist.cli import main as cli
 
+    def command() -> None:
+        with contextlib.redirect_stdout(io.StringIO()):
+            cli(["modes", "--bmi", str(DECK), "--count", str(COUNT), *options, "--json"])
+
+    return cpu_median(command, REPEATS)
+
+
+def main() -> dict[str, object]:
+    out: dict[str, object] = {"deck": DECK.name, "count": COUNT, "blas_threads": 1, "clock": "process CPU, median"}
+    beam, ends, _ = bmodes_beam(read_bmodes(DECK))
+    out["pretwist_labels"] = {  # the deck as its labels say: the default reading of ``modes --bmi``
+        "seconds": cpu_median(lambda: natural_frequencies(beam, ends, COUNT), REPEATS),
+        "command_seconds": command_seconds(),
+        "resolution": natural_frequencies(beam, ends, COUNT).resolution,
+    }
     beam, ends, scaling = bmodes_beam(read_bmodes(DECK), compat=True)
     reference = scaling.hertz(natural_frequencies(beam, ends, COUNT).frequencies)
-    out: dict[str, object] = {"deck": DECK.name, "count": COUNT, "reference_hz": reference.tolist()}
+    out["reference_hz"] = reference.tolist()
     for label, tolerance in (("default", None), ("1e-6", 1e-6)):
         kwargs = {} if tolerance is None else {"tolerance": tolerance}
         hz = scaling.hertz(natural_frequencies(beam, ends, COUNT, **kwargs).frequencies)
         out[f"pretwist_{label}"] = {
-            "seconds": cpu_median(lambda kwargs=kwargs: natural_frequencies(beam, ends, COUNT, **kwargs), 7),
+            "seconds": cpu_median(lambda kwargs=kwargs: natural_frequencies(beam, ends, COUNT, **kwargs), REPEATS),
             "digits": digits(hz, reference) if tolerance is not None else None,
         }
-
-    def command() -> None:
-        with contextlib.redirect_stdout(io.StringIO()):
-            cli(["modes", "--bmi", str(DECK), "--count", str(COUNT), "--bmodes-compat", "--json"])
-
-    out["pretwist_command_seconds"] = cpu_median(command, 5)
+    out["pretwist_command_seconds"] = command_seconds("--bmodes-compat")
     peers = {}
     for elements in (12, 48, 192):
         solve = pybmodes_solver(elements)
         if solve is None:
             break
-        peers[str(elements)] = {"seconds": cpu_median(solve, 5), "digits": digits(solve(), reference)}
+        peers[str(elements)] = {"seconds": cpu_median(solve, REPEATS), "digits": digits(solve(), reference)}
     out["pybmodes"] = peers or None
     return out
 

@@ -31,8 +31,16 @@ from numpy.typing import NDArray
 
 from ..model.beam import Beam
 from ..model.ends import BOUNDARY_QUANTITIES, Ends
-from ..model.operator import BeamOperator, Coefficients, CoupledCoefficients, PointTerms, mass_terms, stiffness_terms
-from ..model.structure import BodyCoupling, Structure
+from ..model.operator import (
+    BeamOperator,
+    BodyCoupling,
+    Coefficients,
+    CoupledCoefficients,
+    PointTerms,
+    mass_terms,
+    stiffness_terms,
+)
+from ..model.structure import Structure
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int_]
@@ -216,15 +224,6 @@ def _c0_element_dofs(elements: int, p: int, offset: int) -> IntArray:
     return dofs
 
 
-@lru_cache(maxsize=64)
-def grid_basis(p: int, h: float, t: tuple[float, ...]) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """:func:`local_basis` at a fixed set of local points, cached (for fixed output grids)."""
-    arrays = local_basis(np.array(t), p, h)
-    for a in arrays:
-        a.flags.writeable = False
-    return arrays
-
-
 def _scaling_powers(p: int) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Powers of the element length h that scale :func:`local_basis` at h = 1 to any h.
 
@@ -339,12 +338,11 @@ class SampledBeam:
                 local_t = np.broadcast_to(t, (elements.size, q))
                 local_w = np.broadcast_to(w, (elements.size, q))
             else:  # Gauss rules on the pieces between the inner breakpoints
-                cuts = np.stack(
-                    [
-                        np.concatenate([[-1.0], 2.0 * (breaks[first[e] : last[e]] - a[e]) / h[e] - 1.0, [1.0]])
-                        for e in elements
-                    ]
-                )
+                # each element of the group has count − 1 inner breakpoints, from its first on
+                inner = breaks[first[elements][:, None] + np.arange(count - 1)]
+                local = 2.0 * (inner - a[elements][:, None]) / h[elements][:, None] - 1.0
+                ends = np.ones((elements.size, 1))
+                cuts = np.concatenate([-ends, local, ends], axis=1)
                 left, width = cuts[:, :-1, None], np.diff(cuts, axis=1)[:, :, None]
                 local_t = (left + 0.5 * width * (t + 1)).reshape(elements.size, -1)
                 local_w = (0.5 * width * w).reshape(elements.size, -1)
@@ -624,8 +622,9 @@ def element_edges(breakpoints: tuple[float, ...]) -> FloatArray:
     return np.array(kept)
 
 
-#: Above this many elements the matrices are assembled sparse (CSC) and solved by
-#: shift-invert Lanczos; below it dense LAPACK is faster (see benchmarks/DESIGN_MEASUREMENTS.md).
+#: Above this many elements the matrices are assembled sparse (CSC) and solved by Lanczos on
+#: their banded Cholesky factor (:func:`~pretwist.solvers._galerkin_modes._banded_pencil`); below
+#: it dense LAPACK is faster (see benchmarks/DESIGN_MEASUREMENTS.md).
 SPARSE_ELEMENTS = 8
 
 
@@ -690,8 +689,8 @@ def assemble(sampled: SampledBeam) -> tuple[Matrix, Matrix, IntArray]:
     free = np.nonzero(keep)[0]
     sparse = disc.elements > SPARSE_ELEMENTS
     if sparse:
-        # the kept dofs in order along the span: K and M are then banded, so every sparse LU
-        # (Lanczos' shift-invert, the Sturm count) has no fill beyond the band
+        # the kept dofs in order along the span: K and M are then banded, so every factor (the
+        # eigensolver's banded Cholesky, the Sturm count's LU) has no fill beyond the band
         free = free[np.argsort(span_key(disc)[free], kind="stable")]
     position = np.full(n, -1)
     position[free] = np.arange(free.size)
@@ -743,13 +742,14 @@ def _banded_csc(
     springs: list[tuple[int, int, float, float]],
     size: int,
 ) -> tuple[Matrix, Matrix]:
-    """K and M as CSC matrices, summed into band storage first.
+    """K and M as CSC matrices of one sparsity pattern, summed into band storage first.
 
     In span order every element's entries lie within a band; one ``bincount``
-    over (row − column, column) sums the elements' shared entries, and the band
-    converts to CSC: faster than a COO build whose duplicates CSC conversion sums
-    (see benchmarks/DESIGN_MEASUREMENTS.md).  Entries of constrained dofs go to a
-    dummy column that is dropped.
+    over (column, row − column) sums the elements' shared entries column by column,
+    and the band's nonzero entries (of K or M) are the CSC arrays as they lie:
+    faster than a COO build whose duplicates CSC conversion sums (see
+    benchmarks/DESIGN_MEASUREMENTS.md), and K − λM keeps the pattern.  Entries of
+    constrained dofs go to a dummy column that is dropped.
     """
     import scipy.sparse
 
@@ -758,38 +758,51 @@ def _banded_csc(
         valid = at >= 0
         spread = np.where(valid, at, -1).max(axis=1) - np.where(valid, at, size).min(axis=1)
         width = max(width, int(np.max(spread, initial=0)))
-    columns = size + 1  # the last one collects the entries of constrained dofs
+    diagonals = 2 * width + 1  # a column's entries: rows j − width .. j + width
+    dummy = size * diagonals  # the first entry of the dummy column
     flat, k_values, m_values = [], [], []
     for _, at, block_k, block_m in blocks:
         r, c = at[:, :, None], at[:, None, :]
         valid = (r >= 0) & (c >= 0)
-        flat.append(np.where(valid, (r - c + width) * columns + c, size).ravel())
+        flat.append(np.where(valid, c * diagonals + (r - c + width), dummy).ravel())
         k_values.append(block_k.ravel())
         m_values.append(block_m.ravel())
     for row, col, beta, point_mass in springs:  # the point terms (row, column, k, m)
         if row >= 0 and col >= 0:
-            flat.append(np.array([(row - col + width) * columns + col]))
+            flat.append(np.array([col * diagonals + (row - col + width)]))
             k_values.append(np.array([beta]))
             m_values.append(np.array([point_mass]))
     index = np.concatenate(flat)
-    length = (2 * width + 1) * columns
-    K = np.bincount(index, np.concatenate(k_values), minlength=length).reshape(2 * width + 1, columns)[:, :size]
-    M = np.bincount(index, np.concatenate(m_values), minlength=length).reshape(2 * width + 1, columns)[:, :size]
-    # dia_matrix keeps A[j - offset, j] at [d, j], offset = j - i = width - d here; tocsc drops
-    # the band's zeros
-    offsets = np.arange(width, -width - 1, -1)
-    Ks = scipy.sparse.dia_matrix((K, offsets), shape=(size, size)).tocsc()
-    Ms = scipy.sparse.dia_matrix((M, offsets), shape=(size, size)).tocsc()
-    Ks.sort_indices()
-    Ms.sort_indices()
+    length = (size + 1) * diagonals
+    K = np.bincount(index, np.concatenate(k_values), minlength=length)[:dummy].reshape(size, diagonals)
+    M = np.bincount(index, np.concatenate(m_values), minlength=length)[:dummy].reshape(size, diagonals)
+    # K[j, d] = A[j − width + d, j]: in each column the rows ascend with d, as CSC keeps them
+    kept = (K != 0) | (M != 0)
+    columns, offsets = np.nonzero(kept)
+    rows = (columns + offsets - width).astype(np.int32)
+    pointers = np.zeros(size + 1, dtype=np.int32)
+    np.cumsum(np.count_nonzero(kept, axis=1), out=pointers[1:])
+    Ks = scipy.sparse.csc_matrix((K[kept], rows, pointers), shape=(size, size))
+    Ms = scipy.sparse.csc_matrix((M[kept], rows.copy(), pointers.copy()), shape=(size, size))
+    Ks.has_sorted_indices = Ms.has_sorted_indices = True
     return Ks, Ms
 
 
-def _weighted_gram(a: FloatArray, weight: FloatArray, b: FloatArray) -> FloatArray:
-    """Σₑ Σ_q a[e, i, q] weight[e, q] b[e, j, q], for fields a, b (n_e, n, q) at the points."""
-    n = a.shape[1]
-    left = (a * weight[:, None, :]).transpose(1, 0, 2).reshape(n, -1)
-    return np.asarray(left @ b.transpose(1, 0, 2).reshape(n, -1).T)
+def _summed_grams(
+    fields: dict[str, FloatArray], weights: FloatArray, terms: tuple[tuple[FloatArray, str, str], ...]
+) -> FloatArray:
+    """Σ over the terms (c, a, b) of Σₑ Σ_q a[e, i, q] w[e, q] c[e, q] b[e, j, q], for the fields
+    (n_e, n, q) at the points: the terms that share a left field a are weighted and summed at the
+    points first, so one product per field a serves them all."""
+    summed: dict[str, FloatArray] = {}
+    for coefficient, a, b in terms:
+        weighted = fields[b] * (weights * coefficient)[:, None, :]
+        summed[a] = summed[a] + weighted if a in summed else weighted
+    n = next(iter(fields.values())).shape[1]
+    out = np.zeros((n, n))
+    for a, right in summed.items():
+        out += fields[a].transpose(1, 0, 2).reshape(n, -1) @ right.transpose(1, 0, 2).reshape(n, -1).T
+    return out
 
 
 def projected_matrices(sampled: SampledBeam, vectors: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -814,10 +827,8 @@ def projected_matrices(sampled: SampledBeam, vectors: FloatArray) -> tuple[Float
         for name in {name for _, a, b in (*strain, *kinetic) for name in (a, b)}:
             plane, basis = group.basis(name)
             fields[name] = coefficients[plane] @ basis
-        for coefficient, a, b in strain:
-            stiffness += _weighted_gram(fields[a], w * coefficient, fields[b])
-        for coefficient, a, b in kinetic:
-            mass += _weighted_gram(fields[a], w * coefficient, fields[b])
+        stiffness += _summed_grams(fields, w, strain)
+        mass += _summed_grams(fields, w, kinetic)
     # the point terms on the boundary quantities: springs, end bodies (their Σ qᵢ² terms, Eq. 44)
     terms, q = sampled.point_terms(), vectors[:, disc.boundary_dofs()]
     stiffness, mass = stiffness + terms.strain(q, q), mass + terms.kinetic(q, q)

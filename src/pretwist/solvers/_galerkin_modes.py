@@ -13,7 +13,6 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from functools import lru_cache
 from typing import Any, NoReturn
 
 import numpy as np
@@ -29,11 +28,12 @@ from ..model.structure import Structure
 from ._galerkin import (
     SPARSE_ELEMENTS,
     Discretisation,
+    IntArray,
     Matrix,
     SampledBeam,
+    _scaling_powers,
     assemble,
     element_edges,
-    grid_basis,
     lobatto_basis,
     local_basis,
     projected_matrices,
@@ -338,40 +338,25 @@ def _inverse_pencil(K: Matrix, M: Matrix, count: int, sigma: float) -> tuple[Flo
 
     Small models use LAPACK's divide-and-conquer on the whole pencil (faster below a
     few hundred unknowns, see benchmarks/DESIGN_MEASUREMENTS.md); larger dense ones
-    compute the largest ``count`` only.  Sparse ones (many elements) use shift-invert
-    Lanczos (ARPACK through :func:`scipy.sparse.linalg.eigsh`) about −σ, with one
-    sparse LU of K + σM: its cost and memory grow linearly with the number of elements.
+    compute the largest ``count`` only.  Sparse ones (many elements) are banded in span
+    order: :func:`_banded_pencil` factors K + σM once and runs Lanczos (ARPACK through
+    :func:`scipy.sparse.linalg.eigsh`) on the symmetric U⁻ᵀ M U⁻¹; their cost and memory
+    grow linearly with the number of elements.
     """
     n = K.shape[0]
     import scipy.sparse
 
     if scipy.sparse.issparse(K):
-        import scipy.sparse.linalg
-
-        k = min(count, n - 2)
         # Jacobi scaling D K D, D M D (D = diag(K)^-1/2): the same eigenvalues, but elements of
         # very different lengths (table stations 1e-5 apart) no longer spoil the conditioning
         d = 1.0 / np.sqrt(np.abs(K.diagonal()) + sigma * np.abs(M.diagonal()))
-        Ks, Ms = _scaled(K, d), _scaled(M, d)
-        # K + σM in span order is banded: SuperLU in natural order, without pivoting (it is
-        # positive definite), factors it with no fill beyond the band (faster than COLAMD)
-        try:
-            lu = scipy.sparse.linalg.splu(
-                Ks + sigma * Ms, permc_spec="NATURAL", diag_pivot_thresh=0.0, options={"SymmetricMode": True}
-            )
-        except RuntimeError:  # an exactly zero pivot: K + σM is singular, so K is not semi-definite
-            raise _IndefinitePencilError(sigma) from None
-        # without pivoting the LU is an LDLᵀ: a pivot ≤ 0 means an eigenvalue λ ≤ −σ (Sylvester),
-        # which Lanczos about −σ would not find (it would return the modes above it instead)
-        if np.any(lu.U.diagonal() <= 0):
-            raise _IndefinitePencilError(sigma)
-        shift_invert = scipy.sparse.linalg.LinearOperator((n, n), matvec=lu.solve, dtype=float)
-        start = np.ones(n)  # a fixed starting vector: the same answer on every run
-        values, vec = scipy.sparse.linalg.eigsh(
-            Ks, k=k, M=Ms, sigma=-sigma, which="LM", v0=start, tol=0.0, OPinv=shift_invert
-        )
-        mu = 1.0 / (np.asarray(values, dtype=float) + sigma)
+        band = _upper_band((K + sigma * M).tocsc(), d)
+        if band is not None:
+            mu, vec = _banded_pencil(band, M, d, count, sigma)
+        else:
+            mu, vec = _profile_pencil(_scaled(K, d), _scaled(M, d), count, sigma)
         return mu, np.asarray(vec * d[:, None], dtype=float)
+
     A = K + sigma * M
     subset = {} if n <= 300 else {"subset_by_index": [n - count, n - 1]}
     driver = "gvd" if n <= 300 else "gvx"
@@ -384,6 +369,98 @@ def _inverse_pencil(K: Matrix, M: Matrix, count: int, sigma: float) -> tuple[Flo
             raise _IndefinitePencilError(sigma) from None
         raise ConvergenceError(f"the dense eigensolver (LAPACK {driver}) did not converge on {n} unknowns") from None
     return np.asarray(mu, dtype=float), np.asarray(vec, dtype=float)
+
+
+#: A sparse pencil is factored in LAPACK's band storage when that costs at most this many times
+#: the flops of a factor confined to its envelope (:func:`_upper_band`): close table stations
+#: on relative dofs (:func:`~pretwist.solvers._galerkin.node_anchors`) widen the band of a few
+#: columns only, which a sparse LU of the envelope keeps local.
+_BAND_EXCESS = 4.0
+
+
+def _upper_band(A: Matrix, d: FloatArray) -> FloatArray | None:
+    """The upper triangle of D A D (D = diag(``d``), ``A`` a symmetric CSC matrix) in LAPACK band
+    storage, ``band[kd + i − j, j] = dᵢ A[i, j] dⱼ`` for i ≤ j, shape (kd + 1, n); None when the
+    band costs more than :data:`_BAND_EXCESS` times the envelope to factor (n·kd² against Σⱼ hⱼ²,
+    hⱼ the height of column j above the diagonal)."""
+    A.sort_indices()
+    n = A.shape[0]
+    counts = np.diff(A.indptr)
+    first = A.indices[np.minimum(A.indptr[:-1], A.nnz - 1)]  # each column's first row (sorted)
+    height = np.where(counts > 0, np.maximum(np.arange(n) - first, 0), 0)
+    kd = int(np.max(height, initial=0))
+    if n * float(kd) ** 2 > _BAND_EXCESS * float(np.sum(height.astype(float) ** 2)) + n:
+        return None
+    columns = np.repeat(np.arange(n), counts)
+    upper = A.indices <= columns
+    rows, columns = A.indices[upper], columns[upper]
+    band = np.zeros((kd + 1, n))
+    band[kd + rows - columns, columns] = d[rows] * A.data[upper] * d[columns]
+    return band
+
+
+def _banded_pencil(
+    band: FloatArray, M: Matrix, d: FloatArray, count: int, sigma: float
+) -> tuple[FloatArray, FloatArray]:
+    """The largest ``count`` μ of D M D x = μ D A D x and their (D M D)-normalised x, for
+    D = diag(``d``) and D A D = UᵀU given in ``band`` (:func:`_upper_band`, A = K + σM): Lanczos
+    on C = U⁻ᵀ D M D U⁻¹, whose eigenvalues are the μ and whose eigenvectors are U x.
+
+    LAPACK's banded Cholesky (``dpbtrf``) and triangular solves (``dtbtrs``) cost less than half
+    of a sparse LU and its solves on these models, and the standard symmetric problem needs no
+    products with M for ARPACK's M-inner products.  A Cholesky that fails (a pivot ≤ 0) means
+    A is not positive definite: an eigenvalue λ ≤ −σ (:class:`_IndefinitePencilError`)."""
+    import scipy.linalg.lapack as lapack
+    import scipy.sparse.linalg
+
+    n = band.shape[1]
+    factor, info = lapack.dpbtrf(band)
+    if info != 0:
+        raise _IndefinitePencilError(sigma)
+    # D M D in CSR (M is symmetric: its CSR products are the faster ones), without the zeros an
+    # assembly may store for K's entries
+    rows = M.tocsr(copy=True)
+    rows.eliminate_zeros()
+    rows.data *= d[rows.indices] * np.repeat(d, np.diff(rows.indptr))
+
+    def apply(x: FloatArray) -> FloatArray:
+        y, _ = lapack.dtbtrs(factor, x.reshape(n, -1))
+        z, _ = lapack.dtbtrs(factor, rows @ y, trans="T")
+        return np.asarray(z.reshape(x.shape), dtype=float)
+
+    operator = scipy.sparse.linalg.LinearOperator((n, n), matvec=apply, matmat=apply, dtype=float)
+    start = np.ones(n)  # a fixed starting vector: the same answer on every run
+    mu, y = scipy.sparse.linalg.eigsh(operator, k=min(count, n - 2), which="LA", v0=start, tol=0.0)
+    x, _ = lapack.dtbtrs(factor, y)
+    # xᵀ D A D x = 1, so xᵀ D M D x = μ
+    return np.asarray(mu, dtype=float), np.asarray(x / np.sqrt(np.abs(mu)), dtype=float)
+
+
+def _profile_pencil(K: Matrix, M: Matrix, count: int, sigma: float) -> tuple[FloatArray, FloatArray]:
+    """μ and vectors of M x = μ (K + σM) x by shift-invert Lanczos about −σ with one sparse LU of
+    K + σM (ARPACK through :func:`scipy.sparse.linalg.eigsh`): for a band much wider than its
+    envelope (:func:`_upper_band`), whose LU in span order keeps to the envelope."""
+    import scipy.sparse.linalg
+
+    n = K.shape[0]
+    # K + σM in span order is banded: SuperLU in natural order, without pivoting (it is
+    # positive definite), factors it with no fill beyond the envelope (faster than COLAMD)
+    try:
+        lu = scipy.sparse.linalg.splu(
+            K + sigma * M, permc_spec="NATURAL", diag_pivot_thresh=0.0, options={"SymmetricMode": True}
+        )
+    except RuntimeError:  # an exactly zero pivot: K + σM is singular, so K is not semi-definite
+        raise _IndefinitePencilError(sigma) from None
+    # without pivoting the LU is an LDLᵀ: a pivot ≤ 0 means an eigenvalue λ ≤ −σ (Sylvester),
+    # which Lanczos about −σ would not find (it would return the modes above it instead)
+    if np.any(lu.U.diagonal() <= 0):
+        raise _IndefinitePencilError(sigma)
+    shift_invert = scipy.sparse.linalg.LinearOperator((n, n), matvec=lu.solve, dtype=float)
+    start = np.ones(n)  # a fixed starting vector: the same answer on every run
+    values, vec = scipy.sparse.linalg.eigsh(
+        K, k=min(count, n - 2), M=M, sigma=-sigma, which="LM", v0=start, tol=0.0, OPinv=shift_invert
+    )
+    return 1.0 / (np.asarray(values, dtype=float) + sigma), np.asarray(vec, dtype=float)
 
 
 def _refined_modes(
@@ -558,8 +635,18 @@ def full_mass(M: Matrix, free: NDArray[np.int_], size: int) -> Matrix:
     import scipy.sparse
 
     if scipy.sparse.issparse(M):
-        embed = scipy.sparse.csc_matrix((np.ones(free.size), (free, np.arange(free.size))), shape=(size, free.size))
-        return (embed @ M @ embed.T).tocsc()
+        # column free[j] of the result is column j of M, its rows renumbered: M's entries are
+        # gathered column by column in the order of the columns they become
+        M = M.tocsc()
+        counts = np.diff(M.indptr)
+        order = np.argsort(free)
+        lengths = counts[order]
+        offsets = np.cumsum(lengths) - lengths
+        source = np.repeat(M.indptr[:-1][order] - offsets, lengths) + np.arange(int(lengths.sum()))
+        pointers = np.zeros(size + 1, dtype=np.int64)
+        pointers[1:][free] = counts
+        np.cumsum(pointers, out=pointers)
+        return scipy.sparse.csc_matrix((M.data[source], free[M.indices[source]], pointers), shape=(size, size))
     full = np.zeros((size, size))
     full[np.ix_(free, free)] = M
     return full
@@ -594,17 +681,23 @@ def _rigid_coefficients(
     return np.array(rows).reshape(len(rows), disc.size)
 
 
-def _normalise(vectors: FloatArray, mass: FloatArray, orthogonalise: int) -> FloatArray:
-    """Scale rows to εn = 1 (Eq. 44); Gram–Schmidt the first ``orthogonalise`` rows in order.
+def _normalise(vectors: FloatArray, mass: Matrix, orthogonalise: int) -> FloatArray:
+    """Scale rows to εn = 1 (Eq. 44); Gram–Schmidt the first ``orthogonalise`` rows in order, and
+    the others against them.
 
     The eigensolver's vectors are already mass-orthogonal; the exact rigid
     motions that replace the leading ones are not, among themselves.
     """
-    out = vectors.copy()
-    for i in range(out.shape[0]):
-        for j in range(min(i, orthogonalise)):
+    out = np.array(vectors, dtype=float)
+    for i in range(orthogonalise):  # the few rigid motions, one after the other
+        for j in range(i):
             out[i] -= (out[j] @ mass @ out[i]) * out[j]
         out[i] /= np.sqrt(out[i] @ mass @ out[i])
+    rigid, elastic = out[:orthogonalise], out[orthogonalise:]
+    if orthogonalise:
+        elastic -= (elastic @ np.asarray(mass @ rigid.T)) @ rigid
+    norms = np.einsum("ij,ji->i", elastic, np.asarray(mass @ elastic.T))
+    out[orthogonalise:] = elastic / np.sqrt(norms)[:, None]
     return out
 
 
@@ -612,18 +705,14 @@ def canonical_degenerate(
     vectors: FloatArray,
     freq: FloatArray,
     error: FloatArray,
-    mass: FloatArray,
+    mass: Matrix,
     disc: Discretisation,
     n_rigid: int,
 ) -> FloatArray:
     """Rotate each cluster of equal frequencies to diagonalise the z-plane share."""
     out = vectors.copy()
-    z = np.zeros(disc.size, dtype=bool)
-    z[: disc.per_plane] = True
-    import scipy.sparse
-
-    select = scipy.sparse.diags(z.astype(float))
-    mass_z = select @ mass @ select
+    z = np.zeros(disc.size)
+    z[: disc.per_plane] = 1.0
     i = n_rigid
     while i < freq.size:
         j = i + 1
@@ -631,37 +720,36 @@ def canonical_degenerate(
             j += 1
         if j - i > 1:
             block = out[i:j]
-            share = block @ mass_z @ block.T
+            in_z = block * z
+            share = in_z @ np.asarray(mass @ in_z.T)  # the z-plane share of the mass products
             _, rotation = np.linalg.eigh(share)
             out[i:j] = (block.T @ rotation[:, ::-1]).T
         i = j
     return out
 
 
-@lru_cache(maxsize=64)
-def _lobatto_grid(p: int, h: float, t: tuple[float, ...]) -> FloatArray:
-    """The C⁰ functions' values at a fixed set of local points, cached (for the sign grid)."""
-    val, _ = lobatto_basis(np.array(t), p, h)
-    val.flags.writeable = False
-    return val
-
-
 def _fix_signs(vectors: FloatArray, shapes: GalerkinShapes) -> FloatArray:
-    s = shapes.evaluate(SIGN_GRID, derived=False, cached=True)
+    """Each mode's sign such that its largest field value on :data:`SIGN_GRID` (the first
+    station within 1e-9 of the largest amplitude; W before V before Φ before U) is positive."""
+    s = shapes.evaluate(SIGN_GRID, derived=False)
     fields = [s.W, s.V]
     if shapes.disc.twist:  # a coupled beam: the twist and axial motion count as well
-        fields += list(shapes.extension(SIGN_GRID, cached=True))
-    amplitude = s.W**2 + s.V**2
-    for f in fields[2:]:
-        amplitude = amplitude + f**2
-    out = vectors.copy()
-    for n in range(vectors.shape[0]):
-        k = int(np.argmax(amplitude[n] >= (1 - 1e-9) * amplitude[n].max()))
-        values = [f[n, k] for f in fields]
-        dominant = values[int(np.argmax(np.abs(values)))]  # the first of the largest (W before V, ...)
-        if dominant < 0:
-            out[n] = -out[n]
-    return out
+        fields += list(shapes.extension(SIGN_GRID))
+    amplitude = np.sum([f**2 for f in fields], axis=0)
+    station = np.argmax(amplitude >= (1 - 1e-9) * amplitude.max(axis=1, keepdims=True), axis=1)
+    modes = np.arange(vectors.shape[0])
+    values = np.stack([f[modes, station] for f in fields], axis=1)
+    dominant = values[modes, np.argmax(np.abs(values), axis=1)]  # the first of the largest
+    return np.where((dominant < 0)[:, None], -vectors, vectors)
+
+
+#: Chebyshev points per element beyond the degree p for the moments' interpolants
+#: (:meth:`GalerkinShapes.evaluate`)
+_MOMENT_POINTS = 24
+
+#: The most floats of the per-station gathers of :class:`GalerkinShapes` (each station's element
+#: coefficients of every mode) held at once: longer station grids are evaluated in chunks.
+_GATHER_FLOATS = 1 << 21
 
 
 @dataclass(frozen=True)
@@ -676,89 +764,106 @@ class GalerkinShapes:
     def __call__(self, xi: FloatArray, derived: bool = True) -> ModeShapes:
         return self.evaluate(xi, derived=derived)
 
-    def extension(self, xi: FloatArray, *, cached: bool = False) -> tuple[FloatArray, FloatArray]:
+    def _local(self, xi: FloatArray) -> tuple[IntArray, FloatArray, FloatArray]:
+        """The element of each station (the right one at an inner edge), its local t ∈ [−1, 1]
+        and the element's length; (n_xi,) each."""
+        edges = self.disc.edges
+        element = np.clip(np.searchsorted(edges, xi, side="right") - 1, 0, self.disc.elements - 1)
+        a, b = edges[element], edges[element + 1]
+        return element, (2 * xi - (a + b)) / (b - a), b - a
+
+    def _chunks(self, xi: FloatArray, derived: bool = False) -> list[FloatArray] | None:
+        """``xi`` in pieces whose gathers stay within :data:`_GATHER_FLOATS`, or None if it is one:
+        two planes' coefficients of every mode per station, and with ``derived`` the moments'
+        Chebyshev coefficients and their derivatives."""
+        modes, p = self.coefficients.shape[0], self.disc.p
+        per_station = 2 * modes * (p + 1) + (4 * modes * (p + _MOMENT_POINTS) if derived else 0)
+        step = max(1, _GATHER_FLOATS // per_station)
+        return None if xi.size <= step else [xi[s : s + step] for s in range(0, xi.size, step)]
+
+    def extension(self, xi: FloatArray) -> tuple[FloatArray, FloatArray]:
         """The twist Φ and the axial U of the modes at ``xi``, (n_modes, n_xi) each; zeros for a
         field the model does not have (a bending-only beam, an inextensible one)."""
         n_modes = self.coefficients.shape[0]
         out = [np.zeros((n_modes, xi.size)), np.zeros((n_modes, xi.size))]
         planes = [plane for plane in (2, 3) if plane in self.disc.planes]
-        if not planes:
+        if not planes or xi.size == 0:
             return out[0], out[1]
-        edges = self.disc.edges
-        element = np.clip(np.searchsorted(edges, xi, side="right") - 1, 0, self.disc.elements - 1)
-        dofs = {plane: self.disc.element_dofs(plane) for plane in planes}
-        for e in np.unique(element):
-            mask = element == e
-            a, b = edges[e], edges[e + 1]
-            t = (2 * xi[mask] - (a + b)) / (b - a)
-            val = _lobatto_grid(self.disc.p, float(b - a), tuple(t.tolist())) if cached else (
-                lobatto_basis(t, self.disc.p, float(b - a))[0]
-            )  # fmt: skip
-            for plane in planes:
-                out[plane - 2][:, mask] = self.coefficients[:, dofs[plane][e]] @ val
+        chunks = self._chunks(xi)
+        if chunks is not None:
+            twist, axial = zip(*(self.extension(part) for part in chunks), strict=True)
+            return np.concatenate(twist, axis=1), np.concatenate(axial, axis=1)
+        element, t, h = self._local(xi)
+        val, _ = lobatto_basis(t, self.disc.p, 1.0)
+        val = val * h ** np.array([0.0, 0.0] + [0.5] * (self.disc.p - 1))[:, None]  # (slots, n_xi)
+        for plane in planes:
+            local = self.coefficients[:, self.disc.element_dofs(plane)[element]]  # (n_modes, n_xi, slots)
+            out[plane - 2] = np.einsum("mxs,sx->mx", local, val)
         return out[0], out[1]
 
-    def evaluate(self, xi: FloatArray, *, derived: bool, cached: bool = False) -> ModeShapes:
-        """All fields; with ``derived=False`` the moments and shears are left as zeros.
-
-        ``cached=True`` memoises the basis at these stations (for fixed grids only).
-        """
+    def evaluate(self, xi: FloatArray, *, derived: bool) -> ModeShapes:
+        """All fields; with ``derived=False`` the moments and shears are left as zeros."""
         n_modes = self.coefficients.shape[0]
         out = {k: np.zeros((n_modes, xi.size)) for k in ModeShapes._fields}
-        edges = self.disc.edges
-        element = np.clip(np.searchsorted(edges, xi, side="right") - 1, 0, self.disc.elements - 1)
-        dz, dy = self.disc.element_dofs(0), self.disc.element_dofs(1)
-        # the operator's tension at every station once (its shear is Mw' − T W'), not per element
-        tension = BeamOperator.of(self.beam).at(xi).T if derived else np.zeros(0)
-        for e in np.unique(element):
-            mask = element == e
-            a, b = edges[e], edges[e + 1]
-            h = b - a
-            t = (2 * xi[mask] - (a + b)) / h
-            if cached:
-                val, d1, _ = grid_basis(self.disc.p, float(h), tuple(t.tolist()))
-            else:
-                val, d1, _ = local_basis(t, self.disc.p, h)
-            cz, cy = self.coefficients[:, dz[e]], self.coefficients[:, dy[e]]
-            out["W"][:, mask] = cz @ val
-            out["V"][:, mask] = cy @ val
-            out["slope_W"][:, mask] = cz @ d1
-            out["slope_V"][:, mask] = cy @ d1
-            if derived:
-                mw, mv, dmw, dmv = self._moments(e, t, cz, cy)
-                out["moment_W"][:, mask], out["moment_V"][:, mask] = mw, mv
-                # Sw = Mw' − T W', the operator's shear
-                out["shear_W"][:, mask], out["shear_V"][:, mask] = shears(
-                    tension[mask],
-                    dmw,
-                    dmv,
-                    out["slope_W"][:, mask],
-                    out["slope_V"][:, mask],
-                )
+        if xi.size == 0:
+            return ModeShapes(**out)
+        chunks = self._chunks(xi, derived)
+        if chunks is not None:
+            parts = [self.evaluate(part, derived=derived) for part in chunks]
+            return ModeShapes(*(np.concatenate(field, axis=1) for field in zip(*parts, strict=True)))
+        element, t, h = self._local(xi)
+        val_pow, d1_pow, _ = _scaling_powers(self.disc.p)
+        val, d1, _ = local_basis(t, self.disc.p, 1.0)
+        val, d1 = val * h ** val_pow[:, None], d1 * h ** d1_pow[:, None]  # (slots, n_xi)
+        cz = self.coefficients[:, self.disc.element_dofs(0)[element]]  # (n_modes, n_xi, slots)
+        cy = self.coefficients[:, self.disc.element_dofs(1)[element]]
+        out["W"], out["V"] = np.einsum("mxs,sx->mx", cz, val), np.einsum("mxs,sx->mx", cy, val)
+        out["slope_W"], out["slope_V"] = np.einsum("mxs,sx->mx", cz, d1), np.einsum("mxs,sx->mx", cy, d1)
+        if derived:
+            tension, moment_w, moment_v, slope_mw, slope_mv = self._moments(xi, element, t)
+            out["moment_W"], out["moment_V"] = moment_w, moment_v
+            # Sw = Mw' − T W', the operator's shear
+            out["shear_W"], out["shear_V"] = shears(tension, slope_mw, slope_mv, out["slope_W"], out["slope_V"])
         return ModeShapes(**out)
 
     def _moments(
-        self, e: int, t: FloatArray, cz: FloatArray, cy: FloatArray
-    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-        """Moments at ``t``, and their slopes Mw', Mv' as derivatives of the moments' Chebyshev interpolants.
+        self, xi: FloatArray, element: IntArray, t: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+        """The tension at ``xi``, the moments there and their slopes Mw', Mv' as derivatives of the
+        moments' Chebyshev interpolants on each element (of stations ``element``, local ``t``).
 
-        The moment Byy Ŵ'' + Byz V̂'' is smooth on an element, so its
-        interpolant at p + 24 first-kind Chebyshev points is spectrally
-        accurate, and so is its derivative, the shear.
+        The moment Byy Ŵ'' + Byz V̂'' is smooth on an element, so its interpolant at p + 24
+        first-kind Chebyshev points is spectrally accurate, and so is its derivative, the shear.
+        The operator is evaluated once, at the stations and every element's points together.
         """
-        a, b = self.disc.edges[e], self.disc.edges[e + 1]
-        h = b - a
-        n = self.disc.p + 24
+        p, edges = self.disc.p, self.disc.edges
+        used = np.unique(element)  # the elements with stations, (n_e,)
+        a, h = edges[used][:, None], np.diff(edges)[used][:, None]
+        n = p + _MOMENT_POINTS
         nodes = np.cos(np.pi * (np.arange(n) + 0.5) / n)
-        c = BeamOperator.of(self.beam).at(a + 0.5 * h * (nodes + 1))
-        _, _, d2 = local_basis(nodes, self.disc.p, h)
-        moments = np.concatenate(operator_moments(c, cz @ d2, cy @ d2))  # (2 n_modes, n)
+        points = a + 0.5 * h * (nodes + 1)  # (n_e, n)
+        c = BeamOperator.of(self.beam).at(np.concatenate([xi, points.ravel()]))
+        _, _, d2_pow = _scaling_powers(p)
+        _, _, d2 = local_basis(nodes, p, 1.0)
+        d2 = d2[None, :, :] * h[:, :, None] ** d2_pow[None, :, None]  # (n_e, slots, n)
+        cz = self.coefficients[:, self.disc.element_dofs(0)[used]].transpose(1, 0, 2)  # (n_e, n_modes, slots)
+        cy = self.coefficients[:, self.disc.element_dofs(1)[used]].transpose(1, 0, 2)
+        on_nodes = slice(xi.size, None)
+
+        def on_points(values: FloatArray) -> FloatArray:
+            return np.asarray(values)[on_nodes].reshape(used.size, 1, n)
+
+        # the rigidities at the points, (n_e, 1, n): what moments() reads
+        rigidity = c._replace(Byy=on_points(c.Byy), Bzz=on_points(c.Bzz), Byz=on_points(c.Byz))
+        moments = np.concatenate(operator_moments(rigidity, cz @ d2, cy @ d2), axis=1)  # (n_e, 2 n_modes, n)
         import scipy.fft  # here, not at import: it is most of pretwist's import time
 
-        coef = scipy.fft.dct(moments, type=2, axis=1) / n
-        coef[:, 0] /= 2
-        deriv = cheb.chebder(coef.T) * (2.0 / h)
-        m = cheb.chebval(t, coef.T)
-        q = cheb.chebval(t, deriv)
-        k = cz.shape[0]
-        return m[:k], m[k:], q[:k], q[k:]
+        coef = scipy.fft.dct(moments, type=2, axis=2) / n
+        coef[:, :, 0] /= 2
+        deriv = cheb.chebder(coef, axis=2) * (2.0 / h[:, :, None])
+        at = np.searchsorted(used, element)  # each station's row among the used elements
+        m = np.einsum("xmk,xk->mx", coef[at], cheb.chebvander(t, n - 1))
+        q = np.einsum("xmk,xk->mx", deriv[at], cheb.chebvander(t, n - 2))
+        k = self.coefficients.shape[0]
+        tension = np.asarray(c.T)[: xi.size]
+        return tension, m[:k], m[k:], q[:k], q[k:]
