@@ -796,9 +796,8 @@ def coupled_state_matrix(c: Coefficients) -> tuple[FloatArray, FloatArray]:
     n = coupled_state_size(c)
     shape = c.M.shape + (n, n)
     A0, A1 = np.zeros(shape), np.zeros(shape)
-    gw, gv, hv = k.spin_cg * k.radius * k.c, -k.spin_cg * k.radius * k.s, k.spin_cg * k.s
-    if np.any(k.inertia_slope_W != 0) or np.any(k.inertia_slope_V != 0):  # coned: the second moments
-        gw, gv = gw + k.inertia_slope_W, gv + k.inertia_slope_V
+    gw, gv = twist_slope_terms(k)
+    hv = k.spin_cg * k.s
     # bending: W'' = Czz m̃w + Cyz m̃v, V'' = Cyz m̃w + Cyy m̃v, with m̃ = (Mw + e_t s N, Mv + e_t c N)
     A0[..., 0, 1] = 1.0
     A0[..., 1, 2], A0[..., 1, 6] = c.Czz, c.Cyz
@@ -873,9 +872,30 @@ def coupled_state_terms(c: Coefficients) -> tuple[tuple[FloatArray, str, str], .
     return tuple(terms)
 
 
-def moments(c: Coefficients, curvature_W: FloatArray, curvature_V: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Mw = Byy W'' + Byz V'' and Mv = Bzz V'' + Byz W'' (= −Mz, −My of A2, A4)."""
-    return c.Byy * curvature_W + c.Byz * curvature_V, c.Bzz * curvature_V + c.Byz * curvature_W
+def twist_slope_terms(k: CoupledCoefficients) -> tuple[FloatArray, FloatArray]:
+    """gw, gv: the coefficients of the twist in Mw' = Sw + T W' + gw Φ and Mv' = Sv + T V' + gv Φ
+    (:func:`coupled_state_matrix`): the offset cg's centrifugal terms η² M e_g r_c (c, −s) and,
+    coned, the second moments' ``inertia_slope_W``, ``inertia_slope_V``."""
+    gw, gv = k.spin_cg * k.radius * k.c, -k.spin_cg * k.radius * k.s
+    if np.any(k.inertia_slope_W != 0) or np.any(k.inertia_slope_V != 0):  # coned: the second moments
+        gw, gv = gw + k.inertia_slope_W, gv + k.inertia_slope_V
+    return gw, gv
+
+
+def moments(
+    c: Coefficients, curvature_W: FloatArray, curvature_V: FloatArray, axial_strain: FloatArray | None = None
+) -> tuple[FloatArray, FloatArray]:
+    """Mw = Byy W'' + Byz V'' and Mv = Bzz V'' + Byz W'' (= −Mz, −My of A2, A4); for a coupled beam
+    with an axial field (``axial_strain`` = U') and a tension-centre offset, the derivatives of its
+    energy with respect to W'', V'': Mw − e_t s N, Mv − e_t c N with N = A (U' − e_t κ),
+    κ = c V'' + s W'' (:func:`coupled_state_matrix`)."""
+    mw, mv = c.Byy * curvature_W + c.Byz * curvature_V, c.Bzz * curvature_V + c.Byz * curvature_W
+    k = c.coupled
+    if k is None or axial_strain is None or not np.any(k.Aet != 0):
+        return mw, mv
+    offset = np.divide(k.Aet, k.A, out=np.zeros(np.broadcast(k.Aet, k.A).shape), where=k.A != 0)  # e_t
+    force = k.A * axial_strain - k.Aet * (k.c * curvature_V + k.s * curvature_W)  # N
+    return mw - offset * k.s * force, mv - offset * k.c * force
 
 
 def shears(

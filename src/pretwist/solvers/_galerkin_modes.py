@@ -22,7 +22,7 @@ from numpy.typing import NDArray
 from ..errors import ConvergenceError, UnstableError
 from ..model.beam import Beam
 from ..model.ends import Plane
-from ..model.operator import BeamOperator, shears
+from ..model.operator import BeamOperator, shears, twist_slope_terms
 from ..model.operator import moments as operator_moments
 from ..model.structure import Structure
 from ._galerkin import (
@@ -822,8 +822,11 @@ class GalerkinShapes:
         if derived:
             tension, moment_w, moment_v, slope_mw, slope_mv = self._moments(xi, element, t)
             out["moment_W"], out["moment_V"] = moment_w, moment_v
-            # Sw = Mw' − T W', the operator's shear
+            # Sw = Mw' − T W' (− gw Φ), the operator's shear
             out["shear_W"], out["shear_V"] = shears(tension, slope_mw, slope_mv, out["slope_W"], out["slope_V"])
+            twist = self._twist_in_shears(xi)
+            if twist is not None:
+                out["shear_W"], out["shear_V"] = out["shear_W"] - twist[0], out["shear_V"] - twist[1]
         return ModeShapes(**out)
 
     def _moments(
@@ -855,7 +858,15 @@ class GalerkinShapes:
 
         # the rigidities at the points, (n_e, 1, n): what moments() reads
         rigidity = c._replace(Byy=on_points(c.Byy), Bzz=on_points(c.Bzz), Byz=on_points(c.Byz))
-        moments = np.concatenate(operator_moments(rigidity, cz @ d2, cy @ d2), axis=1)  # (n_e, 2 n_modes, n)
+        strain = None
+        k = c.coupled
+        if k is not None and 3 in self.disc.planes and np.any(k.Aet != 0):  # a tension-centre offset
+            sampled = {name: on_points(getattr(k, name)) for name in ("A", "Aet", "c", "s")}
+            rigidity = rigidity._replace(coupled=k._replace(**sampled))
+            _, d1 = lobatto_basis(nodes, p, 1.0)
+            d1 = d1[None, :, :] * h[:, :, None] ** (np.array([0.0, 0.0] + [0.5] * (p - 1)) - 1.0)[None, :, None]
+            strain = self.coefficients[:, self.disc.element_dofs(3)[used]].transpose(1, 0, 2) @ d1  # U'
+        moments = np.concatenate(operator_moments(rigidity, cz @ d2, cy @ d2, strain), axis=1)  # (n_e, 2 n_modes, n)
         import scipy.fft  # here, not at import: it is most of pretwist's import time
 
         coef = scipy.fft.dct(moments, type=2, axis=2) / n
@@ -864,6 +875,19 @@ class GalerkinShapes:
         at = np.searchsorted(used, element)  # each station's row among the used elements
         m = np.einsum("xmk,xk->mx", coef[at], cheb.chebvander(t, n - 1))
         q = np.einsum("xmk,xk->mx", deriv[at], cheb.chebvander(t, n - 2))
-        k = self.coefficients.shape[0]
+        count = self.coefficients.shape[0]
         tension = np.asarray(c.T)[: xi.size]
-        return tension, m[:k], m[k:], q[:k], q[k:]
+        return tension, m[:count], m[count:], q[:count], q[count:]
+
+    def _twist_in_shears(self, xi: FloatArray) -> tuple[FloatArray, FloatArray] | None:
+        """gw Φ and gv Φ at ``xi`` (:func:`~pretwist.model.operator.twist_slope_terms`): what the
+        shears Sw = Mw' − T W' − gw Φ, Sv = Mv' − T V' − gv Φ of a rotating coupled beam with an
+        offset cg or coned second moments subtract; None when they are zero."""
+        k = BeamOperator.of(self.beam).at(xi).coupled
+        if k is None:
+            return None
+        gw, gv = twist_slope_terms(k)
+        if not (np.any(gw != 0) or np.any(gv != 0)):
+            return None
+        phi, _ = self.extension(xi)
+        return gw * phi, gv * phi

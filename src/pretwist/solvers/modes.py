@@ -39,7 +39,10 @@ class ModeShapes(NamedTuple):
 
     ``moment_W`` is Mw = Byy Ŵ'' + Byz V̂'' (= −Mz), ``shear_W`` is Sw = Mw' − T Ŵ'
     (the operator's shear, :func:`pretwist.model.operator.shears`); the ``_V`` fields are
-    Mv = Bzz V̂'' + Byz Ŵ'' and Mv' − T V̂'.
+    Mv = Bzz V̂'' + Byz Ŵ'' and Mv' − T V̂'.  A coupled beam's are the forces conjugate to its
+    end quantities: Mw − e_t s N, Mv − e_t c N with its tension-centre offset
+    (:func:`pretwist.model.operator.moments`), and the shears less gw Φ̂, gv Φ̂ rotating
+    (:func:`pretwist.model.operator.twist_slope_terms`).
 
     Examples
     --------
