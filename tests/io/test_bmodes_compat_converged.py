@@ -146,7 +146,8 @@ def test_section_8_table() -> None:
     difference is their ratio in percent; the labels are pretwist's (the family of the largest
     kinetic-energy share, flap and edge along the section's principal axes); the last column is
     pretwist's reading of the deck's labels.  The reference's shares, flap and lag in the rotor's
-    frame, name the same family for every mode but the 16th (flap 54 %, lag 27 %, torsion 18 %)."""
+    frame, name the same family for every mode; the 16th is the closest (flap 54 %, lag 27 %,
+    torsion 18 %; pretwist's 58 %, 23 %, 18 %)."""
     rows = section_8_rows()
     assert [int(r[0]) for r in rows] == list(range(1, COUNT + 1))
     out = DECKS["Test01"].with_suffix(".out").read_text()
@@ -159,7 +160,7 @@ def test_section_8_table() -> None:
     deck = read_deck(DECKS["Test01"])
     _, shapes = deck.frequencies(COUNT, fidelity=CONVERGED, element_edges=station_mesh(deck.sections))
     theirs = [{"lag": "edge"}.get(f, f) for f in shapes.dominant()]
-    assert [k + 1 for k, name in enumerate(names) if not name.startswith(theirs[k])] == [16]
+    assert [k + 1 for k, name in enumerate(names) if not name.startswith(theirs[k])] == []
     np.testing.assert_allclose(shapes.kinetic_share[15, :3], [0.54, 0.27, 0.18], atol=0.005)
     for k, row in enumerate(rows):
         assert float(row[1]) == float(printed[k]), (k + 1, row[1], printed[k])

@@ -39,4 +39,4 @@ def test_a_coupled_diagram_reports_the_flap_share_the_modes_command_does():
     diagram = campbell_diagram(beam.rotating(0.0), ends, np.array([0.0, 2.0]), 4)
     shares = field_shares(natural_frequencies(beam, ends, 4))
     np.testing.assert_allclose(diagram.flap_fraction[0], shares[:, 0], rtol=1e-9, atol=1e-12)
-    assert diagram.labels[1] == "torsion 1" and diagram.flap_fraction[0, 1] < 0.1
+    assert diagram.labels[1] == "torsion 1" and diagram.flap_fraction[0, 1] < 0.5

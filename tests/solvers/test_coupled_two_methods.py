@@ -62,3 +62,23 @@ def test_the_two_methods_give_the_same_twist_and_axial_shapes(seed):
         scale = max(np.max(np.abs(f[n])) for f in (g.W, g.V, g_phi, g_u))
         for a, b in ((g_phi, t_phi), (g_u, t_u), (g.W, t.W), (g.V, t.V)):
             assert np.max(np.abs(a[n] - sign * b[n])) < 1e-8 * scale, (seed, n)
+
+
+def test_the_flap_and_edge_shares_of_a_coupled_mode_split_its_bending_energy():
+    """field_shares: flap + edge is the bending share, and each is its part of the bending
+    energy (the flap fraction was taken of the whole kinetic energy, then scaled by the bending
+    share again: a twisting mode's edge share came out as the bending share itself)."""
+    from pretwist import Beam, CoupledSection, Ends
+    from pretwist.solvers.identification import field_shares
+
+    beam = Beam.principal(B1=1.0, B2=5.0, twist="0.6*xi").with_coupling(
+        CoupledSection.of(torsion=0.15, flap_inertia=0.01, edge_inertia=0.02, cg_offset=0.03)
+    )
+    modes = natural_frequencies(beam, Ends.from_restraints(left="clamped", right="free"), 6)
+    shares = field_shares(modes)
+    x = np.linspace(0.0, 1.0, 2001)
+    s = modes.shapes(x)
+    theta = 0.6 * x
+    flap, edge = s.W * np.cos(theta) - s.V * np.sin(theta), s.W * np.sin(theta) + s.V * np.cos(theta)
+    ratio = np.trapezoid(flap**2, x, axis=1) / np.trapezoid(flap**2 + edge**2, x, axis=1)
+    np.testing.assert_allclose(shares[:, 0] / (shares[:, 0] + shares[:, 1]), ratio, rtol=1e-5)

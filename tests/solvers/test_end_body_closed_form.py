@@ -122,3 +122,40 @@ def test_the_modal_norms_of_an_offset_body_are_one():
     coupled, cloud = CASES["full"]
     modes = natural_frequencies(pretwist_beam(coupled, cloud), CANTILEVER, 6)
     assert np.allclose(modes.norms(), 1.0, rtol=0, atol=1e-8)
+
+
+def test_flap_shares_of_an_offset_body_stay_fractions():
+    """An offset tip body's flap fraction is of the bending energy with the same diagonal end
+    terms: in [0, 1] without clipping, continuous as the offset vanishes (it once exceeded the
+    total, 2.95 and 6.0, and was clipped to 1, mislabelling an edge mode as flap)."""
+    import dataclasses as dc
+
+    from pretwist import Beam
+    from pretwist.model.rotation import EndMass
+    from pretwist.solvers.identification import flap_fractions
+
+    beam = Beam.principal(B1=1.0, B2=10.0, twist="0.7*(1 - xi)", M="1")  # a heavy tip body, 10x the blade
+    fractions = []
+    for offset in (0.0, 1e-7, 0.05):
+        body = EndMass(at=1.0, mass=10.0, inertia_W=0.01, inertia_V=0.02, offset=(offset, 0.0, 0.0))
+        modes = natural_frequencies(dc.replace(beam, end_masses=(body,)), CANTILEVER, 6)
+        fractions.append(flap_fractions(modes))
+    np.testing.assert_allclose(fractions[1], fractions[0], atol=1e-5)
+    assert np.all((fractions[2] > 0.05) & (fractions[2] < 0.99)), fractions[2]  # none pinned at a bound
+
+
+def test_rigid_motions_are_labelled_rigid():
+    """A free-free beam's four zero-frequency modes are ``rigid 1..4`` and its elastic modes are
+    numbered from 1 (they were flap 1, flap 2, edge 1, edge 2, so the first bending mode was
+    "flap 3"); a coupled free-free blade's six likewise."""
+    from pretwist import Beam, CoupledSection, Ends
+    from pretwist.io.polynomials import modal_report
+
+    free = Ends.from_restraints(left="free", right="free")
+    report = modal_report(natural_frequencies(Beam.principal(B1=1.0, B2=4.0), free, 6), None)
+    assert report["labels"] == ["rigid 1", "rigid 2", "rigid 3", "rigid 4", "flap 1", "edge 1"]
+    blade = Beam.principal(B1=1.0, B2=4.0).with_coupling(
+        CoupledSection.of(torsion=2.0, axial=500.0, flap_inertia=0.01, edge_inertia=0.01)
+    )
+    report = modal_report(natural_frequencies(blade, free, 7), None)
+    assert report["labels"][:6] == [f"rigid {k}" for k in range(1, 7)] and report["labels"][6] == "flap 1"

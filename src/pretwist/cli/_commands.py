@@ -264,7 +264,7 @@ def _bmi_modes_output(args: argparse.Namespace, source: _Source, modes: Modes, x
     from ..solvers.identification import FAMILIES, family_labels, field_shares
 
     shares = field_shares(modes)  # kinetic energy shares: flap, edge, torsion, axial
-    labels = family_labels(shares)
+    labels = family_labels(shares, modes.rigid_body_modes)
     twist, axial = modes.extension(xi)
     report: dict[str, Any] = {
         "frequencies_hz": hertz, "error_estimate_hz": scaling.hertz(modes.error_estimate), "labels": labels,
@@ -324,7 +324,7 @@ def write_mode_csv(path: str | Path, modes: Modes, scaling: Scaling | None, poin
     metres for an SI problem), W, V and their slopes, one row per (mode, station), atomically."""
     xi = np.linspace(0.0, 1.0, points)
     shapes = modes.shapes(xi)
-    labels = mode_labels(flap_fractions(modes))
+    labels = mode_labels(flap_fractions(modes), modes.rigid_body_modes)
 
     def write(tmp: Path) -> None:
         with tmp.open("w", encoding="utf-8", newline="") as handle:

@@ -240,12 +240,12 @@ def modal_report(modes: Modes, scaling: Scaling | None, *, polynomials: bool | N
     if modes.beam.is_coupled:  # flap, edge, torsion or axial, by the kinetic energy shares
         shares = field_shares(modes)
         report: dict[str, Any] = {
-            "labels": family_labels(shares), "flap_fraction": shares[:, 0],
+            "labels": family_labels(shares, modes.rigid_body_modes), "flap_fraction": shares[:, 0],
             "energy_shares": {family: shares[:, k] for k, family in enumerate(FAMILIES)},
         }  # fmt: skip
     else:
         fractions = flap_fractions(modes)
-        report = {"labels": mode_labels(fractions), "flap_fraction": fractions}
+        report = {"labels": mode_labels(fractions, modes.rigid_body_modes), "flap_fraction": fractions}
     if scaling is not None:
         report["frequencies_hz"] = scaling.hertz(modes.frequencies)
         report["scaling"] = scaling.to_dict()

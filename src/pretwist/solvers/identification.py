@@ -66,7 +66,10 @@ def quadrature_flap_fractions(q: ModalQuadrature, twist: Law | None) -> FloatArr
     """
     theta = twist(q.points) if twist is not None else np.zeros_like(q.points)
     flap = q.shape_w * np.cos(theta) - q.shape_v * np.sin(theta)
-    total = np.diag(q.gram(q))
+    # of the bending energy with the same diagonal end terms (not the whole kinetic energy: a
+    # coupled mode's twist, or an offset body's cross terms, would make the fraction meaningless)
+    shapes = (q.shape_w, q.shape_v, q.end_shapes)
+    total = np.diag(mass_product(shapes, shapes, q.mass, q.end_mass))
     flap_energy = np.sum(flap**2 * q.mass, axis=1)
     if np.any(q.end_mass):
         for end in (0, 1):
@@ -81,16 +84,21 @@ def quadrature_flap_fractions(q: ModalQuadrature, twist: Law | None) -> FloatArr
                 a, b = q.end_shapes[:, along_w], q.end_shapes[:, along_v]
                 mass_w, mass_v = q.end_mass[along_w], q.end_mass[along_v]
                 flap_energy = flap_energy + (c * a - s * b) * (c * mass_w * a - s * mass_v * b)
-    return np.asarray(np.clip(flap_energy / total, 0.0, 1.0), dtype=float)
+    # a mode without bending (a coupled beam's rigid twist or pure torsion) has no flap fraction: 0
+    fraction = np.divide(flap_energy, total, out=np.zeros_like(total), where=total > 0)
+    return np.asarray(np.clip(fraction, 0.0, 1.0), dtype=float)
 
 
-def mode_labels(fractions: FloatArray) -> list[str]:
+def mode_labels(fractions: FloatArray, rigid: int = 0) -> list[str]:
     """``flap k`` or ``edge k`` for each mode, numbered within each family.
 
     Parameters
     ----------
     fractions
         φ_flap of each mode.
+    rigid
+        How many leading modes are rigid motions (``Modes.rigid_body_modes``): they are
+        ``rigid k``, and the elastic modes are numbered from 1 after them.
 
     Returns
     -------
@@ -101,10 +109,12 @@ def mode_labels(fractions: FloatArray) -> list[str]:
     --------
     >>> mode_labels(np.array([0.99, 0.02, 0.97]))
     ['flap 1', 'edge 1', 'flap 2']
+    >>> mode_labels(np.array([1.0, 0.0, 0.97]), rigid=2)
+    ['rigid 1', 'rigid 2', 'flap 1']
     """
     counts = {"flap": 0, "edge": 0}
-    labels = []
-    for fraction in fractions:
+    labels = [f"rigid {k + 1}" for k in range(min(rigid, len(fractions)))]
+    for fraction in fractions[len(labels) :]:
         family = "flap" if fraction >= 0.5 else "edge"
         counts[family] += 1
         labels.append(f"{family} {counts[family]}")
@@ -168,7 +178,7 @@ def quadrature_field_shares(q: ModalQuadrature, twist: Law | None) -> FloatArray
     return np.asarray(np.clip(shares / total, 0.0, 1.0), dtype=float)
 
 
-def family_labels(shares: FloatArray) -> list[str]:
+def family_labels(shares: FloatArray, rigid: int = 0) -> list[str]:
     """``flap k``, ``edge k``, ``torsion k`` or ``axial k`` for each mode: the family with the
     largest share (:func:`field_shares`), numbered within it.
 
@@ -176,6 +186,8 @@ def family_labels(shares: FloatArray) -> list[str]:
     ----------
     shares
         The shares, (count, 4).
+    rigid
+        How many leading modes are rigid motions: ``rigid k``, as :func:`mode_labels` does.
 
     Returns
     -------
@@ -188,8 +200,9 @@ def family_labels(shares: FloatArray) -> list[str]:
     ['flap 1', 'torsion 1', 'flap 2']
     """
     counts = dict.fromkeys(FAMILIES, 0)
-    labels = []
-    for row in np.asarray(shares):
+    rows = np.asarray(shares)
+    labels = [f"rigid {k + 1}" for k in range(min(rigid, rows.shape[0]))]
+    for row in rows[len(labels) :]:
         family = FAMILIES[int(np.argmax(row))]
         counts[family] += 1
         labels.append(f"{family} {counts[family]}")
