@@ -11,6 +11,7 @@ model assembled for every speed.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, NoReturn
@@ -597,8 +598,11 @@ def _raise_unstable(beam: Beam, value: str) -> NoReturn:
     """The UnstableError of ``beam``: ``value`` (the negative Λ²), the cause, and the speed."""
     if beam.rotation is not None and beam.is_rotating:
         rotation = beam.rotation
+        rpm = ""
+        if beam.scaling is not None:  # an SI beam: the speed its user gave, in rpm
+            rpm = f", {rotation.speed / beam.scaling.time * 60 / (2 * math.pi):.6g} rpm"
         where = (
-            f" at speed eta = {rotation.speed:.6g} (hub radius {rotation.hub_radius:.6g}, "
+            f" at speed eta = {rotation.speed:.6g}{rpm} (hub radius {rotation.hub_radius:.6g}, "
             f"precone {rotation.precone:.6g} rad)"
         )
         what = "the rotation's spin softening"
