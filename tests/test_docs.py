@@ -147,7 +147,7 @@ def test_the_site_builds_with_warnings_as_errors_and_has_its_pages(
     assert all(condition in raw for condition in BOUNDARY_CONDITIONS), "the boundary conditions are missing"
     for topic in ("Shifting functions", "Duhamel", "orthogonal", "8×8 element stiffness matrix", "Wittrick–Williams",
                   "harmonic response", "vibration control", "centrifugal tension", "spin softening", "Winkler",
-                  "End masses", "SI units", "Damping"):  # fmt: skip
+                  "End bodies", "SI units", "Damping"):  # fmt: skip
         assert topic in theory, topic
 
     # the user guide: a page per subcommand, with the parser's own help text
