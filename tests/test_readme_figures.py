@@ -26,10 +26,10 @@ RESULTS = ROOT / "benchmarks" / "results"
 #: Timings, sizes and ratios of the prose that are not benchmark results, each with the phrase it stands in.
 NOT_RESULTS = {
     # the setup times of a fresh clone (make demo twice, make test), measured by hand on the 2-core machine
-    "installation, took 72 s": "the first make demo of a fresh clone",
+    "installation, took 40 s": "the first make demo of a fresh clone",
     "a second 25 s": "a second make demo",
-    "took 250 s": "make test of a fresh clone",
-    "extra) 200 s": "the suite inside make test",
+    "took 218 s": "make test of a fresh clone",
+    "extra) 190 s": "the suite inside make test",
     "at most 64 MiB": "a limit on problem files",
     "within 5 s for a Dask": "the scheduler check's deadline",
     "target was 100 ms": "the issue's target",
