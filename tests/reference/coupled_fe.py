@@ -30,7 +30,7 @@ f₀ (1 − cos ϖτ) from rest.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -126,16 +126,20 @@ class CoupledFE:
         out["U"][u_rows], out["U'"][u_rows] = lagrange, dlagrange
         return out
 
-    def _assemble(self) -> tuple[np.ndarray, np.ndarray]:
-        laws = self.laws
-        K, M = np.zeros((self.size, self.size), dtype=_WIDE), np.zeros((self.size, self.size), dtype=_WIDE)
+    def _gauss_elements(self) -> Iterator[tuple[int, np.ndarray, np.ndarray, dict[str, np.ndarray]]]:
+        """Each element's index, its Gauss points x, their weights and the shapes there (the same
+        local shapes on every element of the uniform mesh)."""
         h = _WIDE(1) / self.elements
         gt, gw = _gauss_wide()
         t = (gt + 1) / 2
-        s = self._shapes(t, h)
+        shapes = self._shapes(t, h)
         for e in range(self.elements):
-            x = e * h + h * t
-            w = h * gw / 2
+            yield e, e * h + h * t, h * gw / 2, shapes
+
+    def _assemble(self) -> tuple[np.ndarray, np.ndarray]:
+        laws = self.laws
+        K, M = np.zeros((self.size, self.size), dtype=_WIDE), np.zeros((self.size, self.size), dtype=_WIDE)
+        for e, x, w, s in self._gauss_elements():
             theta = _law(laws.twist)(x)
             c, sn = np.cos(theta), np.sin(theta)
             b1, b2 = _law(laws.B1)(x), _law(laws.B2)(x)
@@ -194,14 +198,9 @@ class CoupledFE:
         """The consistent load of distributed p (on W), q (on V), point loads (at, P, Q) and the
         boundary inputs: β F + F* on a spring's dof, F on a held one (returned as prescribed values)."""
         f = np.zeros(self.size, dtype=_WIDE)
-        h = _WIDE(1) / self.elements
-        gt, gw = _gauss_wide()
-        t = (gt + 1) / 2
-        s = self._shapes(t, h)
-        for e in range(self.elements):
-            x = e * h + h * t
-            w = h * gw / 2
+        for e, x, w, s in self._gauss_elements():
             f[self.element_dofs(e)] += s["W"] @ (w * _law(p)(x)) + s["V"] @ (w * _law(q)(x))
+        h = _WIDE(1) / self.elements
         for at, pw, qv in points:
             e = min(int(at / h + 1e-12), self.elements - 1)
             local = self._shapes(np.array([_WIDE(at) / h - e]), h)

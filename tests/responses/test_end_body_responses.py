@@ -46,7 +46,7 @@ def test_modal_and_direct_agree_with_an_offset_body(name: str) -> None:
     loads = HarmonicLoads.of(points=(HarmonicPoint(at=0.45, P=0.02, Q=-0.01),), P="0.01*xi", Fstar={5: 0.004})
     direct = harmonic_response(beam, CANTILEVER, 2.9, loads)
     modal = harmonic_response(beam, CANTILEVER, 2.9, loads, method="modal", tolerance=1e-9)
-    assert _difference(modal, direct) < 1e-7
+    assert _difference(modal, direct) < 1e-9  # the series' tolerance (measured 5e-12 .. 1e-11)
 
 
 def test_a_transient_settles_on_the_harmonic_response() -> None:
@@ -64,7 +64,7 @@ def test_a_transient_settles_on_the_harmonic_response() -> None:
     w, _ = steady.amplitudes(X)
     expected = np.imag(np.exp(1j * omega * tau)[:, None] * w[None, :])
     W, _ = result.displacements(X)
-    assert np.max(np.abs(W - expected)) < 1e-7 * np.max(np.abs(expected))
+    assert np.max(np.abs(W - expected)) < 1e-9 * np.max(np.abs(expected))  # both at 1e-9 (measured 1e-13)
 
 
 def test_a_harmonic_series_out_of_reach_says_so_early(tmp_path) -> None:

@@ -26,7 +26,7 @@ def _blade(rotating: bool) -> Beam:
 def test_galerkin_moments_and_shears_are_the_transfer_states(rotating: bool) -> None:
     """With a tension-centre offset (Mw = Byy W'' + Byz V'' − e_t s N, N = A (U' − e_t κ)) and,
     rotating, the cg's centrifugal terms (Sw = Mw' − T W' − gw Φ): the two methods' fields agree
-    to 1e-7 of their largest value (the moments are second derivatives of the Galerkin fields)."""
+    to 5e-9 of their largest value (the moments are second derivatives of the Galerkin fields)."""
     beam, ends = _blade(rotating), Ends.from_restraints(left="clamped", right="free")
     galerkin = natural_frequencies(beam, ends, 6)
     transfer = natural_frequencies(beam, ends, 6, method="transfer")
@@ -37,8 +37,9 @@ def test_galerkin_moments_and_shears_are_the_transfer_states(rotating: bool) -> 
         for name in ("moment_W", "moment_V", "shear_W", "shear_V"):
             a, b = getattr(g, name)[n], sign * getattr(t, name)[n]
             scale = max(np.max(np.abs(getattr(g, f)[n])) for f in ("moment_W", "moment_V", "shear_W", "shear_V"))
-            assert np.max(np.abs(a - b)) < 1e-7 * scale, (n, name, np.max(np.abs(a - b)) / scale)
+            # the transfer states' round-off (measured 5.9e-10; 4.7e-6 without the coupled terms)
+            assert np.max(np.abs(a - b)) < 5e-9 * scale, (n, name, np.max(np.abs(a - b)) / scale)
     # the free tip carries no moment and no shear
     tip = galerkin.shapes(np.array([1.0]))
     for name in ("moment_W", "moment_V", "shear_W", "shear_V"):
-        assert np.max(np.abs(getattr(tip, name))) < 1e-7 * np.max(np.abs(g.moment_W))
+        assert np.max(np.abs(getattr(tip, name))) < 1e-9 * np.max(np.abs(g.moment_W))  # measured 4.4e-11

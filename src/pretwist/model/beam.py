@@ -348,16 +348,17 @@ class Beam:
                   "products (dimensionless) or products_kg_m2 (SI), not both")  # fmt: skip
         if offset_m is not None:
             length = require_scaling(self.scaling, "ends.mass.offset_m", offset_m, "or give offset = r/L").length
-            offset = tuple(float(v) / length for v in offset_m)  # type: ignore[assignment]
+            offset = (offset_m[0] / length, offset_m[1] / length, offset_m[2] / length)
         if products_kg_m2 is not None:
             have = require_scaling(self.scaling, "ends.mass.products_kg_m2", products_kg_m2, "or give products")
-            products = tuple(have.end_inertia(float(v)) for v in products_kg_m2)  # type: ignore[assignment]
+            products = (have.end_inertia(products_kg_m2[0]), have.end_inertia(products_kg_m2[1]),
+                        have.end_inertia(products_kg_m2[2]))  # fmt: skip
         extra = EndMass(
             at=at, mass=0.0 if value["mass"] is None else value["mass"],
             inertia_W=_first_given(value["inertia_W"], both), inertia_V=_first_given(value["inertia_V"], both),
             inertia_torsion=_first_given(value["inertia_torsion"], None),
-            offset=(0.0, 0.0, 0.0) if offset is None else tuple(offset),  # type: ignore[arg-type]
-            products=(0.0, 0.0, 0.0) if products is None else tuple(products),  # type: ignore[arg-type]
+            offset=(0.0, 0.0, 0.0) if offset is None else offset,
+            products=(0.0, 0.0, 0.0) if products is None else products,
         )  # fmt: skip
         return replace(self, end_masses=(*self.end_masses, extra))
 

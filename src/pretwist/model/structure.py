@@ -26,7 +26,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .beam import Beam
-from .ends import BOUNDARY_QUANTITIES, Ends, Plane, QuantityKind
+from .ends import BOUNDARY_QUANTITIES, QUANTITY_STATES, Ends, Plane, QuantityKind
 from .operator import BeamOperator, BodyCoupling, PointTerms, stiffness_terms
 
 __all__ = ["Structure"]
@@ -93,13 +93,14 @@ class Structure:
             point = point + coupling.dynamic(lam)[:8, :8]
         if not np.any(point):
             return b0, b1
-        b0, b1 = b0.copy(), b1.copy()
-        g2 = self.ends.gamma2
-        for q in BOUNDARY_QUANTITIES:
-            for p in BOUNDARY_QUANTITIES:
-                if point[q.index - 1, p.index - 1] != 0:
-                    (b0, b1)[p.end][q.index - 1, p.state] += g2[q.index - 1] * point[q.index - 1, p.index - 1]
-        return b0, b1
+        rows = self.ends.gamma2[:, None] * point  # row i: γᵢ₂ Σⱼ (kᵢⱼ − λ mᵢⱼ) on the quantities j
+        out = []
+        for end, b in ((0, b0), (1, b1)):  # quantity j is state QUANTITY_STATES[j] at its end
+            at = [q.index - 1 for q in BOUNDARY_QUANTITIES if q.end == end]
+            b = b.copy()
+            b[:, QUANTITY_STATES[at]] += rows[:, at]
+            out.append(b)
+        return out[0], out[1]
 
     def end_forces(
         self, boundary: FloatArray, points: Sequence[tuple[float, float, float]]
